@@ -1,0 +1,59 @@
+"""The `colada` command: parse arguments, call the parts, print. No logic lives here.
+
+Each subcommand is a module in `colada.commands` with `add_parser(subparsers)`; the parser it
+adds sets `func`, called with the parsed namespace. Errors derived from `ColadaError` print one
+line and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from colada import __version__
+from colada.errors import ColadaError
+
+COMMANDS = (
+    "demo", "chat", "plan", "record", "pretrain", "learn", "eval", "bench",
+    "library", "suites", "transcribe", "study",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="colada", description="Continual robot skill and task learning via dialogue."
+    )
+    parser.add_argument("--version", action="version", version=f"colada {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"colada.commands.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"colada.commands.{name}":
+                continue  # that capability is not part of this build yet
+            raise
+        module.add_parser(sub)
+    return parser
+
+
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 0
+    try:
+        return int(args.func(args) or 0)
+    except ColadaError as e:
+        print(f"colada {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"colada {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
