@@ -1,5 +1,11 @@
 """Environments: Meta-World suites, the sandwich kitchen, experts, robot/camera protocols."""
 
+from colada.envs.render import select_gl_backend
+
+select_gl_backend()  # before anything imports mujoco
+
+# ruff: noqa: E402
+
 from colada.envs.base import (
     EnvOptions,
     SkillEnv,
