@@ -10,7 +10,6 @@ scripted expert's action for the current state (the simulated teleoperator uses 
 from __future__ import annotations
 
 import abc
-
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 

@@ -1,0 +1,55 @@
+"""`colada pretrain`: build a library from episode files or from a suite's tasks outside a fold."""
+
+from __future__ import annotations
+
+import argparse
+
+from colada.commands._common import add_training
+from colada.errors import ConfigError
+
+
+def _pair(text: str) -> tuple[str, str]:
+    name, sep, path = text.partition("=")
+    if not sep or not name or not path:
+        raise argparse.ArgumentTypeError(f"expected NAME=FILE.hdf5, got '{text}'")
+    return name, path
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("pretrain", help="pretrain a base policy and one adapter per skill")
+    p.add_argument("--library", required=True, help="library folder to create")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--data", type=_pair, action="append", metavar="NAME=FILE", help="a skill's episode file (repeatable)")
+    src.add_argument("--suite", help="record (or reuse cached) expert demonstrations of a suite's tasks")
+    p.add_argument("--fold", type=int, help="with --suite: leave this fold's tasks out (1-based)")
+    p.add_argument("--demos", type=int, default=50, help="with --suite: demonstrations per task")
+    p.add_argument("--policy", default="act-lora", choices=["act-lora", "act", "gmm-lora"])
+    p.add_argument("--preset", default="cpu", help="model size: cpu, libero or rlbench")
+    p.add_argument("--cameras", nargs="*", default=[], help="cameras the policy reads (default: state only)")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing library folder")
+    add_training(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from colada.skills.build import pretrain_from_files
+
+    if args.data:
+        names = [n for n, _ in args.data]
+        if len(set(names)) != len(names):
+            raise ConfigError("each --data NAME must be distinct")
+        lib, result = pretrain_from_files(
+            args.library, dict(args.data), kind=args.policy, preset=args.preset, cameras=tuple(args.cameras),
+            steps=args.steps, seed=args.seed, device=args.device, overwrite=args.overwrite,
+        )
+    else:
+        from colada.agents.pretraining import pretrain_suite
+
+        lib, result = pretrain_suite(
+            args.library, args.suite, fold=args.fold, demos=args.demos, kind=args.policy, preset=args.preset,
+            cameras=tuple(args.cameras), steps=args.steps, seed=args.seed, device=args.device, overwrite=args.overwrite,
+        )
+    share = lib.parameter_share()
+    print(f"pretrained {len(lib.names)} skills ({', '.join(lib.names)}) in {result.seconds:.1f} s, "
+          f"final loss {result.final_loss:.4f}; adapter {share['share']:.2%} of base -> {args.library}")
+    return 0

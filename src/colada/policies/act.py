@@ -1,0 +1,223 @@
+"""ACT: the Action Chunking Transformer (Zhao et al. 2023) as the COLADA seed describes it.
+
+Training: a CVAE encoder (4 layers) reads [CLS, state, action chunk] and gives a 32-d latent z.
+Main path: a state encoder (4 layers) reads [z, state, image tokens]; a decoder with chunk_size
+learned queries cross-attends to it through all of its layers; a linear head gives the chunk.
+At inference z = 0. Loss: L1 over valid (unpadded) steps + kl_weight * KL.
+
+Presets:
+- `libero`: d_model 256, 8 heads, feed-forward 1024, 4/4/4 layers (CVAE/state/decoder), chunk 100.
+- `rlbench`: the seed's "hidden dimension 2048 with 6 heads". 2048 is not divisible by 6, so we
+  read 2048 as the feed-forward width (torch's TransformerEncoderLayer default, which the seed's
+  wording matches) and take d_model 384 = 6 heads x 64, with 6 decoder layers, chunk 100.
+- `cpu`: d_model 64, 4 heads, feed-forward 256, 4/4/4 layers, chunk 20: small enough to pretrain
+  and learn skills on a 2-core CPU in minutes (a training step costs ~tokens x parameters, and
+  the CVAE and decoder each see ~chunk_size tokens).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields, replace
+from typing import Any
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from colada.errors import ConfigError
+from colada.policies.backbone import FEATURE_CHANNELS, ResNetBackbone
+from colada.policies.transformer import Decoder, Encoder, sinusoid_1d, sinusoid_2d
+
+
+@dataclass(frozen=True)
+class ACTConfig:
+    """Architecture and recipe of one ACT model; serialized into the library manifest."""
+
+    state_dim: int
+    action_dim: int
+    cameras: tuple[str, ...] = ()
+    image_size: int = 96
+    chunk_size: int = 100
+    d_model: int = 512
+    n_heads: int = 8
+    ff_dim: int = 3200
+    n_vae_layers: int = 4
+    n_encoder_layers: int = 4
+    n_decoder_layers: int = 6
+    latent_dim: int = 32
+    dropout: float = 0.1
+    kl_weight: float = 10.0
+    pre_norm: bool = False
+    pretrained_backbone: bool = True
+    train_backbone: bool = False
+    lora_rank: int = 8
+    lora_alpha: float = 16.0
+    lora_dropout: float = 0.0
+    execution: str = "ensemble"  # "ensemble" (temporal ensembling) or "chunk" (n_action_steps)
+    ensemble_m: float = 0.01
+    n_action_steps: int = 0  # 0 means chunk_size
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "cameras", tuple(self.cameras))
+        if self.state_dim <= 0 or self.action_dim <= 0:
+            raise ConfigError(f"state_dim and action_dim must be positive, got {self.state_dim}, {self.action_dim}")
+        if self.d_model % self.n_heads:
+            raise ConfigError(f"d_model {self.d_model} is not divisible by n_heads {self.n_heads}")
+        if self.chunk_size < 1:
+            raise ConfigError(f"chunk_size must be >= 1, got {self.chunk_size}")
+        if self.execution not in ("ensemble", "chunk"):
+            raise ConfigError(f"execution must be 'ensemble' or 'chunk', got '{self.execution}'")
+        if not 0 <= self.n_action_steps <= self.chunk_size:
+            raise ConfigError(f"n_action_steps must be in [0, chunk_size={self.chunk_size}], got {self.n_action_steps}")
+        if self.lora_rank < 1:
+            raise ConfigError(f"lora_rank must be >= 1, got {self.lora_rank}")
+        if len(set(self.cameras)) != len(self.cameras):
+            raise ConfigError(f"cameras must be distinct, got {self.cameras}")
+
+    @property
+    def action_steps(self) -> int:
+        return self.n_action_steps or self.chunk_size
+
+    def to_json(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["cameras"] = list(self.cameras)
+        return d
+
+    @classmethod
+    def from_json(cls, obj: dict[str, Any]) -> ACTConfig:
+        known = {f.name for f in fields(cls)}
+        unknown = set(obj) - known
+        if unknown:
+            raise ConfigError(f"ACT config has unknown fields: {sorted(unknown)}")
+        return cls(**obj)
+
+
+PRESETS: dict[str, dict[str, Any]] = {
+    "cpu": dict(d_model=64, n_heads=4, ff_dim=256, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=4,
+                chunk_size=20, image_size=96, dropout=0.1, train_backbone=False),
+    "libero": dict(d_model=256, n_heads=8, ff_dim=1024, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=4,
+                   chunk_size=100, image_size=128, train_backbone=True),
+    "rlbench": dict(d_model=384, n_heads=6, ff_dim=2048, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=6,
+                    chunk_size=100, image_size=128, train_backbone=True),
+}
+
+
+def act_config(preset: str, state_dim: int, action_dim: int, **overrides: Any) -> ACTConfig:
+    """An `ACTConfig` from a named preset, with field overrides."""
+    if preset not in PRESETS:
+        raise ConfigError(f"unknown ACT preset '{preset}' (known: {', '.join(PRESETS)})")
+    cfg = ACTConfig(state_dim=state_dim, action_dim=action_dim, **PRESETS[preset])
+    return replace(cfg, **overrides) if overrides else cfg
+
+
+class ACT(nn.Module):
+    """The ACT network. Inputs are normalized; images are [B, N, 3, H, W] in [0, 1] or cached
+    backbone features [B, N, 512, h, w]."""
+
+    def __init__(self, cfg: ACTConfig) -> None:
+        super().__init__()
+        self.cfg = cfg
+        d = cfg.d_model
+        enc = dict(d_model=d, n_heads=cfg.n_heads, ff_dim=cfg.ff_dim, dropout=cfg.dropout, pre_norm=cfg.pre_norm)
+        # CVAE encoder (training only).
+        self.vae_encoder = Encoder(cfg.n_vae_layers, **enc)
+        self.cls_embed = nn.Parameter(torch.zeros(1, 1, d))
+        self.vae_state_proj = nn.Linear(cfg.state_dim, d)
+        self.vae_action_proj = nn.Linear(cfg.action_dim, d)
+        self.latent_proj = nn.Linear(d, 2 * cfg.latent_dim)
+        self.register_buffer("vae_pos", sinusoid_1d(cfg.chunk_size + 2, d)[None], persistent=False)
+        # Main path.
+        self.latent_out_proj = nn.Linear(cfg.latent_dim, d)
+        self.state_proj = nn.Linear(cfg.state_dim, d)
+        self.token_pos = nn.Parameter(torch.zeros(1, 2, d))  # learned positions of [z, state]
+        self.backbone: ResNetBackbone | None = None
+        if cfg.cameras:
+            self.backbone = ResNetBackbone(pretrained=cfg.pretrained_backbone)
+            self.backbone.requires_grad_(cfg.train_backbone)
+            self.image_proj = nn.Conv2d(FEATURE_CHANNELS, d, kernel_size=1)
+            self.camera_embed = nn.Parameter(torch.zeros(1, len(cfg.cameras), 1, d))
+            fs = ResNetBackbone.feature_size(cfg.image_size)
+            self.register_buffer("image_pos", sinusoid_2d(fs, fs, d)[None, None], persistent=False)
+        self.encoder = Encoder(cfg.n_encoder_layers, **enc)
+        self.decoder = Decoder(cfg.n_decoder_layers, **enc)
+        self.queries = nn.Parameter(torch.zeros(1, cfg.chunk_size, d))
+        self.action_head = nn.Linear(d, cfg.action_dim)
+        self._reset_parameters()
+
+    def _reset_parameters(self) -> None:
+        for name, p in self.named_parameters():
+            if name.startswith("backbone."):
+                continue
+            if p.dim() > 1:
+                nn.init.xavier_uniform_(p)
+        nn.init.normal_(self.cls_embed, std=0.02)
+        nn.init.normal_(self.queries, std=0.02)
+        nn.init.normal_(self.token_pos, std=0.02)
+        if self.cfg.cameras:
+            nn.init.normal_(self.camera_embed, std=0.02)
+
+    # -- images ---------------------------------------------------------------------------
+    def image_features(self, images: torch.Tensor) -> torch.Tensor:
+        """[B, N, 3, H, W] in [0, 1] -> backbone features [B, N, 512, h, w]."""
+        assert self.backbone is not None
+        B, N = images.shape[:2]
+        feats = self.backbone(images.flatten(0, 1))
+        return feats.view(B, N, *feats.shape[1:])
+
+    def _image_tokens(self, features: torch.Tensor) -> torch.Tensor:
+        B, N, _, h, w = features.shape
+        tok = self.image_proj(features.flatten(0, 1)).flatten(2).transpose(1, 2)  # [B*N, h*w, d]
+        tok = tok.view(B, N, h * w, -1) + self.image_pos[:, :, : h * w] + self.camera_embed
+        return tok.flatten(1, 2)
+
+    # -- forward --------------------------------------------------------------------------
+    def encode_latent(
+        self, state: torch.Tensor, actions: torch.Tensor, is_pad: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        B = state.shape[0]
+        tokens = torch.cat(
+            [self.cls_embed.expand(B, -1, -1), self.vae_state_proj(state)[:, None], self.vae_action_proj(actions)],
+            dim=1,
+        )
+        tokens = tokens + self.vae_pos[:, : tokens.shape[1]]
+        pad = torch.cat([torch.zeros(B, 2, dtype=torch.bool, device=state.device), is_pad], dim=1)
+        out = self.vae_encoder(tokens, key_padding=pad)[:, 0]
+        mu, logvar = self.latent_proj(out).chunk(2, dim=-1)
+        return mu, logvar
+
+    def forward(
+        self,
+        state: torch.Tensor,
+        features: torch.Tensor | None = None,
+        actions: torch.Tensor | None = None,
+        is_pad: torch.Tensor | None = None,
+    ) -> tuple[torch.Tensor, torch.Tensor | None, torch.Tensor | None]:
+        """Predict a normalized action chunk [B, K, A]; with `actions`, also (mu, logvar)."""
+        B = state.shape[0]
+        if actions is not None:
+            if is_pad is None:
+                is_pad = torch.zeros(actions.shape[:2], dtype=torch.bool, device=state.device)
+            mu, logvar = self.encode_latent(state, actions, is_pad)
+            z = mu + torch.randn_like(mu) * (0.5 * logvar).exp()
+        else:
+            mu = logvar = None
+            z = torch.zeros(B, self.cfg.latent_dim, device=state.device, dtype=state.dtype)
+        tokens = torch.stack([self.latent_out_proj(z), self.state_proj(state)], dim=1) + self.token_pos
+        if self.cfg.cameras:
+            if features is None:
+                raise ConfigError("this ACT model uses cameras but got no image features")
+            tokens = torch.cat([tokens, self._image_tokens(features)], dim=1)
+        memory = self.encoder(tokens)
+        out = self.decoder(self.queries.expand(B, -1, -1), memory)
+        return self.action_head(out), mu, logvar
+
+    def loss(
+        self, state: torch.Tensor, features: torch.Tensor | None, actions: torch.Tensor, is_pad: torch.Tensor
+    ) -> tuple[torch.Tensor, dict[str, float]]:
+        pred, mu, logvar = self(state, features, actions, is_pad)
+        assert mu is not None and logvar is not None
+        valid = (~is_pad).unsqueeze(-1).to(pred.dtype)
+        l1 = (F.l1_loss(pred, actions, reduction="none") * valid).sum() / (valid.sum() * pred.shape[-1]).clamp(min=1)
+        kl = (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp())).sum(-1).mean()
+        total = l1 + self.cfg.kl_weight * kl
+        return total, {"l1": float(l1.detach()), "kl": float(kl.detach())}

@@ -1,0 +1,54 @@
+"""Per-skill normalization statistics: z-score of state and actions, std clipped at 1e-2."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from colada.errors import ConfigError
+
+STD_MIN = 1e-2
+IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
+IMAGENET_STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
+
+
+@dataclass(frozen=True)
+class NormStats:
+    """Mean and std of state and action over all timesteps of a skill's demonstrations."""
+
+    state_mean: np.ndarray
+    state_std: np.ndarray
+    action_mean: np.ndarray
+    action_std: np.ndarray
+
+    @classmethod
+    def from_arrays(cls, states: Sequence[np.ndarray], actions: Sequence[np.ndarray]) -> NormStats:
+        s = np.concatenate([np.asarray(x, dtype=np.float64) for x in states], axis=0)
+        a = np.concatenate([np.asarray(x, dtype=np.float64) for x in actions], axis=0)
+        return cls(
+            state_mean=s.mean(0).astype(np.float32),
+            state_std=np.maximum(s.std(0), STD_MIN).astype(np.float32),
+            action_mean=a.mean(0).astype(np.float32),
+            action_std=np.maximum(a.std(0), STD_MIN).astype(np.float32),
+        )
+
+    def normalize_state(self, state: np.ndarray) -> np.ndarray:
+        return ((state - self.state_mean) / self.state_std).astype(np.float32)
+
+    def normalize_action(self, action: np.ndarray) -> np.ndarray:
+        return ((action - self.action_mean) / self.action_std).astype(np.float32)
+
+    def unnormalize_action(self, action: np.ndarray) -> np.ndarray:
+        return (action * self.action_std + self.action_mean).astype(np.float32)
+
+    def to_json(self) -> dict[str, list[float]]:
+        return {k: getattr(self, k).tolist() for k in ("state_mean", "state_std", "action_mean", "action_std")}
+
+    @classmethod
+    def from_json(cls, obj: dict[str, list[float]]) -> NormStats:
+        try:
+            return cls(**{k: np.asarray(obj[k], dtype=np.float32) for k in ("state_mean", "state_std", "action_mean", "action_std")})
+        except KeyError as e:
+            raise ConfigError(f"normalization stats lack '{e.args[0]}'") from None

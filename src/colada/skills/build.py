@@ -1,0 +1,91 @@
+"""Building and growing libraries from episode files (what `colada pretrain/learn --data` do)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from colada.data.episodes import EpisodeFile, read_episodes
+from colada.errors import ConfigError
+from colada.skills.library import PolicySpec, SkillLibrary, act_spec
+from colada.train.trainer import Progress, TrainConfig, TrainResult
+
+
+def load_episode_file(path: str | Path, cameras: tuple[str, ...] = ()) -> EpisodeFile:
+    """Read a COLADA episode file, or a LIBERO file (mapped to the same schema), loading the
+    images of `cameras` only (none for state-only policies)."""
+    from colada.data import libero
+
+    if libero.is_libero_file(path):
+        return libero.read_libero(path)
+    return read_episodes(path, cameras=cameras, load_images=bool(cameras))
+
+
+def policy_spec(kind: str, preset: str, state_dim: int, action_dim: int, cameras: tuple[str, ...] = (), **overrides: Any) -> PolicySpec:
+    """The spec of a policy family at a preset size."""
+    if kind in ("act-lora", "act"):
+        return act_spec(kind, preset, state_dim, action_dim, cameras=cameras, **overrides)
+    if kind == "gmm-lora":
+        from colada.policies.gmm import gmm_spec
+
+        return gmm_spec(preset, state_dim, action_dim, cameras=cameras, **overrides)
+    raise ConfigError(f"unknown policy type '{kind}' (known: act-lora, act, gmm-lora)")
+
+
+def train_config(base: TrainConfig, steps: int | None = None, seed: int | None = None) -> TrainConfig:
+    from dataclasses import replace
+
+    changes: dict[str, Any] = {}
+    if steps is not None:
+        changes["steps"] = steps
+    if seed is not None:
+        changes["seed"] = seed
+    return replace(base, **changes) if changes else base
+
+
+def pretrain_from_files(
+    library: str | Path,
+    files: Mapping[str, str | Path],
+    *,
+    kind: str = "act-lora",
+    preset: str = "cpu",
+    cameras: tuple[str, ...] = (),
+    steps: int | None = None,
+    seed: int = 0,
+    device: str = "auto",
+    overwrite: bool = False,
+    progress: bool | Progress = True,
+) -> tuple[SkillLibrary, TrainResult]:
+    """A new library pretrained on one skill per episode file (skill name -> file)."""
+    if not files:
+        raise ConfigError("pretraining needs at least one --data NAME=FILE")
+    loaded = {name: load_episode_file(path, cameras) for name, path in files.items()}
+    first = next(iter(loaded.values()))
+    spec = policy_spec(kind, preset, first.state_dim, first.action_dim, cameras=cameras)
+    lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
+    skills = {name: (f.description or name.replace("-", " "), f.episodes) for name, f in loaded.items()}
+    result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress)
+    return lib, result
+
+
+def learn_from_file(
+    library: str | Path,
+    skill: str,
+    description: str,
+    path: str | Path,
+    *,
+    steps: int | None = None,
+    seed: int = 0,
+    device: str = "auto",
+    replace_existing: bool = False,
+    progress: bool | Progress = True,
+) -> tuple[SkillLibrary, TrainResult]:
+    """Open a library and learn `skill` from the demonstrations in `path`."""
+    lib = SkillLibrary.open(library, device=device)
+    data = load_episode_file(path, lib.cameras)
+    result = lib.learn(
+        skill, description or data.description or skill, data.episodes,
+        train=train_config(lib.recipe("learn"), steps, seed), progress=progress, replace_existing=replace_existing,
+    )
+    return lib, result

@@ -1,0 +1,415 @@
+"""The skill library: one folder holding a base policy and one adapter per skill.
+
+    manifest.json                   schema, versions, policy type + config, recipe, files + sha256
+    base.safetensors                the shared weights
+    skills/<slug>/adapter.safetensors, stats.json
+
+    lib = SkillLibrary.create(path, PolicySpec("act-lora", act_config("cpu", S, A)))
+    lib.pretrain({name: (description, episodes), ...})
+    lib.learn(name, description, episodes)      # a new adapter only; the base is frozen
+    policy = lib.policy(name); policy.reset(); action = policy.act(obs)
+
+Learning changes only the new skill's files; every write goes through a journaled commit, so a
+crash, kill -9 or Ctrl-C leaves the previous library intact.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import re
+import shutil
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import torch
+from safetensors.torch import load_file, save
+
+from colada import __version__
+from colada.data.dataset import SkillDataset, SkillSampler
+from colada.data.episodes import Episode
+from colada.errors import (
+    ConfigError,
+    IntegrityError,
+    LibraryError,
+    ShapeMismatchError,
+    UnknownSkillError,
+)
+from colada.policies.base import Runner, SkillModel, policy_class
+from colada.policies.normalize import NormStats
+from colada.skills import store
+from colada.train.features import cache_features
+from colada.train.trainer import Progress, TrainConfig, Trainer, TrainResult, resolve_device
+
+SCHEMA_VERSION = 1
+BASE_FILE = "base.safetensors"
+
+# Training recipes per model size: steps chosen so the cpu preset learns a skill in minutes.
+DEFAULT_RECIPES: dict[str, dict[str, TrainConfig]] = {
+    "cpu": {
+        "pretrain": TrainConfig(steps=3000, batch_size=32, lr=3e-4, warmup_steps=100),
+        "learn": TrainConfig(steps=1500, batch_size=32, lr=1e-3),
+    },
+    "default": {
+        "pretrain": TrainConfig(steps=20000, batch_size=8, lr=1e-4, warmup_steps=500),
+        "learn": TrainConfig(steps=5000, batch_size=8, lr=1e-3),
+    },
+}
+
+
+@dataclass(frozen=True)
+class PolicySpec:
+    """A policy family ("act-lora", "act", "gmm-lora") and its model config."""
+
+    kind: str
+    config: Any
+    recipe: str = "default"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"type": self.kind, "config": self.config.to_json(), "recipe": self.recipe}
+
+    @classmethod
+    def from_json(cls, obj: Mapping[str, Any]) -> PolicySpec:
+        try:
+            kind = obj["type"]
+            config_cls = policy_class(kind).config_class
+            return cls(kind=kind, config=config_cls.from_json(dict(obj["config"])), recipe=obj.get("recipe", "default"))
+        except KeyError as e:
+            raise LibraryError(f"manifest policy entry lacks '{e.args[0]}'") from None
+
+
+@dataclass
+class SkillInfo:
+    """What the library records about one skill."""
+
+    name: str
+    description: str
+    n_demos: int
+    created: str
+    adapter: dict[str, str] | None
+    stats: dict[str, str]
+    metrics: dict[str, Any] = field(default_factory=dict)
+    train: dict[str, Any] = field(default_factory=dict)
+    pretrained: bool = False
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def slugify(name: str) -> str:
+    slug = re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
+    if not slug:
+        raise ConfigError(f"skill name '{name}' has no letters or digits")
+    return slug
+
+
+def _now() -> str:
+    return dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
+
+
+class SkillLibrary:
+    """A folder of skills sharing one base policy. Use `create` or `open`."""
+
+    def __init__(self, root: Path, spec: PolicySpec, manifest: dict[str, Any], model: SkillModel, device: torch.device):
+        self.root = root
+        self.spec = spec
+        self._manifest = manifest
+        self.model = model
+        self.device = device
+        self._stats: dict[str, NormStats] = {}
+
+    # -- construction ---------------------------------------------------------------------
+    @classmethod
+    def create(cls, path: str | Path, spec: PolicySpec, *, device: str = "auto", overwrite: bool = False) -> SkillLibrary:
+        """A new, empty library at `path` (the folder must be empty unless `overwrite`)."""
+        root = Path(path)
+        if root.exists() and any(root.iterdir()):
+            if not overwrite:
+                raise LibraryError(f"{root}: folder exists and is not empty (pass overwrite to replace it)")
+            shutil.rmtree(root)
+        root.mkdir(parents=True, exist_ok=True)
+        dev = resolve_device(device)
+        torch.manual_seed(0)
+        model = policy_class(spec.kind)(spec.config).to(dev)
+        manifest = {
+            "schema_version": SCHEMA_VERSION,
+            "colada_version": __version__,
+            "policy": spec.to_json(),
+            "base": {"file": BASE_FILE, "sha256": ""},
+            "skills": [],
+            "created": _now(),
+            "updated": _now(),
+        }
+        lib = cls(root, spec, manifest, model, dev)
+        lib._commit(base=True)
+        return lib
+
+    @classmethod
+    def open(cls, path: str | Path, *, device: str = "auto") -> SkillLibrary:
+        """Open a library, finishing or undoing an interrupted write and verifying every file."""
+        root = Path(path)
+        if not root.is_dir():
+            raise LibraryError(f"{root}: no such library folder")
+        store.recover(root)
+        manifest = store.read_manifest(root)
+        version = manifest.get("schema_version")
+        if not isinstance(version, int) or version > SCHEMA_VERSION:
+            raise LibraryError(f"{root / store.MANIFEST}: schema_version {version!r} is not supported (<= {SCHEMA_VERSION})")
+        store.verify_files(root, manifest)
+        spec = PolicySpec.from_json(manifest["policy"])
+        dev = resolve_device(device)
+        model = policy_class(spec.kind)(spec.config)
+        model.load_base_state_dict(cls._load_tensors(root / manifest["base"]["file"]))
+        lib = cls(root, spec, manifest, model, dev)
+        for entry in manifest["skills"]:
+            model.add_skill(entry["name"], entry.get("description", ""))
+            if entry.get("adapter"):
+                model.load_adapter_state_dict(entry["name"], cls._load_tensors(root / entry["adapter"]["file"]))
+        model.to(dev).eval()
+        return lib
+
+    @staticmethod
+    def _load_tensors(path: Path) -> dict[str, torch.Tensor]:
+        try:
+            return load_file(str(path))
+        except Exception as e:  # safetensors raises its own error types on malformed headers
+            raise IntegrityError(f"{path}: not a valid safetensors file ({e})") from None
+
+    # -- queries --------------------------------------------------------------------------
+    @property
+    def skills(self) -> list[SkillInfo]:
+        return [SkillInfo(**entry) for entry in self._manifest["skills"]]
+
+    @property
+    def names(self) -> list[str]:
+        return [e["name"] for e in self._manifest["skills"]]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.names
+
+    def info(self, name: str) -> SkillInfo:
+        for entry in self._manifest["skills"]:
+            if entry["name"] == name:
+                return SkillInfo(**entry)
+        raise UnknownSkillError(f"{self.root}: no skill '{name}' (known: {', '.join(self.names) or 'none'})")
+
+    def descriptions(self) -> dict[str, str]:
+        return {e["name"]: e["description"] for e in self._manifest["skills"]}
+
+    @property
+    def manifest(self) -> dict[str, Any]:
+        return json.loads(json.dumps(self._manifest))
+
+    @property
+    def state_dim(self) -> int:
+        return int(self.spec.config.state_dim)
+
+    @property
+    def action_dim(self) -> int:
+        return int(self.spec.config.action_dim)
+
+    @property
+    def cameras(self) -> tuple[str, ...]:
+        return tuple(self.spec.config.cameras)
+
+    def recipe(self, mode: str) -> TrainConfig:
+        return DEFAULT_RECIPES.get(self.spec.recipe, DEFAULT_RECIPES["default"])[mode]
+
+    def stats(self, name: str) -> NormStats:
+        if name not in self._stats:
+            entry = self.info(name)
+            self._stats[name] = NormStats.from_json(json.loads((self.root / entry.stats["file"]).read_text()))
+        return self._stats[name]
+
+    def policy(self, name: str) -> Runner:
+        """An executor of skill `name`: `reset()`, then `act(obs) -> float32 [A]` each step."""
+        self.info(name)
+        return self.model.runner(name, self.stats(name), self.device)
+
+    def parameter_share(self) -> dict[str, float]:
+        counts = self.model.parameter_counts()
+        adapter = counts.get("adapter", 0)
+        return {"base": counts["base"], "adapter": adapter, "share": adapter / max(1, counts["base"])}
+
+    # -- learning -------------------------------------------------------------------------
+    def _check_episodes(self, name: str, episodes: Sequence[Episode]) -> None:
+        if not episodes:
+            raise ShapeMismatchError(f"skill '{name}': no demonstrations")
+        for i, ep in enumerate(episodes):
+            s, a = ep.obs["state"].shape[1], ep.actions.shape[1]
+            if s != self.state_dim:
+                raise ShapeMismatchError(
+                    f"skill '{name}' demo_{i}: state size {s} differs from the library's {self.state_dim} ({self.root})"
+                )
+            if a != self.action_dim:
+                raise ShapeMismatchError(
+                    f"skill '{name}' demo_{i}: action size {a} differs from the library's {self.action_dim} ({self.root})"
+                )
+            for cam in self.cameras:
+                if f"{cam}_rgb" not in ep.obs:
+                    raise ShapeMismatchError(f"skill '{name}' demo_{i}: no '{cam}' images (the library's policy reads {', '.join(self.cameras)})")
+
+    def _dataset(self, name: str, episodes: Sequence[Episode], stats: NormStats) -> SkillDataset:
+        return SkillDataset(
+            name, episodes, stats, self.model.chunk_size, cameras=self.cameras,
+            image_size=self.model.image_size if self.cameras else None, history=self.model.history,
+        )
+
+    def pretrain(
+        self,
+        skills: Mapping[str, tuple[str, Sequence[Episode]]],
+        *,
+        train: TrainConfig | None = None,
+        progress: bool | Progress = True,
+    ) -> TrainResult:
+        """Train the base and one adapter per skill together, each batch from one skill."""
+        if self.names:
+            raise LibraryError(f"{self.root}: already has skills; pretrain builds a new library (use learn to add one)")
+        if not skills:
+            raise ConfigError("pretraining needs at least one skill")
+        for name, (_, episodes) in skills.items():
+            slugify(name)
+            self._check_episodes(name, episodes)
+        cfg = train or self.recipe("pretrain")
+        torch.manual_seed(cfg.seed)
+        stats = {n: NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps]) for n, (_, eps) in skills.items()}
+        datasets = {n: self._dataset(n, eps, stats[n]) for n, (_, eps) in skills.items()}
+        try:
+            for name, (description, _) in skills.items():
+                self.model.add_skill(name, description)
+            self.model.to(self.device)
+            cache_features(self.model, datasets.values(), self.device)
+            groups = self.model.trainable_parameters("pretrain")
+            result = Trainer(cfg, self.device, progress=progress, description="pretraining").fit(
+                self.model, groups, SkillSampler(datasets, cfg.batch_size)
+            )
+        except BaseException:
+            self._reload()
+            raise
+        self.model.eval()
+        for name, (description, episodes) in skills.items():
+            self._add_entry(name, description, episodes, stats[name], result, cfg, pretrained=True)
+        self._commit(base=True, skills=list(skills))
+        return result
+
+    def learn(
+        self,
+        name: str,
+        description: str,
+        episodes: Sequence[Episode],
+        *,
+        train: TrainConfig | None = None,
+        progress: bool | Progress = True,
+        replace_existing: bool = False,
+    ) -> TrainResult:
+        """Learn a new skill from demonstrations: a new adapter on the frozen base (ACT-LoRA,
+        GMM-LoRA) or full fine-tuning of the shared weights (the `act` baseline)."""
+        slugify(name)
+        self._check_episodes(name, episodes)
+        if name in self.names:
+            if not replace_existing:
+                raise LibraryError(f"{self.root}: skill '{name}' exists (remove it first or pass replace_existing)")
+            self.remove(name)
+        cfg = train or self.recipe("learn")
+        torch.manual_seed(cfg.seed)
+        stats = NormStats.from_arrays([e.obs["state"] for e in episodes], [e.actions for e in episodes])
+        dataset = self._dataset(name, episodes, stats)
+        try:
+            self.model.add_skill(name, description)
+            self.model.to(self.device)
+            cache_features(self.model, [dataset], self.device)
+            groups = self.model.trainable_parameters("learn", name)
+            result = Trainer(cfg, self.device, progress=progress, description=f"learning {name}").fit(
+                self.model, groups, SkillSampler({name: dataset}, cfg.batch_size)
+            )
+        except BaseException:
+            self._reload()
+            raise
+        self.model.eval()
+        self._add_entry(name, description, episodes, stats, result, cfg, pretrained=False)
+        self._commit(base=not self.model.uses_adapters, skills=[name])
+        return result
+
+    def remove(self, name: str) -> None:
+        """Drop a skill: its manifest entry first (atomically), then its files."""
+        entry = self.info(name)
+        self._manifest["skills"] = [e for e in self._manifest["skills"] if e["name"] != name]
+        self._commit()
+        self.model.remove_skill(name)
+        self._stats.pop(name, None)
+        folder = self.root / Path(entry.stats["file"]).parent
+        shutil.rmtree(folder, ignore_errors=True)
+
+    def set_metrics(self, name: str, metrics: Mapping[str, Any]) -> None:
+        """Record evaluation results for a skill in the manifest."""
+        for entry in self._manifest["skills"]:
+            if entry["name"] == name:
+                entry["metrics"] = {**entry.get("metrics", {}), **metrics}
+                self._commit()
+                return
+        raise UnknownSkillError(f"{self.root}: no skill '{name}'")
+
+    # -- internals ------------------------------------------------------------------------
+    def _add_entry(
+        self, name: str, description: str, episodes: Sequence[Episode], stats: NormStats,
+        result: TrainResult, cfg: TrainConfig, pretrained: bool,
+    ) -> None:
+        slug = slugify(name)
+        self._stats[name] = stats
+        self._manifest["skills"].append(
+            SkillInfo(
+                name=name,
+                description=description,
+                n_demos=len(episodes),
+                created=_now(),
+                adapter={"file": f"skills/{slug}/adapter.safetensors", "sha256": ""} if self.model.uses_adapters else None,
+                stats={"file": f"skills/{slug}/stats.json", "sha256": ""},
+                train={"steps": cfg.steps, "seconds": round(result.seconds, 2), "final_loss": result.final_loss,
+                       "batch_size": cfg.batch_size, "lr": cfg.lr, "seed": cfg.seed},
+                pretrained=pretrained,
+            ).to_json()
+        )
+
+    def _commit(self, base: bool = False, skills: Sequence[str] = ()) -> None:
+        import hashlib
+
+        files: dict[str, bytes] = {}
+        if base:
+            files[BASE_FILE] = save(self.model.base_state_dict())
+        for entry in self._manifest["skills"]:
+            if entry["name"] not in skills:
+                continue
+            if entry["adapter"] is not None:
+                files[entry["adapter"]["file"]] = save(self.model.adapter_state_dict(entry["name"]))
+            files[entry["stats"]["file"]] = (json.dumps(self._stats[entry["name"]].to_json()) + "\n").encode()
+        for rel, data in files.items():
+            digest = hashlib.sha256(data).hexdigest()
+            if rel == BASE_FILE:
+                self._manifest["base"]["sha256"] = digest
+            for entry in self._manifest["skills"]:
+                for key in ("adapter", "stats"):
+                    if entry.get(key) and entry[key]["file"] == rel:
+                        entry[key]["sha256"] = digest
+        self._manifest["updated"] = _now()
+        store.commit(self.root, files, self._manifest)
+
+    def _reload(self) -> None:
+        """After a failed or interrupted training run, put the in-memory model back as on disk."""
+        fresh = SkillLibrary.open(self.root, device=str(self.device))
+        self.model, self._manifest, self._stats = fresh.model, fresh._manifest, {}
+
+
+def episodes_state_action(episodes: Sequence[Episode]) -> tuple[int, int, list[str]]:
+    """(state size, action size, cameras) of a list of episodes."""
+    ep = episodes[0]
+    return int(ep.obs["state"].shape[1]), int(ep.actions.shape[1]), ep.cameras
+
+
+def act_spec(kind: str, preset: str, state_dim: int, action_dim: int, **overrides: Any) -> PolicySpec:
+    """A `PolicySpec` for the ACT families from a preset name."""
+    from colada.policies.act import act_config
+
+    cfg = act_config(preset, state_dim, action_dim, **overrides)
+    return PolicySpec(kind=kind, config=cfg, recipe="cpu" if preset == "cpu" else "default")
