@@ -1,0 +1,75 @@
+"""The sandwich kitchen: the paper's study domain as a MuJoCo scene with Meta-World's Sawyer.
+
+`KitchenScene` is the persistent tabletop that agents run whole sandwiches in; the `kitchen`
+suite (one task per skill, `KitchenSkillEnv`) is what `colada record/pretrain/learn/eval` use.
+"""
+
+from colada.envs.render import select_gl_backend
+
+select_gl_backend()  # before anything imports mujoco
+
+# ruff: noqa: E402
+
+from colada.envs.base import SuiteSpec, TaskSpec, register_suite
+from colada.envs.kitchen.env import KitchenSkillEnv, make_kitchen_env
+from colada.envs.kitchen.experts import expert_action
+from colada.envs.kitchen.scene import (
+    ACTION_DIM,
+    BUTTER,
+    CAMERAS,
+    FOOD,
+    STATE_DIM,
+    STATE_LAYOUT,
+    TABLE_Z,
+    TOOLS,
+    WORKSPACE,
+    KitchenScene,
+)
+from colada.envs.kitchen.skills import (
+    FOLDS,
+    SANDWICHES,
+    SKILL_NAMES,
+    SKILLS,
+    Sandwich,
+    get_sandwich,
+    sandwich_layers,
+    sandwich_success,
+)
+
+SUITE = register_suite(
+    SuiteSpec(
+        name="kitchen",
+        description="sandwich making on one tabletop (Meta-World Sawyer): 8 skills that compose",
+        tasks=tuple(
+            TaskSpec(name=s.name, description=s.description, max_steps=s.max_steps) for s in SKILLS
+        ),
+        folds=FOLDS,
+        cameras=CAMERAS,
+        factory=make_kitchen_env,
+    )
+)
+
+__all__ = [
+    "ACTION_DIM",
+    "BUTTER",
+    "CAMERAS",
+    "FOLDS",
+    "FOOD",
+    "SANDWICHES",
+    "SKILLS",
+    "SKILL_NAMES",
+    "STATE_DIM",
+    "STATE_LAYOUT",
+    "SUITE",
+    "TABLE_Z",
+    "TOOLS",
+    "WORKSPACE",
+    "KitchenScene",
+    "KitchenSkillEnv",
+    "Sandwich",
+    "expert_action",
+    "get_sandwich",
+    "make_kitchen_env",
+    "sandwich_layers",
+    "sandwich_success",
+]
