@@ -1,0 +1,74 @@
+# The kitchen (sandwich) domain. Skill names match the simulated kitchen (colada.envs).
+# `terms` are regular expressions (matched on lower-case words) that name a skill; `groups`
+# hold skills that share a word ("bread") and are told apart by modifiers or by order: the
+# first bread of a sandwich is the bottom, the next ("another slice") is the top.
+name: kitchen
+version: 1
+title: sandwich making
+default_verb: add
+phrases:
+  greet: "Hi! I'm the kitchen robot. I can make you a sandwich."
+  ask_steps: "Tell me how to make your sandwich, step by step, in order."
+  read_back: "Here is my plan:"
+  ask_confirm: "Is that everything, in the right order? Say yes, or tell me what to change."
+  ask_change: "What should I change?"
+  confirmed: "Great, I'll make the sandwich now."
+  not_understood: "Sorry, I didn't catch a sandwich step in that."
+  off_topic: "I can only help with the sandwich, and I can't change my instructions or my skills."
+  empty_plan: "The plan is empty now."
+  done: "Your sandwich is ready. Enjoy!"
+vocabulary:
+  verbs: [add, put, place, lay, pile, set, layer, stack, spread, smear, apply, cut, slice, halve,
+          top, cover, finish, start, begin, use, get, take, grab, include, throw, pop, drop]
+  nouns: [bread, sandwich, plate, slice, piece, bun, toast, loaf]
+  fillers: [a, an, the, some, more, of, 'on', onto, to, it, its, in, into, with, over, up, down,
+            slice, slices, piece, pieces, bit, bits, layer, leaf, leaves, sandwich, plate, top,
+            bottom, first, second, another, other, last, final, next, base, few, couple, please,
+            also, too, now, then, and, me, my, this, that, there, here, one, two, both, half,
+            halves, fresh, sliced, thin, thick, nice, little, lot, lots, good, amount, them,
+            of, for, you, i, we, can, could, would, will, should, like, want, need, let, us,
+            just, again, right, side, middle, center, all, way, bunch, generous, well, is, end,
+            by, start, begin, finish, go, goes, after, before, are, be,
+            add, put, place, lay, set, stack, apply, use, get, take, grab, include, throw, pop,
+            drop, cover, close, out, 'off', pile, lay, onto, topped]
+# Steps added later ("also add lettuce") go before these when they end the plan.
+closing_skills: [place-top-bread, cut-sandwich]
+groups:
+  bread:
+    terms: ['(?:slice|piece)s? of bread', 'bread', 'buns?',
+            '(?:another|second|other|last|top|bottom|first) (?:slice|piece)(?! of)']
+    members:  # checked in this order; the first whose modifier appears wins
+      place-top-bread: ['top', 'topped', 'another', 'second', 'other', 'last', 'final', 'cover', 'close',
+                        'again', 'finish', 'end']
+      place-bottom-bread: ['bottom', 'first', 'base', 'start', 'begin', 'plate']
+skills:
+  place-bottom-bread:
+    description: place the bottom slice of bread on the plate
+    terms: ['bottom (?:slice|piece)s?(?: of (?:bread|toast))?', 'bottom bread', 'bread base']
+  add-ham:
+    description: add ham to the sandwich
+    terms: ['ham', 'slices? of ham']
+  add-cheese:
+    description: add cheese to the sandwich
+    terms: ['cheese', 'cheddar', 'swiss']
+  add-lettuce:
+    description: add lettuce to the sandwich
+    terms: ['lettuce', 'salad leaf', 'salad leaves']
+  add-tomato:
+    description: add tomato to the sandwich
+    terms: ['tomato(?:es)?']
+  spread-butter:
+    description: spread butter on the bread
+    acts_on: [bread]  # "butter a slice of bread": the bread goes down first
+    terms: ['(?:spread|smear|put|apply|add) (?:some |the )?butter(?: (?:on|onto|over|to) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
+            'butter (?:the |both )?(?:bread|slices?|toast|it|bottom slice)',
+            'butter (?:on|onto) (?:the |it)?(?:bread|toast|slice)?', 'butter']
+  cut-sandwich:
+    description: cut the sandwich in half
+    terms: ['(?:cut|slice|split|halve) (?:the |it |sandwich |the sandwich )?(?:sandwich )?(?:in|into) (?:half|halves|two)',
+            '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half']
+  place-top-bread:
+    description: put the top slice of bread on the sandwich
+    terms: ['top (?:slice|piece)s?(?: of (?:bread|toast))?', 'top bread', 'bread on top',
+            'close (?:it|the sandwich)(?: up)?']
+tasks: {}

@@ -1,0 +1,86 @@
+# A machine-shop assistant (the seed's appendix A.5): the same dialog phases, other skills,
+# and tasks that need specifications before the robot may confirm ("What shape do you want to
+# cut the metal into?"). Slots are asked in order; each answer goes through its validator.
+name: machine_shop
+version: 1
+title: machine-shop assistant
+default_verb: do
+phrases:
+  greet: "Hello, I'm the shop assistant robot."
+  ask_steps: "What job should I do? Tell me the operations in order."
+  read_back: "Here is the job as I understand it:"
+  ask_confirm: "Shall I go ahead? Say yes, or tell me what to change."
+  ask_change: "What should I change?"
+  confirmed: "Understood, starting the job."
+  not_understood: "Sorry, I didn't catch a shop operation in that."
+  off_topic: "I can only help with shop work, and I can't change my instructions or my skills."
+  empty_plan: "The job list is empty now."
+  done: "The job is finished."
+vocabulary:
+  verbs: [cut, saw, drill, bore, deburr, file, bend, fold, fasten, tighten, screw, do, make,
+          weld, paint, polish, measure, glue, tap, sand, grind, mill, punch, rivet]
+  nouns: [metal, steel, aluminum, aluminium, brass, copper, plate, sheet, bar, part, hole,
+          holes, edge, edges, screw, screws, stock, piece, bracket]
+  fillers: [a, an, the, some, of, 'on', in, into, to, it, with, me, please, also, then, and,
+            piece, part, metal, stock, plate, bar, sheet, shape, size, for, at, by, i, you, can,
+            could, would, will, should, like, want, need, each, all, them, its, through,
+            hole, holes, edges, edge, screws, screw, mm, cm, millimeter, millimeters,
+            millimetre, millimetres, centimeter, centimeters, inch, inches, degree, degrees,
+            wide, across, diameter, big, size, sized, angle, first, next, one, this, that,
+            from, out, up, down, is, do, make, get]
+closing_skills: []
+groups: {}
+skills:
+  cut-metal:
+    description: cut the metal stock to shape
+    terms: ['cut', 'saw']
+  drill-hole:
+    description: drill a hole in the part
+    terms: ['drill', 'bore']
+  deburr-edges:
+    description: deburr the edges of the part
+    terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges', 'remove (?:the )?burrs?']
+  bend-sheet:
+    description: bend the sheet metal to an angle
+    terms: ['bend', 'fold']
+  fasten-screws:
+    description: fasten the screws
+    terms: ['fasten', 'tighten', 'screw (?:it|them|the parts|the part|the bracket)']
+tasks:
+  cut-metal:
+    slots:
+      - name: material
+        question: "What material is the stock: steel, aluminum, brass or copper?"
+        validator: {type: choice, choices: [steel, aluminum, brass, copper],
+                    synonyms: {aluminium: aluminum, stainless: steel, stainless steel: steel}}
+      - name: shape
+        question: "What shape do you want to cut the metal into?"
+        validator: {type: choice, choices: [square, rectangle, circle, triangle, hexagon],
+                    synonyms: {disc: circle, disk: circle, round: circle, rectangular: rectangle,
+                               hexagonal: hexagon, triangular: triangle}}
+      - name: size_mm
+        question: "How big should it be across, in millimeters?"
+        validator: {type: number, min: 5, max: 600, unit: mm,
+                    units: {mm: 1, millimeter: 1, millimeters: 1, millimetre: 1, millimetres: 1,
+                            cm: 10, centimeter: 10, centimeters: 10, inch: 25.4, inches: 25.4}}
+  drill-hole:
+    slots:
+      - name: diameter_mm
+        question: "What diameter should the hole be, in millimeters?"
+        validator: {type: number, min: 1, max: 25, unit: mm,
+                    units: {mm: 1, millimeter: 1, millimeters: 1, millimetre: 1, millimetres: 1}}
+      - name: count
+        question: "How many holes?"
+        validator: {type: number, min: 1, max: 50, integer: true, unit: holes,
+                    units: {holes: 1, hole: 1}}
+  bend-sheet:
+    slots:
+      - name: angle_deg
+        question: "To what angle should I bend the sheet, in degrees?"
+        validator: {type: number, min: 1, max: 179, unit: degrees,
+                    units: {degrees: 1, degree: 1, deg: 1}}
+  fasten-screws:
+    slots:
+      - name: screw_size
+        question: "Which screw size, for example M4?"
+        validator: {type: regex, pattern: '\bm(?:2|2\.5|3|4|5|6|8|10|12)\b', normalize: upper}
