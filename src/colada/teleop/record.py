@@ -1,0 +1,104 @@
+"""Record one teleoperated demonstration from a scene or an environment into an `Episode`."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import gymnasium as gym
+import numpy as np
+
+from colada.data.episodes import Episode, validate_episodes
+from colada.errors import ConfigError
+from colada.teleop.base import ACTION_DIM, Teleoperator, TeleopError
+
+
+def record_teleop_demo(
+    target: object,
+    teleop: Teleoperator,
+    max_steps: int,
+    *,
+    seed: int | None = None,
+    reset: bool = True,
+    stop_on_success: bool = True,
+    tail_steps: int = 0,
+    max_idle_ticks: int | None = None,
+    tick: Callable[[], object] | None = None,
+) -> Episode:
+    """Drive `target` with `teleop` and record (obs, action) pairs until done.
+
+    `target` is a Gymnasium `SkillEnv` (reset with `seed` when `reset`, stepped with the 5-tuple
+    API) or a persistent scene with `observe()` and `step(action) -> (obs, info)` (a
+    `KitchenScene`, a `FrankaScene`), which is never reset. Ticks where the teleoperator returns
+    None (deadman released) step nothing and record nothing; at most `max_idle_ticks` of them
+    (default `max_steps`) are allowed; a target with a `hold()` method (the real arm) is asked
+    to hold its pose on those ticks. Recording ends when the teleoperator is done, after
+    `max_steps` recorded steps, or `tail_steps` after the first successful step. `tick` is
+    called once per tick (pass a rate controller's `sleep` to run at the control rate).
+    Raises `TeleopError` if the operator aborts or gives no action at all.
+    """
+    if max_steps < 1:
+        raise ConfigError(f"max_steps must be >= 1, got {max_steps}")
+    if tail_steps < 0:
+        raise ConfigError(f"tail_steps must be >= 0, got {tail_steps}")
+    idle_limit = max_steps if max_idle_ticks is None else int(max_idle_ticks)
+    is_env = isinstance(target, gym.Env)
+    if is_env and reset:
+        obs, _ = target.reset(seed=seed)  # type: ignore[attr-defined]
+    elif callable(getattr(target, "observe", None)):
+        obs = target.observe()  # type: ignore[attr-defined]
+    else:
+        raise ConfigError(f"{type(target).__name__} has no observe(); record with reset=True")
+    frames: dict[str, list[np.ndarray]] = {k: [] for k in obs}
+    actions: list[np.ndarray] = []
+    success_at: int | None = None
+    idle = 0
+    teleop.start()
+    try:
+        while len(actions) < max_steps:
+            if tick is not None:
+                tick()
+            a = teleop.action(obs)
+            if getattr(teleop, "aborted", False):
+                raise TeleopError("the operator aborted the demonstration")
+            if teleop.done:
+                break
+            if a is None:
+                idle += 1
+                if idle > idle_limit:
+                    break
+                hold = getattr(target, "hold", None)
+                if callable(hold):  # a real arm holds its pose and keeps the control rate
+                    obs = hold()
+                continue
+            a = np.asarray(a, dtype=np.float32).ravel()
+            if a.shape != (ACTION_DIM,) or not np.all(np.isfinite(a)):
+                raise TeleopError(
+                    f"teleop gave an action of shape {a.shape}, expected {ACTION_DIM} finite floats"
+                )
+            for key, value in obs.items():
+                frames[key].append(np.asarray(value))
+            actions.append(a)
+            if is_env:
+                obs, _, terminated, truncated, info = target.step(a)  # type: ignore[attr-defined]
+            else:
+                obs, info = target.step(a)  # type: ignore[attr-defined]
+                terminated = truncated = False
+            step = len(actions) - 1
+            if success_at is None and info.get("success", False):
+                success_at = step
+            if stop_on_success and success_at is not None and step - success_at >= tail_steps:
+                break
+            if terminated or truncated:
+                break
+    finally:
+        teleop.stop()
+    if not actions:
+        raise TeleopError("the teleoperator gave no actions (deadman never held?)")
+    episode = Episode(
+        obs={k: np.stack(v) for k, v in frames.items()},
+        actions=np.stack(actions),
+        success=success_at is not None,
+        seed=-1 if seed is None else int(seed),
+    )
+    validate_episodes([episode], "<teleop demo>")
+    return episode
