@@ -52,7 +52,6 @@ class ACTConfig:
     train_backbone: bool = False
     lora_rank: int = 8
     lora_alpha: float = 16.0
-    lora_dropout: float = 0.0
     execution: str = "ensemble"  # "ensemble" (temporal ensembling) or "chunk" (n_action_steps)
     ensemble_m: float = 0.01
     n_action_steps: int = 0  # 0 means chunk_size

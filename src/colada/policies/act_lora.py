@@ -1,7 +1,7 @@
 """ACT-LoRA (one rank-8 LoRA adapter per skill on a shared ACT) and the fully fine-tuned `act`
 baseline, behind the `SkillModel` contract.
 
-Adapters come from peft, injected into our own transformer's named linears (`LORA_TARGETS`):
+Adapters (`colada.policies.lora`) sit on our transformer's named linears (`LORA_TARGETS`):
 attention q/k/v/out and feed-forward of the CVAE encoder, the state encoder and the decoder.
 Learning a skill trains only that skill's adapter; the base and every other adapter are not in
 the optimizer and have requires_grad off, so their tensors - and the other skills' actions -
@@ -11,7 +11,6 @@ stay bitwise identical.
 from __future__ import annotations
 
 import re
-import warnings
 from typing import Any
 
 import numpy as np
@@ -22,14 +21,12 @@ from colada.errors import ConfigError, ShapeMismatchError, UnknownSkillError
 from colada.policies.act import ACT, ACTConfig
 from colada.policies.base import Batch, SkillModel, check_state_dict, register_policy
 from colada.policies.execution import ChunkQueue, TemporalEnsembler
+from colada.policies.lora import adapted_layers
 from colada.policies.normalize import NormStats
-from colada.policies.transformer import LORA_TARGETS
-
-_BASE_LAYER = ".base_layer"
 
 
 def adapter_name(skill: str) -> str:
-    """peft adapter names must be identifiers; avoid one-letter names (peft reserves some)."""
+    """Adapter keys must be identifiers without dots (they are module-dict keys)."""
     return "skill_" + re.sub(r"\W", "_", skill)
 
 
@@ -97,19 +94,11 @@ class _ACTFamily(SkillModel):
 
     # -- weights --------------------------------------------------------------------------
     def base_state_dict(self) -> dict[str, torch.Tensor]:
-        out = {}
-        for k, v in self.net.state_dict().items():
-            if ".lora_" in k:
-                continue
-            out[k.replace(_BASE_LAYER, "")] = v.detach().cpu().contiguous()
-        return out
+        return {k: v.detach().cpu().contiguous() for k, v in self.net.state_dict().items() if ".lora_" not in k}
 
     def load_base_state_dict(self, state: dict[str, torch.Tensor]) -> None:
-        expected = self.base_state_dict()
-        check_state_dict(expected, state, "base weights")
-        current = {k.replace(_BASE_LAYER, ""): k for k in self.net.state_dict() if ".lora_" not in k}
-        remapped = {current[k]: v for k, v in state.items()}
-        missing, unexpected = self.net.load_state_dict(remapped, strict=False)
+        check_state_dict(self.base_state_dict(), state, "base weights")
+        missing, unexpected = self.net.load_state_dict(state, strict=False)
         if unexpected or [m for m in missing if ".lora_" not in m]:
             raise ConfigError(f"base weights do not fit the model (missing {missing[:3]}, unexpected {unexpected[:3]})")
 
@@ -129,51 +118,30 @@ class _ACTFamily(SkillModel):
 
 @register_policy("act-lora")
 class ACTLoRA(_ACTFamily):
-    """ACT with one LoRA adapter per skill."""
+    """ACT with one LoRA adapter per skill on every attention and feed-forward linear."""
 
     uses_adapters = True
 
     def __init__(self, config: ACTConfig) -> None:
         super().__init__(config)
-        self._layers_cache: list[Any] | None = None
+        self._layers = adapted_layers(self.net)
 
     def add_skill(self, skill: str, description: str = "") -> None:
-        from peft import LoraConfig, inject_adapter_in_model
-
         if skill in self.skills:
             raise ConfigError(f"skill '{skill}' already has an adapter")
         name = adapter_name(skill)
         if any(adapter_name(s) == name for s in self.skills):
             raise ConfigError(f"skill '{skill}' collides with an existing skill's adapter name '{name}'")
-        cfg = LoraConfig(
-            r=self.config.lora_rank,
-            lora_alpha=self.config.lora_alpha,
-            lora_dropout=self.config.lora_dropout,
-            target_modules=list(LORA_TARGETS),
-        )
-        grad_state = {n: p.requires_grad for n, p in self.net.named_parameters()}
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            inject_adapter_in_model(cfg, self.net, adapter_name=name)
-        # peft freezes what it wraps; restore our own choice for pre-existing parameters.
-        for n, p in self.net.named_parameters():
-            key = n.replace(_BASE_LAYER, "")
-            if n in grad_state:
-                p.requires_grad_(grad_state[n])
-            elif key in grad_state:
-                p.requires_grad_(grad_state[key])
+        for layer in self._layers:
+            layer.add_adapter(name, self.config.lora_rank, self.config.lora_alpha)
         self.skills.append(skill)
         self._active = None
-        self._layers_cache = None
 
     def remove_skill(self, skill: str) -> None:
-        from peft.tuners.lora import LoraLayer
-
         self._require(skill)
         name = adapter_name(skill)
-        for module in self.net.modules():
-            if isinstance(module, LoraLayer) and name in module.lora_A:
-                module.delete_adapter(name)
+        for layer in self._layers:
+            layer.remove_adapter(name)
         self.skills.remove(skill)
         self._active = None
 
@@ -182,31 +150,16 @@ class ACTLoRA(_ACTFamily):
             return
         self._require(skill)
         name = adapter_name(skill)
-        # peft's set_adapter also walks every adapter's modules to toggle requires_grad (~0.7 ms
-        # per adapter per switch); only the optimizer's parameters ever change, so routing is all
-        # we need: set the active adapter that peft's forward reads.
-        for module in self._lora_layers():
-            if hasattr(module, "_active_adapter"):
-                module._active_adapter = [name]
-            else:  # a peft without the attribute: take the public, slower path
-                module.set_adapter(name)
+        for layer in self._layers:
+            layer.active = name
         self._active = skill
 
-    def _lora_layers(self) -> list[Any]:
-        if self._layers_cache is None:
-            from peft.tuners.lora import LoraLayer
-
-            self._layers_cache = [m for m in self.net.modules() if isinstance(m, LoraLayer)]
-        return self._layers_cache
-
     def _lora_params(self, skill: str | None) -> list[tuple[str, torch.nn.Parameter]]:
-        names = None if skill is None else {adapter_name(skill)}
-        out = []
-        for n, p in self.named_parameters():
-            if ".lora_A." in n or ".lora_B." in n:
-                if names is None or n.split(".")[-2] in names:
-                    out.append((n, p))
-        return out
+        name = None if skill is None else adapter_name(skill)
+        return [
+            (n, p) for n, p in self.named_parameters()
+            if (".lora_A." in n or ".lora_B." in n) and (name is None or n.rsplit(".", 1)[-1] == name)
+        ]
 
     def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
         self.requires_grad_(False)
@@ -228,36 +181,25 @@ class ACTLoRA(_ACTFamily):
 
     def adapter_state_dict(self, skill: str) -> dict[str, torch.Tensor]:
         self._require(skill)
-        name = adapter_name(skill)
-        out = {}
-        for k, v in self.net.state_dict().items():
-            if f".{name}." in k and ".lora_" in k:
-                out[k.replace(f".{name}.", ".")] = v.detach().cpu().contiguous()
-        return out
+        suffix = "." + adapter_name(skill)
+        return {
+            k[: -len(suffix)]: v.detach().cpu().contiguous()
+            for k, v in self.net.state_dict().items()
+            if ".lora_" in k and k.endswith(suffix)
+        }
 
     def load_adapter_state_dict(self, skill: str, state: dict[str, torch.Tensor]) -> None:
         self._require(skill)
+        check_state_dict(self.adapter_state_dict(skill), state, f"adapter of '{skill}'")
         name = adapter_name(skill)
-        expected = self.adapter_state_dict(skill)
-        check_state_dict(expected, state, f"adapter of '{skill}'")
-        remapped = {}
-        for k, v in state.items():
-            head, _, tail = k.rpartition(".")  # "...lora_A" + "weight"
-            remapped[f"{head}.{name}.{tail}"] = v
-        _, unexpected = self.net.load_state_dict(remapped, strict=False)
+        _, unexpected = self.net.load_state_dict({f"{k}.{name}": v for k, v in state.items()}, strict=False)
         if unexpected:
             raise ConfigError(f"adapter of '{skill}' has unexpected tensors {unexpected[:3]}")
 
     def parameter_counts(self) -> dict[str, int]:
         counts = super().parameter_counts()
-        if self.skills:
-            counts["adapter"] = sum(v.numel() for v in self.adapter_state_dict(self.skills[0]).values())
-        else:
-            c = self.config
-            layers = c.n_vae_layers + c.n_encoder_layers
-            per_enc = 4 * c.lora_rank * 2 * c.d_model + 2 * c.lora_rank * (c.d_model + c.ff_dim)
-            per_dec = 8 * c.lora_rank * 2 * c.d_model + 2 * c.lora_rank * (c.d_model + c.ff_dim)
-            counts["adapter"] = layers * per_enc + c.n_decoder_layers * per_dec
+        r = self.config.lora_rank
+        counts["adapter"] = sum(r * (layer.in_features + layer.out_features) for layer in self._layers)
         return counts
 
 

@@ -1,8 +1,8 @@
 """Transformer layers with named linear projections, so LoRA can target each one.
 
-torch's nn.MultiheadAttention hides q/k/v in one packed weight, which LoRA can only reach by
-merging weights on every call; explicit `q_proj/k_proj/v_proj/out_proj` and `ff1/ff2` linears keep
-adapters cheap and give F.scaled_dot_product_attention its fast kernels.
+torch's nn.MultiheadAttention hides q/k/v in one packed weight; explicit `q_proj/k_proj/v_proj/
+out_proj` and `ff1/ff2` linears (each an `AdaptedLinear`) let every one carry per-skill adapters
+and give F.scaled_dot_product_attention its fast kernels.
 """
 
 from __future__ import annotations
@@ -13,6 +13,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from colada.policies.lora import AdaptedLinear
+
 # The linear layers LoRA adapts: attention and feed-forward of every transformer layer.
 LORA_TARGETS = ("q_proj", "k_proj", "v_proj", "out_proj", "ff1", "ff2")
 
@@ -21,10 +23,10 @@ class Attention(nn.Module):
     def __init__(self, d_model: int, n_heads: int, dropout: float) -> None:
         super().__init__()
         self.n_heads = n_heads
-        self.q_proj = nn.Linear(d_model, d_model)
-        self.k_proj = nn.Linear(d_model, d_model)
-        self.v_proj = nn.Linear(d_model, d_model)
-        self.out_proj = nn.Linear(d_model, d_model)
+        self.q_proj = AdaptedLinear(d_model, d_model)
+        self.k_proj = AdaptedLinear(d_model, d_model)
+        self.v_proj = AdaptedLinear(d_model, d_model)
+        self.out_proj = AdaptedLinear(d_model, d_model)
         self.dropout = dropout
 
     def forward(self, x: torch.Tensor, memory: torch.Tensor, key_padding: torch.Tensor | None) -> torch.Tensor:
@@ -44,8 +46,8 @@ class Attention(nn.Module):
 class FeedForward(nn.Module):
     def __init__(self, d_model: int, ff_dim: int, dropout: float) -> None:
         super().__init__()
-        self.ff1 = nn.Linear(d_model, ff_dim)
-        self.ff2 = nn.Linear(ff_dim, d_model)
+        self.ff1 = AdaptedLinear(d_model, ff_dim)
+        self.ff2 = AdaptedLinear(ff_dim, d_model)
         self.drop = nn.Dropout(dropout)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
