@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import logging
+import os
 import sys
 
 from colada import __version__
@@ -40,6 +42,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # Warnings that the commands also print (safety stops, ...) go to logs only when asked for.
+    if not os.environ.get("COLADA_LOG"):
+        logging.getLogger("colada").addHandler(logging.NullHandler())
+        logging.getLogger("colada").propagate = False
+    else:
+        logging.basicConfig(level=os.environ["COLADA_LOG"].upper())
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

@@ -120,6 +120,12 @@ _REQUEST = re.compile(
     r"^(?:(?:make|prepare|build|fix|get|have|want|like|need)\s+)?(?:(?:me|us)\s+)?"
     r"(?:a|an|my|one|some)\s+(?:[a-z]+\s+){0,3}(?:sandwich|job|part|piece)$"
 )
+# The same request as a clause in front of the steps ("could you make me a ham and cheese
+# sandwich: put ..."): removed before splitting, or its "and" would split it into steps.
+_REQUEST_CLAUSE = re.compile(
+    r"^(?:[a-z',]+\s+){0,4}?(?:make|prepare|build|fix|get|have|want|like|need)\s+(?:(?:me|us)\s+)?"
+    r"(?:a|an|my|one|some)\s+(?:[a-z]+\s+){0,5}?sandwich\b[ ,:]*"
+)
 _DETERMINERS = frozenset(
     [
         "a",
@@ -243,6 +249,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
     """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
     items: list[_Item] = []
     for si, sent in enumerate(re.split(r"[.;!?]+(?:\s+|$)", text)):
+        sent = _REQUEST_CLAUSE.sub("", sent)
         verb = ""
         pieces = [p for p in _SPLIT.split(sent) if p and p.strip(" ,")]
         before_previous = False

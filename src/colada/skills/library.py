@@ -413,3 +413,19 @@ def act_spec(kind: str, preset: str, state_dim: int, action_dim: int, **override
 
     cfg = act_config(preset, state_dim, action_dim, **overrides)
     return PolicySpec(kind=kind, config=cfg, recipe="cpu" if preset == "cpu" else "default")
+
+
+_OPEN: dict[tuple[str, str], tuple[float, SkillLibrary]] = {}
+
+
+def open_policy(path: str, skill: str, device: str = "cpu") -> Runner:
+    """A skill's executor from a library folder; the library is opened once per process (and
+    again if its manifest changed). Module-level, so `functools.partial` of it pickles for
+    evaluation worker processes."""
+    key = (str(Path(path).resolve()), device)
+    mtime = (Path(path) / store.MANIFEST).stat().st_mtime if (Path(path) / store.MANIFEST).exists() else 0.0
+    cached = _OPEN.get(key)
+    if cached is None or cached[0] != mtime:
+        cached = (mtime, SkillLibrary.open(path, device=device))
+        _OPEN[key] = cached
+    return cached[1].policy(skill)

@@ -347,6 +347,12 @@ class KitchenScene:
     def plate_center(self) -> np.ndarray:
         return self.prop_pos("plate")
 
+    def surface_height(self, xy: np.ndarray) -> float:
+        """Height of the fixed surface under a point: the plate's top over the plate, else the
+        table's (a safety monitor keeps commanded fingertips above it)."""
+        over_plate = np.linalg.norm(np.asarray(xy[:2]) - self.plate_center()[:2]) < 0.09
+        return PLATE_TOP if over_plate else TABLE_Z
+
     def holder_point(self, tool: str) -> np.ndarray:
         """The grasp point of `tool` when it stands in its holder."""
         p = self.prop_pos(f"{tool}-holder")

@@ -1,0 +1,147 @@
+"""`colada demo`: a whole session in the simulated kitchen with a simulated user.
+
+The first run pretrains a library on the kitchen's skills except the scenarios' unknown ones
+and keeps it in the user's cache; later runs reuse it. The COLADA agent works on its own copy
+(its memory), so what it learns in one session is there in the next - the seed's phase two -
+while the two baselines always start from the pretrained library.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from colada.agents.agent import STRATEGIES, Agent, AgentConfig
+from colada.agents.pretraining import cache_dir, pretrain_suite
+from colada.agents.safety import SafetyLimits
+from colada.agents.scenarios import DEMO_UNKNOWN, Scenario, get_scenario
+from colada.agents.session import SessionClock, SessionRecord
+from colada.agents.user import SimulatedUser, UserTiming
+from colada.dialog import DialogManager, load_domain, make_planner
+from colada.dialog.utterance import Utterance
+from colada.envs import get_suite
+from colada.errors import ConfigError, LibraryError
+from colada.io import write_json_atomic
+from colada.skills.library import SkillLibrary
+
+DEMO_SUITE = "kitchen"
+PRETRAIN_DEMOS = 20
+LIBRARY_VERSION = 1  # bump when the demo's pretraining recipe changes, to rebuild caches
+
+Status = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class DemoOptions:
+    agent: str = "colada"
+    scenario: str = "ham-and-cheese"
+    planner: str = "rules"
+    fresh: bool = False  # forget what the COLADA agent learned in earlier sessions
+    seed: int = 0
+    demos: int = 5
+    pretrain_steps: int | None = None
+    learn_steps: int | None = None
+    device: str = "auto"
+    video: Path | None = None
+    cache: Path | None = None
+    timing: UserTiming = field(default_factory=UserTiming)
+
+    def __post_init__(self) -> None:
+        if self.agent not in STRATEGIES:
+            raise ConfigError(f"unknown agent '{self.agent}' (known: {', '.join(STRATEGIES)})")
+        get_scenario(self.scenario)
+
+
+def kitchen_limits() -> SafetyLimits:
+    """The kitchen's workspace box, its floor just above the table: a command that would put
+    the fingertips into the table is stopped before it is executed."""
+    from colada.envs.kitchen import TABLE_Z, WORKSPACE
+
+    lo, hi = (np.asarray(b, dtype=float) for b in WORKSPACE)
+    return SafetyLimits(workspace_lo=(lo[0], lo[1], TABLE_Z + 0.001), workspace_hi=tuple(hi))
+
+
+def pretrained_library(cache: Path, *, steps: int | None, seed: int, device: str, status: Status | None) -> Path:
+    """The demo's pretrained library, built on first use."""
+    name = f"{DEMO_SUITE}-act-lora-cpu-d{PRETRAIN_DEMOS}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
+    path = cache / "libraries" / name
+    if (path / "manifest.json").exists():
+        try:
+            SkillLibrary.open(path, device="cpu")
+            return path
+        except LibraryError as e:
+            if status:
+                status(f"rebuilding the pretrained library ({e})")
+    tasks = [t for t in get_suite(DEMO_SUITE).task_names if t not in DEMO_UNKNOWN]
+    if status:
+        status(f"first run: pretraining the robot on {len(tasks)} kitchen skills ({', '.join(tasks)})")
+    pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=PRETRAIN_DEMOS, steps=steps, seed=seed, device=device,
+                   overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos")
+    return path
+
+
+def _memory(cache: Path, agent: str, scenario: str) -> Path:
+    return cache / "agents" / f"{agent}-{scenario}"
+
+
+def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None = None,
+             status: Status | None = None) -> SessionRecord:
+    """Run one session of `options.agent` on `options.scenario`; returns its record."""
+    from colada.envs.kitchen import KitchenScene, get_sandwich, sandwich_success
+
+    scenario: Scenario = get_scenario(options.scenario)
+    cache = options.cache or cache_dir()
+    base = pretrained_library(cache, steps=options.pretrain_steps, seed=options.seed, device=options.device, status=status)
+    memory = _memory(cache, options.agent, scenario.name)
+    if options.fresh and memory.exists():
+        shutil.rmtree(memory)
+    state_file = memory / "sessions.json"
+    sessions = json.loads(state_file.read_text()) if state_file.exists() else {"sessions": 0}
+    if options.agent == "colada":
+        lib_dir = memory / "library"
+        if not (lib_dir / "manifest.json").exists():
+            shutil.rmtree(lib_dir, ignore_errors=True)
+            shutil.copytree(base, lib_dir)
+    else:
+        lib_dir = base  # the baselines never learn, so they read the pretrained library
+    library = SkillLibrary.open(lib_dir, device=options.device)
+
+    clock = SessionClock()
+    scene = KitchenScene()
+    scene.reset(seed=options.seed)
+    domain = load_domain(scenario.domain)
+    dialog = DialogManager(domain, make_planner(options.planner, domain), skills=library.descriptions(), clock=clock)
+    user = SimulatedUser(scenario, clock, suite=DEMO_SUITE, do_step=scene.apply_by_person,
+                         timing=options.timing, seed=options.seed + sessions["sessions"])
+    frames: list[np.ndarray] = []
+
+    def grab() -> None:  # one frame per control step the robot executes
+        if len(frames) < 20_000:
+            frames.append(scene.render("front", 256))
+    suite = get_suite(DEMO_SUITE)
+    learn = replace(library.recipe("learn"), steps=options.learn_steps) if options.learn_steps else None
+    agent = Agent(
+        AgentConfig(strategy=options.agent, demos=options.demos, learn=learn),
+        library, scene, dialog, user, clock, kitchen_limits(),
+        max_steps=lambda skill: suite.task(skill).max_steps if skill in suite.task_names else 300,
+        on_say=on_say, on_frame=grab if options.video else None, timing=options.timing,
+    )
+    record = SessionRecord(agent=options.agent, domain=scenario.domain, scenario=scenario.name,
+                           phase=sessions["sessions"] + 1)
+    sandwich = get_sandwich(scenario.sandwich)
+    try:
+        agent.run(record, task_success=lambda: sandwich_success(scene, sandwich))
+    finally:
+        if options.video and frames:
+            from colada.envs.video import write_video
+
+            record.learning["video"] = str(write_video(options.video, frames, fps=10))
+        scene.close()
+    sessions["sessions"] += 1
+    write_json_atomic(state_file, sessions)
+    return record

@@ -1,0 +1,91 @@
+"""Building a library from a suite: record (or reuse cached) expert demonstrations of the tasks
+outside a fold, then pretrain. Used by `colada pretrain --suite`, `colada demo` and the benchmark.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from colada.data.episodes import Episode, read_episodes
+from colada.envs import EnvOptions, get_suite
+from colada.envs.record import cached_demos
+from colada.errors import ConfigError
+from colada.skills.build import policy_spec, train_config
+from colada.skills.library import SkillLibrary
+from colada.train.trainer import Progress, TrainResult
+
+Status = Callable[[str], None]
+
+
+def cache_dir() -> Path:
+    """Where COLADA keeps recorded demonstrations and the demo's library ($COLADA_CACHE)."""
+    root = os.environ.get("COLADA_CACHE") or os.path.join(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"), "colada")
+    return Path(root)
+
+
+def suite_tasks(suite: str, fold: int | None = None, tasks: Sequence[str] | None = None) -> list[str]:
+    """The tasks to pretrain on: `tasks`, or every task of the suite outside `fold`."""
+    spec = get_suite(suite)
+    if tasks:
+        for t in tasks:
+            spec.task(t)
+        return list(tasks)
+    held_out = set(spec.fold(fold)) if fold is not None else set()
+    return [t for t in spec.task_names if t not in held_out]
+
+
+def demonstrations(
+    suite: str, task: str, n: int, options: EnvOptions, *, seed: int = 0, noise: float = 0.0,
+    demo_cache: Path | None = None,
+) -> list[Episode]:
+    """`n` successful expert episodes of a task, recorded once and cached on disk."""
+    path = cached_demos(demo_cache or cache_dir() / "demos", suite, task, n, options, seed, noise=noise)
+    return read_episodes(path, cameras=options.cameras, load_images=bool(options.cameras)).episodes
+
+
+def pretrain_suite(
+    library: str | Path,
+    suite: str,
+    *,
+    fold: int | None = None,
+    tasks: Sequence[str] | None = None,
+    demos: int = 50,
+    kind: str = "act-lora",
+    preset: str = "cpu",
+    cameras: tuple[str, ...] = (),
+    image_size: int | None = None,
+    steps: int | None = None,
+    seed: int = 0,
+    noise: float = 0.0,
+    device: str = "auto",
+    overwrite: bool = False,
+    progress: bool | Progress = True,
+    status: Status | None = None,
+    demo_cache: Path | None = None,
+) -> tuple[SkillLibrary, TrainResult]:
+    """A new library pretrained on a suite's tasks (all, or those outside `fold`)."""
+    if demos < 1:
+        raise ConfigError(f"--demos must be >= 1, got {demos}")
+    spec_suite = get_suite(suite)
+    names = suite_tasks(suite, fold, tasks)
+    if not names:
+        raise ConfigError(f"suite '{suite}' has no tasks left to pretrain on")
+    size = image_size or (96 if preset == "cpu" else 128)
+    # Image size only shapes recordings with cameras; keep state-only recordings on one cache key.
+    options = EnvOptions(cameras=tuple(cameras), image_size=size) if cameras else EnvOptions()
+    skills = {}
+    for task in names:
+        if status:
+            status(f"demonstrations of {task}: {demos}")
+        skills[task] = (spec_suite.task(task).description, demonstrations(
+            suite, task, demos, options, seed=seed, noise=noise, demo_cache=demo_cache))
+    first = next(iter(skills.values()))[1][0]
+    spec = policy_spec(kind, preset, first.obs["state"].shape[1], first.actions.shape[1], cameras=tuple(cameras),
+                       **({"image_size": size} if cameras else {}))
+    lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
+    if status:
+        status(f"pretraining {kind} on {len(names)} skills")
+    result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress)
+    return lib, result

@@ -1,0 +1,117 @@
+"""The safety monitor: every action is checked before it reaches the robot or the simulator.
+
+Checks, in order: the action is finite and within size limits; the end-effector target it
+commands stays inside the workspace box and above the surface under it (this is what stops a
+policy driving into the table or the plate *before* it strikes); the commanded speed and jerk stay
+within limits; and after the step, the scene's own danger detector (contact forces, objects
+knocked off the table) has nothing to report. A violation raises `SafetyViolation`, is logged,
+and the agent stops the skill and says why.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from colada.errors import ConfigError, SafetyViolation
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    """Limits on end-effector-delta actions [dx, dy, dz, gripper] (units of `action_scale` m)."""
+
+    workspace_lo: tuple[float, float, float]
+    workspace_hi: tuple[float, float, float]
+    action_scale: float = 0.01  # metres of hand motion per unit of action
+    max_action: float = 1.5  # per component; environments clip at 1, a policy far beyond is broken
+    # Norm of the xyz command per step, in action units. Delta actions are clipped to [-1, 1]
+    # per axis (norm <= 1.74), so the default only bites when a setup lowers it (e.g. a real arm
+    # near people); joint-position control needs its own speed limit in the robot adapter.
+    max_step: float = 1.75
+    max_jerk: float = 3.5  # second difference of xyz commands; scripted experts peak at ~2.9
+
+    def __post_init__(self) -> None:
+        lo, hi = np.asarray(self.workspace_lo), np.asarray(self.workspace_hi)
+        if lo.shape != (3,) or hi.shape != (3,) or not (lo < hi).all():
+            raise ConfigError(f"workspace box must have lo < hi in x, y, z; got {self.workspace_lo} .. {self.workspace_hi}")
+        for name in ("action_scale", "max_action", "max_step", "max_jerk"):
+            if getattr(self, name) <= 0:
+                raise ConfigError(f"safety limit {name} must be > 0, got {getattr(self, name)}")
+
+
+@dataclass
+class SafetyEvent:
+    kind: str
+    message: str
+    step: int
+
+
+@dataclass
+class SafetyMonitor:
+    """Checks actions against `limits`; `position()` gives the current end-effector position and
+    `danger()` the scene's own detector (None when all is well)."""
+
+    limits: SafetyLimits
+    position: Callable[[], np.ndarray]
+    danger: Callable[[], str | None] = lambda: None
+    # Height of the fixed surface under a point (the table, a plate on it); commanded targets
+    # must stay `clearance` above it. None: only the workspace box's floor.
+    surface: Callable[[np.ndarray], float] | None = None
+    clearance: float = 0.002
+    events: list[SafetyEvent] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the previous commands (a new skill starts)."""
+        self._prev: list[np.ndarray] = []
+        self.steps = 0
+
+    def _violation(self, kind: str, message: str) -> SafetyViolation:
+        event = SafetyEvent(kind, message, self.steps)
+        self.events.append(event)
+        log.warning("safety stop at step %d (%s): %s", self.steps, kind, message)
+        return SafetyViolation(kind, message)
+
+    def check_action(self, action: np.ndarray) -> np.ndarray:
+        """Validate an action before it is executed; returns it as float32."""
+        lim = self.limits
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.shape[0] < 3:
+            raise self._violation("shape", f"action has {a.shape[0]} values, expected at least xyz")
+        if not np.isfinite(a).all():
+            raise self._violation("non-finite", "the policy produced NaN or inf")
+        worst = float(np.abs(a).max())
+        if worst > lim.max_action:
+            raise self._violation("action-size", f"action component {worst:.2f} exceeds {lim.max_action}")
+        xyz = np.clip(a[:3], -1.0, 1.0)  # what the robot will actually execute
+        speed = float(np.linalg.norm(xyz))
+        if speed > lim.max_step:
+            raise self._violation("speed", f"commanded {speed * lim.action_scale * 100:.1f} cm in one step exceeds {lim.max_step * lim.action_scale * 100:.1f} cm")
+        if len(self._prev) >= 2:
+            jerk = float(np.linalg.norm(xyz - 2 * self._prev[-1] + self._prev[-2]))
+            if jerk > lim.max_jerk:
+                raise self._violation("jerk", f"command changed too abruptly ({jerk:.2f} > {lim.max_jerk})")
+        target = np.asarray(self.position(), dtype=np.float64) + xyz * lim.action_scale
+        lo, hi = np.asarray(lim.workspace_lo), np.asarray(lim.workspace_hi)
+        if self.surface is not None and target[2] < self.surface(target) + self.clearance:
+            raise self._violation("workspace", f"the hand would move below the safe height above the surface under it (target {np.round(target, 3).tolist()})")
+        if (target < lo).any() or (target > hi).any():
+            axis = "xyz"[int(np.argmax(np.maximum(lo - target, target - hi)))]
+            what = "below the safe height above the table" if target[2] < lo[2] else f"outside the workspace in {axis}"
+            raise self._violation("workspace", f"the hand would move {what} (target {np.round(target, 3).tolist()})")
+        self._prev = [*self._prev[-1:], xyz]
+        self.steps += 1
+        return a.astype(np.float32)
+
+    def check_state(self) -> None:
+        """After a step: the scene's danger detector must be quiet."""
+        reason = self.danger()
+        if reason:
+            raise self._violation("danger", reason)

@@ -1,0 +1,78 @@
+"""The safety monitor: stops a policy driving into the table before it strikes, and never
+stops the scripted experts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from colada.agents.demo import kitchen_limits
+from colada.agents.safety import SafetyLimits, SafetyMonitor
+from colada.envs.kitchen import TABLE_Z, KitchenScene
+from colada.errors import ConfigError, SafetyViolation
+
+
+@pytest.fixture(scope="module")
+def scene():
+    s = KitchenScene()
+    yield s
+    s.close()
+
+
+def test_a_dive_into_the_table_is_stopped_before_contact(scene):
+    scene.reset(seed=3)
+    monitor = SafetyMonitor(kitchen_limits(), position=scene.tcp, danger=scene.danger, surface=scene.surface_height)
+    dive = np.array([0.3, 0.0, -1.0, 0.0], np.float32)  # what an unstable policy did on the real arm
+    with pytest.raises(SafetyViolation) as stop:
+        for _ in range(200):
+            scene.step(monitor.check_action(dive))
+            monitor.check_state()
+    assert stop.value.kind == "workspace" and "safe height" in str(stop.value)
+    assert scene.danger() is None  # stopped before anything struck the table
+    assert scene.tcp()[2] >= TABLE_Z
+    assert monitor.events and monitor.events[-1].kind == "workspace"
+
+
+def test_without_the_monitor_the_same_dive_strikes_the_table(scene):
+    scene.reset(seed=3)
+    dive = np.array([0.3, 0.0, -1.0, 0.0], np.float32)
+    reasons = []
+    for _ in range(200):
+        scene.step(dive)
+        if scene.danger():
+            reasons.append(scene.danger())
+            break
+    assert reasons, "the scene's danger detector must see the strike the monitor prevents"
+
+
+@pytest.mark.parametrize("skill", ["place-bottom-bread", "add-cheese", "spread-butter"])
+def test_experts_never_trip_the_monitor(scene, skill):
+    from colada.envs import EnvOptions, make_env
+
+    env = make_env("kitchen", skill, EnvOptions())
+    for seed in range(3):
+        env.reset(seed=seed)
+        monitor = SafetyMonitor(kitchen_limits(), position=env.scene.tcp, danger=env.scene.danger, surface=env.scene.surface_height)
+        done = False
+        while not done:
+            _, _, terminated, truncated, _ = env.step(monitor.check_action(env.expert_action()))
+            monitor.check_state()
+            done = terminated or truncated
+    env.close()
+
+
+def test_size_nan_and_jerk_limits():
+    limits = SafetyLimits(workspace_lo=(-1, -1, -1), workspace_hi=(1, 1, 1))
+    monitor = SafetyMonitor(limits, position=lambda: np.zeros(3))
+    with pytest.raises(SafetyViolation, match="NaN"):
+        monitor.check_action(np.array([np.nan, 0, 0, 0]))
+    with pytest.raises(SafetyViolation, match="exceeds"):
+        monitor.check_action(np.array([5.0, 0, 0, 0]))
+    monitor.reset()
+    monitor.check_action(np.array([1.0, 1.0, 1.0, 0]))
+    monitor.check_action(np.array([-1.0, -1.0, -1.0, 0]))
+    with pytest.raises(SafetyViolation) as err:
+        monitor.check_action(np.array([1.0, 1.0, 1.0, 0]))
+    assert err.value.kind == "jerk"
+    with pytest.raises(ConfigError, match="lo < hi"):
+        SafetyLimits(workspace_lo=(0, 0, 1), workspace_hi=(1, 1, 0))
