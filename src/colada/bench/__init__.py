@@ -1,0 +1,25 @@
+"""The continual-learning benchmark: five-fold protocol, metrics, tables, plots, parallel runner."""
+
+from colada.bench.protocol import (
+    POLICIES,
+    PRESETS,
+    BenchPreset,
+    Cell,
+    PolicyRecipe,
+    get_preset,
+    plan_cells,
+    run_cell,
+)
+from colada.bench.runner import run_bench
+
+__all__ = [
+    "POLICIES",
+    "PRESETS",
+    "BenchPreset",
+    "Cell",
+    "PolicyRecipe",
+    "get_preset",
+    "plan_cells",
+    "run_bench",
+    "run_cell",
+]

@@ -1,0 +1,140 @@
+"""Benchmark metrics from cell results: success on pretrained, fine-tuned and all skills (mean and
+standard error over folds), forgetting, LIBERO's FWT / NBT / AUC, and per-skill statistics.
+
+Definitions (success rates in [0, 1]; K held-out tasks learned in order 1..K; c[k][t] is the
+success on task k right after learning task t, t >= k):
+- pretrained / finetuned / overall: mean final success over the pretrained, held-out, all skills
+  of a fold. `pretrained` is reported after the largest regime (the seed's Table 7 convention),
+  with `pretrained_before` (right after pretraining) and `pretrained_by_regime` beside it.
+- forgetting: mean over all skills of (success right after the skill was pretrained or learned)
+  - (success at the end); for held-out task k that is c[k][k] - c[k][K] (Continual World's F).
+  Averaged over regimes per fold.
+- LIBERO: FWT = mean_k c[k][k]; NBT = mean over k < K of mean_{t > k} (c[k][k] - c[k][t]);
+  AUC = mean_k (c[k][k] + sum_{t > k} c[k][t]) / (K - k + 1).
+- se: standard error over folds, sqrt(var / n) with ddof 1; null with a single fold.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+
+def mean_se(values: Sequence[float]) -> dict[str, Any]:
+    """{"mean", "se", "n"}; se is None for fewer than two values."""
+    v = [float(x) for x in values]
+    if not v:
+        return {"mean": None, "se": None, "n": 0}
+    se = float(np.std(v, ddof=1) / math.sqrt(len(v))) if len(v) > 1 else None
+    return {"mean": float(np.mean(v)), "se": se, "n": len(v)}
+
+
+def libero_metrics(c: Sequence[dict[str, float]], tasks: Sequence[str]) -> dict[str, float | None]:
+    """FWT, NBT, AUC from `c[t][task]` (evaluations after learning step t, 0-based)."""
+    K = len(tasks)
+    if K == 0:
+        return {"fwt": None, "nbt": None, "auc": None}
+    diag = [c[k][tasks[k]] for k in range(K)]
+    nbt_terms = [
+        float(np.mean([diag[k] - c[t][tasks[k]] for t in range(k + 1, K)])) for k in range(K - 1)
+    ]
+    auc_terms = [
+        (diag[k] + sum(c[t][tasks[k]] for t in range(k + 1, K))) / (K - k) for k in range(K)
+    ]
+    return {
+        "fwt": float(np.mean(diag)),
+        "nbt": float(np.mean(nbt_terms)) if nbt_terms else None,
+        "auc": float(np.mean(auc_terms)),
+    }
+
+
+def fold_metrics(cell: dict[str, Any]) -> dict[str, Any]:
+    """Per-regime metrics of one cell (one policy, one fold)."""
+    pre, held = cell["pretrain_tasks"], cell["held_out"]
+    out: dict[str, Any] = {
+        "pretrained_before": float(np.mean([cell["after_pretrain"][t] for t in pre]))
+    }
+    for r, res in cell["regimes"].items():
+        final, steps = res["final"], res["steps"]
+        forgetting = [cell["after_pretrain"][t] - final[t] for t in pre]
+        forgetting += [steps[k][t] - final[t] for k, t in enumerate(held)]
+        out[r] = {
+            "pretrained": float(np.mean([final[t] for t in pre])),
+            "finetuned": float(np.mean([final[t] for t in held])),
+            "overall": float(np.mean([final[t] for t in [*pre, *held]])),
+            "forgetting": float(np.mean(forgetting)),
+            **libero_metrics(steps, held),
+        }
+    return out
+
+
+def policy_metrics(cells: Sequence[dict[str, Any]], tasks: Sequence[str]) -> dict[str, Any]:
+    """The results.json entry of one policy from its cells (one per fold)."""
+    folds = [fold_metrics(c) for c in cells]
+    regimes = sorted({r for c in cells for r in c["regimes"]}, key=int)
+    largest = regimes[-1]
+
+    def over(key: str, r: str) -> dict[str, Any]:
+        return mean_se([f[r][key] for f in folds if r in f and f[r][key] is not None])
+
+    per_skill: dict[str, Any] = {}
+    for task in tasks:
+        entry: dict[str, Any] = {}
+        pre_cells = [c for c in cells if task in c["pretrain_tasks"]]
+        if pre_cells:
+            entry["pretrained"] = {
+                "before": mean_se([c["after_pretrain"][task] for c in pre_cells])
+            }
+            for r in regimes:
+                entry["pretrained"][r] = mean_se(
+                    [c["regimes"][r]["final"][task] for c in pre_cells if r in c["regimes"]]
+                )
+        held_cells = [c for c in cells if task in c["held_out"]]
+        if held_cells:
+            entry["finetuned"] = {
+                r: mean_se(
+                    [c["regimes"][r]["final"][task] for c in held_cells if r in c["regimes"]]
+                )
+                for r in regimes
+            }
+        if entry:
+            per_skill[task] = entry
+    forgetting_per_fold = [
+        float(np.mean([f[r]["forgetting"] for r in regimes if r in f])) for f in folds
+    ]
+    return {
+        "folds": sorted(c["fold"] for c in cells),
+        "pretrained": over("pretrained", largest),
+        "pretrained_before": mean_se([f["pretrained_before"] for f in folds]),
+        "pretrained_by_regime": {r: over("pretrained", r) for r in regimes},
+        "finetuned": {r: over("finetuned", r) for r in regimes},
+        "overall": {r: over("overall", r) for r in regimes},
+        "forgetting": mean_se(forgetting_per_fold),
+        "forgetting_by_regime": {r: over("forgetting", r) for r in regimes},
+        "libero": {r: {m: over(m, r) for m in ("fwt", "nbt", "auc")} for r in regimes},
+        "per_skill": per_skill,
+        "parameter_share": cells[0].get("parameter_share") if cells else None,
+        "seconds": {str(c["fold"]): c["seconds"] for c in cells},
+    }
+
+
+def results(
+    suite: str, preset: dict[str, Any], cells: Sequence[dict[str, Any]], tasks: Sequence[str]
+) -> dict[str, Any]:
+    """The whole results.json object (DESIGN.md's fields, and more)."""
+    policies: dict[str, list[dict[str, Any]]] = {}
+    for c in cells:
+        policies.setdefault(c["policy"], []).append(c)
+    return {
+        "suite": suite,
+        "preset": preset["name"],
+        "config": preset,
+        "tasks": list(tasks),
+        "policies": {
+            p: policy_metrics(sorted(cs, key=lambda c: c["fold"]), tasks)
+            for p, cs in policies.items()
+        },
+    }

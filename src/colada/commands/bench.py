@@ -1,0 +1,66 @@
+"""`colada bench`: the five-fold continual-learning benchmark (ACT-LoRA, ACT, GMM-LoRA)."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="run (or resume) the continual-learning benchmark on a suite")
+    p.add_argument("--suite", required=True, help="mw-rlb15, mw-goal10, cw10 or kitchen")
+    p.add_argument(
+        "--preset",
+        default="quick",
+        choices=["quick", "paper", "tiny"],
+        help="quick: 2-core CPU, state only, <= 20 min; paper: the full protocol with images (GPU); "
+        "tiny: a seconds-long smoke test",
+    )
+    p.add_argument(
+        "--policies",
+        nargs="+",
+        default=["act-lora", "act", "gmm-lora"],
+        choices=["act-lora", "act", "gmm-lora"],
+    )
+    p.add_argument("--out", help="output folder (default: bench-<suite>-<preset>); rerun to resume")
+    p.add_argument(
+        "--workers", type=int, default=0, help="cells run side by side (default: one per core)"
+    )
+    p.add_argument(
+        "--threads",
+        type=int,
+        default=0,
+        help="torch threads per cell (default: its share of the cores)",
+    )
+    p.add_argument(
+        "--ray", metavar="ADDRESS", help="run cells on a Ray cluster ('local' starts one here)"
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from colada.bench import run_bench
+    from colada.bench.tables import summary_table
+
+    console = Console(stderr=True)
+    out = args.out or f"bench-{args.suite}-{args.preset}"
+    res = run_bench(
+        args.suite,
+        args.preset,
+        out,
+        policies=args.policies,
+        workers=args.workers,
+        threads=args.threads,
+        ray_address=args.ray,
+        status=lambda msg: console.log(msg),
+    )
+    print(summary_table(res))
+    for name, p in res["policies"].items():
+        f = p["forgetting"]
+        print(f"{name}: forgetting {100 * f['mean']:+.2f} points")
+    print(
+        f"-> {out}/results.json, tables.md, success.png, forgetting.png "
+        f"({res['run']['seconds_this_invocation']:.0f} s)"
+    )
+    return 0
