@@ -99,10 +99,10 @@ def test_plan_unreachable_llm_without_fallback_exits_2(capsys):
 
 def test_chat_until_confirmed(monkeypatch, capsys):
     monkeypatch.setattr("sys.stdin", io.StringIO("bread, cheese, bread\nyes\n"))
-    assert main(["chat", "--domain", "kitchen"]) == 0
+    assert main(["chat", "--dialog-only", "--domain", "kitchen"]) == 0
     out = capsys.readouterr().out
-    assert "[I'm listening.]" in out
-    assert '"skill": "add-cheese"' in out and "nothing was executed" in out
+    assert "robot:" in out and "you:" in out
+    assert '"skill": "add-cheese"' in out
 
 
 def test_plan_with_skills_file_and_missing_library(tmp_path, capsys):

@@ -21,7 +21,7 @@ from colada.agents.pretraining import cache_dir, pretrain_suite
 from colada.agents.safety import SafetyLimits
 from colada.agents.scenarios import DEMO_UNKNOWN, Scenario, get_scenario
 from colada.agents.session import SessionClock, SessionRecord
-from colada.agents.user import SimulatedUser, UserTiming
+from colada.agents.user import SimulatedUser, User, UserTiming
 from colada.dialog import DialogManager, load_domain, make_planner
 from colada.dialog.utterance import Utterance
 from colada.envs import get_suite
@@ -45,6 +45,7 @@ class DemoOptions:
     seed: int = 0
     demos: int = 5
     pretrain_steps: int | None = None
+    pretrain_demos: int = PRETRAIN_DEMOS
     learn_steps: int | None = None
     device: str = "auto"
     video: Path | None = None
@@ -66,9 +67,11 @@ def kitchen_limits() -> SafetyLimits:
     return SafetyLimits(workspace_lo=(lo[0], lo[1], TABLE_Z + 0.001), workspace_hi=tuple(hi))
 
 
-def pretrained_library(cache: Path, *, steps: int | None, seed: int, device: str, status: Status | None) -> Path:
+def pretrained_library(
+    cache: Path, *, steps: int | None, demos: int, seed: int, device: str, status: Status | None
+) -> Path:
     """The demo's pretrained library, built on first use."""
-    name = f"{DEMO_SUITE}-act-lora-cpu-d{PRETRAIN_DEMOS}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
+    name = f"{DEMO_SUITE}-act-lora-cpu-d{demos}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
     path = cache / "libraries" / name
     if (path / "manifest.json").exists():
         try:
@@ -80,7 +83,7 @@ def pretrained_library(cache: Path, *, steps: int | None, seed: int, device: str
     tasks = [t for t in get_suite(DEMO_SUITE).task_names if t not in DEMO_UNKNOWN]
     if status:
         status(f"first run: pretraining the robot on {len(tasks)} kitchen skills ({', '.join(tasks)})")
-    pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=PRETRAIN_DEMOS, steps=steps, seed=seed, device=device,
+    pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=demos, steps=steps, seed=seed, device=device,
                    overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos")
     return path
 
@@ -89,15 +92,23 @@ def _memory(cache: Path, agent: str, scenario: str) -> Path:
     return cache / "agents" / f"{agent}-{scenario}"
 
 
+UserFactory = Callable[[Scenario, SessionClock, object], User]
+
+
 def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None = None,
-             status: Status | None = None) -> SessionRecord:
-    """Run one session of `options.agent` on `options.scenario`; returns its record."""
+             status: Status | None = None, make_user: UserFactory | None = None) -> SessionRecord:
+    """Run one session of `options.agent` on `options.scenario`; returns its record.
+
+    `make_user(scenario, clock, scene)` gives the person (default: the `SimulatedUser`);
+    `colada chat` passes one that reads a terminal or a microphone.
+    """
     from colada.envs.kitchen import KitchenScene, get_sandwich, sandwich_success
 
     scenario: Scenario = get_scenario(options.scenario)
     cache = options.cache or cache_dir()
-    base = pretrained_library(cache, steps=options.pretrain_steps, seed=options.seed, device=options.device, status=status)
-    memory = _memory(cache, options.agent, scenario.name)
+    base = pretrained_library(cache, steps=options.pretrain_steps, demos=options.pretrain_demos, seed=options.seed,
+                              device=options.device, status=status)
+    memory = _memory(cache, options.agent, scenario.name if make_user is None else "chat")
     if options.fresh and memory.exists():
         shutil.rmtree(memory)
     state_file = memory / "sessions.json"
@@ -116,13 +127,17 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
     scene.reset(seed=options.seed)
     domain = load_domain(scenario.domain)
     dialog = DialogManager(domain, make_planner(options.planner, domain), skills=library.descriptions(), clock=clock)
-    user = SimulatedUser(scenario, clock, suite=DEMO_SUITE, do_step=scene.apply_by_person,
-                         timing=options.timing, seed=options.seed + sessions["sessions"])
+    if make_user is None:
+        user: User = SimulatedUser(scenario, clock, suite=DEMO_SUITE, do_step=scene.apply_by_person,
+                                   timing=options.timing, seed=options.seed + sessions["sessions"])
+    else:
+        user = make_user(scenario, clock, scene)
     frames: list[np.ndarray] = []
 
     def grab() -> None:  # one frame per control step the robot executes
         if len(frames) < 20_000:
             frames.append(scene.render("front", 256))
+
     suite = get_suite(DEMO_SUITE)
     learn = replace(library.recipe("learn"), steps=options.learn_steps) if options.learn_steps else None
     agent = Agent(
@@ -131,11 +146,12 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
         max_steps=lambda skill: suite.task(skill).max_steps if skill in suite.task_names else 300,
         on_say=on_say, on_frame=grab if options.video else None, timing=options.timing,
     )
-    record = SessionRecord(agent=options.agent, domain=scenario.domain, scenario=scenario.name,
+    record = SessionRecord(agent=options.agent, domain=scenario.domain, scenario=scenario.name if make_user is None else "chat",
                            phase=sessions["sessions"] + 1)
-    sandwich = get_sandwich(scenario.sandwich)
+    # The simulated person wants the scenario's sandwich; a real one wants what they confirmed.
+    wanted = get_sandwich(scenario.sandwich) if make_user is None else None
     try:
-        agent.run(record, task_success=lambda: sandwich_success(scene, sandwich))
+        agent.run(record, task_success=lambda: sandwich_success(scene, wanted or _kitchen_plan(record.plan)))
     finally:
         if options.video and frames:
             from colada.envs.video import write_video
@@ -145,3 +161,9 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
     sessions["sessions"] += 1
     write_json_atomic(state_file, sessions)
     return record
+
+
+def _kitchen_plan(plan: list[str]) -> list[str]:
+    from colada.envs.kitchen import SKILL_NAMES
+
+    return [s for s in plan if s in SKILL_NAMES]

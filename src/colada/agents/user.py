@@ -94,10 +94,8 @@ class SimulatedUser:
         """One teleoperated demonstration of `skill` from a fresh start of the step."""
         if not self.can_demonstrate(skill):
             return None
-        seed = 50_000 + 1_000 * self.seed + index
-        try:
-            demo = record_demos(self.suite, skill, 1, EnvOptions(), seed=seed, noise=self.demo_noise).episodes[0]
-        except ColadaError:
+        demo = scripted_demonstration(self.suite, skill, 50_000 + 1_000 * self.seed + index, self.demo_noise)
+        if demo is None:
             return None
         self.demo_steps += len(demo)
         self.clock.advance(self.timing.demo_reset_s + len(demo) * self.timing.teleop_step_s)
@@ -107,6 +105,17 @@ class SimulatedUser:
         self._apply(skill)
         self.clock.advance(self.timing.do_step_s)
         return True
+
+
+def scripted_demonstration(suite: str, skill: str, seed: int, noise: float = 0.1) -> Episode | None:
+    """A simulated teleoperator's take: the scripted expert with action noise, from a fresh
+    start of the step; None when the suite has no such skill or no take succeeded."""
+    if skill not in get_suite(suite).task_names:
+        return None
+    try:
+        return record_demos(suite, skill, 1, EnvOptions(), seed=seed, noise=noise).episodes[0]
+    except ColadaError:
+        return None
 
 
 class TerminalUser:

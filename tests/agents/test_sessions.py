@@ -1,0 +1,88 @@
+"""Whole sessions with the simulated user, one per agent, in the real kitchen scene.
+
+The default run trains tiny models (a few steps), so these check the agents' behaviour - who
+is asked what, what is learned, what persists - not the policies' skill. The slow test runs
+the demo's real recipe and checks the sandwich gets made.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from colada.agents.demo import DemoOptions, run_demo
+from colada.cli import main
+
+TINY = dict(pretrain_steps=20, pretrain_demos=2, learn_steps=10, demos=2)
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("colada-cache")
+
+
+def session(cache, agent, **kw):
+    return run_demo(DemoOptions(agent=agent, cache=cache, device="cpu", **{**TINY, **kw})).to_json()
+
+
+def step(record, skill):
+    return next(s for s in record["steps"] if s["skill"] == skill)
+
+
+def test_colada_learns_the_unknown_skill_and_remembers_it(cache):
+    first = session(cache, "colada", fresh=True)
+    assert first["phase"] == 1
+    assert first["plan"] == ["place-bottom-bread", "spread-butter", "add-ham", "add-cheese", "place-top-bread", "cut-sandwich"]
+    assert first["unknown_skills"] == ["spread-butter"] and first["learned_skills"] == ["spread-butter"]
+    assert first["interruptions"] == 1
+    assert [e["kind"] for e in first["interruption_events"]] == ["demonstrate"]
+    assert step(first, "spread-butter")["outcome"] == "robot"
+    said = " ".join(u["text"] for u in first["transcript"] if u["speaker"] == "robot")
+    assert "teach me" in said and "Demonstration 2 of 2" in said and "I have learned to spread butter" in said
+    assert 0 < first["task_time_s"] < first["total_time_s"]
+
+    second = session(cache, "colada")
+    assert second["phase"] == 2
+    assert second["interruptions"] == 0 and second["unknown_skills"] == [] and second["learned_skills"] == []
+    assert all(s["outcome"] == "robot" for s in second["steps"])
+    assert second["total_time_s"] < first["total_time_s"]
+
+
+def test_inverse_semantics_asks_once_per_unknown_step_in_both_phases(cache):
+    for phase in (1, 2):
+        record = session(cache, "inverse-semantics", fresh=phase == 1)
+        assert record["phase"] == phase
+        assert record["interruptions"] == 1 and record["learned_skills"] == []
+        assert record["interruption_events"][0]["kind"] == "do-step"
+        spread = step(record, "spread-butter")
+        assert spread["outcome"] == "human" and spread["success"]
+
+
+def test_inarticulate_fails_the_unknown_step_without_asking(cache):
+    record = session(cache, "inarticulate", fresh=True)
+    assert record["interruptions"] == 0
+    spread = step(record, "spread-butter")
+    assert spread["outcome"] == "failed" and not spread["success"]
+    assert not record["task_success"]
+
+
+def test_demo_cli_writes_the_design_json(cache, tmp_path, capsys):
+    out = tmp_path / "session.json"
+    code = main(["demo", "--agent", "inarticulate", "--scenario", "veggie", "--cache", str(cache), "--fresh",
+                 "--pretrain-steps", "20", "--pretrain-demos", "2", "--device", "cpu", "--json", str(out), "--quiet"])
+    assert code == 0
+    data = json.loads(out.read_text())
+    for key in ("agent", "domain", "plan", "unknown_skills", "learned_skills", "interruptions", "total_time_s",
+                "task_time_s", "task_success", "steps", "transcript"):
+        assert key in data
+    assert data["plan"] == ["place-bottom-bread", "add-lettuce", "add-tomato", "add-cheese", "place-top-bread"]
+    assert {"speaker", "text", "t"} <= set(data["transcript"][0])
+    assert "task success" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_colada_makes_the_whole_sandwich_with_the_demo_recipe(tmp_path):
+    record = run_demo(DemoOptions(agent="colada", cache=tmp_path, device="cpu")).to_json()
+    assert record["learned_skills"] == ["spread-butter"]
+    assert record["task_success"], record["steps"]
