@@ -15,9 +15,14 @@ import numpy as np
 import pytest
 import torch
 
-from colada.errors import IntegrityError, LibraryError, ShapeMismatchError, UnknownSkillError
-from colada.skills import SkillLibrary
-from colada.skills import store
+from colada.errors import (
+    ConfigError,
+    IntegrityError,
+    LibraryError,
+    ShapeMismatchError,
+    UnknownSkillError,
+)
+from colada.skills import SkillLibrary, store
 from colada.train import TrainConfig
 
 FAST = TrainConfig(steps=30, batch_size=8, lr=1e-3)
@@ -147,7 +152,7 @@ def test_failed_training_leaves_library_and_model_as_they_were(pretrained, episo
     before = rollout_actions(pretrained, "reach", obs)
     bad = episodes(0.0)
     bad[0].actions[0, 0] = 1e30  # normalizes to a huge value: training diverges
-    with pytest.raises(Exception):
+    with pytest.raises(ConfigError, match="diverged"):
         pretrained.learn("boom", "boom", bad, train=TrainConfig(steps=5, lr=1e6), progress=False)
     assert pretrained.names == ["reach", "push"]
     assert np.array_equal(rollout_actions(pretrained, "reach", obs), before)

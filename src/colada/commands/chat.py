@@ -12,7 +12,7 @@ import json
 import sys
 from pathlib import Path
 
-from colada.commands._common import add_device
+from colada.commands._common import add_device, apply_threads
 from colada.commands.plan import add_llm_options, add_skill_options, build_dialog_parts
 
 
@@ -36,7 +36,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--push-to-talk", action="store_true")
     add_skill_options(p)
     add_llm_options(p)
-    add_device(p)
+    add_device(p, threads=1)
     p.set_defaults(func=run)
 
 
@@ -88,6 +88,7 @@ def _dialog_only(args: argparse.Namespace, channel) -> int:
 def run(args: argparse.Namespace) -> int:
     from colada.dialog import load_domain
 
+    apply_threads(args)
     domain = load_domain(args.domain)
     vocabulary = [*domain.descriptions().values(), "yes", "no", "done", "ready", "that's all"]
     channel = _channel(args, vocabulary)

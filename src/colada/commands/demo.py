@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from colada.commands._common import add_device
+from colada.commands._common import add_device, apply_threads
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -26,7 +26,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--video", type=Path, help="save the robot's execution as a video (MP4 or GIF)")
     p.add_argument("--cache", type=Path, help="cache folder (default: $COLADA_CACHE or ~/.cache/colada)")
     p.add_argument("--quiet", action="store_true", help="print only the summary")
-    add_device(p)
+    # The cpu preset's matrices are small: one thread is as fast as two, and far faster when
+    # the machine is busy (OpenMP spin-waits).
+    add_device(p, threads=1)
     p.set_defaults(func=run)
 
 
@@ -38,6 +40,7 @@ def run(args: argparse.Namespace) -> int:
     from colada.io import write_json_atomic
 
     console = Console(highlight=False)
+    apply_threads(args)
     options = DemoOptions(agent=args.agent, scenario=args.scenario, planner=args.llm, fresh=args.fresh,
                           seed=args.seed, demos=args.demos, learn_steps=args.learn_steps,
                           pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos, device=args.device, video=args.video, cache=args.cache)

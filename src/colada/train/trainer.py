@@ -157,7 +157,7 @@ class Trainer:
                 batch = _to_device(sampler.sample(rng), self.device)
                 loss, _ = model.compute_loss(batch)
                 if not torch.isfinite(loss):
-                    raise ConfigError(f"training diverged at step {step}: loss is {float(loss)}")
+                    raise ConfigError(f"training diverged at step {step}: loss is {float(loss.detach())}")
                 optimizer.zero_grad(set_to_none=True)
                 loss.backward()
                 if cfg.grad_clip > 0:
