@@ -103,7 +103,8 @@ def _train_json(cfg: TrainConfig) -> dict[str, Any]:
     return asdict(cfg)
 
 
-# The quick ACT: the cpu preset with 2/2/2 layers and chunk 10 - a training step costs ~45 ms on
+# The quick ACT: the cpu preset's sizes (2/2/2 layers, chunk 10), pinned here so quick tables stay
+# comparable if the preset changes. A training step costs ~45 ms on
 # one loaded core instead of ~190 ms, which is what lets three policies fit in 20 minutes.
 _QUICK_ACT = dict(n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2, chunk_size=10)
 _QUICK_GMM = dict(n_layers=2)

@@ -60,6 +60,7 @@ class SuiteSpec:
     folds: tuple[tuple[str, ...], ...] = ()
     cameras: tuple[str, ...] = ()
     factory: EnvFactory | None = field(default=None, compare=False, repr=False)
+    version: int = 1  # bump when observations or experts change (recordings are keyed by it)
 
     def task(self, name: str) -> TaskSpec:
         for t in self.tasks:

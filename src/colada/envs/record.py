@@ -140,6 +140,8 @@ def _params(
         "max_steps": limit,
         "tail_steps": tail,
         "options": opts,
+        # A suite's version changes when its observations do, so old recordings are not reused.
+        "suite_version": get_suite(suite).version,
     }
 
 

@@ -10,9 +10,11 @@ Presets:
 - `rlbench`: the seed's "hidden dimension 2048 with 6 heads". 2048 is not divisible by 6, so we
   read 2048 as the feed-forward width (torch's TransformerEncoderLayer default, which the seed's
   wording matches) and take d_model 384 = 6 heads x 64, with 6 decoder layers, chunk 100.
-- `cpu`: d_model 64, 4 heads, feed-forward 256, 4/4/4 layers, chunk 20: small enough to pretrain
+- `cpu`: d_model 64, 4 heads, feed-forward 256, 2/2/2 layers, chunk 10: small enough to pretrain
   and learn skills on a 2-core CPU in minutes (a training step costs ~tokens x parameters, and
-  the CVAE and decoder each see ~chunk_size tokens).
+  the CVAE and decoder each see ~chunk_size tokens; ~40 ms per step at batch 32 on one core).
+  The seed's 4-layer encoders are kept in the paper-size presets; at this size 2/2/2 layers
+  learned Meta-World skills from 5 demonstrations as well (docs/benchmark-quick.md) at half the cost.
 """
 
 from __future__ import annotations
@@ -92,8 +94,8 @@ class ACTConfig:
 
 
 PRESETS: dict[str, dict[str, Any]] = {
-    "cpu": dict(d_model=64, n_heads=4, ff_dim=256, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=4,
-                chunk_size=20, image_size=96, dropout=0.1, train_backbone=False),
+    "cpu": dict(d_model=64, n_heads=4, ff_dim=256, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
+                chunk_size=10, image_size=96, dropout=0.1, train_backbone=False),
     "libero": dict(d_model=256, n_heads=8, ff_dim=1024, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=4,
                    chunk_size=100, image_size=128, train_backbone=True),
     "rlbench": dict(d_model=384, n_heads=6, ff_dim=2048, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=6,

@@ -50,7 +50,7 @@ BASE_FILE = "base.safetensors"
 DEFAULT_RECIPES: dict[str, dict[str, TrainConfig]] = {
     "cpu": {
         "pretrain": TrainConfig(steps=3000, batch_size=32, lr=3e-4, warmup_steps=100),
-        "learn": TrainConfig(steps=1500, batch_size=32, lr=1e-3),
+        "learn": TrainConfig(steps=1000, batch_size=32, lr=1e-3),
     },
     "default": {
         "pretrain": TrainConfig(steps=20000, batch_size=8, lr=1e-4, warmup_steps=500),

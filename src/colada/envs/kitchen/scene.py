@@ -441,6 +441,33 @@ class KitchenScene:
         return float(self.track.cut_cells.mean())
 
     # ------------------------------------------------------------ observing
+    def _focus(self) -> tuple[np.ndarray, np.ndarray]:
+        """Where the current skill's object is and where it goes, relative to the fingertips.
+
+        Like Meta-World's observations, which carry only the task's own objects and goal, this
+        tells a policy what matters for the skill at hand, in the same place for every skill:
+        all placing skills share "reach the object, carry it to the stack", so a base trained
+        on some of them transfers to a new one. Zeros when no kitchen skill is under way.
+        """
+        from colada.envs.kitchen.skills import SKILL_OBJECT
+
+        skill = self.current_skill
+        tcp = self.tcp()
+        if skill in SKILL_OBJECT:
+            obj = self.food_pos(SKILL_OBJECT[skill])
+            c = self.plate_center()
+            dest = np.array([c[0], c[1], self.stack_top()])
+        elif skill == "spread-butter":
+            obj = self.tool_pos("spatula")
+            dest = self.butter_point() if not self.track.butter_loaded else np.array(
+                [*self.plate_center()[:2], self.stack_top()])
+        elif skill == "cut-sandwich":
+            obj = self.tool_pos("knife")
+            dest = np.array([*self.plate_center()[:2], self.stack_top()])
+        else:
+            return np.zeros(3), np.zeros(3)
+        return obj - tcp, dest - tcp
+
     def state(self) -> np.ndarray:
         """The fixed-layout state vector; see `STATE_LAYOUT`."""
         fs = self.food_stack()
@@ -464,6 +491,7 @@ class KitchenScene:
                 self.cut_progress(),
                 self.stack_top(),
             ],
+            *self._focus(),
         ]
         return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts]).astype(
             np.float32
@@ -779,5 +807,8 @@ STATE_LAYOUT: tuple[str, ...] = (
     *(f"{n}_{a}" for n in _POINTS for a in "xyz"),
     *_FLAGS,
     "stack_top",
+    # The current skill's object and its destination, relative to the fingertips (`_focus`).
+    *(f"focus_{a}" for a in "xyz"),
+    *(f"dest_{a}" for a in "xyz"),
 )
 STATE_DIM = len(STATE_LAYOUT)
