@@ -183,7 +183,7 @@ def test_grasp_assist_needs_the_hand_on_the_item(scene: KitchenScene) -> None:
     z0 = scene.food_pos("bottom-bread")[2]
     for _ in range(10):
         scene.step(np.array([0.0, 0.0, 1.0, 1.0]))
-    assert scene.food_pos("bottom-bread")[2] > z0 + 0.05  # carried up with the hand
+    assert scene.food_pos("bottom-bread")[2] > z0 + 0.03  # carried up with the hand (which lags its mocap target)
     for _ in range(25):
         scene.step(np.array([0.0, 0.0, 0.0, -1.0]))
     assert scene.held is None and scene.food_pos("bottom-bread")[2] < z0 + 0.01  # dropped

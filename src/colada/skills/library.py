@@ -49,7 +49,7 @@ BASE_FILE = "base.safetensors"
 # Training recipes per model size: steps chosen so the cpu preset learns a skill in minutes.
 DEFAULT_RECIPES: dict[str, dict[str, TrainConfig]] = {
     "cpu": {
-        "pretrain": TrainConfig(steps=3000, batch_size=32, lr=3e-4, warmup_steps=100),
+        "pretrain": TrainConfig(steps=6000, batch_size=32, lr=3e-4, warmup_steps=100),
         "learn": TrainConfig(steps=1000, batch_size=32, lr=1e-3),
     },
     "default": {

@@ -46,7 +46,7 @@ SUITE = register_suite(
         folds=FOLDS,
         cameras=CAMERAS,
         factory=make_kitchen_env,
-        version=2,  # 2: the state carries the skill's object and destination (focus_*, dest_*)
+        version=3,  # 2: state has the skill's object and destination; 3: looser expert arrival
     )
 )
 

@@ -26,7 +26,11 @@ from colada.envs.kitchen.skills import SKILL_OBJECT, check_skill
 
 TOOL_TRAVEL_Z = 0.17  # grasp point height when carrying a tool (its tip clears holders and stack)
 FOOD_CLEARANCE = 0.06
-ARRIVE = 0.005
+# Arrival tolerances are as loose as the grasp assist allows (it takes an object within 2.5 cm):
+# a learned policy must reproduce the moment the expert closes or opens the gripper, and a
+# 5 mm condition is one it rarely meets, so it hovers; 1.2 cm it learns.
+ARRIVE = 0.012
+DROP_ARRIVE = 0.01
 DRIVE_INTEGRAL = 0.5
 CLOSE, OPEN = 1.0, -1.0
 CUT_MARGIN = 0.035  # the stroke starts and ends this far beyond the centre line
@@ -119,7 +123,7 @@ def place_expert(scene: KitchenScene, item: str) -> np.ndarray:
         p = scene.food_pos(item)
         c = scene.plate_center()
         drop = np.array([c[0], c[1], stack_top + scene.food_half(item) + 0.004])
-        if _arrived(p, drop, 0.004):
+        if _arrived(p, drop, DROP_ARRIVE):
             return _hold(scene, OPEN)
         travel = max(0.08, stack_top + FOOD_CLEARANCE) + scene.food_half(item)
         return _drive(scene, p, _waypoint(p, drop, travel), CLOSE)
