@@ -99,9 +99,11 @@ class Agent:
         self.timing = timing or UserTiming()
 
     # -- talking --------------------------------------------------------------------------
-    def _emit(self, utterances: Sequence[Utterance]) -> list[Utterance]:
+    def _emit(self, utterances: Sequence[Utterance], *, charge: bool = True) -> list[Utterance]:
+        """Show (and time) robot and user turns; `charge=False` for speech that overlaps work
+        the clock already counts (progress reports while learning)."""
         for u in utterances:
-            if u.speaker == "robot" and u.kind != "listening":
+            if charge and u.speaker == "robot" and u.kind != "listening":
                 self.clock.advance(self.timing.speech(u.text))
             if self.on_say:
                 self.on_say(u)
@@ -195,17 +197,24 @@ class Agent:
     def _learn(self, record: SessionRecord, step: PlanStep, skill: str, episodes: list[Episode]) -> None:
         every = self.config.progress_every
         next_report = [0.0]  # the first report comes once the trainer can estimate the time left
+        last = [time.perf_counter()]
+
+        def tick() -> None:  # the session clock follows the real time spent learning
+            now = time.perf_counter()
+            self.clock.advance(now - last[0], autonomous=True)  # the person is free meanwhile
+            last[0] = now
 
         def progress(done: int, total: int, loss: float, eta: float) -> None:
             fraction = done / total
             if done >= min(10, total) and fraction >= next_report[0] and fraction < 1:
                 next_report[0] = (int(fraction / every) + 1) * every
-                self._emit(self.dialog.say(helpers.learning_progress(step.text, eta, fraction)))
+                tick()
+                self._emit(self.dialog.say(helpers.learning_progress(step.text, eta, fraction)), charge=False)
 
         t0 = time.perf_counter()
         result = self.library.learn(skill, step.text, episodes, train=self.config.learn, progress=progress)
         seconds = time.perf_counter() - t0
-        self.clock.advance(seconds, autonomous=True)  # the person is free while the robot learns
+        tick()
         self._emit(self.dialog.say(helpers.learning_progress(step.text, 0.0, 1.0)))
         record.learned_skills.append(skill)
         record.learning[skill] = {"demos": len(episodes), "seconds": round(seconds, 2), "steps": result.steps,
