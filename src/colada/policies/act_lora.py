@@ -10,7 +10,6 @@ stay bitwise identical.
 
 from __future__ import annotations
 
-import re
 from typing import Any
 
 import numpy as np
@@ -19,15 +18,10 @@ import torch.nn.functional as F
 
 from colada.errors import ConfigError, ShapeMismatchError, UnknownSkillError
 from colada.policies.act import ACT, ACTConfig
-from colada.policies.base import Batch, SkillModel, check_state_dict, register_policy
+from colada.policies.base import Batch, SkillModel, register_policy
 from colada.policies.execution import ChunkQueue, TemporalEnsembler
-from colada.policies.lora import adapted_layers
+from colada.policies.lora import AdapterSkills, base_tensors, load_base_tensors, param_groups
 from colada.policies.normalize import NormStats
-
-
-def adapter_name(skill: str) -> str:
-    """Adapter keys must be identifiers without dots (they are module-dict keys)."""
-    return "skill_" + re.sub(r"\W", "_", skill)
 
 
 class _ACTFamily(SkillModel):
@@ -84,23 +78,12 @@ class _ACTFamily(SkillModel):
                 features = self.image_features(images)
         return self.net.loss(batch["state"], features, batch["actions"], batch["is_pad"])
 
-    def _groups(self, params: list[tuple[str, torch.nn.Parameter]]) -> list[dict[str, Any]]:
-        backbone = [p for n, p in params if n.startswith("net.backbone.")]
-        main = [p for n, p in params if not n.startswith("net.backbone.")]
-        groups = [{"params": main, "group": "main"}]
-        if backbone:
-            groups.append({"params": backbone, "group": "backbone"})
-        return groups
-
     # -- weights --------------------------------------------------------------------------
     def base_state_dict(self) -> dict[str, torch.Tensor]:
-        return {k: v.detach().cpu().contiguous() for k, v in self.net.state_dict().items() if ".lora_" not in k}
+        return base_tensors(self.net)
 
     def load_base_state_dict(self, state: dict[str, torch.Tensor]) -> None:
-        check_state_dict(self.base_state_dict(), state, "base weights")
-        missing, unexpected = self.net.load_state_dict(state, strict=False)
-        if unexpected or [m for m in missing if ".lora_" not in m]:
-            raise ConfigError(f"base weights do not fit the model (missing {missing[:3]}, unexpected {unexpected[:3]})")
+        load_base_tensors(self.net, state)
 
     # -- execution ------------------------------------------------------------------------
     def runner(self, skill: str, stats: NormStats, device: torch.device) -> ACTRunner:
@@ -117,90 +100,24 @@ class _ACTFamily(SkillModel):
 
 
 @register_policy("act-lora")
-class ACTLoRA(_ACTFamily):
+class ACTLoRA(AdapterSkills, _ACTFamily):
     """ACT with one LoRA adapter per skill on every attention and feed-forward linear."""
 
     uses_adapters = True
 
     def __init__(self, config: ACTConfig) -> None:
         super().__init__(config)
-        self._layers = adapted_layers(self.net)
-
-    def add_skill(self, skill: str, description: str = "") -> None:
-        if skill in self.skills:
-            raise ConfigError(f"skill '{skill}' already has an adapter")
-        name = adapter_name(skill)
-        if any(adapter_name(s) == name for s in self.skills):
-            raise ConfigError(f"skill '{skill}' collides with an existing skill's adapter name '{name}'")
-        for layer in self._layers:
-            layer.add_adapter(name, self.config.lora_rank, self.config.lora_alpha)
-        self.skills.append(skill)
-        self._active = None
-
-    def remove_skill(self, skill: str) -> None:
-        self._require(skill)
-        name = adapter_name(skill)
-        for layer in self._layers:
-            layer.remove_adapter(name)
-        self.skills.remove(skill)
-        self._active = None
-
-    def set_skill(self, skill: str) -> None:
-        if skill == self._active:
-            return
-        self._require(skill)
-        name = adapter_name(skill)
-        for layer in self._layers:
-            layer.active = name
-        self._active = skill
-
-    def _lora_params(self, skill: str | None) -> list[tuple[str, torch.nn.Parameter]]:
-        name = None if skill is None else adapter_name(skill)
-        return [
-            (n, p) for n, p in self.named_parameters()
-            if (".lora_A." in n or ".lora_B." in n) and (name is None or n.rsplit(".", 1)[-1] == name)
-        ]
-
-    def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
-        self.requires_grad_(False)
-        if mode == "pretrain":
-            chosen = [
-                (n, p) for n, p in self.named_parameters()
-                if not n.startswith("net.backbone.") or self.config.train_backbone
-            ]
-        elif mode == "learn":
-            if skill is None:
-                raise ConfigError("learning needs the skill whose adapter to train")
-            self._require(skill)
-            chosen = self._lora_params(skill)
-        else:
-            raise ConfigError(f"unknown training mode '{mode}'")
-        for _, p in chosen:
-            p.requires_grad_(True)
-        return self._groups(chosen)
+        self._init_adapters()
 
     def adapter_state_dict(self, skill: str) -> dict[str, torch.Tensor]:
-        self._require(skill)
-        suffix = "." + adapter_name(skill)
-        return {
-            k[: -len(suffix)]: v.detach().cpu().contiguous()
-            for k, v in self.net.state_dict().items()
-            if ".lora_" in k and k.endswith(suffix)
-        }
+        return self._adapter_tensors(skill)
 
     def load_adapter_state_dict(self, skill: str, state: dict[str, torch.Tensor]) -> None:
         self._require(skill)
-        check_state_dict(self.adapter_state_dict(skill), state, f"adapter of '{skill}'")
-        name = adapter_name(skill)
-        _, unexpected = self.net.load_state_dict({f"{k}.{name}": v for k, v in state.items()}, strict=False)
-        if unexpected:
-            raise ConfigError(f"adapter of '{skill}' has unexpected tensors {unexpected[:3]}")
+        self._load_adapter_tensors(skill, state)
 
     def parameter_counts(self) -> dict[str, int]:
-        counts = super().parameter_counts()
-        r = self.config.lora_rank
-        counts["adapter"] = sum(r * (layer.in_features + layer.out_features) for layer in self._layers)
-        return counts
+        return {**super().parameter_counts(), "adapter": self.adapter_parameters()}
 
 
 @register_policy("act")
@@ -232,7 +149,7 @@ class ACTFull(_ACTFamily):
         ]
         for _, p in chosen:
             p.requires_grad_(True)
-        return self._groups(chosen)
+        return param_groups(chosen)
 
     def adapter_state_dict(self, skill: str) -> dict[str, torch.Tensor]:
         self._require(skill)

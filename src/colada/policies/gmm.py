@@ -41,11 +41,11 @@ import torch.nn.functional as F
 from torch import nn
 from torch.distributions import Categorical, Independent, MixtureSameFamily, Normal
 
-from colada.errors import ColadaError, ConfigError, ShapeMismatchError, UnknownSkillError
-from colada.policies.act_lora import adapter_name, images_to_tensor
+from colada.errors import ColadaError, ConfigError, ShapeMismatchError
+from colada.policies.act_lora import images_to_tensor
 from colada.policies.backbone import FEATURE_CHANNELS, ResNetBackbone
-from colada.policies.base import Batch, SkillModel, check_state_dict, register_policy
-from colada.policies.lora import adapted_layers
+from colada.policies.base import Batch, SkillModel, register_policy
+from colada.policies.lora import AdapterSkills
 from colada.policies.normalize import NormStats
 from colada.policies.transformer import Encoder, sinusoid_1d
 
@@ -291,7 +291,7 @@ class GMMNet(nn.Module):
 
 # -- the SkillModel ------------------------------------------------------------------------
 @register_policy("gmm-lora")
-class GMMLoRA(SkillModel):
+class GMMLoRA(AdapterSkills, SkillModel):
     """The transformer-GMM policy with one LoRA adapter and one language embedding per skill."""
 
     config: GMMConfig
@@ -302,9 +302,7 @@ class GMMLoRA(SkillModel):
         super().__init__()
         self.config = config
         self.net = GMMNet(config)
-        self._layers = adapted_layers(self.net)
-        self.skills: list[str] = []
-        self._active: str | None = None
+        self._init_adapters()
         self._descriptions: dict[str, str] = {}
         self._language: dict[str, torch.Tensor] = {}  # skill -> [384], embedded lazily
 
@@ -333,45 +331,15 @@ class GMMLoRA(SkillModel):
         return self.net.image_features(images)
 
     # -- skills ---------------------------------------------------------------------------
-    def _require(self, skill: str) -> None:
-        if skill not in self.skills:
-            raise UnknownSkillError(
-                f"skill '{skill}' is not in this model (known: {', '.join(self.skills) or 'none'})"
-            )
-
     def add_skill(self, skill: str, description: str = "") -> None:
-        if skill in self.skills:
-            raise ConfigError(f"skill '{skill}' already has an adapter")
-        name = adapter_name(skill)
-        if any(adapter_name(s) == name for s in self.skills):
-            raise ConfigError(
-                f"skill '{skill}' collides with an existing skill's adapter name '{name}'"
-            )
-        for layer in self._layers:
-            layer.add_adapter(name, self.config.lora_rank, self.config.lora_alpha)
-        self.skills.append(skill)
+        super().add_skill(skill, description)
         # Embedded on first use: a library being reopened loads the stored embedding instead.
         self._descriptions[skill] = description or skill.replace("-", " ")
-        self._active = None
 
     def remove_skill(self, skill: str) -> None:
-        self._require(skill)
-        name = adapter_name(skill)
-        for layer in self._layers:
-            layer.remove_adapter(name)
-        self.skills.remove(skill)
+        super().remove_skill(skill)
         self._descriptions.pop(skill, None)
         self._language.pop(skill, None)
-        self._active = None
-
-    def set_skill(self, skill: str) -> None:
-        if skill == self._active:
-            return
-        self._require(skill)
-        name = adapter_name(skill)
-        for layer in self._layers:
-            layer.active = name
-        self._active = skill
 
     def language(self, skill: str) -> torch.Tensor:
         """The skill's 384-d description embedding (computed once, then stored)."""
@@ -400,60 +368,9 @@ class GMMLoRA(SkillModel):
         lang = self.language(skill).to(state.device)[None].expand(state.shape[0], -1)
         return self.net.loss(state, lang, features, batch["actions"], batch["is_pad"])
 
-    def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
-        self.requires_grad_(False)
-        if mode == "pretrain":
-            chosen = [
-                (n, p)
-                for n, p in self.named_parameters()
-                if not n.startswith("net.backbone.") or self.config.train_backbone
-            ]
-        elif mode == "learn":
-            if skill is None:
-                raise ConfigError("learning needs the skill whose adapter to train")
-            self._require(skill)
-            name = adapter_name(skill)
-            chosen = [
-                (n, p)
-                for n, p in self.named_parameters()
-                if ".lora_" in n and n.rsplit(".", 1)[-1] == name
-            ]
-        else:
-            raise ConfigError(f"unknown training mode '{mode}'")
-        for _, p in chosen:
-            p.requires_grad_(True)
-        groups = [
-            {"params": [p for n, p in chosen if not n.startswith("net.backbone.")], "group": "main"}
-        ]
-        backbone = [p for n, p in chosen if n.startswith("net.backbone.")]
-        if backbone:
-            groups.append({"params": backbone, "group": "backbone"})
-        return groups
-
     # -- weights --------------------------------------------------------------------------
-    def base_state_dict(self) -> dict[str, torch.Tensor]:
-        return {
-            k: v.detach().cpu().contiguous()
-            for k, v in self.net.state_dict().items()
-            if ".lora_" not in k
-        }
-
-    def load_base_state_dict(self, state: dict[str, torch.Tensor]) -> None:
-        check_state_dict(self.base_state_dict(), state, "base weights")
-        missing, unexpected = self.net.load_state_dict(state, strict=False)
-        if unexpected or [m for m in missing if ".lora_" not in m]:
-            raise ConfigError(
-                f"base weights do not fit the model (missing {missing[:3]}, unexpected {unexpected[:3]})"
-            )
-
     def adapter_state_dict(self, skill: str) -> dict[str, torch.Tensor]:
-        self._require(skill)
-        suffix = "." + adapter_name(skill)
-        out = {
-            k[: -len(suffix)]: v.detach().cpu().contiguous()
-            for k, v in self.net.state_dict().items()
-            if ".lora_" in k and k.endswith(suffix)
-        }
+        out = self._adapter_tensors(skill)
         out[LANGUAGE_KEY] = self.language(skill).detach().cpu().contiguous()
         return out
 
@@ -467,20 +384,10 @@ class GMMLoRA(SkillModel):
                 f"adapter of '{skill}': '{LANGUAGE_KEY}' has shape {tuple(lang.shape)}, expected ({LANGUAGE_DIM},)"
             )
         self._language[skill] = lang.detach().float().cpu().clone()
-        check_state_dict(self.adapter_state_dict(skill), state, f"adapter of '{skill}'")
-        name = adapter_name(skill)
-        lora = {f"{k}.{name}": v for k, v in state.items() if k != LANGUAGE_KEY}
-        _, unexpected = self.net.load_state_dict(lora, strict=False)
-        if unexpected:
-            raise ConfigError(f"adapter of '{skill}' has unexpected tensors {unexpected[:3]}")
+        self._load_adapter_tensors(skill, {k: v for k, v in state.items() if k != LANGUAGE_KEY})
 
     def parameter_counts(self) -> dict[str, int]:
-        counts = super().parameter_counts()
-        r = self.config.lora_rank
-        counts["adapter"] = (
-            sum(r * (la.in_features + la.out_features) for la in self._layers) + LANGUAGE_DIM
-        )
-        return counts
+        return {**super().parameter_counts(), "adapter": self.adapter_parameters() + LANGUAGE_DIM}
 
     # -- execution ------------------------------------------------------------------------
     def runner(self, skill: str, stats: NormStats, device: torch.device) -> GMMRunner:

@@ -14,10 +14,15 @@ once per call. Learning a skill in minutes on two cores depends on that differen
 from __future__ import annotations
 
 import math
+import re
+from typing import Any
 
 import torch
 import torch.nn.functional as F
 from torch import nn
+
+from colada.errors import ConfigError, UnknownSkillError
+from colada.policies.base import check_state_dict
 
 
 class AdaptedLinear(nn.Linear):
@@ -54,3 +59,128 @@ class AdaptedLinear(nn.Linear):
 
 def adapted_layers(module: nn.Module) -> list[AdaptedLinear]:
     return [m for m in module.modules() if isinstance(m, AdaptedLinear)]
+
+
+class AdapterSkills:
+    """What every adapter family shares: one named adapter per skill on all `AdaptedLinear`s of
+    `self.net`, routing by skill, choosing what trains, and the base/adapter tensors.
+
+    Mixed into a `SkillModel` whose `self.net` holds the layers and whose `self.config` has
+    `lora_rank`, `lora_alpha` and `train_backbone`. Subclasses extend `add_skill` and
+    `remove_skill` for per-skill state of their own.
+    """
+
+    net: nn.Module
+    config: Any
+    skills: list[str]
+    _active: str | None
+    _layers: list[AdaptedLinear]
+
+    def _init_adapters(self) -> None:
+        self.skills = []
+        self._active = None
+        self._layers = adapted_layers(self.net)
+
+    def _require(self, skill: str) -> None:
+        if skill not in self.skills:
+            raise UnknownSkillError(f"skill '{skill}' is not in this model (known: {', '.join(self.skills) or 'none'})")
+
+    def add_skill(self, skill: str, description: str = "") -> None:
+        if skill in self.skills:
+            raise ConfigError(f"skill '{skill}' already has an adapter")
+        name = adapter_name(skill)
+        if any(adapter_name(s) == name for s in self.skills):
+            raise ConfigError(f"skill '{skill}' collides with an existing skill's adapter name '{name}'")
+        for layer in self._layers:
+            layer.add_adapter(name, self.config.lora_rank, self.config.lora_alpha)
+        self.skills.append(skill)
+        self._active = None
+
+    def remove_skill(self, skill: str) -> None:
+        self._require(skill)
+        name = adapter_name(skill)
+        for layer in self._layers:
+            layer.remove_adapter(name)
+        self.skills.remove(skill)
+        self._active = None
+
+    def set_skill(self, skill: str) -> None:
+        if skill == self._active:
+            return
+        self._require(skill)
+        name = adapter_name(skill)
+        for layer in self._layers:
+            layer.active = name
+        self._active = skill
+
+    def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
+        """"pretrain": the base (the backbone only if it trains) and every adapter; "learn": the
+        one skill's A and B tensors, nothing else."""
+        self.requires_grad_(False)  # type: ignore[attr-defined]
+        named = list(self.named_parameters())  # type: ignore[attr-defined]
+        if mode == "pretrain":
+            chosen = [(n, p) for n, p in named if not n.startswith("net.backbone.") or self.config.train_backbone]
+        elif mode == "learn":
+            if skill is None:
+                raise ConfigError("learning needs the skill whose adapter to train")
+            self._require(skill)
+            name = adapter_name(skill)
+            chosen = [(n, p) for n, p in named if ".lora_" in n and n.rsplit(".", 1)[-1] == name]
+        else:
+            raise ConfigError(f"unknown training mode '{mode}'")
+        for _, p in chosen:
+            p.requires_grad_(True)
+        return param_groups(chosen)
+
+    def base_state_dict(self) -> dict[str, torch.Tensor]:
+        return base_tensors(self.net)
+
+    def load_base_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        load_base_tensors(self.net, state)
+
+    def _adapter_tensors(self, skill: str) -> dict[str, torch.Tensor]:
+        self._require(skill)
+        suffix = "." + adapter_name(skill)
+        return {
+            k[: -len(suffix)]: v.detach().cpu().contiguous()
+            for k, v in self.net.state_dict().items()
+            if ".lora_" in k and k.endswith(suffix)
+        }
+
+    def _load_adapter_tensors(self, skill: str, state: dict[str, torch.Tensor]) -> None:
+        check_state_dict(self._adapter_tensors(skill), state, f"adapter of '{skill}'")
+        name = adapter_name(skill)
+        _, unexpected = self.net.load_state_dict({f"{k}.{name}": v for k, v in state.items()}, strict=False)
+        if unexpected:
+            raise ConfigError(f"adapter of '{skill}' has unexpected tensors {unexpected[:3]}")
+
+    def adapter_parameters(self) -> int:
+        """Parameters of one skill's adapter."""
+        r = self.config.lora_rank
+        return sum(r * (layer.in_features + layer.out_features) for layer in self._layers)
+
+
+def base_tensors(net: nn.Module) -> dict[str, torch.Tensor]:
+    """A network's weights without any adapter tensors."""
+    return {k: v.detach().cpu().contiguous() for k, v in net.state_dict().items() if ".lora_" not in k}
+
+
+def load_base_tensors(net: nn.Module, state: dict[str, torch.Tensor]) -> None:
+    check_state_dict(base_tensors(net), state, "base weights")
+    missing, unexpected = net.load_state_dict(state, strict=False)
+    if unexpected or [m for m in missing if ".lora_" not in m]:
+        raise ConfigError(f"base weights do not fit the model (missing {missing[:3]}, unexpected {unexpected[:3]})")
+
+
+def adapter_name(skill: str) -> str:
+    """Adapter keys must be identifiers without dots (they are module-dict keys)."""
+    return "skill_" + re.sub(r"\W", "_", skill)
+
+
+def param_groups(chosen: list[tuple[str, nn.Parameter]]) -> list[dict[str, Any]]:
+    """Optimizer groups: the backbone apart (it gets its own learning rate)."""
+    backbone = [p for n, p in chosen if n.startswith("net.backbone.")]
+    groups: list[dict[str, Any]] = [{"params": [p for n, p in chosen if not n.startswith("net.backbone.")], "group": "main"}]
+    if backbone:
+        groups.append({"params": backbone, "group": "backbone"})
+    return groups
