@@ -133,8 +133,32 @@ class Agent:
             raise ColadaError(f"no confirmed plan after {self.config.max_turns} turns")
 
     # -- doing ----------------------------------------------------------------------------
+    def _go_home(self) -> str | None:
+        """Bring the hand back to where skills start (scenes that have a home pose); the motion
+        goes through the safety monitor too. Returns a safety stop's reason, if any."""
+        home = getattr(self.scene, "home_action", None)
+        if home is None:
+            return None
+        self.monitor.reset()
+        for _ in range(200):
+            action = home()
+            if action is None:
+                return None
+            try:
+                self.scene.step(self.monitor.check_action(action))
+                self.clock.advance(self.config.robot_step_s, autonomous=True)
+                if self.on_frame:
+                    self.on_frame()
+                self.monitor.check_state()
+            except SafetyViolation as stop:
+                return str(stop)
+        return None
+
     def _execute(self, skill: str) -> tuple[bool, int, str | None]:
-        """Run `skill`'s policy in the scene until success or its step limit."""
+        """Go home, then run `skill`'s policy in the scene until success or its step limit."""
+        stop = self._go_home()
+        if stop:
+            return False, 0, stop
         policy = self.library.policy(skill)
         policy.reset()
         self.monitor.reset()

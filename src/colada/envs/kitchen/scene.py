@@ -305,6 +305,25 @@ class KitchenScene:
         self._update_effects()
         return self.observe()
 
+    def home_action(self) -> np.ndarray | None:
+        """The action that brings the open hand back to its home pose, or None when it is there.
+
+        Skills are learned from starts near home; between the steps of a sandwich the robot goes
+        back there through a fixed motion (up first, then over), as the seed's robot did with
+        its tools' pre-specified waypoints.
+        """
+        if self.track.held in TOOLS:
+            return None  # a tool is put back by its own skill, never carried home
+        tcp = self.tcp()
+        if np.linalg.norm(HOME - tcp) < 0.015:
+            return None
+        if tcp[2] < HOME[2] - 0.01 and np.linalg.norm(tcp[:2] - HOME[:2]) > 0.02:
+            target = np.array([tcp[0], tcp[1], HOME[2]])  # lift before moving over
+        else:
+            target = HOME
+        delta = (target - tcp) / ACTION_SCALE
+        return np.concatenate([np.clip(delta, -1.0, 1.0), [-1.0]]).astype(np.float32)
+
     def _teleport(self, name: str, pos: np.ndarray) -> None:
         d = self.data
         q, v = self._food_qadr[name], self._food_vadr[name]
