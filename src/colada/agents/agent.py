@@ -27,7 +27,7 @@ from colada.data.episodes import Episode
 from colada.dialog import DialogManager, PlanStep
 from colada.dialog import help as helpers
 from colada.dialog.utterance import Utterance
-from colada.errors import ColadaError, ConfigError, SafetyViolation
+from colada.errors import ConfigError, DialogError, SafetyViolation
 from colada.skills.library import SkillLibrary, slugify
 from colada.train.trainer import TrainConfig
 
@@ -130,7 +130,7 @@ class Agent:
             phase = self.dialog.phase
             expect = asks.CONFIRM if phase == "confirm" else asks.CLARIFY if phase == "clarify" else asks.REQUEST
         if not self.dialog.confirmed:
-            raise ColadaError(f"no confirmed plan after {self.config.max_turns} turns")
+            raise DialogError(f"no confirmed plan after {self.config.max_turns} turns of dialog")
 
     # -- doing ----------------------------------------------------------------------------
     def _go_home(self) -> str | None:
