@@ -25,9 +25,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--teleop",
         default="scripted",
-        choices=["scripted"],
-        help="demonstration source (scripted expert)",
+        choices=["scripted", "keyboard", "spacemouse"],
+        help="demonstration source: the scripted expert, or a person at the keyboard or a SpaceMouse",
     )
+    p.add_argument("--lab", help="lab configuration file (SpaceMouse settings) for --teleop spacemouse")
+    p.add_argument("--hz", type=float, default=10.0, help="control rate under teleoperation (default 10)")
     p.set_defaults(func=run)
 
 
@@ -52,6 +54,8 @@ def run(args: argparse.Namespace) -> int:
         goal=not args.no_goal,
         seed=args.seed,
     )
+    if args.teleop != "scripted":
+        return _record_teleop(args, spec, options)
     with Progress(
         TextColumn(f"recording {args.suite}/{args.task}"),
         BarColumn(),
@@ -76,4 +80,41 @@ def run(args: argparse.Namespace) -> int:
         f"wrote {len(demos.episodes)} episodes ({steps} steps, state {demos.state_dim}, "
         f"cameras {demos.cameras or 'none'}) to {path}"
     )
+    return 0
+
+
+def _teleoperator(args: argparse.Namespace):
+    if args.teleop == "keyboard":
+        from colada.teleop import KeyboardTeleop
+
+        return KeyboardTeleop()
+    if not args.lab:
+        raise ConfigError("--teleop spacemouse needs --lab FILE (the lab configuration with its SpaceMouse settings)")
+    from colada.hardware import load_lab_config, open_spacemouse_teleop
+
+    return open_spacemouse_teleop(load_lab_config(args.lab).spacemouse)
+
+
+def _record_teleop(args: argparse.Namespace, spec, options) -> int:
+    from colada.data.episodes import EpisodeFile, write_episodes
+    from colada.envs.base import make_env
+    from colada.hardware.rate import RateController
+    from colada.teleop.record import record_teleop_episodes
+
+    task = spec.task(args.task)
+    teleop = _teleoperator(args)
+    env = make_env(args.suite, args.task, options)
+    try:
+        print(f"teleoperate '{task.description}': {args.episodes} successful takes (space: clutch, g: gripper)")
+        episodes = record_teleop_episodes(
+            env, teleop, args.episodes, task.max_steps, seed=args.seed, tick=RateController(args.hz).sleep,
+            max_attempts=args.max_attempts,
+            on_take=lambda kept, ok: print(f"take {'kept' if ok else 'failed, again'} ({kept}/{args.episodes})"),
+        )
+    finally:
+        env.close()
+    data = EpisodeFile(episodes, suite=args.suite, task=args.task, skill=args.task, description=task.description,
+                       fps=args.hz, extra={"teleop": args.teleop})
+    path = write_episodes(args.out, data)
+    print(f"wrote {len(episodes)} teleoperated episodes to {path}")
     return 0

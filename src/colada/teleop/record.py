@@ -102,3 +102,34 @@ def record_teleop_demo(
     )
     validate_episodes([episode], "<teleop demo>")
     return episode
+
+
+def record_teleop_episodes(
+    env: object,
+    teleop: Teleoperator,
+    n: int,
+    max_steps: int,
+    *,
+    seed: int = 0,
+    tick: Callable[[], object] | None = None,
+    max_attempts: int | None = None,
+    on_take: Callable[[int, bool], None] | None = None,
+) -> list[Episode]:
+    """`n` successful teleoperated episodes of `env`, each from a fresh seeded reset; a take
+    that fails is dropped (the person redoes it), up to `max_attempts` takes (default 2n + 3).
+    `on_take(kept, success)` reports each take; `tick` paces the control loop."""
+    if n < 1:
+        raise ConfigError(f"episodes must be >= 1, got {n}")
+    limit = max_attempts or 2 * n + 3
+    kept: list[Episode] = []
+    for take in range(limit):
+        if len(kept) == n:
+            break
+        episode = record_teleop_demo(env, teleop, max_steps, seed=seed + take, tick=tick)
+        if episode.success:
+            kept.append(episode)
+        if on_take:
+            on_take(len(kept), bool(episode.success))
+    if len(kept) < n:
+        raise TeleopError(f"only {len(kept)} of {n} teleoperated takes succeeded in {limit} attempts")
+    return kept
