@@ -161,18 +161,22 @@ def write_episodes(path: str | os.PathLike[str], file: EpisodeFile, *, compress:
     return path
 
 
+def open_h5(path: Path) -> h5py.File:
+    """Open an HDF5 file for reading; a missing or unreadable file is an `EpisodeError`."""
+    if not path.exists():
+        raise EpisodeError(path, "no such file")
+    try:
+        return h5py.File(path, "r")
+    except OSError as e:
+        raise EpisodeError(path, f"is not a readable HDF5 file ({e.__class__.__name__})") from None
+
+
 def read_episodes(
     path: str | os.PathLike[str], *, cameras: Sequence[str] | None = None, load_images: bool = True
 ) -> EpisodeFile:
     """Read and validate an episode file. `cameras` selects image keys (default: all)."""
     path = Path(path)
-    if not path.exists():
-        raise EpisodeError(path, "no such file")
-    try:
-        h5 = h5py.File(path, "r")
-    except OSError as e:
-        raise EpisodeError(path, f"is not a readable HDF5 file ({e.__class__.__name__})") from None
-    with h5:
+    with open_h5(path) as h5:
         if "data" not in h5:
             raise EpisodeError(path, "has no /data group (not a COLADA/robomimic episode file)")
         data = h5["data"]

@@ -24,7 +24,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from colada.data.episodes import Episode, EpisodeFile, _demo_key, validate_episodes
+from colada.data.episodes import Episode, EpisodeFile, _demo_key, open_h5, validate_episodes
 from colada.errors import EpisodeError
 
 # LIBERO's image keys already read as cameras `agentview` and `eye_in_hand` in our schema.
@@ -85,13 +85,7 @@ def read_libero(path: str | os.PathLike[str], *, load_images: bool = True) -> Ep
     and skill are its slug. Each defect is an `EpisodeError` naming the file, demo and key.
     """
     path = Path(path)
-    if not path.exists():
-        raise EpisodeError(path, "no such file")
-    try:
-        h5 = h5py.File(path, "r")
-    except OSError as e:
-        raise EpisodeError(path, f"is not a readable HDF5 file ({e.__class__.__name__})") from None
-    with h5:
+    with open_h5(path) as h5:
         data = h5.get("data")
         if not isinstance(data, h5py.Group):
             raise EpisodeError(path, "has no /data group (not a LIBERO demonstration file)")

@@ -16,7 +16,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from colada.errors import ConfigError, ShapeMismatchError, UnknownSkillError
+from colada.errors import ConfigError, ShapeMismatchError
 from colada.policies.act import ACT, ACTConfig
 from colada.policies.base import Batch, SkillModel, register_policy
 from colada.policies.execution import ChunkQueue, TemporalEnsembler
@@ -39,31 +39,8 @@ class _ACTFamily(SkillModel):
 
     # -- properties -----------------------------------------------------------------------
     @property
-    def chunk_size(self) -> int:
-        return self.config.chunk_size
-
-    @property
-    def cameras(self) -> tuple[str, ...]:
-        return self.config.cameras
-
-    @property
-    def image_size(self) -> int:
-        return self.config.image_size
-
-    @property
-    def backbone_frozen(self) -> bool:
-        return not self.config.train_backbone
-
-    @property
     def backbone_weights(self) -> str:
         return self.net.backbone.weights_source if self.net.backbone is not None else "none"
-
-    def image_features(self, images: torch.Tensor) -> torch.Tensor:
-        return self.net.image_features(images)
-
-    def _require(self, skill: str) -> None:
-        if skill not in self.skills:
-            raise UnknownSkillError(f"skill '{skill}' is not in this model (known: {', '.join(self.skills) or 'none'})")
 
     # -- training -------------------------------------------------------------------------
     def compute_loss(self, batch: Batch) -> tuple[torch.Tensor, dict[str, float]]:

@@ -16,7 +16,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from colada.errors import ConfigError, UnknownNameError
+from colada.errors import ConfigError, UnknownNameError, UnknownSkillError
 from colada.policies.normalize import NormStats
 
 Batch = dict[str, Any]
@@ -40,29 +40,36 @@ class SkillModel(nn.Module, abc.ABC):
 
     config: Any
 
+    # Every family's config carries these fields, so the model answers from it.
     @property
-    @abc.abstractmethod
     def chunk_size(self) -> int:
         """Number of future actions a training sample carries."""
+        return int(self.config.chunk_size)
 
     @property
-    @abc.abstractmethod
     def cameras(self) -> tuple[str, ...]:
         """Camera names the model reads, in order."""
+        return tuple(self.config.cameras)
 
     @property
-    @abc.abstractmethod
     def image_size(self) -> int:
         """Square image size the model expects."""
+        return int(self.config.image_size)
 
     @property
-    @abc.abstractmethod
     def backbone_frozen(self) -> bool:
         """True when image features can be computed once and cached for training."""
+        return not self.config.train_backbone
 
-    @abc.abstractmethod
+    skills: list[str]
+
+    def _require(self, skill: str) -> None:
+        if skill not in self.skills:
+            raise UnknownSkillError(f"skill '{skill}' is not in this model (known: {', '.join(self.skills) or 'none'})")
+
     def image_features(self, images: torch.Tensor) -> torch.Tensor:
-        """[B, N, 3, H, W] in [0, 1] -> frozen-backbone features [B, N, C, h, w]."""
+        """Images in [0, 1] -> frozen-backbone features [..., C, h, w] (the network's backbone)."""
+        return self.net.image_features(images)  # type: ignore[attr-defined]
 
     @abc.abstractmethod
     def add_skill(self, skill: str, description: str = "") -> None:

@@ -311,25 +311,6 @@ class GMMLoRA(AdapterSkills, SkillModel):
     def history(self) -> int:  # type: ignore[override]
         return self.config.history
 
-    @property
-    def chunk_size(self) -> int:
-        return self.config.chunk_size
-
-    @property
-    def cameras(self) -> tuple[str, ...]:
-        return self.config.cameras
-
-    @property
-    def image_size(self) -> int:
-        return self.config.image_size
-
-    @property
-    def backbone_frozen(self) -> bool:
-        return not self.config.train_backbone
-
-    def image_features(self, images: torch.Tensor) -> torch.Tensor:
-        return self.net.image_features(images)
-
     # -- skills ---------------------------------------------------------------------------
     def add_skill(self, skill: str, description: str = "") -> None:
         super().add_skill(skill, description)

@@ -21,7 +21,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from colada.errors import ConfigError, UnknownSkillError
+from colada.errors import ConfigError
 from colada.policies.base import check_state_dict
 
 
@@ -80,10 +80,6 @@ class AdapterSkills:
         self.skills = []
         self._active = None
         self._layers = adapted_layers(self.net)
-
-    def _require(self, skill: str) -> None:
-        if skill not in self.skills:
-            raise UnknownSkillError(f"skill '{skill}' is not in this model (known: {', '.join(self.skills) or 'none'})")
 
     def add_skill(self, skill: str, description: str = "") -> None:
         if skill in self.skills:

@@ -47,7 +47,8 @@ class SessionMetrics:
         return asdict(self)
 
 
-def _merge(intervals: Iterable[Interval]) -> list[Interval]:
+def merge_intervals(intervals: Iterable[Interval]) -> list[Interval]:
+    """Sorted, non-overlapping union of intervals (empty ones dropped)."""
     out: list[Interval] = []
     for a, b in sorted(i for i in intervals if i[1] > i[0]):
         if out and a <= out[-1][1]:
@@ -57,9 +58,10 @@ def _merge(intervals: Iterable[Interval]) -> list[Interval]:
     return out
 
 
-def _subtract(window: Interval, holes: Iterable[Interval]) -> list[Interval]:
+def subtract_intervals(window: Interval, holes: Iterable[Interval]) -> list[Interval]:
+    """The parts of `window` not covered by `holes`."""
     pieces, start = [], window[0]
-    for a, b in _merge(holes):
+    for a, b in merge_intervals(holes):
         if b <= start or a >= window[1]:
             continue
         if a > start:
@@ -138,12 +140,12 @@ def session_metrics(store: EventStore) -> tuple[list[SessionMetrics], list[str]]
             for i in interruptions
             if i["sid"] == s["sid"]
         ]
-        task_windows = _subtract((task_start, end), help_windows)
+        task_windows = subtract_intervals((task_start, end), help_windows)
         mine = by_pid.get(s["pid"], [])
         sent = [
             e for e in mine if e["type"] == "email_sent" and _inside(e["server_t"], task_windows)
         ]
-        on = _merge((max(a, start), min(b, end)) for a, b in on_interface_intervals(mine))
+        on = merge_intervals((max(a, start), min(b, end)) for a, b in on_interface_intervals(mine))
         total = end - start
         raw.append(
             {

@@ -28,6 +28,7 @@ import httpx
 
 from colada.errors import StudyError
 from colada.study.client import AgentLink
+from colada.study.metrics import merge_intervals, subtract_intervals
 from colada.study.questionnaires import (
     DESCRIPTORS,
     GODSPEED,
@@ -327,31 +328,6 @@ class _Writer:
         return out
 
 
-def _merge(intervals: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    out: list[tuple[float, float]] = []
-    for a, b in sorted(i for i in intervals if i[1] > i[0]):
-        if out and a <= out[-1][1]:
-            out[-1] = (out[-1][0], max(out[-1][1], b))
-        else:
-            out.append((a, b))
-    return out
-
-
-def _subtract(
-    window: tuple[float, float], holes: list[tuple[float, float]]
-) -> list[tuple[float, float]]:
-    pieces, start = [], window[0]
-    for a, b in sorted(holes):
-        if b <= start or a >= window[1]:
-            continue
-        if a > start:
-            pieces.append((start, a))
-        start = max(start, b)
-    if start < window[1]:
-        pieces.append((start, window[1]))
-    return pieces
-
-
 def session_actions(
     record: dict[str, Any], model: ParticipantModel, writer: _Writer, rng: random.Random
 ) -> list[_Action]:
@@ -373,8 +349,8 @@ def session_actions(
         ]
         if e["kind"] != "ask":  # the person leaves the desk to help the robot
             away.append((t_answer, min(total, e["t_end"] + model.walk_back_s)))
-    away = _merge(away)
-    present = _subtract((0.0, total), away)
+    away = merge_intervals(away)
+    present = subtract_intervals((0.0, total), away)
     breaks: list[tuple[float, float]] = []
     for a, b in present:
         t = a + rng.expovariate(1.0 / model.break_every_s)
@@ -385,7 +361,7 @@ def session_actions(
         acts += [_Action(a, 7, "blur"), _Action(b, 8, "focus")] if b > a else []
     for a, b in breaks:
         acts += [_Action(a, 7, "break_start"), _Action(b, 8, "break_end")]
-    for a, b in _subtract((0.0, total), away + breaks):
+    for a, b in subtract_intervals((0.0, total), away + breaks):
         for t, words in writer.sends_during(a, b):
             acts.append(_Action(t, 9, "email", {"words": words}))
     acts.append(_Action(total, 10, "agent_end"))
