@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -65,6 +67,27 @@ def test_expert_solves_each_skill_env(skill: str) -> None:
         wins += bool(info["success"]) and reward == 1.0 and terminated
     env.close()
     assert wins == 3
+
+
+def test_spreading_shows_in_the_state_cell_by_cell() -> None:
+    env = make_env("kitchen", "spread-butter")
+    obs, _ = env.reset(seed=0)
+    cells = [i for i, name in enumerate(STATE_LAYOUT) if name.startswith("spread_cell_")]
+    coverage = STATE_LAYOUT.index("spread_coverage")
+    assert len(cells) == 9 and not obs["state"][cells].any()
+    seen = []
+    for _ in range(env.task.max_steps):
+        obs, _, terminated, truncated, info = env.step(env.expert_action())
+        grid = obs["state"][cells]
+        if grid.any() and (not seen or not np.array_equal(grid, seen[-1])):
+            seen.append(grid.copy())
+        if terminated or truncated:
+            break
+    env.close()
+    assert info["success"]
+    assert len(seen) >= 3  # cells are buttered a few at a time, as the strokes pass
+    assert all(np.all(b >= a) for a, b in itertools.pairwise(seen))  # and stay buttered
+    assert obs["state"][coverage] == pytest.approx(seen[-1].mean())
 
 
 def test_preconditions_vary_the_stack() -> None:

@@ -46,7 +46,9 @@ SUITE = register_suite(
         folds=FOLDS,
         cameras=CAMERAS,
         factory=make_kitchen_env,
-        version=3,  # 2: state has the skill's object and destination; 3: looser expert arrival
+        # 2: state has the skill's object and destination; 3: looser expert arrival;
+        # 4: proportional expert drive, spreading in two strokes, the spread grid in the state
+        version=4,
     )
 )
 

@@ -31,37 +31,54 @@ FOOD_CLEARANCE = 0.06
 # 5 mm condition is one it rarely meets, so it hovers; 1.2 cm it learns.
 ARRIVE = 0.012
 DROP_ARRIVE = 0.01
-DRIVE_INTEGRAL = 0.5
+# Each step the mocap is sent a share of the remaining error ahead of the hand, so commands shrink
+# smoothly as the point closes in. A learned policy regresses commands from the state; a drive
+# that jumped to the goal (a gain of 1.5, saturating beyond 7 mm) gave it +-1 steps whose sign
+# flips at the target, which it smoothed into overshoot and hovering short of the grasp. With
+# 0.75 every expert still succeeds (benchmarks/bench_kitchen_experts.py), in ~20 % more steps.
+DRIVE_GAIN = 0.75
 CLOSE, OPEN = 1.0, -1.0
 CUT_MARGIN = 0.035  # the stroke starts and ends this far beyond the centre line
 CUT_TIP_Z = PLATE_TOP + 0.004
+SPREAD_FLAT = 0.035  # a little more than the spread grid's cell spacing
 
 
-def _serpentine(n: int) -> list[int]:
-    order = []
-    for row in range(n):
-        cols = range(n) if row % 2 == 0 else range(n - 1, -1, -1)
-        order.extend(row * n + c for c in cols)
-    return order
+def _spread_target(scene: KitchenScene, top: str, covered: np.ndarray) -> np.ndarray:
+    """Where the spatula's tip goes next (x, y): two strokes along y, as a person butters bread.
 
-
-SPREAD_ORDER = _serpentine(SPREAD_GRID)
+    The blade is wider than a cell's spacing, so a stroke between two columns of the grid
+    covers both: the first runs between the left columns from the far row to the near one, the
+    second between the right columns back. Its goal is the stroke's first uncovered cell, so
+    the tip moves steadily one way along a lane and picks up any cell it missed.
+    """
+    n = SPREAD_GRID
+    cells = scene.spread_cells(top).reshape(n, n, 2)  # [row (y), column (x), xy]
+    lanes = ((0, range(n - 1, -1, -1), 0.5 * (cells[0, 0, 0] + cells[0, 1, 0])),
+             (n - 1, range(n), 0.5 * (cells[0, -2, 0] + cells[0, -1, 0])))
+    flat = covered.reshape(n, n)
+    for col, rows, lane_x in lanes:
+        for r in rows:
+            if not flat[r, col]:
+                return np.array([lane_x, cells[r, col, 1]])
+    r, c = np.argwhere(~flat)[0]  # only inner cells are left (larger grids)
+    return cells[r, c].copy()
 
 
 def _drive(scene: KitchenScene, point: np.ndarray, goal: np.ndarray, grip: float) -> np.ndarray:
     """The action that moves `point` (rigidly attached to the hand) to `goal`."""
-    # Mostly a position step (the mocap jumps to where the point should be), plus a share of the
-    # raw error that integrates away the weld's steady sag under load.
+    # A position step: the mocap goes to the hand plus DRIVE_GAIN of the error (the mocap leads
+    # the hand by `lag`, the weld's sag under load included).
     err = goal - point
     lag = scene.mocap_tcp() - scene.tcp()
-    delta = (err - lag + DRIVE_INTEGRAL * err) / ACTION_SCALE
+    delta = (DRIVE_GAIN * err - lag) / ACTION_SCALE
     return np.concatenate([np.clip(delta, -1.0, 1.0), [grip]]).astype(np.float32)
 
 
-def _waypoint(point: np.ndarray, target: np.ndarray, travel_z: float) -> np.ndarray:
-    """Next goal for `point`: over the target at travel height, then down a cone onto it."""
+def _waypoint(point: np.ndarray, target: np.ndarray, travel_z: float, flat: float = 0.008) -> np.ndarray:
+    """Next goal for `point`: over the target at travel height, then down a cone onto it; within
+    `flat` of the target (horizontally) the goal is the target itself."""
     dxy = float(np.linalg.norm(target[:2] - point[:2]))
-    cone = target[2] + max(0.0, dxy - 0.008) * 1.5
+    cone = target[2] + max(0.0, dxy - flat) * 1.5
     z = max(target[2], min(travel_z, cone))
     return np.array([target[0], target[1], z])
 
@@ -136,7 +153,8 @@ def place_expert(scene: KitchenScene, item: str) -> np.ndarray:
 
 
 def spread_expert(scene: KitchenScene) -> np.ndarray:
-    """Spatula from its holder, dip in the butter, sweep the top ingredient, spatula back."""
+    """Spatula from its holder, dip in the butter, two strokes over the top ingredient, spatula
+    back."""
     other = _clear_hand(scene, "spatula")
     if other is not None:
         return other
@@ -157,15 +175,11 @@ def spread_expert(scene: KitchenScene) -> np.ndarray:
         dip = scene.butter_point() + tip_offset - [0, 0, 0.002]
         return _drive(scene, origin, _waypoint(origin, dip, TOOL_TRAVEL_Z), CLOSE)
     covered = scene.track.spread.get(top, np.zeros(SPREAD_GRID * SPREAD_GRID, dtype=bool))
-    cells = scene.spread_cells(top)
-    nxt = next(i for i in SPREAD_ORDER if not covered[i])
-    target = np.array([cells[nxt][0], cells[nxt][1], scene.food_top(top) + 0.002]) + tip_offset
-    tip = origin - tip_offset
-    on_surface = abs(tip[2] - (scene.food_top(top) + 0.002)) < 0.004
-    near = np.linalg.norm(tip[:2] - scene.food_pos(top)[:2]) < 0.06
-    if on_surface and near:
-        return _drive(scene, origin, target, CLOSE)  # slide along the surface
-    return _drive(scene, origin, _waypoint(origin, target, TOOL_TRAVEL_Z), CLOSE)
+    x, y = _spread_target(scene, top, covered)
+    target = np.array([x, y, scene.food_top(top) + 0.002]) + tip_offset
+    # The cone is flat within a cell's spacing, so the tip glides along the surface, and the
+    # goal stays a smooth function of where the tip is (a policy learns it).
+    return _drive(scene, origin, _waypoint(origin, target, TOOL_TRAVEL_Z, flat=SPREAD_FLAT), CLOSE)
 
 
 def cut_expert(scene: KitchenScene) -> np.ndarray:

@@ -487,6 +487,14 @@ class KitchenScene:
             return np.zeros(3), np.zeros(3)
         return obj - tcp, dest - tcp
 
+    def _spread_grid(self, top: str | None) -> np.ndarray:
+        """Which cells of the top ingredient's spread grid are buttered (1.0), row by row: the
+        spreading skill's progress in full, so a policy knows which cells are left."""
+        n = SPREAD_GRID * SPREAD_GRID
+        if top is None:
+            return np.zeros(n)
+        return self.track.spread.get(top, np.zeros(n, dtype=bool)).astype(np.float64)
+
     def state(self) -> np.ndarray:
         """The fixed-layout state vector; see `STATE_LAYOUT`."""
         fs = self.food_stack()
@@ -511,6 +519,7 @@ class KitchenScene:
                 self.stack_top(),
             ],
             *self._focus(),
+            self._spread_grid(top),
         ]
         return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts]).astype(
             np.float32
@@ -829,5 +838,7 @@ STATE_LAYOUT: tuple[str, ...] = (
     # The current skill's object and its destination, relative to the fingertips (`_focus`).
     *(f"focus_{a}" for a in "xyz"),
     *(f"dest_{a}" for a in "xyz"),
+    # The top ingredient's spread grid, row by row (`_spread_grid`).
+    *(f"spread_cell_{i}" for i in range(SPREAD_GRID * SPREAD_GRID)),
 )
 STATE_DIM = len(STATE_LAYOUT)
