@@ -19,7 +19,7 @@ import numpy as np
 from colada.agents.agent import STRATEGIES, Agent, AgentConfig
 from colada.agents.pretraining import cache_dir, pretrain_suite
 from colada.agents.safety import SafetyLimits
-from colada.agents.scenarios import DEMO_UNKNOWN, Scenario, get_scenario
+from colada.agents.scenarios import DEFAULT_SCENARIO, DEMO_UNKNOWN, Scenario, get_scenario
 from colada.agents.session import SessionClock, SessionRecord
 from colada.agents.user import SimulatedUser, User, UserTiming
 from colada.dialog import DialogManager, load_domain, make_planner
@@ -31,7 +31,7 @@ from colada.skills.library import SkillLibrary
 
 DEMO_SUITE = "kitchen"
 PRETRAIN_DEMOS = 20
-LIBRARY_VERSION = 2  # bump when the demo's pretraining recipe changes, to rebuild caches
+LIBRARY_VERSION = 3  # bump when the demo's pretraining recipe changes, to rebuild caches
 
 Status = Callable[[str], None]
 
@@ -39,7 +39,7 @@ Status = Callable[[str], None]
 @dataclass(frozen=True)
 class DemoOptions:
     agent: str = "colada"
-    scenario: str = "ham-and-cheese"
+    scenario: str = DEFAULT_SCENARIO
     planner: str = "rules"
     fresh: bool = False  # forget what the COLADA agent learned in earlier sessions
     seed: int = 0

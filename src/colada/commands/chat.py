@@ -36,7 +36,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--push-to-talk", action="store_true")
     add_skill_options(p)
     add_llm_options(p)
-    add_device(p, threads=1)
+    add_device(p)  # threads: torch's default, as `colada demo`
     p.set_defaults(func=run)
 
 

@@ -9,12 +9,12 @@ from colada.commands._common import add_device, apply_threads
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    from colada.agents.scenarios import SCENARIOS
+    from colada.agents.scenarios import DEFAULT_SCENARIO, SCENARIOS
 
     p = sub.add_parser("demo", help="run a whole session with a simulated user (the main job)")
     p.add_argument("--domain", default="kitchen", choices=["kitchen"], help="the simulated domain")
     p.add_argument("--agent", default="colada", choices=["colada", "inverse-semantics", "inarticulate"])
-    p.add_argument("--scenario", default="ham-and-cheese", choices=sorted(SCENARIOS))
+    p.add_argument("--scenario", default=DEFAULT_SCENARIO, choices=sorted(SCENARIOS))
     p.add_argument("--llm", default="rules", choices=["rules", "openai"], help="planner backend")
     p.add_argument("--fresh", action="store_true", help="forget what the agent learned in earlier sessions")
     p.add_argument("--demos", type=int, default=5, help="demonstrations COLADA asks for")
@@ -26,9 +26,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--video", type=Path, help="save the robot's execution as a video (MP4 or GIF)")
     p.add_argument("--cache", type=Path, help="cache folder (default: $COLADA_CACHE or ~/.cache/colada)")
     p.add_argument("--quiet", action="store_true", help="print only the summary")
-    # The cpu preset's matrices are small: one thread is as fast as two, and far faster when
-    # the machine is busy (OpenMP spin-waits).
-    add_device(p, threads=1)
+    # torch's default (every core): a cpu-recipe training step (batch 128) takes 42 ms on two
+    # threads and 92 ms on one. On a machine busy with other work, --threads 1 avoids OpenMP
+    # spin-waiting against it.
+    add_device(p)
     p.set_defaults(func=run)
 
 

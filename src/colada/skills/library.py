@@ -49,8 +49,11 @@ BASE_FILE = "base.safetensors"
 # Training recipes per model size: steps chosen so the cpu preset learns a skill in minutes.
 DEFAULT_RECIPES: dict[str, dict[str, TrainConfig]] = {
     "cpu": {
-        "pretrain": TrainConfig(steps=6000, batch_size=32, lr=3e-4, warmup_steps=100),
-        "learn": TrainConfig(steps=1000, batch_size=32, lr=1e-3),
+        # Batch 128: on two cores a step costs 2.3x batch 32's for 4x the samples, and the
+        # kitchen's skills needed the epochs: pretrained rollouts succeeded 32/36 against 23/36
+        # at batch 32 and lr 3e-4. Pretraining takes ~4.5 min on two cores, learning ~70 s.
+        "pretrain": TrainConfig(steps=6000, batch_size=128, lr=1e-3, warmup_steps=100),
+        "learn": TrainConfig(steps=2000, batch_size=128, lr=1e-3),
     },
     "default": {
         "pretrain": TrainConfig(steps=20000, batch_size=8, lr=1e-4, warmup_steps=500),
