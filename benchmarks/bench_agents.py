@@ -2,7 +2,7 @@
 Tables 3 (task and step success), 4 (interruptions, total time, task time) and 6 (the share of
 the session the person is free, task time / total time).
 
-    python benchmarks/bench_agents.py [--scenario ham-and-cheese] [--seeds 3] [--cache DIR]
+    python benchmarks/bench_agents.py [--scenario veggie] [--seeds 3] [--cache DIR]
 
 Each seed is one simulated participant: phase one starts from the pretrained library (COLADA
 learns), phase two reuses what COLADA learned. Figures are mean +- standard error over seeds.
@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 from colada.agents.demo import DemoOptions, run_demo
+from colada.agents.scenarios import DEFAULT_SCENARIO
 
 AGENTS = ("colada", "inverse-semantics", "inarticulate")
 
@@ -31,7 +32,7 @@ def mean_se(xs: list[float]) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--scenario", default="ham-and-cheese")
+    ap.add_argument("--scenario", default=DEFAULT_SCENARIO)
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--cache", type=Path, help="cache folder (default: a fresh temporary one)")
     ap.add_argument("--pretrain-steps", type=int)

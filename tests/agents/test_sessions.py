@@ -23,7 +23,9 @@ def cache(tmp_path_factory):
 
 
 def session(cache, agent, **kw):
-    return run_demo(DemoOptions(agent=agent, cache=cache, device="cpu", **{**TINY, **kw})).to_json()
+    # ham-and-cheese: its unknown step (spreading) comes second, so later steps follow it.
+    return run_demo(DemoOptions(agent=agent, cache=cache, device="cpu", scenario="ham-and-cheese",
+                                **{**TINY, **kw})).to_json()
 
 
 def step(record, skill):
@@ -84,5 +86,7 @@ def test_demo_cli_writes_the_design_json(cache, tmp_path, capsys):
 @pytest.mark.slow
 def test_colada_makes_the_whole_sandwich_with_the_demo_recipe(tmp_path):
     record = run_demo(DemoOptions(agent="colada", cache=tmp_path, device="cpu")).to_json()
-    assert record["learned_skills"] == ["spread-butter"]
+    assert record["scenario"] == "veggie" and record["learned_skills"] == ["add-tomato"]
     assert record["task_success"], record["steps"]
+    again = run_demo(DemoOptions(agent="colada", cache=tmp_path, device="cpu")).to_json()
+    assert again["interruptions"] == 0 and again["task_success"], again["steps"]

@@ -52,6 +52,10 @@ SCENARIOS: dict[str, Scenario] = {
 
 # Skills the demo's pretrained library leaves out: every scenario's unknown skills.
 DEMO_UNKNOWN = tuple(sorted({s for sc in SCENARIOS.values() for s in sc.unknown}))
+# `colada demo`'s scenario. The robot learns adding tomato from five demonstrations and makes the
+# sandwich; spreading butter (ham-and-cheese) it learns to ask about and train, but the learned
+# spreading does not yet succeed (benchmarks/bench_kitchen_skills.py), so that sandwich fails.
+DEFAULT_SCENARIO = "veggie"
 
 
 def get_scenario(name: str) -> Scenario:
