@@ -23,7 +23,7 @@ from colada.policies.act_lora import ACTLoRA
 from colada.policies.normalize import NormStats
 
 LEROBOT = dict(d_model=256, n_heads=8, ff_dim=1024, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=1,
-               chunk_size=100, image_size=96)
+               chunk_size=100, image_size=96, dropout=0.1)  # LeRobot's dropout (our cpu preset has none)
 LEROBOT_MS = {"state": (290.0, 4.9), "2 cams": (751.0, 34.5)}
 
 
