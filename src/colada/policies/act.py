@@ -95,7 +95,7 @@ class ACTConfig:
 
 PRESETS: dict[str, dict[str, Any]] = {
     # No dropout at this size: on two cores torch's CPU dropout took 44 % of a training step's
-    # forward pass (20 calls per step), and the kitchen's skills learn as well without it.
+    # forward pass (20 calls per step); kitchen rollouts succeed as often without it.
     "cpu": dict(d_model=64, n_heads=4, ff_dim=256, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
                 chunk_size=10, image_size=96, dropout=0.0, train_backbone=False),
     "libero": dict(d_model=256, n_heads=8, ff_dim=1024, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=4,
