@@ -12,6 +12,7 @@ its steps, so its success is about the product of its steps' rates.
 from __future__ import annotations
 
 import argparse
+import functools
 import tempfile
 import time
 from pathlib import Path
@@ -22,20 +23,16 @@ from colada.agents.demo import PRETRAIN_DEMOS
 from colada.agents.pretraining import pretrain_suite
 from colada.agents.scenarios import DEMO_UNKNOWN
 from colada.agents.user import scripted_demonstration
-from colada.envs import EnvOptions, get_suite, make_env
-from colada.envs.rollout import rollout_episode
-from colada.skills.library import SkillLibrary
+from colada.envs import EnvOptions, get_suite
+from colada.envs.rollout import evaluate
+from colada.skills.library import SkillLibrary, open_policy
 
 SUITE = "kitchen"
 
 
 def success_rate(lib: SkillLibrary, skill: str, episodes: int) -> float:
-    env = make_env(SUITE, skill, EnvOptions())
-    try:
-        policy = lib.policy(skill)
-        return sum(rollout_episode(env, policy, 10_000 + i).success for i in range(episodes)) / episodes
-    finally:
-        env.close()
+    factory = functools.partial(open_policy, str(lib.root), device="cpu")
+    return evaluate(factory, SUITE, [skill], episodes, EnvOptions())["skills"][skill]["success_rate"]
 
 
 def main() -> None:
