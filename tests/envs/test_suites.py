@@ -120,3 +120,14 @@ def test_step_validates_actions_and_episode_end():
             env.step(np.zeros(4, np.float32))
     finally:
         env.close()
+
+
+def test_every_builtin_suite_is_found_after_importing_one_directly():
+    # A fresh interpreter that imports the kitchen first must still find the Meta-World suites.
+    import subprocess
+    import sys
+
+    code = "import colada.envs.kitchen; from colada.envs import get_suite; print(get_suite('mw-rlb15').name)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip().endswith("mw-rlb15")

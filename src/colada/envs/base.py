@@ -106,18 +106,25 @@ def register_suite(spec: SuiteSpec) -> SuiteSpec:
     return spec
 
 
+_BUILTIN_SUITES = ("colada.envs.metaworld_suites", "colada.envs.kitchen")
+_ABSENT: set[str] = set()
+
+
 def _ensure_loaded() -> None:
     # Suites register on import of their modules; import lazily so `colada --help` stays fast.
-    if _SUITES:
-        return
+    # Importing one module (say the kitchen) registers only its suite, so check each module.
     import importlib
+    import sys
 
-    for module in ("colada.envs.metaworld_suites", "colada.envs.kitchen"):
+    for module in _BUILTIN_SUITES:
+        if module in sys.modules or module in _ABSENT:
+            continue
         try:
             importlib.import_module(module)
         except ModuleNotFoundError as e:  # a suite whose module is not present in this build
             if e.name != module:
                 raise
+            _ABSENT.add(module)
 
 
 def list_suites() -> list[SuiteSpec]:
