@@ -47,8 +47,9 @@ SUITE = register_suite(
         cameras=CAMERAS,
         factory=make_kitchen_env,
         # 2: state has the skill's object and destination; 3: looser expert arrival;
-        # 4: proportional expert drive, spreading in two strokes, the spread grid in the state
-        version=4,
+        # 4: proportional expert drive, spreading in two strokes, the spread grid in the state;
+        # 5: straight-line expert drive, the destination relative to the skill's object
+        version=5,
     )
 )
 

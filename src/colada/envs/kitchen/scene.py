@@ -461,12 +461,16 @@ class KitchenScene:
 
     # ------------------------------------------------------------ observing
     def _focus(self) -> tuple[np.ndarray, np.ndarray]:
-        """Where the current skill's object is and where it goes, relative to the fingertips.
+        """Where the current skill's object is, relative to the fingertips, and where it goes,
+        relative to the object.
 
         Like Meta-World's observations, which carry only the task's own objects and goal, this
         tells a policy what matters for the skill at hand, in the same place for every skill:
         all placing skills share "reach the object, carry it to the stack", so a base trained
-        on some of them transfers to a new one. Zeros when no kitchen skill is under way.
+        on some of them transfers to a new one. Each is the error its phase drives to zero: the
+        reach closes the first, the carry the second. (Measured from the fingertips, the carry's
+        error was a difference of two features plus the item's grasp offset, different for each
+        ingredient, and placements landed 1-4 cm off.) Zeros when no kitchen skill is under way.
         """
         from colada.envs.kitchen.skills import SKILL_OBJECT
 
@@ -485,7 +489,7 @@ class KitchenScene:
             dest = np.array([*self.plate_center()[:2], self.stack_top()])
         else:
             return np.zeros(3), np.zeros(3)
-        return obj - tcp, dest - tcp
+        return obj - tcp, dest - obj
 
     def _spread_grid(self, top: str | None) -> np.ndarray:
         """Which cells of the top ingredient's spread grid are buttered (1.0), row by row: the
@@ -835,7 +839,7 @@ STATE_LAYOUT: tuple[str, ...] = (
     *(f"{n}_{a}" for n in _POINTS for a in "xyz"),
     *_FLAGS,
     "stack_top",
-    # The current skill's object and its destination, relative to the fingertips (`_focus`).
+    # The current skill's object relative to the fingertips, its destination relative to it (`_focus`).
     *(f"focus_{a}" for a in "xyz"),
     *(f"dest_{a}" for a in "xyz"),
     # The top ingredient's spread grid, row by row (`_spread_grid`).
