@@ -115,3 +115,17 @@ def test_goal10_pictures_do_not_show_the_goal_marker():
             env.close()
     assert seen["mw-rlb15"] is not None  # the check sees a marker when there is one
     assert seen["mw-goal10"] is None
+
+
+def test_training_after_rendering_does_not_crash():
+    # Mesa's llvmpipe and Triton each load an LLVM; torch imports Triton at the first optimizer
+    # step, which used to segfault once a GL context existed (a session that films, then learns).
+    code = (
+        "from colada.envs.kitchen import KitchenScene\n"
+        "s = KitchenScene(); s.reset(0); s.render('front', 32)\n"
+        "import torch\n"
+        "p = torch.nn.Parameter(torch.zeros(3)); opt = torch.optim.Adam([p]); p.sum().backward(); opt.step()\n"
+        "print('trained')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=180)
+    assert out.returncode == 0 and out.stdout.strip() == "trained", out.stderr[-1500:]

@@ -31,6 +31,17 @@ def select_gl_backend() -> str:
     return backend
 
 
+def _load_triton_first() -> None:
+    """Import Triton (when installed) before the first GL context. Mesa's llvmpipe and Triton
+    each bring their own LLVM, and Triton loaded after a context exists crashes the process; torch
+    imports it lazily, at the first optimizer step, so rendering and then training (a session that
+    records video before it learns a skill) would segfault. The import takes ~0.2 s, once."""
+    import importlib.util
+
+    if "triton" not in sys.modules and importlib.util.find_spec("triton") is not None:
+        import triton  # noqa: F401
+
+
 class CameraRenderer:
     """Renders named cameras of one MuJoCo model, upright, with fast visual settings.
 
@@ -49,6 +60,7 @@ class CameraRenderer:
         # The offscreen buffer must hold the requested size.
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.size)  # type: ignore[attr-defined]
         model.vis.global_.offheight = max(model.vis.global_.offheight, self.size)  # type: ignore[attr-defined]
+        _load_triton_first()
         try:
             self._renderer = mujoco.Renderer(model, self.size, self.size)
         except Exception as e:  # the GL stack raises many unrelated types
