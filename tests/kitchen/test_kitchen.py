@@ -20,6 +20,7 @@ from colada.envs.kitchen import (
     sandwich_success,
 )
 from colada.envs.kitchen.experts import run_sandwich, run_skill
+from colada.envs.kitchen.scene import HOME
 from colada.errors import EnvError, UnknownNameError
 
 
@@ -226,6 +227,26 @@ def test_a_tool_is_released_only_at_its_holder(scene: KitchenScene) -> None:
     for _ in range(5):
         scene.step(np.array([0.0, 0.0, 0.0, -1.0]))
     assert scene.held == "knife"  # away from the holder the latch holds
+
+
+def test_going_home_puts_a_tool_left_in_the_hand_back_first(scene: KitchenScene) -> None:
+    # A spreading skill that failed halfway leaves the spatula in the hand, away from its holder.
+    scene.reset(1)
+    scene.apply_by_person("place-bottom-bread")
+    scene.start_skill("spread-butter")
+    for _ in range(200):
+        scene.step(scene.expert_action("spread-butter"))
+        if scene.track.butter_loaded:
+            break
+    assert scene.held == "spatula" and not scene.tool_in_holder("spatula")
+    steps = 0
+    while (action := scene.home_action()) is not None and steps < 400:
+        _, info = scene.step(action)
+        assert info["danger"] is None
+        steps += 1
+    assert scene.home_action() is None and scene.held is None
+    assert scene.tool_in_holder("spatula")
+    assert np.linalg.norm(scene.tcp() - HOME) < 0.015
 
 
 def test_bad_inputs_raise_typed_errors(scene: KitchenScene) -> None:

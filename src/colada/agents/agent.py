@@ -67,6 +67,49 @@ class AgentConfig:
             raise ConfigError(f"demos must be >= 1, got {self.demos}")
 
 
+def go_home(scene: Scene, monitor: SafetyMonitor, on_step: Callable[[], None] | None = None) -> str | None:
+    """Bring the hand back to where skills start (scenes that have a home pose); the motion goes
+    through the safety monitor too. Returns a safety stop's reason, if any."""
+    home = getattr(scene, "home_action", None)
+    if home is None:
+        return None
+    monitor.reset()
+    for _ in range(200):
+        action = home()
+        if action is None:
+            return None
+        try:
+            scene.step(monitor.check_action(action))
+            if on_step:
+                on_step()
+            monitor.check_state()
+        except SafetyViolation as stop:
+            return str(stop)
+    return None
+
+
+def run_policy(scene: Scene, policy: Any, skill: str, monitor: SafetyMonitor, limit: int,
+               on_step: Callable[[], None] | None = None) -> tuple[bool, int, str | None]:
+    """Run `policy` for `skill` from the scene's current state, every action through `monitor`,
+    until success or `limit` steps. Returns (success, steps, the safety stop's reason or None)."""
+    policy.reset()
+    monitor.reset()
+    scene.start_skill(skill)
+    obs = scene.observe()
+    for t in range(limit):
+        try:
+            action = monitor.check_action(policy.act(obs))
+            obs, _ = scene.step(action)
+            if on_step:
+                on_step()
+            monitor.check_state()
+        except SafetyViolation as stop:
+            return False, t + 1, str(stop)
+        if scene.skill_success(skill):
+            return True, t + 1, None
+    return False, limit, None
+
+
 class Agent:
     """Runs one session: dialog, execution, and the strategy for unknown skills."""
 
@@ -133,51 +176,18 @@ class Agent:
             raise DialogError(f"no confirmed plan after {self.config.max_turns} turns of dialog")
 
     # -- doing ----------------------------------------------------------------------------
-    def _go_home(self) -> str | None:
-        """Bring the hand back to where skills start (scenes that have a home pose); the motion
-        goes through the safety monitor too. Returns a safety stop's reason, if any."""
-        home = getattr(self.scene, "home_action", None)
-        if home is None:
-            return None
-        self.monitor.reset()
-        for _ in range(200):
-            action = home()
-            if action is None:
-                return None
-            try:
-                self.scene.step(self.monitor.check_action(action))
-                self.clock.advance(self.config.robot_step_s, autonomous=True)
-                if self.on_frame:
-                    self.on_frame()
-                self.monitor.check_state()
-            except SafetyViolation as stop:
-                return str(stop)
-        return None
+    def _tick(self) -> None:
+        self.clock.advance(self.config.robot_step_s, autonomous=True)
+        if self.on_frame:
+            self.on_frame()
 
     def _execute(self, skill: str) -> tuple[bool, int, str | None]:
         """Go home, then run `skill`'s policy in the scene until success or its step limit."""
-        stop = self._go_home()
+        stop = go_home(self.scene, self.monitor, on_step=self._tick)
         if stop:
             return False, 0, stop
-        policy = self.library.policy(skill)
-        policy.reset()
-        self.monitor.reset()
-        self.scene.start_skill(skill)
-        obs = self.scene.observe()
-        limit = self.max_steps(skill)
-        for t in range(limit):
-            try:
-                action = self.monitor.check_action(policy.act(obs))
-                obs, _ = self.scene.step(action)
-                self.clock.advance(self.config.robot_step_s, autonomous=True)
-                if self.on_frame:
-                    self.on_frame()
-                self.monitor.check_state()
-            except SafetyViolation as stop:
-                return False, t + 1, str(stop)
-            if self.scene.skill_success(skill):
-                return True, t + 1, None
-        return False, limit, None
+        return run_policy(self.scene, self.library.policy(skill), skill, self.monitor, self.max_steps(skill),
+                          on_step=self._tick)
 
     def _ask_to_do(self, record: SessionRecord, step: PlanStep, skill: str) -> bool:
         event = Interruption("do-step", skill, step.text, self.clock.now)

@@ -114,7 +114,8 @@ def _grasp(scene: KitchenScene, target: np.ndarray, travel_z: float) -> np.ndarr
     return _drive(scene, tcp, _waypoint(tcp, target, travel_z), OPEN)
 
 
-def _return_tool(scene: KitchenScene, tool: str) -> np.ndarray:
+def return_tool(scene: KitchenScene, tool: str) -> np.ndarray:
+    """Carry the held `tool` back along its route and let go in its holder."""
     origin = scene.tool_pos(tool)
     home = scene.holder_point(tool)
     if _arrived(origin, home):
@@ -128,7 +129,7 @@ def _clear_hand(scene: KitchenScene, keep: str) -> np.ndarray | None:
     if held is None or held == keep:
         return None
     if held in TOOLS:
-        return _return_tool(scene, held)
+        return return_tool(scene, held)
     return _hold(scene, OPEN)  # an ingredient that does not belong to this skill: let go
 
 
@@ -176,7 +177,7 @@ def spread_expert(scene: KitchenScene) -> np.ndarray:
     if _still_closing(scene):
         return _hold(scene, CLOSE)
     if done or top is None:
-        return _return_tool(scene, "spatula")
+        return return_tool(scene, "spatula")
     tip_offset = np.array([0.0, 0.0, TOOL_TIP["spatula"]])
     origin = scene.tool_pos("spatula")
     if not scene.track.butter_loaded:
@@ -204,7 +205,7 @@ def cut_expert(scene: KitchenScene) -> np.ndarray:
     if _still_closing(scene):
         return _hold(scene, CLOSE)
     if done or not stack:
-        return _return_tool(scene, "knife")
+        return return_tool(scene, "knife")
     tip_offset = np.array([0.0, 0.0, TOOL_TIP["knife"]])
     origin = scene.tool_pos("knife")
     tip = origin - tip_offset

@@ -310,10 +310,14 @@ class KitchenScene:
 
         Skills are learned from starts near home; between the steps of a sandwich the robot goes
         back there through a fixed motion (up first, then over), as the seed's robot did with
-        its tools' pre-specified waypoints.
+        its tools' pre-specified waypoints. A tool still in the hand (its skill failed or was
+        stopped) first goes back to its holder along the tool's route, so the next step starts
+        with an empty hand; an ingredient is let go where it is.
         """
         if self.track.held in TOOLS:
-            return None  # a tool is put back by its own skill, never carried home
+            from colada.envs.kitchen.experts import return_tool
+
+            return return_tool(self, self.track.held)
         tcp = self.tcp()
         if np.linalg.norm(HOME - tcp) < 0.015:
             return None
