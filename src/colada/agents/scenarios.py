@@ -52,9 +52,10 @@ SCENARIOS: dict[str, Scenario] = {
 
 # Skills the demo's pretrained library leaves out: every scenario's unknown skills.
 DEMO_UNKNOWN = tuple(sorted({s for sc in SCENARIOS.values() for s in sc.unknown}))
-# `colada demo`'s scenario. Adding tomato, learned from five demonstrations, succeeds 9/10 in its
-# own environment; spreading butter (ham-and-cheese) is taught and learned too, but the learned
-# spreading does not succeed yet (benchmarks/bench_kitchen_skills.py), so that sandwich fails.
+# `colada demo`'s scenario. Adding tomato, learned from five demonstrations, succeeds 10/10 in
+# its own environment, and the veggie sandwich 10/10 from fresh layouts made the way a session
+# makes it; spreading butter (ham-and-cheese) is taught and learned too, but the learned spreading
+# does not succeed yet (benchmarks/bench_kitchen_skills.py), so that sandwich fails.
 DEFAULT_SCENARIO = "veggie"
 
 
