@@ -37,11 +37,6 @@ DROP_ARRIVE = 0.01
 # flips at the target, which it smoothed into overshoot and hovering short of the grasp. With
 # 0.75 every expert still succeeds (benchmarks/bench_kitchen_experts.py), in ~20 % more steps.
 DRIVE_GAIN = 0.75
-# Far from the goal the command is scaled down as a whole until its largest axis is 1, so the
-# point travels in a straight line. Clipping each axis instead ran the short axes at full speed
-# for a few steps and then stopped them: a brief +-1 burst that a policy regressing the median
-# command learned as 0, so it never corrected a 1-2 cm sideways error before releasing.
-
 CLOSE, OPEN = 1.0, -1.0
 CUT_MARGIN = 0.035  # the stroke starts and ends this far beyond the centre line
 CUT_TIP_Z = PLATE_TOP + 0.004
@@ -76,6 +71,10 @@ def _drive(scene: KitchenScene, point: np.ndarray, goal: np.ndarray, grip: float
     err = goal - point
     lag = scene.mocap_tcp() - scene.tcp()
     delta = (DRIVE_GAIN * err - lag) / ACTION_SCALE
+    # Far from the goal the command is scaled down as a whole until its largest axis is 1, so the
+    # point travels in a straight line. Clipping each axis instead ran the short axes at full
+    # speed for a few steps and then stopped them: a brief +-1 burst that a policy regressing the
+    # median command learned as 0, so it never corrected a 1-2 cm sideways error before releasing.
     top = float(np.abs(delta).max())
     if top > 1.0:
         delta = delta / top
