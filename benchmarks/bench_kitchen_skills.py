@@ -52,8 +52,7 @@ def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int) -> tuple[lis
     try:
         for layout in range(layouts):
             scene.reset(seed=10_000 + layout)
-            monitor = SafetyMonitor(kitchen_limits(), position=scene.tcp, danger=scene.danger,
-                                    surface=scene.surface_height)
+            monitor = SafetyMonitor.watching(scene, kitchen_limits())
             ok = []
             for skill in skills:
                 stop = go_home(scene, monitor)

@@ -21,7 +21,7 @@ def scene():
 
 def test_a_dive_into_the_table_is_stopped_before_contact(scene):
     scene.reset(seed=3)
-    monitor = SafetyMonitor(kitchen_limits(), position=scene.tcp, danger=scene.danger, surface=scene.surface_height)
+    monitor = SafetyMonitor.watching(scene, kitchen_limits())
     dive = np.array([0.3, 0.0, -1.0, 0.0], np.float32)  # what an unstable policy did on the real arm
     with pytest.raises(SafetyViolation) as stop:
         for _ in range(200):
@@ -52,7 +52,7 @@ def test_experts_never_trip_the_monitor(scene, skill):
     env = make_env("kitchen", skill, EnvOptions())
     for seed in range(3):
         env.reset(seed=seed)
-        monitor = SafetyMonitor(kitchen_limits(), position=env.scene.tcp, danger=env.scene.danger, surface=env.scene.surface_height)
+        monitor = SafetyMonitor.watching(env.scene, kitchen_limits())
         done = False
         while not done:
             _, _, terminated, truncated, _ = env.step(monitor.check_action(env.expert_action()))

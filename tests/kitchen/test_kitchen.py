@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -22,6 +23,14 @@ from colada.envs.kitchen import (
 from colada.envs.kitchen.experts import run_sandwich, run_skill
 from colada.envs.kitchen.scene import HOME
 from colada.errors import EnvError, UnknownNameError
+
+
+def expert_until(scene: KitchenScene, skill: str, done: Callable[[], bool], limit: int) -> None:
+    """Step `skill`'s expert until `done()` or `limit` steps."""
+    for _ in range(limit):
+        if done():
+            return
+        scene.step(scene.expert_action(skill))
 
 
 @pytest.fixture(scope="module")
@@ -199,10 +208,7 @@ def test_grasp_assist_needs_the_hand_on_the_item(scene: KitchenScene) -> None:
     for _ in range(15):  # close the gripper in mid-air: nothing to hold
         scene.step(np.array([0.0, 0.0, 0.0, 1.0]))
     assert scene.held is None
-    run = 0
-    while scene.held is None and run < 200:  # the expert goes to the bread and closes on it
-        scene.step(scene.expert_action("place-bottom-bread"))
-        run += 1
+    expert_until(scene, "place-bottom-bread", lambda: scene.held is not None, 200)  # goes to the bread, closes on it
     assert scene.held == "bottom-bread"
     z0 = scene.food_pos("bottom-bread")[2]
     for _ in range(10):
@@ -217,10 +223,7 @@ def test_a_tool_is_released_only_at_its_holder(scene: KitchenScene) -> None:
     scene.reset(0)
     scene.start_skill("cut-sandwich")
     scene.apply_by_person("place-bottom-bread")
-    for _ in range(120):
-        scene.step(scene.expert_action("cut-sandwich"))
-        if scene.held == "knife":
-            break
+    expert_until(scene, "cut-sandwich", lambda: scene.held == "knife", 120)
     assert scene.held == "knife"
     for _ in range(8):
         scene.step(np.array([0.0, -1.0, 0.5, 1.0]))
@@ -234,10 +237,7 @@ def test_going_home_puts_a_tool_left_in_the_hand_back_first(scene: KitchenScene)
     scene.reset(1)
     scene.apply_by_person("place-bottom-bread")
     scene.start_skill("spread-butter")
-    for _ in range(200):
-        scene.step(scene.expert_action("spread-butter"))
-        if scene.track.butter_loaded:
-            break
+    expert_until(scene, "spread-butter", lambda: scene.track.butter_loaded, 200)
     assert scene.held == "spatula" and not scene.tool_in_holder("spatula")
     steps = 0
     while (action := scene.home_action()) is not None and steps < 400:

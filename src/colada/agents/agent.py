@@ -27,6 +27,7 @@ from colada.data.episodes import Episode
 from colada.dialog import DialogManager, PlanStep
 from colada.dialog import help as helpers
 from colada.dialog.utterance import Utterance
+from colada.envs.rollout import Policy
 from colada.errors import ConfigError, DialogError, SafetyViolation
 from colada.skills.library import SkillLibrary, slugify
 from colada.train.trainer import TrainConfig
@@ -88,7 +89,7 @@ def go_home(scene: Scene, monitor: SafetyMonitor, on_step: Callable[[], None] | 
     return None
 
 
-def run_policy(scene: Scene, policy: Any, skill: str, monitor: SafetyMonitor, limit: int,
+def run_policy(scene: Scene, policy: Policy, skill: str, monitor: SafetyMonitor, limit: int,
                on_step: Callable[[], None] | None = None) -> tuple[bool, int, str | None]:
     """Run `policy` for `skill` from the scene's current state, every action through `monitor`,
     until success or `limit` steps. Returns (success, steps, the safety stop's reason or None)."""
@@ -134,8 +135,7 @@ class Agent:
         self.dialog = dialog
         self.user = user
         self.clock = clock
-        self.monitor = SafetyMonitor(limits, position=scene.tcp, danger=scene.danger,
-                                     surface=getattr(scene, "surface_height", None))
+        self.monitor = SafetyMonitor.watching(scene, limits)
         self.max_steps = max_steps
         self.on_say = on_say
         self.on_frame = on_frame

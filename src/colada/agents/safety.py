@@ -68,6 +68,12 @@ class SafetyMonitor:
     def __post_init__(self) -> None:
         self.reset()
 
+    @classmethod
+    def watching(cls, scene: object, limits: SafetyLimits) -> SafetyMonitor:
+        """A monitor on a scene's `tcp()`, `danger()` and (when it has one) `surface_height()`."""
+        return cls(limits, position=scene.tcp, danger=scene.danger,  # type: ignore[attr-defined]
+                   surface=getattr(scene, "surface_height", None))
+
     def reset(self) -> None:
         """Forget the previous commands (a new skill starts)."""
         self._prev: list[np.ndarray] = []

@@ -106,25 +106,25 @@ def register_suite(spec: SuiteSpec) -> SuiteSpec:
     return spec
 
 
-_BUILTIN_SUITES = ("colada.envs.metaworld_suites", "colada.envs.kitchen")
-_ABSENT: set[str] = set()
+_loaded = False
 
 
 def _ensure_loaded() -> None:
     # Suites register on import of their modules; import lazily so `colada --help` stays fast.
-    # Importing one module (say the kitchen) registers only its suite, so check each module.
+    # Import every built-in module once: one imported directly (say the kitchen) registers only
+    # its own suite, so a registry that is not empty is not yet complete.
+    global _loaded
+    if _loaded:
+        return
     import importlib
-    import sys
 
-    for module in _BUILTIN_SUITES:
-        if module in sys.modules or module in _ABSENT:
-            continue
+    for module in ("colada.envs.metaworld_suites", "colada.envs.kitchen"):
         try:
             importlib.import_module(module)
         except ModuleNotFoundError as e:  # a suite whose module is not present in this build
             if e.name != module:
                 raise
-            _ABSENT.add(module)
+    _loaded = True
 
 
 def list_suites() -> list[SuiteSpec]:
