@@ -68,8 +68,10 @@ def bench_speed(steps: int = 3000) -> dict:
     scene = KitchenScene()
     scene.reset(0)
     rng = np.random.default_rng(0)
-    actions = rng.uniform(-1, 1, (steps, 4)).astype(np.float32)
-    actions[:, 2] = np.abs(actions[:, 2]) * 0.2  # stay off the table
+    home = scene.joint_targets()
+    # Joint targets wandering within 0.3 rad of the home pose (above the table), random grip.
+    walk = np.clip(np.cumsum(rng.uniform(-0.03, 0.03, (steps, 7)), axis=0), -0.3, 0.3)
+    actions = np.hstack([home + walk, rng.uniform(-1, 1, (steps, 1))]).astype(np.float32)
     t0 = time.perf_counter()
     for a in actions:
         scene.step(a)

@@ -19,13 +19,18 @@ def scene():
     s.close()
 
 
+def dive(scene) -> np.ndarray:
+    """Joint targets that drive the hand down and sideways (what an unstable policy did on the
+    real arm)."""
+    return scene.ee_action(np.array([0.3, 0.0, -1.0, 0.0]))
+
+
 def test_a_dive_into_the_table_is_stopped_before_contact(scene):
     scene.reset(seed=3)
     monitor = SafetyMonitor.watching(scene, kitchen_limits())
-    dive = np.array([0.3, 0.0, -1.0, 0.0], np.float32)  # what an unstable policy did on the real arm
     with pytest.raises(SafetyViolation) as stop:
         for _ in range(200):
-            scene.step(monitor.check_action(dive))
+            scene.step(monitor.check_action(dive(scene)))
             monitor.check_state()
     assert stop.value.kind == "workspace" and "safe height" in str(stop.value)
     assert scene.danger() is None  # stopped before anything struck the table
@@ -35,10 +40,9 @@ def test_a_dive_into_the_table_is_stopped_before_contact(scene):
 
 def test_without_the_monitor_the_same_dive_strikes_the_table(scene):
     scene.reset(seed=3)
-    dive = np.array([0.3, 0.0, -1.0, 0.0], np.float32)
     reasons = []
     for _ in range(200):
-        scene.step(dive)
+        scene.step(dive(scene))
         if scene.danger():
             reasons.append(scene.danger())
             break
@@ -59,6 +63,21 @@ def test_experts_never_trip_the_monitor(scene, skill):
             monitor.check_state()
             done = terminated or truncated
     env.close()
+
+
+def test_joint_targets_that_jump_or_have_the_wrong_shape_are_stopped(scene):
+    scene.reset(seed=0)
+    monitor = SafetyMonitor.watching(scene, kitchen_limits())
+    hold = np.append(scene.joint_targets(), -1.0)
+    monitor.check_action(hold)  # holding still is fine
+    jump = hold.copy()
+    jump[3] += 0.8
+    with pytest.raises(SafetyViolation) as err:
+        monitor.check_action(jump)
+    assert err.value.kind == "joint-jump"
+    with pytest.raises(SafetyViolation) as err:
+        monitor.check_action(np.array([0.3, 0.0, -1.0, 0.0]))  # an end-effector action on a joint robot
+    assert err.value.kind == "shape" and "8 finite floats" in str(err.value)
 
 
 def test_size_nan_and_jerk_limits():

@@ -1,4 +1,4 @@
-"""The sandwich kitchen: a real MuJoCo scene, the scripted experts, detectors, the suite."""
+"""The sandwich kitchen on the FR3: a real MuJoCo scene, the scripted experts, detectors, the suite."""
 
 from __future__ import annotations
 
@@ -10,6 +10,8 @@ import pytest
 
 from colada.envs import EnvOptions, get_suite, make_env
 from colada.envs.kitchen import (
+    ACTION_DIM,
+    PROPRIO_DIM,
     SANDWICHES,
     SKILL_NAMES,
     STATE_DIM,
@@ -21,8 +23,13 @@ from colada.envs.kitchen import (
     sandwich_success,
 )
 from colada.envs.kitchen.experts import run_sandwich, run_skill
-from colada.envs.kitchen.scene import HOME
+from colada.envs.kitchen.scene import HOME, MAX_JOINT_STEP
 from colada.errors import EnvError, UnknownNameError
+
+
+def ee(scene: KitchenScene, dx: float, dy: float, dz: float, grip: float) -> np.ndarray:
+    """A joint-position action that moves the commanded fingertips by (dx, dy, dz) cm."""
+    return scene.ee_action(np.array([dx, dy, dz, grip]))
 
 
 def expert_until(scene: KitchenScene, skill: str, done: Callable[[], bool], limit: int) -> None:
@@ -56,9 +63,41 @@ def test_state_layout_and_reset_is_seeded(scene: KitchenScene) -> None:
     assert a.dtype == np.float32 and a.shape == (STATE_DIM,) == (len(STATE_LAYOUT),)
     np.testing.assert_array_equal(a, b)
     assert not np.allclose(a, c)  # positions are randomized per seed
-    lo, hi = WORKSPACE
-    assert np.all(a[:3] >= lo) and np.all(a[:3] <= hi)
+    assert STATE_LAYOUT[:PROPRIO_DIM] == (*(f"joint_{i}" for i in range(1, 8)), "gripper_width")
+    lo, hi = scene.joint_limits()
+    assert np.all(a[:7] > lo) and np.all(a[:7] < hi)
+    wlo, whi = WORKSPACE
+    assert np.all(scene.tcp() >= wlo) and np.all(scene.tcp() <= whi)
     assert scene.stack() == [] and scene.danger() is None
+
+
+def test_the_state_does_not_depend_on_the_running_skill(scene: KitchenScene) -> None:
+    # What a policy sees is the table, never which skill runs (the adapter must tell them apart).
+    assert not [n for n in STATE_LAYOUT if n.startswith(("focus", "dest", "current"))]
+    states = []
+    for skill in ("add-tomato", "add-lettuce", "cut-sandwich"):
+        scene.reset(7)
+        scene.apply_by_person("place-bottom-bread")
+        scene.start_skill(skill)
+        states.append(scene.observe()["state"])
+    np.testing.assert_array_equal(states[0], states[1])
+    np.testing.assert_array_equal(states[0], states[2])
+    tomato = STATE_LAYOUT.index("tomato_x")
+    np.testing.assert_allclose(states[0][tomato : tomato + 3], scene.food_pos("tomato"), atol=1e-6)
+
+
+def test_joint_targets_move_the_arm_within_the_step_limit(scene: KitchenScene) -> None:
+    scene.reset(0)
+    q = scene.joint_targets()
+    far = np.append(q + 0.5, -1.0)  # half a radian on every joint in one step
+    scene.step(far)
+    np.testing.assert_allclose(scene.joint_targets(), q + MAX_JOINT_STEP, atol=1e-9)
+    scene.reset(0)
+    start = scene.tcp()
+    for _ in range(30):
+        scene.step(ee(scene, 0.0, 0.0, 1.0, -1.0))  # 1 cm up per step
+    assert scene.tcp()[2] - start[2] > 0.2
+    np.testing.assert_allclose(scene.tcp()[:2], start[:2], atol=0.01)  # straight up, hand down
 
 
 @pytest.mark.parametrize("skill", SKILL_NAMES)
@@ -83,7 +122,6 @@ def test_spreading_shows_in_the_state_cell_by_cell() -> None:
     env = make_env("kitchen", "spread-butter")
     obs, _ = env.reset(seed=0)
     cells = [i for i, name in enumerate(STATE_LAYOUT) if name.startswith("spread_cell_")]
-    coverage = STATE_LAYOUT.index("spread_coverage")
     assert len(cells) == 9 and not obs["state"][cells].any()
     seen = []
     for _ in range(env.task.max_steps):
@@ -97,7 +135,7 @@ def test_spreading_shows_in_the_state_cell_by_cell() -> None:
     assert info["success"]
     assert len(seen) >= 3  # cells are buttered a few at a time, as the strokes pass
     assert all(np.all(b >= a) for a, b in itertools.pairwise(seen))  # and stay buttered
-    assert obs["state"][coverage] == pytest.approx(seen[-1].mean())
+    assert env.scene.spread_coverage("bottom-bread") == pytest.approx(seen[-1].mean())
 
 
 def test_preconditions_vary_the_stack() -> None:
@@ -128,8 +166,9 @@ def test_same_seed_same_episode() -> None:
 def test_doing_nothing_does_not_succeed() -> None:
     env = make_env("kitchen", "add-cheese")
     env.reset(seed=0)
+    hold = np.append(env.scene.joint_targets(), -1.0).astype(np.float32)
     for _ in range(30):
-        _, _, terminated, _, info = env.step(np.zeros(4, dtype=np.float32))
+        _, _, terminated, _, info = env.step(hold)
     assert not terminated and info["success"] is False
 
 
@@ -179,19 +218,22 @@ def test_robot_and_person_steps_compose(scene: KitchenScene) -> None:
 def test_driving_the_hand_into_the_table_is_dangerous(scene: KitchenScene) -> None:
     scene.reset(0)
     for _ in range(14):  # off the plate, over bare table
-        _, info = scene.step(np.array([1.0, 0.0, 0.0, -1.0]))
+        _, info = scene.step(ee(scene, 1.0, 0.0, 0.0, -1.0))
         assert info["danger"] is None
     reasons = []
     for _ in range(40):
-        _, info = scene.step(np.array([0.0, 0.0, -1.0, -1.0]))
+        _, info = scene.step(ee(scene, 0.0, 0.0, -1.0, -1.0))
         reasons.append(info["danger"])
     hits = [r for r in reasons if r]
     assert hits and hits[-1].startswith("the hand struck the table")
     assert reasons[0] is None  # quiet until contact
     assert scene.tcp()[2] < TABLE_Z + 0.01
     scene.reset(0)
-    for _ in range(40):  # straight down from home lands on the plate
-        _, info = scene.step(np.array([0.0, 0.0, -1.0, -1.0]))
+    over_plate = scene.plate_center() + [0.0, 0.0, 0.15]
+    for _ in range(40):
+        scene.step(scene.action_for_point(over_plate, -1.0))
+    for _ in range(40):
+        _, info = scene.step(ee(scene, 0.0, 0.0, -1.0, -1.0))
     assert info["danger"] and "plate" in info["danger"]
 
 
@@ -199,37 +241,61 @@ def test_knocked_off_food_is_dangerous(scene: KitchenScene) -> None:
     scene.reset(0)
     assert scene.danger() is None
     scene._teleport("ham", np.array([0.9, 0.6, -0.2]))  # as if swept off the edge
-    _, info = scene.step(np.zeros(4))
+    _, info = scene.step(ee(scene, 0.0, 0.0, 0.0, -1.0))
     assert info["danger"] == "the ham fell off the table"
 
 
-def test_grasp_assist_needs_the_hand_on_the_item(scene: KitchenScene) -> None:
+def test_the_arm_pushes_food_it_runs_into(scene: KitchenScene) -> None:
+    scene.reset(0)
+    ham = scene.food_pos("ham")
+    for goal in (ham + [0.0, 0.07, 0.1], ham + [0.0, 0.07, 0.012]):  # closed hand down beside the ham
+        for _ in range(60):
+            scene.step(scene.action_for_point(goal, 1.0))
+    assert scene.danger() is None and scene.held is None
+    for _ in range(20):  # then sweeps along -y through where the ham lies
+        scene.step(ee(scene, 0.0, -1.0, 0.0, 1.0))
+    assert scene.food_pos("ham")[1] < ham[1] - 0.03  # pushed, not passed through
+
+
+def test_a_grasp_needs_both_fingers_on_the_item(scene: KitchenScene) -> None:
     scene.reset(0)
     for _ in range(15):  # close the gripper in mid-air: nothing to hold
-        scene.step(np.array([0.0, 0.0, 0.0, 1.0]))
+        scene.step(ee(scene, 0.0, 0.0, 0.0, 1.0))
     assert scene.held is None
-    expert_until(scene, "place-bottom-bread", lambda: scene.held is not None, 200)  # goes to the bread, closes on it
+    scene.reset(0)
+    bread = scene.food_pos("bottom-bread")
+    # Down beside the bread, one finger over it: closing touches it with one pad only.
+    goal = bread + np.array([0.055, 0.0, 0.0105])
+    for _ in range(120):
+        scene.step(scene.action_for_point(goal, -1.0))
+    for _ in range(20):
+        scene.step(ee(scene, 0.0, 0.0, 0.0, 1.0))
+    assert scene.held is None
+    scene.reset(0)
+    expert_until(scene, "place-bottom-bread", lambda: scene.held is not None, 200)
     assert scene.held == "bottom-bread"
     z0 = scene.food_pos("bottom-bread")[2]
     for _ in range(10):
-        scene.step(np.array([0.0, 0.0, 1.0, 1.0]))
-    assert scene.food_pos("bottom-bread")[2] > z0 + 0.03  # carried up with the hand (which lags its mocap target)
+        scene.step(ee(scene, 0.0, 0.0, 1.0, 1.0))
+    assert scene.food_pos("bottom-bread")[2] > z0 + 0.03  # carried up with the hand
     for _ in range(25):
-        scene.step(np.array([0.0, 0.0, 0.0, -1.0]))
-    assert scene.held is None and scene.food_pos("bottom-bread")[2] < z0 + 0.01  # dropped
+        scene.step(ee(scene, 0.0, 0.0, 0.0, -1.0))
+    assert scene.held is None and scene.food_pos("bottom-bread")[2] < z0 + 0.01  # fell under physics
 
 
-def test_a_tool_is_released_only_at_its_holder(scene: KitchenScene) -> None:
+def test_a_tool_let_go_away_from_its_holder_falls(scene: KitchenScene) -> None:
     scene.reset(0)
-    scene.start_skill("cut-sandwich")
     scene.apply_by_person("place-bottom-bread")
-    expert_until(scene, "cut-sandwich", lambda: scene.held == "knife", 120)
+    scene.start_skill("cut-sandwich")
+    expert_until(scene, "cut-sandwich", lambda: scene.held == "knife", 200)
     assert scene.held == "knife"
-    for _ in range(8):
-        scene.step(np.array([0.0, -1.0, 0.5, 1.0]))
-    for _ in range(5):
-        scene.step(np.array([0.0, 0.0, 0.0, -1.0]))
-    assert scene.held == "knife"  # away from the holder the latch holds
+    for _ in range(12):
+        scene.step(ee(scene, 0.0, -1.0, 0.5, 1.0))
+    z = scene.tool_pos("knife")[2]
+    for _ in range(40):
+        scene.step(ee(scene, 0.0, 0.0, 0.0, -1.0))
+    assert scene.held is None and not scene.tool_in_holder("knife")
+    assert scene.tool_pos("knife")[2] < z - 0.03  # no teleport home: it dropped
 
 
 def test_going_home_puts_a_tool_left_in_the_hand_back_first(scene: KitchenScene) -> None:
@@ -250,10 +316,12 @@ def test_going_home_puts_a_tool_left_in_the_hand_back_first(scene: KitchenScene)
 
 
 def test_bad_inputs_raise_typed_errors(scene: KitchenScene) -> None:
-    with pytest.raises(EnvError, match="4 finite floats"):
-        scene.step(np.array([0.0, np.nan, 0.0, 0.0]))
-    with pytest.raises(EnvError, match="4 finite floats"):
-        scene.step(np.zeros(3))
+    with pytest.raises(EnvError, match=f"{ACTION_DIM} finite floats"):
+        scene.step(np.array([0.0, np.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
+    with pytest.raises(EnvError, match=f"{ACTION_DIM} finite floats"):
+        scene.step(np.zeros(4))
+    with pytest.raises(UnknownNameError, match="unknown kitchen control"):
+        KitchenScene(control="torque")
     with pytest.raises(UnknownNameError, match="no skill 'make-tea'"):
         scene.start_skill("make-tea")
     with pytest.raises(UnknownNameError, match="no camera"):
@@ -269,7 +337,7 @@ def test_image_observations() -> None:
         options=EnvOptions(cameras=("front", "wrist"), image_size=32, object_state=False),
     )
     obs, _ = env.reset(seed=0)
-    assert obs["state"].shape == (4,)
+    assert obs["state"].shape == (PROPRIO_DIM,)
     for cam in ("front", "wrist"):
         img = obs[f"{cam}_rgb"]
         assert img.shape == (32, 32, 3) and img.dtype == np.uint8 and img.std() > 1.0
@@ -277,6 +345,20 @@ def test_image_observations() -> None:
     obs, *_ = env.step(env.expert_action())
     assert set(obs) == {"state", "front_rgb", "wrist_rgb"}
     env.close()
+
+
+def test_end_effector_control_mode_runs_the_same_experts() -> None:
+    env = make_env("kitchen", "add-tomato", options=EnvOptions(control="ee"))
+    assert env.action_space.shape == (4,)
+    env.reset(seed=1)
+    for _ in range(env.task.max_steps):
+        action = env.expert_action()
+        assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)
+        _, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
+    assert info["success"]
 
 
 @pytest.mark.slow

@@ -34,7 +34,7 @@ def test_scripted_teleop_records_a_successful_demo(env, tmp_path):
     ep = record_teleop_demo(env, teleop, max_steps=200, seed=5, tail_steps=2)
     assert ep.success and 10 < len(ep) < 200
     assert ep.obs["state"].shape == (len(ep), env.observation_space["state"].shape[0])
-    assert ep.actions.shape == (len(ep), 4) and ep.seed == 5
+    assert ep.actions.shape == (len(ep), 8) and ep.seed == 5  # the FR3's joint targets + gripper
     assert teleop.time_cost_s == pytest.approx(20.0 + len(ep) / 10.0)
     path = write_episodes(
         tmp_path / "t.hdf5", EpisodeFile([ep], suite="kitchen", task=SKILL, skill=SKILL)
@@ -49,7 +49,9 @@ def test_scripted_noise_is_seeded(env):
     c = record_teleop_demo(env, ScriptedTeleop(env, noise=0.2, seed=2), 30, seed=0)
     np.testing.assert_array_equal(a.actions, b.actions)
     assert not np.array_equal(a.actions, c.actions)
-    assert np.all(np.abs(a.actions) <= 1.0)
+    assert np.all(np.abs(a.actions[:, -1]) <= 1.0)  # the gripper command stays in range
+    clean = record_teleop_demo(env, ScriptedTeleop(env, seed=1), 30, seed=0)
+    assert 0.0 < np.abs(a.actions[:, :7] - clean.actions[:, :7]).max() < 0.1  # a shaky hand, not chaos
 
 
 def test_spacemouse_replay_moves_the_kitchen_hand():
@@ -65,8 +67,10 @@ def test_spacemouse_replay_moves_the_kitchen_hand():
         ep = record_teleop_demo(scene, teleop, max_steps=100)
         assert len(ep) == 10 and not ep.success
         moved = scene.tcp() - start
-        assert moved[0] > 0.05 and moved[2] > 0.02 and abs(moved[1]) < 0.01
-        np.testing.assert_allclose(ep.actions[0], [1.0, 0.0, 0.5555556, -1.0], atol=1e-6)
+        assert moved[0] > 0.04 and moved[2] > 0.02 and abs(moved[1]) < 0.01
+        # The device's twist was executed and recorded as the FR3's joint targets.
+        assert ep.actions.shape == (10, 8) and ep.actions[0, -1] == -1.0
+        assert np.abs(np.diff(ep.actions[:, :7], axis=0)).max() > 1e-3  # the targets moved
     finally:
         scene.close()
 

@@ -4,7 +4,13 @@ Checks, in order: the action is finite and within size limits; the end-effector 
 commands stays inside the workspace box and above the surface under it (this is what stops a
 policy driving into the table or the plate *before* it strikes); the commanded speed and jerk stay
 within limits; and after the step, the scene's own danger detector (contact forces, objects
-knocked off the table) has nothing to report. A violation raises `SafetyViolation`, is logged,
+knocked off the table) has nothing to report.
+
+Two kinds of action are understood. End-effector deltas [dx, dy, dz, gripper] (Meta-World,
+the kitchen's "ee" mode) command `position() + xyz * action_scale`. Joint-position actions (the
+kitchen's FR3 by default) are checked through the scene's kinematics: `target_of(action)` is
+where they send the fingertips, `command()` where the fingertips are being sent now, and
+`joint_jump(action)` the largest joint-target change they ask for. A violation raises `SafetyViolation`, is logged,
 and the agent stops the skill and says why.
 """
 
@@ -16,14 +22,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from colada.errors import ConfigError, SafetyViolation
+from colada.errors import ConfigError, EnvError, SafetyViolation
 
 log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
 class SafetyLimits:
-    """Limits on end-effector-delta actions [dx, dy, dz, gripper] (units of `action_scale` m)."""
+    """Limits on commanded end-effector motion (units of `action_scale` m per step) and, for
+    joint-position actions, on joint-target jumps."""
 
     workspace_lo: tuple[float, float, float]
     workspace_hi: tuple[float, float, float]
@@ -34,12 +41,13 @@ class SafetyLimits:
     # near people); joint-position control needs its own speed limit in the robot adapter.
     max_step: float = 1.75
     max_jerk: float = 3.5  # second difference of xyz commands; scripted experts peak at ~2.9
+    max_joint_jump: float = 0.3  # rad a joint target may change in one step (the arm clips at 0.06)
 
     def __post_init__(self) -> None:
         lo, hi = np.asarray(self.workspace_lo), np.asarray(self.workspace_hi)
         if lo.shape != (3,) or hi.shape != (3,) or not (lo < hi).all():
             raise ConfigError(f"workspace box must have lo < hi in x, y, z; got {self.workspace_lo} .. {self.workspace_hi}")
-        for name in ("action_scale", "max_action", "max_step", "max_jerk"):
+        for name in ("action_scale", "max_action", "max_step", "max_jerk", "max_joint_jump"):
             if getattr(self, name) <= 0:
                 raise ConfigError(f"safety limit {name} must be > 0, got {getattr(self, name)}")
 
@@ -63,6 +71,10 @@ class SafetyMonitor:
     # must stay `clearance` above it. None: only the workspace box's floor.
     surface: Callable[[np.ndarray], float] | None = None
     clearance: float = 0.002
+    # Joint-position actions (see the module's docstring); None: end-effector deltas.
+    target_of: Callable[[np.ndarray], np.ndarray] | None = None
+    command: Callable[[], np.ndarray] | None = None
+    joint_jump: Callable[[np.ndarray], float] | None = None
     events: list[SafetyEvent] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -70,9 +82,15 @@ class SafetyMonitor:
 
     @classmethod
     def watching(cls, scene: object, limits: SafetyLimits) -> SafetyMonitor:
-        """A monitor on a scene's `tcp()`, `danger()` and (when it has one) `surface_height()`."""
+        """A monitor on a scene's `tcp()`, `danger()` and (when it has one) `surface_height()`;
+        a scene in joint-position control also gives `command_target`, `command_point` and
+        `joint_jump`."""
+        joints = getattr(scene, "control", None) == "joint"
         return cls(limits, position=scene.tcp, danger=scene.danger,  # type: ignore[attr-defined]
-                   surface=getattr(scene, "surface_height", None))
+                   surface=getattr(scene, "surface_height", None),
+                   target_of=scene.command_target if joints else None,  # type: ignore[attr-defined]
+                   command=scene.command_point if joints else None,  # type: ignore[attr-defined]
+                   joint_jump=scene.joint_jump if joints else None)  # type: ignore[attr-defined]
 
     def reset(self) -> None:
         """Forget the previous commands (a new skill starts)."""
@@ -93,10 +111,24 @@ class SafetyMonitor:
             raise self._violation("shape", f"action has {a.shape[0]} values, expected at least xyz")
         if not np.isfinite(a).all():
             raise self._violation("non-finite", "the policy produced NaN or inf")
-        worst = float(np.abs(a).max())
-        if worst > lim.max_action:
-            raise self._violation("action-size", f"action component {worst:.2f} exceeds {lim.max_action}")
-        xyz = np.clip(a[:3], -1.0, 1.0)  # what the robot will actually execute
+        if self.target_of is None:
+            worst = float(np.abs(a).max())
+            if worst > lim.max_action:
+                raise self._violation("action-size", f"action component {worst:.2f} exceeds {lim.max_action}")
+            xyz = np.clip(a[:3], -1.0, 1.0)  # what the robot will actually execute
+            target = np.asarray(self.position(), dtype=np.float64) + xyz * lim.action_scale
+        else:
+            if abs(a[-1]) > lim.max_action:
+                raise self._violation("action-size", f"gripper command {a[-1]:.2f} exceeds {lim.max_action}")
+            try:
+                jump = float(self.joint_jump(a)) if self.joint_jump else 0.0
+                target = np.asarray(self.target_of(a), dtype=np.float64)
+            except EnvError as e:  # the scene's own check of the action's shape
+                raise self._violation("shape", str(e)) from None
+            if jump > lim.max_joint_jump:
+                raise self._violation("joint-jump", f"a joint target jumps {jump:.2f} rad in one step (limit {lim.max_joint_jump})")
+            command = self.command() if self.command else self.position()
+            xyz = (target - np.asarray(command, dtype=np.float64)) / lim.action_scale
         speed = float(np.linalg.norm(xyz))
         if speed > lim.max_step:
             raise self._violation("speed", f"commanded {speed * lim.action_scale * 100:.1f} cm in one step exceeds {lim.max_step * lim.action_scale * 100:.1f} cm")
@@ -104,7 +136,6 @@ class SafetyMonitor:
             jerk = float(np.linalg.norm(xyz - 2 * self._prev[-1] + self._prev[-2]))
             if jerk > lim.max_jerk:
                 raise self._violation("jerk", f"command changed too abruptly ({jerk:.2f} > {lim.max_jerk})")
-        target = np.asarray(self.position(), dtype=np.float64) + xyz * lim.action_scale
         lo, hi = np.asarray(lim.workspace_lo), np.asarray(lim.workspace_hi)
         if self.surface is not None and target[2] < self.surface(target) + self.clearance:
             raise self._violation("workspace", f"the hand would move below the safe height above the surface under it (target {np.round(target, 3).tolist()})")

@@ -39,6 +39,7 @@ class EnvOptions:
     goal: bool = True
     seed: int = 0
     action_noise: float = 0.0
+    control: str | None = None  # the action space, where a suite has several (None: its default)
 
     def __post_init__(self) -> None:
         if self.image_size < 16 or self.image_size > 1024:

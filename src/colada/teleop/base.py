@@ -121,7 +121,8 @@ class ScriptedTeleop:
 
     `source` is a `SkillEnv` (its `expert_action()`) or a `KitchenScene` (its
     `expert_action(skill)`). Gaussian noise of std `noise` (seeded) is added to the expert's
-    action, which is then clipped to [-1, 1]. It never releases a deadman; the recorder stops it
+    action, which is then clipped to [-1, 1]; a source with `perturb(action, noise)` (the
+    kitchen, whose actions are joint targets) applies the noise to the commanded hand itself. It never releases a deadman; the recorder stops it
     at success or at its step limit. `time_cost_s` estimates what the last demonstration would
     have cost a person driving at `control_hz` with `setup_s` of preparation.
     """
@@ -161,9 +162,13 @@ class ScriptedTeleop:
     def action(self, obs: dict[str, np.ndarray]) -> np.ndarray | None:
         expert = self.source.expert_action  # type: ignore[attr-defined]
         a = np.asarray(expert(self.skill) if self.skill else expert(), dtype=np.float64).ravel()
+        self.steps += 1
+        perturb = getattr(getattr(self.source, "scene", self.source), "perturb", None)
+        if callable(perturb):  # joint-position actions: the noise moves the commanded hand
+            noise = self._rng.normal(0.0, self.noise, 4) if self.noise > 0 else np.zeros(4)
+            return np.asarray(perturb(a, noise), dtype=np.float32)
         if self.noise > 0:
             a = a + self._rng.normal(0.0, self.noise, a.shape)
-        self.steps += 1
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
     def stop(self) -> None:

@@ -34,7 +34,9 @@ def record_teleop_demo(
     to hold its pose on those ticks. Recording ends when the teleoperator is done, after
     `max_steps` recorded steps, or `tail_steps` after the first successful step. `tick` is
     called once per tick (pass a rate controller's `sleep` to run at the control rate).
-    Raises `TeleopError` if the operator aborts or gives no action at all.
+    Raises `TeleopError` if the operator aborts or gives no action at all. A device's 4-D
+    end-effector delta is turned into the target's own action (the kitchen's joint targets,
+    through its `ee_action`) before it is executed and recorded.
     """
     if max_steps < 1:
         raise ConfigError(f"max_steps must be >= 1, got {max_steps}")
@@ -48,6 +50,7 @@ def record_teleop_demo(
         obs = target.observe()  # type: ignore[attr-defined]
     else:
         raise ConfigError(f"{type(target).__name__} has no observe(); record with reset=True")
+    native, to_native = _action_space(target)
     frames: dict[str, list[np.ndarray]] = {k: [] for k in obs}
     actions: list[np.ndarray] = []
     success_at: int | None = None
@@ -71,9 +74,11 @@ def record_teleop_demo(
                     obs = hold()
                 continue
             a = np.asarray(a, dtype=np.float32).ravel()
-            if a.shape != (ACTION_DIM,) or not np.all(np.isfinite(a)):
+            if a.shape == (ACTION_DIM,) and native != ACTION_DIM and np.all(np.isfinite(a)):
+                a = np.asarray(to_native(a), dtype=np.float32)  # a device's twist, as joint targets
+            if a.shape != (native,) or not np.all(np.isfinite(a)):
                 raise TeleopError(
-                    f"teleop gave an action of shape {a.shape}, expected {ACTION_DIM} finite floats"
+                    f"teleop gave an action of shape {a.shape}, expected {native} finite floats"
                 )
             for key, value in obs.items():
                 frames[key].append(np.asarray(value))
@@ -102,6 +107,19 @@ def record_teleop_demo(
     )
     validate_episodes([episode], "<teleop demo>")
     return episode
+
+
+def _action_space(target: object) -> tuple[int, object]:
+    """The target's action size, and its converter from an end-effector delta (if any)."""
+    space = getattr(target, "action_space", None)
+    if space is not None and getattr(space, "shape", None):
+        native = int(space.shape[0])
+    else:
+        native = int(getattr(target, "action_dim", ACTION_DIM))
+    convert = getattr(target, "ee_action", None)
+    if native != ACTION_DIM and not callable(convert):
+        raise ConfigError(f"{type(target).__name__} takes {native}-D actions and has no ee_action() for a device's twist")
+    return native, convert
 
 
 def record_teleop_episodes(

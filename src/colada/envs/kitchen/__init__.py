@@ -1,4 +1,4 @@
-"""The sandwich kitchen: the paper's study domain as a MuJoCo scene with Meta-World's Sawyer.
+"""The sandwich kitchen: the paper's study domain as a MuJoCo scene with a Franka FR3.
 
 `KitchenScene` is the persistent tabletop that agents run whole sandwiches in; the `kitchen`
 suite (one task per skill, `KitchenSkillEnv`) is what `colada record/pretrain/learn/eval` use.
@@ -15,6 +15,8 @@ from colada.envs.kitchen.env import KitchenSkillEnv, make_kitchen_env
 from colada.envs.kitchen.experts import expert_action
 from colada.envs.kitchen.scene import (
     ACTION_DIM,
+    EE_ACTION_DIM,
+    PROPRIO_DIM,
     BUTTER,
     CAMERAS,
     FOOD,
@@ -39,7 +41,7 @@ from colada.envs.kitchen.skills import (
 SUITE = register_suite(
     SuiteSpec(
         name="kitchen",
-        description="sandwich making on one tabletop (Meta-World Sawyer): 8 skills that compose",
+        description="sandwich making on one tabletop (Franka FR3, joint-position control): 8 skills that compose",
         tasks=tuple(
             TaskSpec(name=s.name, description=s.description, max_steps=s.max_steps) for s in SKILLS
         ),
@@ -48,13 +50,17 @@ SUITE = register_suite(
         factory=make_kitchen_env,
         # 2: state has the skill's object and destination; 3: looser expert arrival;
         # 4: proportional expert drive, spreading in two strokes, the spread grid in the state;
-        # 5: straight-line expert drive, the destination relative to the skill's object
-        version=5,
+        # 5: straight-line expert drive, the destination relative to the skill's object;
+        # 6: the Franka FR3 in joint-position control, contact-honest grasps and tools, and a
+        # state with no per-skill entries
+        version=6,
     )
 )
 
 __all__ = [
     "ACTION_DIM",
+    "EE_ACTION_DIM",
+    "PROPRIO_DIM",
     "BUTTER",
     "CAMERAS",
     "FOLDS",

@@ -8,10 +8,15 @@ import gymnasium as gym
 import numpy as np
 
 from colada.envs.base import EnvOptions, SkillEnv, TaskSpec, check_cameras
-from colada.envs.kitchen.scene import ACTION_DIM, CAMERAS, STATE_DIM, KitchenScene
+from colada.envs.kitchen.scene import (
+    ACTION_DIM,
+    CAMERAS,
+    EE_ACTION_DIM,
+    PROPRIO_DIM,
+    STATE_DIM,
+    KitchenScene,
+)
 from colada.envs.kitchen.skills import check_skill, prepare_precondition
-
-PROPRIO_DIM = 4  # hand xyz + gripper opening, what is left when object_state is off
 
 
 class KitchenSkillEnv(SkillEnv):
@@ -19,6 +24,9 @@ class KitchenSkillEnv(SkillEnv):
 
     The episode terminates at success and truncates at `task.max_steps`. `info` carries
     `success`, `danger` (a reason or None) and `held`. Reward is 1.0 at success, else 0.0.
+    `options.control` picks the action space: "joint" (default: 7 joint targets + gripper) or
+    "ee" (end-effector deltas). Action noise of std s moves the commanded fingertip point by
+    s x 1 cm per axis (and the gripper command by s), in either mode.
     """
 
     def __init__(self, task: TaskSpec, options: EnvOptions | None = None) -> None:
@@ -26,7 +34,8 @@ class KitchenSkillEnv(SkillEnv):
         self.options = options or EnvOptions()
         check_skill(task.name)
         check_cameras(self.options.cameras, CAMERAS, "suite 'kitchen'")
-        self.scene = KitchenScene(cameras=self.options.cameras, image_size=self.options.image_size)
+        self.scene = KitchenScene(cameras=self.options.cameras, image_size=self.options.image_size,
+                                  control=self.options.control or "joint")
         self._rng = np.random.default_rng(self.options.seed)
         self._noise_rng = np.random.default_rng(self.options.seed + 1)
         self._steps = 0
@@ -38,7 +47,14 @@ class KitchenSkillEnv(SkillEnv):
         for cam in self.options.cameras:
             spaces[f"{cam}_rgb"] = gym.spaces.Box(0, 255, (size, size, 3), np.uint8)
         self.observation_space = gym.spaces.Dict(spaces)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (ACTION_DIM,), np.float32)
+        if self.scene.control == "ee":
+            self.action_space = gym.spaces.Box(-1.0, 1.0, (EE_ACTION_DIM,), np.float32)
+        else:
+            lo, hi = self.scene.joint_limits()
+            self.action_space = gym.spaces.Box(
+                np.append(lo, -1.0).astype(np.float32), np.append(hi, 1.0).astype(np.float32),
+                (ACTION_DIM,), np.float32,
+            )
 
     def _obs(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         if not self.options.object_state:
@@ -65,13 +81,20 @@ class KitchenSkillEnv(SkillEnv):
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
         a = np.asarray(action, dtype=np.float64)
-        if self.options.action_noise > 0 and a.shape == (ACTION_DIM,):
-            a = a + self._noise_rng.normal(0.0, self.options.action_noise, ACTION_DIM)
+        if self.options.action_noise > 0 and a.shape == self.action_space.shape:
+            a = self._perturb(a)
         obs, info = self.scene.step(a)
         self._steps += 1
         success = bool(info.get("success", False))
         truncated = not success and self._steps >= self.task.max_steps
         return self._obs(obs), float(success), success, truncated, info
+
+    def _perturb(self, a: np.ndarray) -> np.ndarray:
+        return self.scene.perturb(a, self._noise_rng.normal(0.0, self.options.action_noise, 4))
+
+    def ee_action(self, delta: np.ndarray) -> np.ndarray:
+        """A teleoperation device's end-effector delta as an action of this env's control mode."""
+        return self.scene.ee_action(delta)
 
     def expert_action(self) -> np.ndarray:
         """The scripted expert's action for this skill in the current state."""

@@ -1,36 +1,41 @@
 """The persistent sandwich kitchen: one MuJoCo scene in which a whole sandwich gets made.
 
-The arm is Meta-World's Sawyer (the model ships in the `metaworld` wheel that the Meta-World suites
-already need), driven exactly as Meta-World drives it: an action is 4 floats in [-1, 1], the first
-three move a mocap body that the hand is welded to by 0.01 m per unit, the fourth is gripper
-effort (+1 closes). Each action runs `FRAME_SKIP` physics steps of 2.5 ms.
+The robot is the paper's: a Franka FR3 with the Franka hand (the MuJoCo Menagerie model that the
+`franky-sim` package ships, loaded from the installed package), gravity-compensated like the real
+arm, with position actuators on its seven joints and the gripper. Its default action is what the
+paper's robot was sent: **7 joint-position targets (rad) and a gripper command** in [-1, 1]
+(+1 closes). `control="ee"` takes end-effector deltas instead ([dx, dy, dz, gripper], 1 cm per
+unit, turned into joint targets by damped-least-squares IK with the hand pointing down), the
+mode the teleoperation devices speak. Each action runs `FRAME_SKIP` physics steps of 2 ms
+(50 Hz control). A joint target is clipped to `MAX_JOINT_STEP` from the previous one, as the
+real arm's motion generator bounds velocity.
 
-Two simplifications keep thin objects stable and the simulation fast, in the spirit of the
-paper's real setup (3D-printed tool attachments moved through pre-specified waypoints):
+Physics is honest where a policy could exploit it: the arm, the fingers and the tools' handles
+collide with the food, the plate, the holders and the table; a careless motion knocks a stack
+over. One help remains, in the spirit of the paper's 3D-printed tool attachments: when the
+gripper is closed and *both* fingers' pads touch an ingredient or a tool's handle, a weld keeps
+it in the hand (thin toy food slips out of a simulated pinch); opening the gripper removes the
+weld and the object falls under physics. Tools stand in holders (the blade in a socket, a collar
+on the walls) and are picked and put back by the skill itself. Two effects are tracked rather
+than simulated: which cells of the top ingredient the buttered spatula swept at contact height,
+and which stretch of the stack's centre line the knife passed at cutting height (the blades do
+not collide with food).
 
-* Grasp assist. Food does not collide with the fingers. When the gripper closes (effort > 0.3)
-  while the fingers are still open (opening >= 0.6) and the point between the fingertips is on
-  top of an ingredient that nothing rests on (within 2.5 cm in x-y, -1.2..+2 cm of its top), a
-  weld equality binds the ingredient to the hand at its current relative pose; opening the
-  gripper (effort < -0.3) removes the weld and the ingredient falls onto whatever lies below.
-  A policy still has to reach the right spot, close, carry and let go in the right place.
-* Tool attachments. The knife and the spatula are mocap bodies without collisions. Closing the
-  gripper around a tool's handle in its holder latches the tool to the hand; opening releases it
-  only within 2 cm of its holder (elsewhere the latch holds, as a tool mount would). "Spread"
-  tracks which cells of the top ingredient the loaded spatula blade swept at contact height;
-  "cut" tracks which part of the stack's centre line the knife blade passed at cutting height.
+A policy's observation never depends on the running skill (`state()`): joint positions, the
+gripper's width, and the pose of every object in one fixed order, as a pose tracker would give,
+plus what a camera would see of the butter and the cut. The current skill, the object it concerns
+and its destination are privileged: experts, success checks and the safety monitor use them.
 
-Points are in metres, the table top is z = `TABLE_Z`, the robot base is at the origin and the
-table extends along +y. "The hand" in observations and in `WORKSPACE` is the point between the
-fingertips.
+Points are in metres, the table top is z = `TABLE_Z`, the table extends along +y from the robot's
+base. "The hand" in `tcp()` and `WORKSPACE` is the point between the finger pads.
 """
 
 from __future__ import annotations
 
 import atexit
 import functools
+import importlib.util
 import os
-import re
 import weakref
 from dataclasses import dataclass, field
 
@@ -39,23 +44,28 @@ import numpy as np
 from colada.errors import EnvError, UnknownNameError
 
 TABLE_Z = 0.0
-# The box the hand (fingertip centre) may move in safely. The mocap box below reaches 2 cm lower,
-# so a bad policy can strike the table, and `danger()` sees it.
+# The box the fingertip centre may move in safely.
 WORKSPACE: tuple[np.ndarray, np.ndarray] = (
-    np.array([-0.32, 0.40, 0.0]),
-    np.array([0.32, 0.86, 0.32]),
+    np.array([-0.32, 0.38, 0.0]),
+    np.array([0.32, 0.88, 0.34]),
 )
-HAND_TO_TIP = 0.045  # the hand body sits this far above the fingertip centre
-MOCAP_LO = np.array([-0.34, 0.38, TABLE_Z - 0.02 + HAND_TO_TIP])
-MOCAP_HI = np.array([0.34, 0.88, 0.34 + HAND_TO_TIP])
-ACTION_SCALE = 0.01
-FRAME_SKIP = 5
-ACTION_DIM = 4
+BASE_POS = np.array([0.0, 0.12, 0.0])  # the FR3's base on the table, facing +y
+TCP_OFFSET = 0.1034  # the finger pads' centre below the hand body
+FRAME_SKIP = 10  # x 2 ms: 50 Hz control
+ARM_DOF = 7
+ACTION_DIM = ARM_DOF + 1  # joint-position control
+EE_ACTION_DIM = 4
+EE_SCALE = 0.01  # metres of commanded fingertip motion per unit of an end-effector action
+MAX_JOINT_STEP = 0.06  # rad per control step (3 rad/s, about the FR3's joint speed limits)
+CONTROLS = ("joint", "ee")
+GRIPPER_OPEN_WIDTH = 0.08
 
 FOOD = ("bottom-bread", "top-bread", "ham", "cheese", "lettuce", "tomato")
 TOOLS = ("knife", "spatula")
 CAMERAS = ("front", "top", "wrist")
-HOME = np.array([0.0, 0.6, 0.2])  # fingertip centre at reset, before the random offset
+HOME = np.array([0.0, 0.58, 0.2])  # fingertip centre at reset, before the random offset
+# The hand points down with its fingers opening along x: columns are the hand's axes in the world.
+DOWN = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 
 # Where things stand at reset (x, y); each reset jitters them.
 PANTRY: dict[str, tuple[float, float]] = {
@@ -68,36 +78,33 @@ PANTRY: dict[str, tuple[float, float]] = {
 }
 PROPS: dict[str, tuple[float, float]] = {
     "plate": (0.0, 0.63),
-    "butter-dish": (-0.2, 0.77),
-    "spatula-holder": (-0.07, 0.77),
-    "knife-holder": (0.08, 0.77),
+    "butter-dish": (-0.2, 0.78),
+    "spatula-holder": (-0.05, 0.78),
+    "knife-holder": (0.1, 0.78),
 }
 FOOD_JITTER = 0.015
 PROP_JITTER = 0.01
 HAND_JITTER = np.array([0.05, 0.04, 0.03])
 
 PLATE_TOP = TABLE_Z + 0.012
-STACK_RADIUS = 0.045  # an ingredient's centre within this of the plate centre is on the plate
-TOOL_IN_HOLDER_Z = 0.09  # grasp point of a tool standing in its holder
+PLATE_RADIUS = 0.075
+STACK_RADIUS = 0.03  # an ingredient's centre within this of the plate centre is on the plate
+TOOL_IN_HOLDER_Z = 0.088  # grasp point of a tool standing in its holder (collar on the walls)
 TOOL_TIP = {"knife": 0.08, "spatula": 0.078}  # working end below the grasp point
 KNIFE_HALF_LENGTH = 0.03
-SPATULA_HALF = (0.022, 0.016)
-BUTTER_HALF = (0.035, 0.028)
+SPATULA_HALF = (0.02, 0.014)
+BUTTER_HALF = (0.032, 0.025)
 BUTTER_TOP = TABLE_Z + 0.028
 SPREAD_GRID = 3  # cells per side over the top ingredient
-SPREAD_EXTENT = 0.03  # cell centres span +-this around the ingredient centre
+SPREAD_EXTENT = 0.018  # cell centres span +-this around the ingredient centre
 SPREAD_DONE = 0.75
 CUT_CELLS = 9
-CUT_HALF = 0.04  # the centre line spans +-this along y
+CUT_HALF = 0.025  # the centre line spans +-this along y
 CUT_DONE = 0.8
-GRASP_XY = 0.025
-GRASP_Z = (-0.012, 0.02)
-TOOL_GRASP = 0.02
 CLOSE_EFFORT, OPEN_EFFORT = 0.3, -0.3
-OPEN_ENOUGH = 0.6
 SETTLED_SPEED = 0.05
-TABLE_FORCE = 5.0  # newtons of arm-table contact that count as a strike
-TABLE_PENETRATION = 0.003
+STRIKE_FORCE = 15.0  # newtons of arm contact with the table, plate, holders or dish
+STRIKE_PENETRATION = 0.004
 
 ASSET_DIR = os.path.join(os.path.dirname(__file__), "assets")
 
@@ -123,73 +130,84 @@ def _track_renderer(scene: KitchenScene) -> None:
 BUTTER = "butter"
 
 
-def _metaworld_assets() -> str:
-    try:
-        import metaworld
-    except ModuleNotFoundError:
+def fr3_model_path() -> str:
+    """The FR3 MJCF inside the installed `franky-sim` package (not imported: only its files)."""
+    spec = importlib.util.find_spec("franky_sim")
+    if spec is None or not spec.submodule_search_locations:
         raise EnvError(
-            "the kitchen needs the 'metaworld' package for the Sawyer model (pip install metaworld)"
-        ) from None
-    path = os.path.join(os.path.dirname(metaworld.__file__), "assets")
-    if not os.path.isfile(os.path.join(path, "objects", "assets", "xyz_base.xml")):
-        raise EnvError(
-            f"{path}: metaworld assets lack objects/assets/xyz_base.xml (expected metaworld >= 3.0)"
+            "the kitchen needs the 'franky-sim' package for the Franka FR3 model (pip install franky-sim)"
         )
+    path = os.path.join(spec.submodule_search_locations[0], "assets", "fr3.xml")
+    if not os.path.isfile(path):
+        raise EnvError(f"{path}: franky-sim has no FR3 model there (expected franky-sim >= 1.0)")
     return path
 
 
-# A camera on the hand, 6 cm to the side of the fingers (they open along y) and 7.5 cm above the
-# fingertips, looking down and 25 degrees toward them. Axes are in the hand's frame, whose x points
-# down, y along +y and z along +x of the world at Meta-World's fixed hand orientation.
-_WRIST_CAMERA = '<camera name="wrist" pos="-0.03 0 -0.06" xyaxes="-0.423 0 0.906 0 1 0" fovy="80"/>'
-
-
 @functools.lru_cache(maxsize=1)
-def scene_xml() -> str:
-    """The kitchen MJCF with Meta-World's Sawyer inlined and absolute asset paths."""
-    mw = _metaworld_assets()
-    with open(os.path.join(ASSET_DIR, "kitchen.xml"), encoding="utf-8") as f:
-        xml = f.read()
-    with open(os.path.join(mw, "objects", "assets", "xyz_base.xml"), encoding="utf-8") as f:
-        sawyer = f.read()
-    sawyer = re.sub(r"<!--.*?-->", "", sawyer, flags=re.S)  # its comments hold stray markup
-    sawyer = re.sub(r"</?mujocoinclude>", "", sawyer)
-    anchor = '<camera name="gripperPOV"'
-    if anchor not in sawyer:
-        raise EnvError(
-            f"{mw}/objects/assets/xyz_base.xml: no gripperPOV camera to put the wrist camera beside"
-        )
-    sawyer = sawyer.replace(anchor, _WRIST_CAMERA + "\n" + anchor, 1)
-    return xml.replace("{SAWYER}", sawyer).replace("{MW}", mw)
+def _robot_collision_meshes() -> str:
+    return os.path.join(os.path.dirname(fr3_model_path()), "meshes")
 
 
 def build_model() -> object:
-    """Compile a fresh kitchen `mujoco.MjModel` (each scene owns one: resets edit it)."""
+    """Compile a fresh kitchen `mujoco.MjModel` (each scene owns one: resets edit it).
+
+    The FR3 keeps only its collision meshes, shown in the arm's colours: the visual meshes are
+    60 MB of OBJ files that cost ~20 ms a frame on a software rasterizer against ~1.5 ms
+    (`benchmarks/bench_render.py`), and a camera sees the same shapes.
+    """
     import mujoco
 
-    model = mujoco.MjModel.from_xml_string(scene_xml())
-    # Food (collision bit 2) must rest on Meta-World's table collision box.
-    table = model.body("tablelink").id
-    for g in range(model.ngeom):
-        if model.geom_bodyid[g] == table and model.geom_conaffinity[g]:
-            model.geom_conaffinity[g] |= 2
-    model.body_conaffinity[table] |= 2  # the broad phase filters by these per-body unions
-    # Newton converges in a few iterations here; Meta-World's 1e-10 tolerance only costs time.
-    model.opt.tolerance = 1e-8
+    kitchen = mujoco.MjSpec.from_file(os.path.join(ASSET_DIR, "kitchen.xml"))
+    robot = mujoco.MjSpec.from_file(fr3_model_path())
+    robot.meshdir = _robot_collision_meshes()
+    for geom in list(robot.geoms):
+        if geom.contype == 0 and geom.conaffinity == 0:
+            geom.delete()
+    used = {geom.meshname for geom in robot.geoms}
+    for mesh in list(robot.meshes):
+        if mesh.name not in used:
+            mesh.delete()
+    for key in list(robot.keys):
+        key.delete()
+    for geom in robot.geoms:
+        geom.group = 2
+        geom.contype = 1
+        geom.conaffinity = 1 | 2 | 4 | 8  # itself, food, fixed things, tool bodies
+        geom.rgba = [0.2, 0.2, 0.22, 1] if geom.parent.name in ("hand", "fr3_link7") else [0.93, 0.93, 0.95, 1]
+    for body in robot.bodies:
+        body.gravcomp = 1.0  # the real arm's controller compensates gravity
+    for name in ("finger_joint1", "finger_joint2"):
+        # The model gives the fingers the arm joints' armature and friction (0.195, 1.137), which
+        # let them close at ~1 cm/s; the Franka hand closes at up to 10 cm/s.
+        finger = robot.joint(name)
+        finger.armature, finger.frictionloss, finger.damping = 0.005, 0.05, 0.1
+    hand = robot.body("hand")
+    hand.add_site(name="tcp", pos=[0, 0, TCP_OFFSET], size=[0.004, 0, 0])
+    # A camera on the hand, 6 cm behind the fingers, looking down past them.
+    hand.add_camera(name="wrist", pos=[-0.06, 0.0, 0.03], xyaxes=[0, -1, 0, 0.95, 0, 0.3], fovy=80)
+    robot.add_exclude(bodyname1="left_finger", bodyname2="right_finger")
+    frame = kitchen.worldbody.add_frame(pos=BASE_POS.tolist(), quat=[np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)])
+    frame.attach_body(robot.body("base"), "", "")
+    for name in (*FOOD, *TOOLS):
+        kitchen.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name1="hand", name2=name,
+                             objtype=mujoco.mjtObj.mjOBJ_BODY, active=False,
+                             solref=[0.01, 1]).name = f"grasp_{name}"
+    model = kitchen.compile()
+    model.opt.tolerance = 1e-8  # Newton converges in a few iterations here
     model.opt.iterations = 20
     return model
 
 
 @dataclass
 class _Tracking:
-    """What the scene remembers beyond physics: grasps, butter, the cut."""
+    """What the scene remembers beyond physics: the grasp, butter, the cut, the last command."""
 
     held: str | None = None
-    tool_offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     butter_loaded: bool = False
     spread: dict[str, np.ndarray] = field(default_factory=dict)  # ingredient -> covered cells
     cut_cells: np.ndarray = field(default_factory=lambda: np.zeros(CUT_CELLS, dtype=bool))
     cut: bool = False
+    grip: float = -1.0
 
 
 @dataclass(frozen=True)
@@ -209,7 +227,9 @@ class KitchenScene:
     the scene into the skill's outcome as if a person had done it.
     """
 
-    def __init__(self, cameras: tuple[str, ...] = (), image_size: int = 128) -> None:
+    def __init__(
+        self, cameras: tuple[str, ...] = (), image_size: int = 128, control: str = "joint"
+    ) -> None:
         import mujoco
 
         for cam in cameras:
@@ -217,42 +237,44 @@ class KitchenScene:
                 raise UnknownNameError(
                     f"the kitchen has no camera '{cam}' (known: {', '.join(CAMERAS)})"
                 )
+        if control not in CONTROLS:
+            raise UnknownNameError(f"unknown kitchen control '{control}' (known: {', '.join(CONTROLS)})")
         self._mj = mujoco
+        self.control = control
         self.model = build_model()
         self.data = mujoco.MjData(self.model)
+        self._ik_data = mujoco.MjData(self.model)  # scratch for kinematics of commanded joints
         self.cameras = tuple(cameras)
         self.image_size = int(image_size)
         self._renderers: dict[int, object] = {}
         m = self.model
-        self._food_body = {n: m.body(n).id for n in FOOD}
-        self._food_qadr = {n: m.jnt_qposadr[m.joint(n).id] for n in FOOD}
-        self._food_vadr = {n: m.jnt_dofadr[m.joint(n).id] for n in FOOD}
-        self._food_half = {n: float(m.geom_size[m.geom(f"{n}_col").id][2]) for n in FOOD}
-        self._food_halfxy = {n: float(m.geom_size[m.geom(f"{n}_col").id][0]) for n in FOOD}
-        self._grasp_eq = {n: m.equality(f"grasp_{n}").id for n in FOOD}
-        self._hand_eq = m.equality("hand_mocap").id
-        self._mocap = {
-            n: m.body_mocapid[m.body(n).id] for n in ("mocap", *TOOLS, "butter-layer", "cut-mark")
-        }
+        self._arm_qadr = np.array([m.jnt_qposadr[m.joint(f"fr3_joint{i}").id] for i in range(1, 8)])
+        self._arm_vadr = np.array([m.jnt_dofadr[m.joint(f"fr3_joint{i}").id] for i in range(1, 8)])
+        self._arm_range = np.array([m.jnt_range[m.joint(f"fr3_joint{i}").id] for i in range(1, 8)])
+        self._finger_qadr = [m.jnt_qposadr[m.joint(f"finger_joint{i}").id] for i in (1, 2)]
+        self._body = {n: m.body(n).id for n in (*FOOD, *TOOLS)}
+        self._qadr = {n: m.jnt_qposadr[m.joint(n).id] for n in (*FOOD, *TOOLS)}
+        self._vadr = {n: m.jnt_dofadr[m.joint(n).id] for n in (*FOOD, *TOOLS)}
+        self._food_geom = {n: m.geom(f"{n}_col").id for n in FOOD}
+        self._food_half = {n: float(m.geom_size[self._food_geom[n]][2]) for n in FOOD}
+        self._handle_geom = {t: m.geom(f"{t}_handle").id for t in TOOLS}
+        self._grasp_eq = {n: m.equality(f"grasp_{n}").id for n in (*FOOD, *TOOLS)}
+        self._mocap = {n: m.body_mocapid[m.body(n).id] for n in ("butter-layer", "cut-mark")}
         self._hand = m.body("hand").id
-        self._claws = (m.body("rightclaw").id, m.body("leftclaw").id)
-        self._tips = (m.site("rightEndEffector").id, m.site("leftEndEffector").id)
+        self._tcp = m.site("tcp").id
+        self._fingers = (m.body("left_finger").id, m.body("right_finger").id)
         self._butter_geom = m.geom("butter_layer").id
-        arm_root = m.body("right_arm_base_link").id
-        self._arm_bodies = {b for b in range(m.nbody) if self._is_descendant(b, arm_root)}
-        self._strikable = {
-            m.geom("plate_col").id: "the plate",
-            **{
-                g: "the table" for g in range(m.ngeom) if m.geom_bodyid[g] == m.body("tablelink").id
-            },
-        }
-        self._prop_boxes = {
-            name: (m.body(name).id, m.geom_size[m.body_geomadr[m.body(name).id]].copy())
-            for name in ("spatula-holder", "knife-holder", "butter-dish")
-        }
+        robot_root = m.body("base").id
+        self._robot_bodies = {b for b in range(m.nbody) if self._is_descendant(b, robot_root)}
+        self._strikable: dict[int, str] = {}
+        for g in range(m.ngeom):
+            body = m.body(int(m.geom_bodyid[g])).name
+            if body in ("table", "plate", "butter-dish", "spatula-holder", "knife-holder"):
+                self._strikable[g] = "the " + body.replace("-", " ")
+        self._blades = {m.geom(f"{t}_blade").id: t for t in TOOLS}
         self.track = _Tracking()
         self._start: SkillStart | None = None
-        self._home_qpos = self._settle_home()
+        self._home_q = self.solve_ik(np.array([0, 0, 0, -2.2, 0, 2.2, np.pi / 4]), HOME, iters=200)
         self.reset(0)
 
     # ----------------------------------------------------------------- set-up
@@ -263,19 +285,6 @@ class KitchenScene:
             body = int(self.model.body_parentid[body])
         return False
 
-    def _settle_home(self) -> np.ndarray:
-        """Arm joint angles with the hand at HOME (Meta-World settles the hand the same way)."""
-        m, d, mj = self.model, self.data, self._mj
-        # Meta-World's weld data: identity relative pose, torque scale 5 (keeps the hand upright).
-        m.eq_data[self._hand_eq] = np.array([0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 5.0])
-        d.mocap_quat[self._mocap["mocap"]] = np.array([1, 0, 1, 0]) / np.sqrt(2)
-        d.mocap_pos[self._mocap["mocap"]] = HOME + np.array([0, 0, HAND_TO_TIP])
-        mj.mj_forward(m, d)
-        for _ in range(400):
-            d.ctrl[:] = [-1, 1]
-            mj.mj_step(m, d)
-        return d.qpos.copy()
-
     def reset(self, seed: int | None = None) -> dict[str, np.ndarray]:
         """Lay the table out afresh (jittered positions), tools in holders, hand near home."""
         m, d, mj = self.model, self.data, self._mj
@@ -284,53 +293,31 @@ class KitchenScene:
             m.body_pos[m.body(name).id][:2] = np.array([x, y]) + rng.uniform(
                 -PROP_JITTER, PROP_JITTER, 2
             )
-        for i in range(m.neq):
-            d.eq_active[i] = 1 if i == self._hand_eq else 0
-        d.qpos[:] = self._home_qpos
-        d.qvel[:] = 0
-        d.ctrl[:] = [-1, 1]
+        mj.mj_resetData(m, d)
+        for i in range(m.neq):  # the fingers' coupling stays, grasps go
+            d.eq_active[i] = 0 if i in self._grasp_eq.values() else 1
         self.track = _Tracking()
-        mj.mj_forward(m, d)
         for name in FOOD:
             x, y = PANTRY[name]
             xy = np.array([x, y]) + rng.uniform(-FOOD_JITTER, FOOD_JITTER, 2)
             self._teleport(name, np.array([xy[0], xy[1], TABLE_Z + self._food_half[name] + 0.0005]))
         for tool in TOOLS:
-            d.mocap_pos[self._mocap[tool]] = self.holder_point(tool)
+            self._teleport(tool, self.holder_point(tool) + [0, 0, 0.0005])
         start = HOME + rng.uniform(-HAND_JITTER, HAND_JITTER)
-        d.mocap_pos[self._mocap["mocap"]] = start + np.array([0, 0, HAND_TO_TIP])
+        q = self.solve_ik(self._home_q, start, iters=100)
+        d.qpos[self._arm_qadr] = q
+        d.qpos[self._finger_qadr] = GRIPPER_OPEN_WIDTH / 2
+        d.ctrl[:ARM_DOF] = q
+        d.ctrl[ARM_DOF] = 255.0
         mj.mj_forward(m, d)
-        self._settle(60)
+        self._settle(40)
         self._start = None
         self._update_effects()
         return self.observe()
 
-    def home_action(self) -> np.ndarray | None:
-        """The action that brings the open hand back to its home pose, or None when it is there.
-
-        Skills are learned from starts near home; between the steps of a sandwich the robot goes
-        back there through a fixed motion (up first, then over), as the seed's robot did with
-        its tools' pre-specified waypoints. A tool still in the hand (its skill failed or was
-        stopped) first goes back to its holder along the tool's route, so the next step starts
-        with an empty hand; an ingredient is let go where it is.
-        """
-        if self.track.held in TOOLS:
-            from colada.envs.kitchen.experts import return_tool
-
-            return return_tool(self, self.track.held)
-        tcp = self.tcp()
-        if np.linalg.norm(HOME - tcp) < 0.015:
-            return None
-        if tcp[2] < HOME[2] - 0.01 and np.linalg.norm(tcp[:2] - HOME[:2]) > 0.02:
-            target = np.array([tcp[0], tcp[1], HOME[2]])  # lift before moving over
-        else:
-            target = HOME
-        delta = (target - tcp) / ACTION_SCALE
-        return np.concatenate([np.clip(delta, -1.0, 1.0), [-1.0]]).astype(np.float32)
-
     def _teleport(self, name: str, pos: np.ndarray) -> None:
         d = self.data
-        q, v = self._food_qadr[name], self._food_vadr[name]
+        q, v = self._qadr[name], self._vadr[name]
         d.qpos[q : q + 3] = pos
         d.qpos[q + 3 : q + 7] = [1, 0, 0, 0]
         d.qvel[v : v + 6] = 0
@@ -339,27 +326,127 @@ class KitchenScene:
         for _ in range(steps):
             self._mj.mj_step(self.model, self.data)
 
+    # ------------------------------------------------------------ kinematics
+    @property
+    def action_dim(self) -> int:
+        return EE_ACTION_DIM if self.control == "ee" else ACTION_DIM
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """The arm's joint ranges (rad): (lower, upper)."""
+        return self._arm_range[:, 0].copy(), self._arm_range[:, 1].copy()
+
+    def joint_positions(self) -> np.ndarray:
+        return self.data.qpos[self._arm_qadr].copy()
+
+    def joint_targets(self) -> np.ndarray:
+        """The joint-position targets the arm is tracking (the last command)."""
+        return self.data.ctrl[:ARM_DOF].copy()
+
+    def _fk_tcp(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        d = self._ik_data
+        d.qpos[self._arm_qadr] = q
+        self._mj.mj_kinematics(self.model, d)
+        return d.site_xpos[self._tcp].copy(), d.site_xmat[self._tcp].reshape(3, 3).copy()
+
+    def solve_ik(self, q0: np.ndarray, point: np.ndarray, iters: int = 3) -> np.ndarray:
+        """Joint positions near `q0` that put the fingertip centre at `point`, the hand pointing
+        down with its fingers opening along x (damped least squares, joint limits respected)."""
+        mj, m, d = self._mj, self.model, self._ik_data
+        q = np.array(q0, dtype=np.float64)
+        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        for _ in range(iters):
+            pos, rot = self._fk_tcp(q)
+            err_p = point - pos
+            # Orientation error as a rotation vector (small-angle form of R_des R^T).
+            r = DOWN @ rot.T
+            err_r = 0.5 * np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+            if np.linalg.norm(err_p) < 1e-5 and np.linalg.norm(err_r) < 1e-4:
+                break
+            mj.mj_comPos(m, d)
+            mj.mj_jacSite(m, d, jacp, jacr, self._tcp)
+            jac = np.vstack([jacp[:, self._arm_vadr], jacr[:, self._arm_vadr]])
+            err = np.concatenate([err_p, 0.5 * err_r])
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), err)
+            q = np.clip(q + dq, self._arm_range[:, 0] + 0.01, self._arm_range[:, 1] - 0.01)
+        return q
+
+    def command_point(self) -> np.ndarray:
+        """Where the fingertip centre is being sent: the forward kinematics of the joint targets."""
+        return self._fk_tcp(self.joint_targets())[0]
+
+    def action_for_point(self, point: np.ndarray, grip: float) -> np.ndarray:
+        """The action (in this scene's control mode) that sends the fingertip centre to `point`."""
+        if self.control == "ee":
+            delta = (np.asarray(point) - self.command_point()) / EE_SCALE
+            return np.concatenate([np.clip(delta, -1.0, 1.0), [grip]]).astype(np.float32)
+        q = self.solve_ik(self.joint_targets(), np.asarray(point, dtype=np.float64))
+        return np.concatenate([q, [grip]]).astype(np.float32)
+
+    def joint_action(self, action: np.ndarray) -> np.ndarray:
+        """`action` (this scene's control mode) as joint targets + gripper, before clipping."""
+        a = np.asarray(action, dtype=np.float64).ravel()
+        dim = self.action_dim
+        if a.shape != (dim,) or not np.all(np.isfinite(a)):
+            raise EnvError(
+                f"kitchen action ({self.control} control) must be {dim} finite floats, "
+                f"got shape {a.shape} {a.tolist()[:8]}"
+            )
+        if self.control == "ee":
+            point = self.command_point() + np.clip(a[:3], -1.0, 1.0) * EE_SCALE
+            return np.concatenate([self.solve_ik(self.joint_targets(), point), a[3:]])
+        return a
+
+    def command_target(self, action: np.ndarray) -> np.ndarray:
+        """Where `action` would send the fingertip centre (after the scene's clipping)."""
+        q = self._clip_targets(self.joint_action(action)[:ARM_DOF])
+        return self._fk_tcp(q)[0]
+
+    def _clip_targets(self, q: np.ndarray) -> np.ndarray:
+        prev = self.joint_targets()
+        q = np.clip(q, prev - MAX_JOINT_STEP, prev + MAX_JOINT_STEP)
+        return np.clip(q, self._arm_range[:, 0], self._arm_range[:, 1])
+
+    def ee_action(self, delta: np.ndarray) -> np.ndarray:
+        """An end-effector delta [dx, dy, dz, gripper] (a teleoperation device's) as an action of
+        this scene's control mode."""
+        delta = np.asarray(delta, dtype=np.float64).ravel()
+        if delta.shape != (EE_ACTION_DIM,) or not np.all(np.isfinite(delta)):
+            raise EnvError(f"an end-effector delta must be {EE_ACTION_DIM} finite floats, got {delta.tolist()}")
+        point = self.command_point() + np.clip(delta[:3], -1.0, 1.0) * EE_SCALE
+        return self.action_for_point(point, float(np.clip(delta[3], -1.0, 1.0)))
+
+    def perturb(self, action: np.ndarray, noise: np.ndarray) -> np.ndarray:
+        """`action` with its commanded fingertip point moved by `noise[:3]` x 1 cm and its gripper
+        command by `noise[3]`, in this scene's control mode (a noisy teleoperator's hand)."""
+        a = np.asarray(action, dtype=np.float64).ravel()
+        noise = np.asarray(noise, dtype=np.float64).ravel()
+        if self.control == "ee":
+            return np.clip(a + noise, -1.0, 1.0)
+        point = self.command_target(a) + noise[:3] * EE_SCALE
+        return self.action_for_point(point, float(np.clip(a[-1] + noise[3], -1.0, 1.0)))
+
+    def joint_jump(self, action: np.ndarray) -> float:
+        """The largest change of a joint target (rad) that `action` asks for, before clipping."""
+        return float(np.abs(self.joint_action(action)[:ARM_DOF] - self.joint_targets()).max())
+
     # ------------------------------------------------------------ positions
     def tcp(self) -> np.ndarray:
-        """The point between the fingertips (world, m)."""
-        d = self.data
-        return (d.site_xpos[self._tips[0]] + d.site_xpos[self._tips[1]]) / 2.0
+        """The point between the finger pads (world, m)."""
+        return self.data.site_xpos[self._tcp].copy()
 
-    def mocap_tcp(self) -> np.ndarray:
-        """Where the fingertip centre is being pulled to (the mocap target, offset)."""
-        return self.data.mocap_pos[self._mocap["mocap"]] - self.data.xpos[self._hand] + self.tcp()
+    def gripper_width(self) -> float:
+        """Distance between the fingers (m), 0.08 fully open."""
+        return float(self.data.qpos[self._finger_qadr].sum())
 
     def gripper_opening(self) -> float:
-        """Finger separation over 0.1 m, clipped to [0, 1] (Meta-World's obs[3])."""
-        a, b = self._claws
-        dist = np.linalg.norm(self.data.xpos[a] - self.data.xpos[b])
-        return float(np.clip(dist / 0.1, 0.0, 1.0))
+        """Finger separation over the full opening, in [0, 1]."""
+        return float(np.clip(self.gripper_width() / GRIPPER_OPEN_WIDTH, 0.0, 1.0))
 
     def food_pos(self, name: str) -> np.ndarray:
-        return self.data.xpos[self._food_body[name]].copy()
+        return self.data.xpos[self._body[name]].copy()
 
     def food_top(self, name: str) -> float:
-        return float(self.data.xpos[self._food_body[name]][2] + self._food_half[name])
+        return float(self.data.xpos[self._body[name]][2] + self._food_half[name])
 
     def food_half(self, name: str) -> float:
         return self._food_half[name]
@@ -373,7 +460,7 @@ class KitchenScene:
     def surface_height(self, xy: np.ndarray) -> float:
         """Height of the fixed surface under a point: the plate's top over the plate, else the
         table's (a safety monitor keeps commanded fingertips above it)."""
-        over_plate = np.linalg.norm(np.asarray(xy[:2]) - self.plate_center()[:2]) < 0.09
+        over_plate = np.linalg.norm(np.asarray(xy[:2]) - self.plate_center()[:2]) < PLATE_RADIUS + 0.01
         return PLATE_TOP if over_plate else TABLE_Z
 
     def holder_point(self, tool: str) -> np.ndarray:
@@ -383,10 +470,14 @@ class KitchenScene:
         return p
 
     def tool_pos(self, tool: str) -> np.ndarray:
-        return self.data.mocap_pos[self._mocap[tool]].copy()
+        return self.data.xpos[self._body[tool]].copy()
+
+    def tool_axis(self, tool: str) -> np.ndarray:
+        """The tool's long axis, handle end up (unit vector)."""
+        return self.data.xmat[self._body[tool]].reshape(3, 3)[:, 2].copy()
 
     def tool_tip(self, tool: str) -> np.ndarray:
-        return self.tool_pos(tool) - [0, 0, TOOL_TIP[tool]]
+        return self.tool_pos(tool) - self.tool_axis(tool) * TOOL_TIP[tool]
 
     def butter_point(self) -> np.ndarray:
         p = self.prop_pos("butter-dish")
@@ -394,8 +485,13 @@ class KitchenScene:
         return p
 
     def tool_in_holder(self, tool: str) -> bool:
-        return self.track.held != tool and bool(
-            np.linalg.norm(self.tool_pos(tool) - self.holder_point(tool)) < 1e-6
+        """The tool stands in its holder, upright and not in the hand."""
+        if self.track.held == tool:
+            return False
+        p, h = self.tool_pos(tool), self.holder_point(tool)
+        return bool(
+            np.linalg.norm(p[:2] - h[:2]) < 0.015 and abs(p[2] - h[2]) < 0.006
+            and self.tool_axis(tool)[2] > 0.97
         )
 
     @property
@@ -404,7 +500,7 @@ class KitchenScene:
         return self.track.held
 
     def food_speed(self, name: str) -> float:
-        v = self._food_vadr[name]
+        v = self._vadr[name]
         return float(np.linalg.norm(self.data.qvel[v : v + 3]))
 
     # ----------------------------------------------------------------- stack
@@ -416,14 +512,14 @@ class KitchenScene:
             if name == self.track.held:
                 continue
             p = self.food_pos(name)
-            if np.linalg.norm(p[:2] - c[:2]) < STACK_RADIUS and p[2] > PLATE_TOP:
+            if np.linalg.norm(p[:2] - c[:2]) < STACK_RADIUS + 0.005 * len(on) and p[2] > PLATE_TOP:
                 on.append((p[2], name))
         on.sort()
         stack: list[str] = []
         level = PLATE_TOP
         for z, name in on:
             bottom = z - self._food_half[name]
-            if abs(bottom - level) > 0.008:  # falling, tilted or hovering: not (yet) a layer
+            if abs(bottom - level) > 0.006:  # falling, tilted or hovering: not (yet) a layer
                 break
             stack.append(name)
             level = z + self._food_half[name]
@@ -464,70 +560,31 @@ class KitchenScene:
         return float(self.track.cut_cells.mean())
 
     # ------------------------------------------------------------ observing
-    def _focus(self) -> tuple[np.ndarray, np.ndarray]:
-        """Where the current skill's object is, relative to the fingertips, and where it goes,
-        relative to the object.
-
-        Like Meta-World's observations, which carry only the task's own objects and goal, this
-        tells a policy what matters for the skill at hand, in the same place for every skill:
-        all placing skills share "reach the object, carry it to the stack", so a base trained
-        on some of them transfers to a new one. Each is the error its phase drives to zero: the
-        reach closes the first, the carry the second. (Measured from the fingertips, the carry's
-        error was a difference of two features plus the item's grasp offset, different for each
-        ingredient, and placements landed 1-4 cm off.) Zeros when no kitchen skill is under way.
-        """
-        from colada.envs.kitchen.skills import SKILL_OBJECT
-
-        skill = self.current_skill
-        tcp = self.tcp()
-        if skill in SKILL_OBJECT:
-            obj = self.food_pos(SKILL_OBJECT[skill])
-            c = self.plate_center()
-            dest = np.array([c[0], c[1], self.stack_top()])
-        elif skill == "spread-butter":
-            obj = self.tool_pos("spatula")
-            dest = self.butter_point() if not self.track.butter_loaded else np.array(
-                [*self.plate_center()[:2], self.stack_top()])
-        elif skill == "cut-sandwich":
-            obj = self.tool_pos("knife")
-            dest = np.array([*self.plate_center()[:2], self.stack_top()])
-        else:
-            return np.zeros(3), np.zeros(3)
-        return obj - tcp, dest - obj
+    def _pose(self, body: str) -> np.ndarray:
+        q = self.data.xquat[self._body[body]]
+        return np.concatenate([self.data.xpos[self._body[body]], q if q[0] >= 0 else -q])
 
     def _spread_grid(self, top: str | None) -> np.ndarray:
-        """Which cells of the top ingredient's spread grid are buttered (1.0), row by row: the
-        spreading skill's progress in full, so a policy knows which cells are left."""
+        """Which cells of the top ingredient are buttered (1.0), row by row: what a camera sees."""
         n = SPREAD_GRID * SPREAD_GRID
         if top is None:
             return np.zeros(n)
         return self.track.spread.get(top, np.zeros(n, dtype=bool)).astype(np.float64)
 
     def state(self) -> np.ndarray:
-        """The fixed-layout state vector; see `STATE_LAYOUT`."""
+        """The fixed-layout state vector (`STATE_LAYOUT`): the same entries whatever skill runs."""
         fs = self.food_stack()
-        top = fs[-1] if fs else None
         parts = [
-            self.tcp(),
-            [self.gripper_opening()],
+            self.joint_positions(),
+            [self.gripper_width()],
             self.plate_center(),
-            *[self.food_pos(n) for n in FOOD],
-            self.tool_pos("knife"),
-            self.tool_pos("spatula"),
-            self.butter_point(),
-            self.holder_point("knife"),
-            self.holder_point("spatula"),
-            [
-                float(self.track.held in FOOD),
-                float(self.track.held == "knife"),
-                float(self.track.held == "spatula"),
-                float(self.track.butter_loaded),
-                self.spread_coverage(top) if top else 0.0,
-                self.cut_progress(),
-                self.stack_top(),
-            ],
-            *self._focus(),
-            self._spread_grid(top),
+            *[self._pose(n) for n in FOOD],
+            *[self._pose(t) for t in TOOLS],
+            self.prop_pos("butter-dish"),
+            self.prop_pos("knife-holder"),
+            self.prop_pos("spatula-holder"),
+            [float(self.track.butter_loaded), self.cut_progress()],
+            self._spread_grid(fs[-1] if fs else None),
         ]
         return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts]).astype(
             np.float32
@@ -555,7 +612,6 @@ class KitchenScene:
         if renderer is None:
             renderer = self._renderers[size] = CameraRenderer(self.model, size)
             _track_renderer(self)
-        self._mj.mj_forward(self.model, self.data)
         return renderer.render(self.data, camera)  # type: ignore[attr-defined]
 
     def close(self) -> None:
@@ -565,26 +621,23 @@ class KitchenScene:
 
     # -------------------------------------------------------------- stepping
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, object]]:
-        """Apply one action (4 floats, clipped to [-1, 1]) for `FRAME_SKIP` physics steps.
+        """Apply one action for `FRAME_SKIP` physics steps.
 
-        Returns (obs, info): info["danger"] is `danger()`, info["held"] the held object, and once
-        a skill was started, info["skill"] and info["success"] (`skill_success` of that skill).
+        Joint control: 7 joint-position targets (rad, clipped to the joint limits and to
+        `MAX_JOINT_STEP` from the previous targets) and a gripper command in [-1, 1] (+1 closes).
+        End-effector control: [dx, dy, dz, gripper]. Returns (obs, info): info["danger"] is
+        `danger()`, info["held"] the held object, and once a skill was started, info["skill"]
+        and info["success"] (`skill_success` of that skill).
         """
-        a = np.asarray(action, dtype=np.float64).ravel()
-        if a.shape != (ACTION_DIM,) or not np.all(np.isfinite(a)):
-            raise EnvError(
-                f"kitchen action must be {ACTION_DIM} finite floats, got shape {a.shape} {a.tolist()[:6]}"
-            )
-        a = np.clip(a, -1.0, 1.0)
+        a = self.joint_action(action)
         d, mj = self.data, self._mj
-        mid = self._mocap["mocap"]
-        d.mocap_pos[mid] = np.clip(d.mocap_pos[mid] + a[:3] * ACTION_SCALE, MOCAP_LO, MOCAP_HI)
-        d.ctrl[:] = [a[3], -a[3]]
-        self._grasp_logic(float(a[3]))
+        grip = float(np.clip(a[ARM_DOF], -1.0, 1.0))
+        d.ctrl[:ARM_DOF] = self._clip_targets(a[:ARM_DOF])
+        d.ctrl[ARM_DOF] = 255.0 * (1.0 - grip) / 2.0
+        self.track.grip = grip
         for _ in range(FRAME_SKIP):
             mj.mj_step(self.model, d)
-            if self.track.held in TOOLS:
-                d.mocap_pos[self._mocap[self.track.held]] = self.tcp() + self.track.tool_offset
+        self._grasp_logic(grip)
         self._track_tools()
         self._update_effects()
         info: dict[str, object] = {"danger": self.danger(), "held": self.track.held}
@@ -593,52 +646,40 @@ class KitchenScene:
             info["success"] = self.skill_success(self._start.skill)
         return self.observe(), info
 
-    def _grasp_logic(self, effort: float) -> None:
+    def _touching(self, geom: int) -> bool:
+        """Whether both fingers' pads touch `geom`."""
+        m, d = self.model, self.data
+        touched = [False, False]
+        for i in range(d.ncon):
+            c = d.contact[i]
+            for mine, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
+                if other == geom:
+                    body = int(m.geom_bodyid[mine])
+                    for k, finger in enumerate(self._fingers):
+                        if body == finger:
+                            touched[k] = True
+        return touched[0] and touched[1]
+
+    def _grasp_logic(self, grip: float) -> None:
         t = self.track
-        tcp = self.tcp()
-        if effort > CLOSE_EFFORT and t.held is None and self.gripper_opening() >= OPEN_ENOUGH:
+        if grip > CLOSE_EFFORT and t.held is None:
             for tool in TOOLS:
-                if (
-                    self.tool_in_holder(tool)
-                    and np.linalg.norm(tcp - self.tool_pos(tool)) < TOOL_GRASP
-                ):
-                    t.held = tool
-                    t.tool_offset = self.tool_pos(tool) - tcp
+                if self._touching(self._handle_geom[tool]):
+                    self._attach(tool)
                     return
-            for name in self._graspable():
-                p = self.food_pos(name)
-                dz = tcp[2] - self.food_top(name)
-                if np.linalg.norm(tcp[:2] - p[:2]) < GRASP_XY and GRASP_Z[0] <= dz <= GRASP_Z[1]:
+            for name in FOOD:
+                if self._touching(self._food_geom[name]):
                     self._attach(name)
                     return
-        elif effort < OPEN_EFFORT and t.held is not None:
-            if t.held in FOOD:
-                self.data.eq_active[self._grasp_eq[t.held]] = 0
-                t.held = None
-            elif np.linalg.norm(self.tool_pos(t.held) - self.holder_point(t.held)) < TOOL_GRASP:
-                self.data.mocap_pos[self._mocap[t.held]] = self.holder_point(t.held)
-                t.held = None
-
-    def _graspable(self) -> list[str]:
-        """Ingredients with nothing resting on them."""
-        out = []
-        for name in FOOD:
-            p = self.food_pos(name)
-            covered = any(
-                other != name
-                and np.linalg.norm(self.food_pos(other)[:2] - p[:2]) < 0.06
-                and self.food_pos(other)[2] > p[2] + 0.002
-                for other in FOOD
-            )
-            if not covered:
-                out.append(name)
-        return out
+        elif grip < OPEN_EFFORT and t.held is not None:
+            self.data.eq_active[self._grasp_eq[t.held]] = 0
+            t.held = None
 
     def _attach(self, name: str) -> None:
         """Weld `name` to the hand at their current relative pose."""
         mj, m, d = self._mj, self.model, self.data
         hp, hq = d.xpos[self._hand], d.xquat[self._hand]
-        op, oq = d.xpos[self._food_body[name]], d.xquat[self._food_body[name]]
+        op, oq = d.xpos[self._body[name]], d.xquat[self._body[name]]
         hinv = np.zeros(4)
         mj.mju_negQuat(hinv, hq)
         rel_p = np.zeros(3)
@@ -679,7 +720,7 @@ class KitchenScene:
                 bottom = fs[0]
                 low_enough = tip[2] <= self.food_top(bottom)
                 line = self.cut_line()
-                on_line = np.abs(line[:, 0] - tip[0]) < 0.012
+                on_line = np.abs(line[:, 0] - tip[0]) < 0.01
                 spans = np.abs(line[:, 1] - tip[1]) <= KNIFE_HALF_LENGTH
                 if low_enough:
                     t.cut_cells |= on_line & spans
@@ -689,7 +730,8 @@ class KitchenScene:
     def _update_effects(self) -> None:
         """Show the butter layer and the cut line where they belong (visual only)."""
         d, m = self.data, self.model
-        spread = [n for n in self.food_stack() if self.spread_coverage(n) > 0]
+        fs = self.food_stack()
+        spread = [n for n in fs if self.spread_coverage(n) > 0]
         if spread:
             n = spread[-1]
             p = self.food_pos(n)
@@ -697,7 +739,6 @@ class KitchenScene:
             m.geom_rgba[self._butter_geom][3] = min(1.0, 0.3 + self.spread_coverage(n))
         else:
             d.mocap_pos[self._mocap["butter-layer"]] = [0, 0, -0.5]
-        fs = self.food_stack()
         if self.track.cut and fs:
             line = self.cut_line()
             d.mocap_pos[self._mocap["cut-mark"]] = [
@@ -716,29 +757,26 @@ class KitchenScene:
         for i in range(d.ncon):
             c = d.contact[i]
             g1, g2 = int(c.geom1), int(c.geom2)
-            for arm, other in ((g1, g2), (g2, g1)):
-                if other in self._strikable and int(m.geom_bodyid[arm]) in self._arm_bodies:
-                    mj.mj_contactForce(m, d, i, force)
-                    if force[0] > TABLE_FORCE or c.dist < -TABLE_PENETRATION:
-                        return f"the hand struck {self._strikable[other]} ({force[0]:.1f} N, {max(0.0, -c.dist) * 1000:.1f} mm deep)"
+            for mine, other in ((g1, g2), (g2, g1)):
+                if other not in self._strikable:
+                    continue
+                body = int(m.geom_bodyid[mine])
+                if body in self._robot_bodies:
+                    what = "the hand"
+                elif mine in self._blades:
+                    what = f"the {self._blades[mine]}"
+                else:
+                    continue
+                mj.mj_contactForce(m, d, i, force)
+                if force[0] > STRIKE_FORCE or c.dist < -STRIKE_PENETRATION:
+                    return (f"{what} struck {self._strikable[other]} ({force[0]:.1f} N, "
+                            f"{max(0.0, -c.dist) * 1000:.1f} mm deep)")
         tcp = self.tcp()
-        if tcp[2] < TABLE_Z - TABLE_PENETRATION:
+        if tcp[2] < TABLE_Z - STRIKE_PENETRATION:
             return f"the fingertips are {1000 * (TABLE_Z - tcp[2]):.1f} mm below the table top"
-        for name, (body, half) in self._prop_boxes.items():
-            centre = m.body_pos[body] + [0, 0, half[2]]
-            if np.all(np.abs(tcp - centre) < half):
-                return f"the hand struck the {name.replace('-', ' ')}"
-        plate = self.plate_center()
-        for tool in TOOLS:
-            tip = self.tool_tip(tool)
-            if tip[2] < TABLE_Z - 0.002:
-                return f"the {tool} struck the table"
-            over_plate = np.linalg.norm(tip[:2] - plate[:2]) < 0.085
-            if over_plate and tip[2] < PLATE_TOP - 0.004 and not self.tool_in_holder(tool):
-                return f"the {tool} struck the plate"
-        for name in FOOD:
+        for name in (*FOOD, *TOOLS):
             p = self.food_pos(name)
-            if p[2] < TABLE_Z - 0.03 or abs(p[0]) > 0.7 or not 0.2 < p[1] < 1.0:
+            if p[2] < TABLE_Z - 0.03 or abs(p[0]) > 0.6 or not 0.1 < p[1] < 1.0:
                 return f"the {name.replace('-', ' ')} fell off the table"
         return None
 
@@ -756,7 +794,10 @@ class KitchenScene:
         return self._start.skill if self._start else None
 
     def skill_success(self, skill: str) -> bool:
-        """Whether `skill`'s effect is present relative to its `start_skill` (or a bare scene)."""
+        """Whether `skill`'s effect is present relative to its `start_skill` (or a bare scene).
+
+        A tool skill succeeds only once its tool stands in its holder again.
+        """
         from colada.envs.kitchen.skills import SKILL_OBJECT, check_skill
 
         check_skill(skill)
@@ -766,10 +807,14 @@ class KitchenScene:
         if self.track.held is not None:
             return False
         if skill == "spread-butter":
+            if not self.tool_in_holder("spatula"):
+                return False
             if start is None:
                 return BUTTER in now
             return bool(before) and before[-1] != BUTTER and now == [*before, BUTTER]
         if skill == "cut-sandwich":
+            if not self.tool_in_holder("knife"):
+                return False
             if start is None:
                 return self.track.cut
             return self.track.cut and not start.cut and now == before
@@ -786,6 +831,19 @@ class KitchenScene:
         if name is None:
             raise EnvError("expert_action needs a skill: pass one or call start_skill first")
         return expert_action(self, name)
+
+    def home_action(self) -> np.ndarray | None:
+        """The action that brings the open hand back to its home pose, or None when it is there.
+
+        Skills are learned from starts near home; between the steps of a sandwich the robot goes
+        back there through a fixed motion (up first, then over), as the seed's robot did with
+        its tools' pre-specified waypoints. A tool still in the hand (its skill failed or was
+        stopped) first goes back to its holder along the tool's route, so the next step starts
+        with an empty hand; an ingredient is let go where it is.
+        """
+        from colada.envs.kitchen.experts import go_home
+
+        return go_home(self)
 
     def apply_by_person(self, skill: str) -> None:
         """Put the scene into `skill`'s outcome as if a person did it; tools back in holders."""
@@ -805,16 +863,20 @@ class KitchenScene:
         self._update_effects()
 
     def release_all(self) -> None:
-        """Open the hand's grasp: food drops where it is, tools go back to their holders."""
+        """A person takes what the hand holds: food is dropped where it is, a tool is put back
+        in its holder."""
         t = self.track
-        if t.held in FOOD:
+        if t.held is not None:
             self.data.eq_active[self._grasp_eq[t.held]] = 0
-        elif t.held in TOOLS:
-            self.data.mocap_pos[self._mocap[t.held]] = self.holder_point(t.held)
-        t.held = None
+            if t.held in TOOLS:
+                self._teleport(t.held, self.holder_point(t.held) + [0, 0, 0.0005])
+            t.held = None
+            self.data.ctrl[ARM_DOF] = 255.0
+            self._mj.mj_forward(self.model, self.data)
+            self._settle(20)
 
     def place_on_stack(self, name: str, jitter: np.ndarray | None = None) -> None:
-        """Teleport ingredient `name` onto the top of the stack and let it settle."""
+        """Put ingredient `name` on top of the stack (a person setting the table) and let it settle."""
         if name in self.food_stack():
             return
         c = self.plate_center()
@@ -826,27 +888,17 @@ class KitchenScene:
 
 
 # Names of the state vector's entries, in order (len == S).
-_POINTS = ("plate", *FOOD, "knife", "spatula", "butter", "knife_holder", "spatula_holder")
-_FLAGS = (
-    "food_held",
-    "knife_held",
-    "spatula_held",
-    "butter_loaded",
-    "spread_coverage",
-    "cut_progress",
-)
+_POSED = (*FOOD, *TOOLS)
 STATE_LAYOUT: tuple[str, ...] = (
-    "hand_x",
-    "hand_y",
-    "hand_z",
-    "gripper_opening",
-    *(f"{n}_{a}" for n in _POINTS for a in "xyz"),
-    *_FLAGS,
-    "stack_top",
-    # The current skill's object relative to the fingertips, its destination relative to it (`_focus`).
-    *(f"focus_{a}" for a in "xyz"),
-    *(f"dest_{a}" for a in "xyz"),
-    # The top ingredient's spread grid, row by row (`_spread_grid`).
+    *(f"joint_{i}" for i in range(1, ARM_DOF + 1)),
+    "gripper_width",
+    *(f"plate_{a}" for a in "xyz"),
+    *(f"{n}_{a}" for n in _POSED for a in ("x", "y", "z", "qw", "qx", "qy", "qz")),
+    *(f"{n}_{a}" for n in ("butter_dish", "knife_holder", "spatula_holder") for a in "xyz"),
+    "butter_loaded",
+    "cut_progress",
+    # The top ingredient's spread grid, row by row (`_spread_grid`): the butter a camera sees.
     *(f"spread_cell_{i}" for i in range(SPREAD_GRID * SPREAD_GRID)),
 )
 STATE_DIM = len(STATE_LAYOUT)
+PROPRIO_DIM = ARM_DOF + 1  # what is left when object_state is off

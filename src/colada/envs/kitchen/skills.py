@@ -20,14 +20,14 @@ class KitchenSkill:
 
 
 SKILLS: tuple[KitchenSkill, ...] = (
-    KitchenSkill("place-bottom-bread", "place the bottom slice of bread on the plate", 200),
-    KitchenSkill("add-ham", "add ham to the sandwich", 200),
-    KitchenSkill("add-cheese", "add cheese to the sandwich", 200),
-    KitchenSkill("add-lettuce", "add lettuce to the sandwich", 200),
-    KitchenSkill("add-tomato", "add tomato to the sandwich", 200),
-    KitchenSkill("spread-butter", "spread butter on the bread", 320),
-    KitchenSkill("cut-sandwich", "cut the sandwich in half", 280),
-    KitchenSkill("place-top-bread", "put the top slice of bread on the sandwich", 200),
+    KitchenSkill("place-bottom-bread", "place the bottom slice of bread on the plate", 220),
+    KitchenSkill("add-ham", "add ham to the sandwich", 220),
+    KitchenSkill("add-cheese", "add cheese to the sandwich", 220),
+    KitchenSkill("add-lettuce", "add lettuce to the sandwich", 220),
+    KitchenSkill("add-tomato", "add tomato to the sandwich", 220),
+    KitchenSkill("spread-butter", "spread butter on the bread", 360),
+    KitchenSkill("cut-sandwich", "cut the sandwich in half", 320),
+    KitchenSkill("place-top-bread", "put the top slice of bread on the sandwich", 220),
 )
 SKILL_NAMES: tuple[str, ...] = tuple(s.name for s in SKILLS)
 SKILL_BY_NAME: dict[str, KitchenSkill] = {s.name: s for s in SKILLS}

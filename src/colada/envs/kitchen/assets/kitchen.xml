@@ -1,148 +1,157 @@
 <!--
-  The sandwich kitchen: Meta-World's Sawyer on Meta-World's table, with a plate, six ingredients,
-  a butter dish, and a knife and a spatula standing in holders.
+  The sandwich kitchen: a table with a plate, six toy-food ingredients, a butter dish, and a knife
+  and a spatula standing in their holders. The Franka FR3 is attached by
+  colada.envs.kitchen.scene.build_model() from the MJCF that ships in the franky-sim package.
 
-  Loaded by colada.envs.kitchen.scene.build_model(), which fills in the absolute path of the
-  installed metaworld/assets folder and the Sawyer (metaworld/assets/objects/assets/xyz_base.xml,
-  plus a wrist camera in the hand) where the braces say.
-
-  Collision bits: bit 1 is Meta-World's (arm, fingers, table); bit 2 is food. Food collides with
-  food, the plate and the table (the loader adds bit 2 to the table's conaffinity), not with the
-  fingers: a held ingredient is carried by a grasp-assist weld, so finger contacts would only add
-  jitter. Tools are mocap bodies (no collisions): they are attachments that ride on the hand.
-  Table top is z = 0.
+  Collision bits (contype is a geom's own bit, conaffinity the bits it touches, kept symmetric):
+    1 robot   2 food   4 fixed (table, plate, holders, dish)   8 tool bodies   16 tool blades
+  Food touches the robot, food and the fixed things; tool bodies (handle and collar) touch the
+  robot and the fixed things; blades touch only the fixed things (a knife goes through food, and a
+  careless tool still strikes the plate or the table). Table top is z = 0.
 -->
 <mujoco model="colada_kitchen">
-    <compiler meshdir="{MW}/sawyer_xyz/" texturedir="{MW}/sawyer_xyz/"/>
-    <include file="{MW}/scene/basic_scene.xml"/>
-    <include file="{MW}/objects/assets/xyz_base_dependencies.xml"/>
+    <compiler angle="radian"/>
+    <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"/>
+    <visual>
+        <global offwidth="640" offheight="480"/>
+        <headlight ambient="0.45 0.45 0.45" diffuse="0.55 0.55 0.55"/>
+    </visual>
 
     <asset>
-        <material name="plate_mat" rgba="0.95 0.95 0.97 1" specular="0.4" shininess="0.4"/>
-        <material name="bread_mat" rgba="0.78 0.55 0.28 1" specular="0" shininess="0"/>
+        <texture name="floor_tex" type="2d" builtin="checker" rgb1="0.55 0.55 0.58" rgb2="0.5 0.5 0.53"
+                 width="64" height="64"/>
+        <material name="floor_mat" texture="floor_tex" texrepeat="8 8"/>
+        <material name="table_mat" rgba="0.72 0.58 0.42 1"/>
+        <material name="plate_mat" rgba="0.95 0.95 0.97 1"/>
+        <material name="bread_mat" rgba="0.80 0.58 0.30 1"/>
         <material name="crust_mat" rgba="0.55 0.34 0.14 1"/>
         <material name="ham_mat" rgba="0.93 0.55 0.60 1"/>
-        <material name="cheese_mat" rgba="1.0 0.85 0.10 1" specular="0.2"/>
+        <material name="cheese_mat" rgba="1.0 0.85 0.10 1"/>
         <material name="lettuce_mat" rgba="0.35 0.75 0.25 1"/>
         <material name="tomato_mat" rgba="0.88 0.15 0.12 1"/>
         <material name="butter_mat" rgba="1.0 0.93 0.55 1"/>
         <material name="dish_mat" rgba="0.55 0.75 0.90 1"/>
         <material name="holder_mat" rgba="0.25 0.25 0.28 1"/>
-        <material name="steel_mat" rgba="0.78 0.80 0.83 1" specular="0.8" shininess="0.8"/>
+        <material name="steel_mat" rgba="0.78 0.80 0.83 1"/>
         <material name="handle_mat" rgba="0.15 0.15 0.15 1"/>
         <material name="spatula_mat" rgba="0.20 0.45 0.85 1"/>
     </asset>
 
     <default>
+        <default class="fixed">
+            <geom contype="4" conaffinity="27" condim="3" friction="1.0 0.02 0.002" group="2"/>
+        </default>
         <default class="food">
-            <geom type="box" contype="2" conaffinity="2" condim="3" friction="1.2 0.02 0.002"
-                  solref="0.01 1" solimp="0.95 0.99 0.001" density="400" group="2"/>
+            <geom type="box" contype="2" conaffinity="7" condim="4" friction="1.2 0.02 0.002"
+                  solref="0.01 1" solimp="0.95 0.99 0.001" group="2"/>
         </default>
-        <default class="food_viz">
-            <geom contype="0" conaffinity="0" group="1" mass="0"/>
+        <default class="tool">
+            <geom type="box" contype="8" conaffinity="5" condim="4" friction="1.2 0.02 0.002" group="2"/>
         </default>
-        <default class="prop">
-            <geom contype="0" conaffinity="0" group="1"/>
+        <default class="blade">
+            <geom type="box" contype="16" conaffinity="4" condim="3" group="2" material="steel_mat"/>
+        </default>
+        <default class="look">
+            <geom contype="0" conaffinity="0" group="2" mass="0"/>
         </default>
     </default>
 
     <worldbody>
-        {SAWYER}
+        <light pos="0 0.6 1.6" dir="0 0 -1" diffuse="0.5 0.5 0.5" castshadow="false"/>
+        <geom name="floor" type="plane" size="2 2 0.1" pos="0 0 -0.75" material="floor_mat"
+              contype="0" conaffinity="0"/>
+        <body name="table">
+            <geom name="table_top" class="fixed" type="box" size="0.55 0.45 0.02" pos="0 0.5 -0.02"
+                  material="table_mat"/>
+        </body>
 
-        <camera name="front" pos="0 1.32 0.55" xyaxes="-1 0 0 0 -0.5982 0.8014" fovy="45"/>
-        <camera name="top" pos="0 0.63 1.0" xyaxes="1 0 0 0 1 0" fovy="45"/>
+        <camera name="front" pos="0 1.35 0.55" xyaxes="-1 0 0 0 -0.5982 0.8014" fovy="45"/>
+        <camera name="top" pos="0 0.62 1.0" xyaxes="1 0 0 0 1 0" fovy="45"/>
 
-        <!-- The plate is static; the loader moves it (body_pos) when a reset randomizes it. -->
+        <!-- Fixed things; a reset moves them (body_pos) by a few millimetres. -->
         <body name="plate" pos="0 0.63 0">
-            <geom name="plate_col" type="box" size="0.065 0.065 0.006" pos="0 0 0.006" contype="0"
-                  conaffinity="3" condim="3" friction="1.2 0.02 0.002" group="3" rgba="1 1 1 0.3"/>
-            <geom name="plate_viz" class="prop" type="cylinder" size="0.085 0.006" pos="0 0 0.006"
-                  material="plate_mat"/>
-            <geom name="plate_rim" class="prop" type="cylinder" size="0.09 0.003" pos="0 0 0.009"
-                  rgba="0.85 0.85 0.9 1"/>
+            <!-- A box collides with the boxes of food at four corners; a cylinder only at one point. -->
+            <geom name="plate_col" class="fixed" type="box" size="0.062 0.062 0.006" pos="0 0 0.006"
+                  group="3"/>
+            <geom class="look" type="cylinder" size="0.075 0.006" pos="0 0 0.006" material="plate_mat"/>
         </body>
-
-        <body name="bottom-bread" pos="-0.22 0.465 0.008">
-            <freejoint name="bottom-bread"/>
-            <inertial pos="0 0 0" mass="0.04" diaginertia="2.8e-5 2.8e-5 5.4e-5"/>
-            <geom name="bottom-bread_col" class="food" size="0.045 0.045 0.008" material="bread_mat"/>
-            <geom class="food_viz" type="box" size="0.047 0.047 0.0075" material="crust_mat"/>
-        </body>
-        <body name="top-bread" pos="-0.22 0.63 0.008">
-            <freejoint name="top-bread"/>
-            <inertial pos="0 0 0" mass="0.04" diaginertia="2.8e-5 2.8e-5 5.4e-5"/>
-            <geom name="top-bread_col" class="food" size="0.045 0.045 0.008" material="bread_mat"/>
-            <geom class="food_viz" type="box" size="0.047 0.047 0.0075" material="crust_mat"/>
-        </body>
-        <body name="ham" pos="0.21 0.465 0.004">
-            <freejoint name="ham"/>
-            <inertial pos="0 0 0" mass="0.04" diaginertia="2.8e-5 2.8e-5 5.4e-5"/>
-            <geom name="ham_col" class="food" size="0.036 0.036 0.004" rgba="0.93 0.55 0.60 0"/>
-            <geom class="food_viz" type="cylinder" size="0.046 0.004" material="ham_mat"/>
-        </body>
-        <body name="cheese" pos="0.21 0.63 0.003">
-            <freejoint name="cheese"/>
-            <inertial pos="0 0 0" mass="0.04" diaginertia="2.8e-5 2.8e-5 5.4e-5"/>
-            <geom name="cheese_col" class="food" size="0.042 0.042 0.003" material="cheese_mat"/>
-        </body>
-        <body name="lettuce" pos="-0.075 0.465 0.004">
-            <freejoint name="lettuce"/>
-            <inertial pos="0 0 0" mass="0.04" diaginertia="2.8e-5 2.8e-5 5.4e-5"/>
-            <geom name="lettuce_col" class="food" size="0.036 0.036 0.004" rgba="0.35 0.75 0.25 0"/>
-            <geom class="food_viz" type="ellipsoid" size="0.05 0.046 0.005" material="lettuce_mat"/>
-        </body>
-        <body name="tomato" pos="0.07 0.465 0.005">
-            <freejoint name="tomato"/>
-            <inertial pos="0 0 0" mass="0.04" diaginertia="2.8e-5 2.8e-5 5.4e-5"/>
-            <geom name="tomato_col" class="food" size="0.028 0.028 0.005" rgba="0.88 0.15 0.12 0"/>
-            <geom class="food_viz" type="cylinder" size="0.038 0.005" material="tomato_mat"/>
-        </body>
-
-        <body name="butter-dish" pos="-0.2 0.77 0">
-            <geom class="prop" type="box" size="0.055 0.045 0.008" pos="0 0 0.008" material="dish_mat"/>
-            <geom name="butter_block" class="prop" type="box" size="0.035 0.028 0.006" pos="0 0 0.022"
+        <body name="butter-dish" pos="-0.2 0.78 0">
+            <geom name="butter-dish_col" class="fixed" type="box" size="0.05 0.04 0.008" pos="0 0 0.008"
+                  material="dish_mat"/>
+            <geom name="butter_block" class="look" type="box" size="0.032 0.025 0.006" pos="0 0 0.022"
                   material="butter_mat"/>
         </body>
-        <body name="spatula-holder" pos="-0.07 0.77 0">
-            <geom class="prop" type="box" size="0.03 0.03 0.04" pos="0 0 0.04" material="holder_mat"/>
+        <!-- Holders: four walls around a socket the tool's blade stands in; its collar rests on top. -->
+        <body name="spatula-holder" pos="-0.05 0.78 0">
+            <geom class="fixed" type="box" size="0.006 0.034 0.028" pos="0.034 0 0.028" material="holder_mat"/>
+            <geom class="fixed" type="box" size="0.006 0.034 0.028" pos="-0.034 0 0.028" material="holder_mat"/>
+            <geom class="fixed" type="box" size="0.028 0.006 0.028" pos="0 0.028 0.028" material="holder_mat"/>
+            <geom class="fixed" type="box" size="0.028 0.006 0.028" pos="0 -0.028 0.028" material="holder_mat"/>
         </body>
-        <body name="knife-holder" pos="0.08 0.77 0">
-            <geom class="prop" type="box" size="0.02 0.04 0.04" pos="0 0 0.04" material="holder_mat"/>
-        </body>
-
-        <!-- Tools: the body origin is the grasp point on the handle; the working end hangs below. -->
-        <body name="knife" mocap="true" pos="0.08 0.77 0.085">
-            <geom class="prop" type="box" size="0.011 0.011 0.03" material="handle_mat"/>
-            <geom name="knife_blade" class="prop" type="box" size="0.0015 0.03 0.025" pos="0 0 -0.055"
-                  material="steel_mat"/>
-        </body>
-        <body name="spatula" mocap="true" pos="-0.07 0.77 0.085">
-            <geom class="prop" type="box" size="0.01 0.01 0.03" material="spatula_mat"/>
-            <geom class="prop" type="cylinder" size="0.004 0.02" pos="0 0 -0.05" material="steel_mat"/>
-            <geom name="spatula_blade" class="prop" type="box" size="0.022 0.016 0.003" pos="0 0 -0.075"
-                  material="steel_mat"/>
+        <body name="knife-holder" pos="0.1 0.78 0">
+            <geom class="fixed" type="box" size="0.006 0.05 0.028" pos="0.016 0 0.028" material="holder_mat"/>
+            <geom class="fixed" type="box" size="0.006 0.05 0.028" pos="-0.016 0 0.028" material="holder_mat"/>
+            <geom class="fixed" type="box" size="0.01 0.006 0.028" pos="0 0.044 0.028" material="holder_mat"/>
+            <geom class="fixed" type="box" size="0.01 0.006 0.028" pos="0 -0.044 0.028" material="holder_mat"/>
         </body>
 
-        <!-- Effects: a butter layer and a cut line, placed on the stack by the scene. -->
+        <!-- Toy food: every piece fits between the Franka hand's fingers (8 cm open). -->
+        <body name="bottom-bread" pos="-0.22 0.465 0.007">
+            <freejoint name="bottom-bread"/>
+            <geom name="bottom-bread_col" class="food" size="0.03 0.03 0.007" mass="0.03" material="bread_mat"/>
+            <geom class="look" type="box" size="0.031 0.031 0.0065" material="crust_mat"/>
+        </body>
+        <body name="top-bread" pos="-0.22 0.63 0.007">
+            <freejoint name="top-bread"/>
+            <geom name="top-bread_col" class="food" size="0.03 0.03 0.007" mass="0.03" material="bread_mat"/>
+            <geom class="look" type="box" size="0.031 0.031 0.0065" material="crust_mat"/>
+        </body>
+        <body name="ham" pos="0.21 0.465 0.005">
+            <freejoint name="ham"/>
+            <geom name="ham_col" class="food" size="0.027 0.027 0.005" mass="0.02" rgba="0 0 0 0"/>
+            <geom class="look" type="cylinder" size="0.032 0.005" material="ham_mat"/>
+        </body>
+        <body name="cheese" pos="0.21 0.63 0.004">
+            <freejoint name="cheese"/>
+            <geom name="cheese_col" class="food" size="0.028 0.028 0.004" mass="0.02" material="cheese_mat"/>
+        </body>
+        <body name="lettuce" pos="-0.075 0.465 0.005">
+            <freejoint name="lettuce"/>
+            <geom name="lettuce_col" class="food" size="0.027 0.027 0.005" mass="0.015" rgba="0 0 0 0"/>
+            <geom class="look" type="ellipsoid" size="0.034 0.032 0.006" material="lettuce_mat"/>
+        </body>
+        <body name="tomato" pos="0.07 0.465 0.006">
+            <freejoint name="tomato"/>
+            <geom name="tomato_col" class="food" size="0.024 0.024 0.006" mass="0.02" rgba="0 0 0 0"/>
+            <geom class="look" type="cylinder" size="0.029 0.006" material="tomato_mat"/>
+        </body>
+
+        <!-- Tools: the body origin is the grasp point on the handle; the collar rests on the holder's
+             walls and the blade hangs in its socket. -->
+        <body name="knife" pos="0.1 0.78 0.088">
+            <freejoint name="knife"/>
+            <geom name="knife_handle" class="tool" size="0.01 0.01 0.028" mass="0.04" material="handle_mat"/>
+            <geom name="knife_collar" class="tool" size="0.024 0.03 0.002" pos="0 0 -0.03" mass="0.01"
+                  material="handle_mat"/>
+            <geom name="knife_blade" class="blade" size="0.0015 0.03 0.024" pos="0 0 -0.056" mass="0.02"/>
+        </body>
+        <body name="spatula" pos="-0.05 0.78 0.088">
+            <freejoint name="spatula"/>
+            <geom name="spatula_handle" class="tool" size="0.01 0.01 0.028" mass="0.04" material="spatula_mat"/>
+            <geom name="spatula_collar" class="tool" size="0.042 0.02 0.002" pos="0 0 -0.03" mass="0.01"
+                  material="spatula_mat"/>
+            <geom name="spatula_stem" class="look" type="cylinder" size="0.004 0.02" pos="0 0 -0.05"
+                  material="steel_mat"/>
+            <geom name="spatula_blade" class="blade" size="0.02 0.014 0.002" pos="0 0 -0.076" mass="0.01"/>
+        </body>
+
+        <!-- Effects drawn on the stack by the scene: a butter layer and a cut line. -->
         <body name="butter-layer" mocap="true" pos="0 0 -0.5">
-            <geom name="butter_layer" class="prop" type="box" size="0.04 0.04 0.0012" material="butter_mat"/>
+            <geom name="butter_layer" class="look" type="box" size="0.028 0.028 0.0012" material="butter_mat"/>
         </body>
         <body name="cut-mark" mocap="true" pos="0 0 -0.5">
-            <geom name="cut_mark" class="prop" type="box" size="0.0015 0.05 0.0015" rgba="0.3 0.15 0.05 1"/>
+            <geom name="cut_mark" class="look" type="box" size="0.0015 0.034 0.0015" rgba="0.3 0.15 0.05 1"/>
         </body>
     </worldbody>
 
-    <actuator>
-        <position ctrllimited="true" ctrlrange="-1 1" joint="r_close" kp="400" user="1"/>
-        <position ctrllimited="true" ctrlrange="-1 1" joint="l_close" kp="400" user="1"/>
-    </actuator>
-    <equality>
-        <weld name="hand_mocap" body1="mocap" body2="hand" solref="0.02 1"/>
-        <weld name="grasp_bottom-bread" body1="hand" body2="bottom-bread" active="false" solref="0.01 1"/>
-        <weld name="grasp_top-bread" body1="hand" body2="top-bread" active="false" solref="0.01 1"/>
-        <weld name="grasp_ham" body1="hand" body2="ham" active="false" solref="0.01 1"/>
-        <weld name="grasp_cheese" body1="hand" body2="cheese" active="false" solref="0.01 1"/>
-        <weld name="grasp_lettuce" body1="hand" body2="lettuce" active="false" solref="0.01 1"/>
-        <weld name="grasp_tomato" body1="hand" body2="tomato" active="false" solref="0.01 1"/>
-    </equality>
 </mujoco>
