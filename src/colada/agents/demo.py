@@ -31,7 +31,7 @@ from colada.skills.library import SkillLibrary
 
 DEMO_SUITE = "kitchen"
 PRETRAIN_DEMOS = 20
-LIBRARY_VERSION = 4  # bump when the demo's pretraining recipe changes, to rebuild caches
+LIBRARY_VERSION = 5  # bump when the demo's pretraining recipe changes, to rebuild caches
 
 Status = Callable[[str], None]
 

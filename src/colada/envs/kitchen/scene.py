@@ -144,24 +144,25 @@ def fr3_model_path() -> str:
 
 
 @functools.lru_cache(maxsize=1)
-def _robot_collision_meshes() -> str:
+def _robot_meshes() -> str:
     return os.path.join(os.path.dirname(fr3_model_path()), "meshes")
 
 
-def build_model() -> object:
+def build_model(visual_meshes: bool = False) -> object:
     """Compile a fresh kitchen `mujoco.MjModel` (each scene owns one: resets edit it).
 
-    The FR3 keeps only its collision meshes, shown in the arm's colours: the visual meshes are
-    60 MB of OBJ files that cost ~20 ms a frame on a software rasterizer against ~1.5 ms
-    (`benchmarks/bench_render.py`), and a camera sees the same shapes.
+    The FR3 keeps only its collision meshes, shown in the arm's colours: its visual meshes are
+    60 MB of OBJ files that take ~1 s to load and make every frame several times slower on a
+    software rasterizer (`python benchmarks/bench_render.py --suite kitchen` measures both), and
+    a camera sees the same shapes. `visual_meshes=True` keeps them (for that comparison).
     """
     import mujoco
 
     kitchen = mujoco.MjSpec.from_file(os.path.join(ASSET_DIR, "kitchen.xml"))
     robot = mujoco.MjSpec.from_file(fr3_model_path())
-    robot.meshdir = _robot_collision_meshes()
+    robot.meshdir = _robot_meshes()
     for geom in list(robot.geoms):
-        if geom.contype == 0 and geom.conaffinity == 0:
+        if geom.contype == 0 and geom.conaffinity == 0 and not visual_meshes:
             geom.delete()
     used = {geom.meshname for geom in robot.geoms}
     for mesh in list(robot.meshes):
@@ -170,7 +171,9 @@ def build_model() -> object:
     for key in list(robot.keys):
         key.delete()
     for geom in robot.geoms:
-        geom.group = 2
+        if geom.contype == 0 and geom.conaffinity == 0:
+            continue  # a visual mesh: its own colours
+        geom.group = 3 if visual_meshes else 2
         geom.contype = 1
         geom.conaffinity = 1 | 2 | 4 | 8  # itself, food, fixed things, tool bodies
         geom.rgba = [0.2, 0.2, 0.22, 1] if geom.parent.name in ("hand", "fr3_link7") else [0.93, 0.93, 0.95, 1]
@@ -184,7 +187,7 @@ def build_model() -> object:
     hand = robot.body("hand")
     hand.add_site(name="tcp", pos=[0, 0, TCP_OFFSET], size=[0.004, 0, 0])
     # A camera on the hand, 6 cm behind the fingers, looking down past them.
-    hand.add_camera(name="wrist", pos=[-0.06, 0.0, 0.03], xyaxes=[0, -1, 0, 0.95, 0, 0.3], fovy=80)
+    hand.add_camera(name="wrist", pos=[-0.07, 0.0, 0.02], xyaxes=[0, -1, 0, -0.95, 0, 0.3], fovy=80)
     robot.add_exclude(bodyname1="left_finger", bodyname2="right_finger")
     frame = kitchen.worldbody.add_frame(pos=BASE_POS.tolist(), quat=[np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)])
     frame.attach_body(robot.body("base"), "", "")
