@@ -229,7 +229,7 @@ def test_driving_the_hand_into_the_table_is_dangerous(scene: KitchenScene) -> No
     assert reasons[0] is None  # quiet until contact
     assert scene.tcp()[2] < TABLE_Z + 0.01
     scene.reset(0)
-    over_plate = scene.plate_center() + [0.0, 0.0, 0.15]
+    over_plate = scene.plate_center() + np.array([0.0, 0.0, 0.15])
     for _ in range(40):
         scene.step(scene.action_for_point(over_plate, -1.0))
     for _ in range(40):
@@ -248,7 +248,7 @@ def test_knocked_off_food_is_dangerous(scene: KitchenScene) -> None:
 def test_the_arm_pushes_food_it_runs_into(scene: KitchenScene) -> None:
     scene.reset(0)
     ham = scene.food_pos("ham")
-    for goal in (ham + [0.0, 0.07, 0.1], ham + [0.0, 0.07, 0.012]):  # closed hand down beside the ham
+    for goal in (ham + np.array([0.0, 0.07, 0.1]), ham + np.array([0.0, 0.07, 0.012])):  # closed hand down beside the ham
         for _ in range(60):
             scene.step(scene.action_for_point(goal, 1.0))
     assert scene.danger() is None and scene.held is None

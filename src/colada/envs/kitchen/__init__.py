@@ -15,11 +15,11 @@ from colada.envs.kitchen.env import KitchenSkillEnv, make_kitchen_env
 from colada.envs.kitchen.experts import expert_action
 from colada.envs.kitchen.scene import (
     ACTION_DIM,
-    EE_ACTION_DIM,
-    PROPRIO_DIM,
     BUTTER,
     CAMERAS,
+    EE_ACTION_DIM,
     FOOD,
+    PROPRIO_DIM,
     STATE_DIM,
     STATE_LAYOUT,
     TABLE_Z,
@@ -59,12 +59,12 @@ SUITE = register_suite(
 
 __all__ = [
     "ACTION_DIM",
-    "EE_ACTION_DIM",
-    "PROPRIO_DIM",
     "BUTTER",
     "CAMERAS",
+    "EE_ACTION_DIM",
     "FOLDS",
     "FOOD",
+    "PROPRIO_DIM",
     "SANDWICHES",
     "SKILLS",
     "SKILL_NAMES",

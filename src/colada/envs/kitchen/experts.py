@@ -147,7 +147,7 @@ def _grasp(scene: KitchenScene, target: np.ndarray, travel_z: float, what: str) 
 def return_tool(scene: KitchenScene, tool: str) -> np.ndarray:
     """Carry the held `tool` back along its route and let go in its holder."""
     origin = scene.tool_pos(tool)
-    home = scene.holder_point(tool) + [0, 0, 0.003]
+    home = scene.holder_point(tool) + np.array([0, 0, 0.003])
     if _arrived(origin, home, 0.006):
         return _hold(scene, OPEN)
     return _drive(scene, origin, _tool_waypoint(scene, tool, home), CLOSE)

@@ -305,7 +305,7 @@ class KitchenScene:
             xy = np.array([x, y]) + rng.uniform(-FOOD_JITTER, FOOD_JITTER, 2)
             self._teleport(name, np.array([xy[0], xy[1], TABLE_Z + self._food_half[name] + 0.0005]))
         for tool in TOOLS:
-            self._teleport(tool, self.holder_point(tool) + [0, 0, 0.0005])
+            self._teleport(tool, self.holder_point(tool) + np.array([0, 0, 0.0005]))
         start = HOME + rng.uniform(-HAND_JITTER, HAND_JITTER)
         q = self.solve_ik(self._home_q, start, iters=100)
         d.qpos[self._arm_qadr] = q
@@ -872,7 +872,7 @@ class KitchenScene:
         if t.held is not None:
             self.data.eq_active[self._grasp_eq[t.held]] = 0
             if t.held in TOOLS:
-                self._teleport(t.held, self.holder_point(t.held) + [0, 0, 0.0005])
+                self._teleport(t.held, self.holder_point(t.held) + np.array([0, 0, 0.0005]))
             t.held = None
             self.data.ctrl[ARM_DOF] = 255.0
             self._mj.mj_forward(self.model, self.data)
