@@ -1,8 +1,12 @@
-"""Exact-sequence accuracy of a planner on labelled dialogs (data/utterances.yaml).
+"""Exact-sequence accuracy of a planner on labelled dialogs.
 
+Two labelled sets: dialogs of several turns (data/utterances.yaml, the planners' tests) and the
+evaluation set of single utterances (data/planner_eval.yaml plus the Whisper transcripts in
+data/planner_asr.yaml), split once into a development and a held-out half by a hash of the text.
 A case passes when the plan after its last turn, matched to the case's library, is exactly the
 expected sequence: the right skills in the right order, and each step no library skill covers
-flagged unknown with the expected text.
+flagged unknown and holding the expected words ("?drizzle honey" is met by "drizzle some honey
+on it": which words a person used for a step the robot lacks is theirs, not the label's).
 """
 
 from __future__ import annotations
@@ -12,6 +16,9 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
+
+import hashlib
+import re
 
 import yaml
 
@@ -28,10 +35,79 @@ class CaseResult:
     id: str
     expected: tuple[str, ...]
     got: tuple[str, ...]
+    kind: str = ""
+    text: str = ""
 
     @property
     def ok(self) -> bool:
-        return self.expected == self.got
+        return len(self.expected) == len(self.got) and all(
+            label_matches(e, g) for e, g in zip(self.expected, self.got)
+        )
+
+
+def _label_words(label: str) -> set[str]:
+    return set(re.findall(r"[a-z0-9]+", label.lower()))
+
+
+def label_matches(expected: str, got: str) -> bool:
+    """A skill label equals; an unknown label "?words" is met by an unknown step holding them."""
+    if expected.startswith("?") and got.startswith("?"):
+        return _label_words(expected[1:]) <= _label_words(got[1:])
+    return expected == got
+
+
+def unknown_flag_counts(results: Sequence[CaseResult]) -> tuple[int, int, int, int]:
+    """(unknown steps flagged, flags that are an expected unknown step, expected, dropped).
+
+    Each expected unknown step pairs with at most one flagged step holding its words; an
+    expected one left without a pair is dropped (the person's step vanished or became a skill).
+    """
+    flagged = right = expected = 0
+    for r in results:
+        got = [g for g in r.got if g.startswith("?")]
+        want = [e for e in r.expected if e.startswith("?")]
+        flagged, expected = flagged + len(got), expected + len(want)
+        for e in want:
+            hit = next((g for g in got if label_matches(e, g)), None)
+            if hit is not None:
+                got.remove(hit)
+                right += 1
+    return flagged, right, expected, expected - right
+
+
+def split_of(text: str) -> str:
+    """ "dev" or "heldout": fixed by a hash of the text, so no one chooses a case's half."""
+    digest = hashlib.sha256(" ".join(text.lower().split()).encode("utf-8")).hexdigest()
+    return "dev" if int(digest[:8], 16) % 2 == 0 else "heldout"
+
+
+def load_eval_set() -> list[dict[str, Any]]:
+    """The planner evaluation set: typed and transcribed utterances, aliases expanded, with
+    `split` ("dev" or "heldout"). A transcript's half is that of the sentence that was spoken,
+    so two voices saying one sentence never straddle the halves."""
+    folder = resources.files("colada.dialog") / "data"
+    raw = yaml.safe_load((folder / "planner_eval.yaml").read_text("utf-8"))
+    aliases = raw.get("aliases") or {}
+    entries = list(raw["cases"])
+    asr = folder / "planner_asr.yaml"
+    if asr.is_file():
+        entries += yaml.safe_load(asr.read_text("utf-8"))["cases"]
+    cases = []
+    for i, case in enumerate(entries):
+        names = aliases.get(case["domain"], {})
+        expect = [e if str(e).startswith("?") else names.get(e, e) for e in case["expect"]]
+        cases.append(
+            {
+                "id": f"{case['domain'][0]}{i:03d}",
+                "domain": case["domain"],
+                "kind": case.get("kind", ""),
+                "text": case["text"],
+                "turns": [case["text"]],
+                "expect": expect,
+                "split": split_of(case.get("spoken", case["text"])),
+            }
+        )
+    return cases
 
 
 def load_cases(path: str | Path | None = None, heldout: bool = False) -> list[dict[str, Any]]:
@@ -99,7 +175,13 @@ def evaluate(
             grounders[key] = PlanGrounder(domain, library, **kwargs)
         grounder = grounders[key]
         results.append(
-            CaseResult(str(case["id"]), tuple(case["expect"]), plan_labels(grounder.ground(plan)))
+            CaseResult(
+                str(case["id"]),
+                tuple(case["expect"]),
+                plan_labels(grounder.ground(plan)),
+                str(case.get("kind", "")),
+                " / ".join(case["turns"]),
+            )
         )
     accuracy = sum(r.ok for r in results) / len(results) if results else 0.0
     return accuracy, results
