@@ -13,6 +13,7 @@ from colada.dialog import (
     load_domain,
     report_safety_stop,
 )
+from colada.dialog.steps import suggest_skill_name
 from colada.errors import DialogError
 
 KITCHEN = load_domain("kitchen")
@@ -52,7 +53,7 @@ def test_kitchen_dialog_to_confirmed_plan():
     ]
     assert dm.unknown_steps[0].text == "spread butter on the bread"
     # After the skill is learned under its suggested name, the plan matches it.
-    name = KITCHEN.suggest_skill_name(dm.unknown_steps[0].text)
+    name = suggest_skill_name(KITCHEN, dm.unknown_steps[0].text)
     dm.set_skills({**library, name: "spread butter on the bread"})
     assert dm.plan[1].skill == "spread-butter"
     assert [u.speaker for u in dm.transcript].count("user") == 5

@@ -10,6 +10,7 @@ import yaml
 
 from colada.dialog import RulesPlanner, load_domain
 from colada.dialog.evaluation import evaluate, load_cases
+from colada.dialog.steps import suggest_skill_name
 from colada.errors import ConfigError, UnknownNameError
 from colada.skills.matching import DEFAULT_THRESHOLD, SkillMatcher
 
@@ -37,10 +38,10 @@ def test_missing_library_skill_is_unknown_with_canonical_text():
     library = {k: v for k, v in KITCHEN.descriptions().items() if k != "spread-butter"}
     plan = PlanGrounder(KITCHEN, library).ground(steps)
     assert [(p.text, p.skill) for p in plan][1] == ("spread butter on the bread", None)
-    assert KITCHEN.suggest_skill_name(plan[1].text) == "spread-butter"
-    assert KITCHEN.suggest_skill_name("add mustard") == "add-mustard"
+    assert suggest_skill_name(KITCHEN, plan[1].text) == "spread-butter"
+    assert suggest_skill_name(KITCHEN, "add mustard") == "add-mustard"
     assert (
-        KITCHEN.suggest_skill_name("Toast the bread, please, on both sides!")
+        suggest_skill_name(KITCHEN, "Toast the bread, please, on both sides!")
         == "toast-the-bread-please-on-both"
     )
 

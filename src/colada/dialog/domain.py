@@ -19,7 +19,6 @@ from typing import Any
 import yaml
 
 from colada.errors import ConfigError, UnknownNameError
-from colada.skills.library import slugify
 
 _NUMBER_WORDS = {
     "zero": 0,
@@ -198,6 +197,12 @@ class Domain:
     default_verb: str
     closing_skills: tuple[str, ...]
     source: str = ""
+    # Words for the task itself ("sandwich", "job"): a request for it is not a step.
+    task_nouns: tuple[str, ...] = ()
+    # The order skills must happen in whatever the words' order (bottom bread before fillings):
+    # skill -> key, others `default_stack`; empty when only order words decide.
+    stack_order: Mapping[str, float] = field(default_factory=dict)
+    default_stack: float = 1.0
 
     def descriptions(self) -> dict[str, str]:
         """Skill name -> canonical description, for matching or for a library built from it."""
@@ -208,20 +213,6 @@ class Domain:
 
     def slots_for(self, skill: str | None) -> tuple[Slot, ...]:
         return self.skills[skill].slots if skill in self.skills else ()
-
-    def suggest_skill_name(self, text: str) -> str:
-        """A name for a skill learned for this step: the domain's own when it knows the step.
-
-        "spread butter on the bread" -> "spread-butter" in the kitchen; text the domain does not
-        know becomes a slug of its words ("add mustard" -> "add-mustard").
-        """
-        from colada.dialog.rules import recognize_step  # rules builds on this module
-
-        known = recognize_step(self, text)
-        if known is not None:
-            return known
-        words = re.findall(r"[a-z0-9]+", text.lower())[:6]  # a name, not a sentence
-        return slugify(" ".join(words) or "skill")
 
 
 def _require(raw: Mapping, key: str, where: str, kind: type):
@@ -310,6 +301,11 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
     for c in closing:
         if c not in skills:
             raise ConfigError(f"{source} closing_skills: {c!r} is not a skill of the domain")
+    stack: dict[str, float] = {}
+    for sname, key in ((raw.get("stack_order") or {}).get("skills") or {}).items():
+        if sname not in skills:
+            raise ConfigError(f"{source} stack_order.skills: {sname!r} is not a skill of the domain")
+        stack[sname] = float(key)
     return Domain(
         name=name,
         title=str(raw.get("title", name)),
@@ -322,6 +318,9 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
         default_verb=str(raw.get("default_verb", "do")),
         closing_skills=closing,
         source=source,
+        task_nouns=tuple(str(w) for w in vocab.get("task_nouns", ())),
+        stack_order=stack,
+        default_stack=float((raw.get("stack_order") or {}).get("default", 1.0)),
     )
 
 

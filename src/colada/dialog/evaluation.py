@@ -11,14 +11,13 @@ on it": which words a person used for a step the robot lacks is theirs, not the 
 
 from __future__ import annotations
 
+import hashlib
+import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
-
-import hashlib
-import re
 
 import yaml
 

@@ -25,7 +25,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from colada.dialog.domain import Domain
 from colada.dialog.plan import CONFIRM, PLAN, QUESTION, REJECT, Interpretation, Planner, StepIntent
-from colada.dialog.rules import RulesPlanner, fill_slots, normalize, recognize_step
+from colada.dialog.rules import RulesPlanner
+from colada.dialog.steps import step_from_text
 from colada.errors import ConfigError, LLMError
 
 PROMPT_VERSION = "v1"
@@ -257,14 +258,8 @@ class OpenAIPlanner:
         return Interpretation(CONFIRM if args.confirmed else REJECT, tuple(plan))
 
     def step_intent(self, text: str) -> StepIntent:
-        """A proposed step in the domain's words when the domain knows it, else as proposed."""
-        clean = normalize(text).rstrip(".")
-        known = recognize_step(self.domain, clean)
-        if known is not None:
-            return fill_slots(
-                self.domain, StepIntent(self.domain.skills[known].description, known, {}, clean)
-            )
-        return StepIntent(clean, None, {}, clean)
+        """A proposed step through the same grounding as the rules planner's (steps.py)."""
+        return step_from_text(self.domain, text)
 
     def phrase_help(self, step: str, mode: str, n: int = 5) -> str | None:
         """The robot's words asking for help with `step` (mode "do" or "teach"), from help_v1.

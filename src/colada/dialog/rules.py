@@ -1,21 +1,17 @@
-"""The offline planner: ordered steps from an utterance by the domain's words and a few rules.
+"""The offline rules planner: what a turn does to the plan, by a few rules.
 
-It splits an utterance into steps at sentence ends, commas, "then", "after that", "next",
-"finally", ordinal words and "and"; a verb carries over a list ("add ham, cheese and mustard");
-words a domain skill is named by become that skill's canonical text, other requests keep the
-person's words (unknown skills). Skills that share a word ("bread") resolve by modifier
-("top", "another") or by order (first bread is the bottom). On an existing plan it understands
-confirmations, corrections ("no, cheese before ham", "lettuce instead of tomato"), additions
-("also add lettuce"), removals ("no tomato") and "that's all".
+Steps come from the shared step parser (steps.py). On an existing plan the rules planner
+understands confirmations, corrections ("no, cheese before ham", "lettuce instead of tomato"),
+additions ("also add lettuce"), removals ("no tomato"), restarts and "that's all"; attempts to
+change its rules or the robot's library are answered, never acted on.
 """
 
 from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
 
-from colada.dialog.domain import Domain, parse_number
+from colada.dialog.domain import Domain
 from colada.dialog.plan import (
     CONFIRM,
     OFF_TOPIC,
@@ -24,6 +20,14 @@ from colada.dialog.plan import (
     UNCLEAR,
     Interpretation,
     StepIntent,
+)
+from colada.dialog.steps import (
+    DETERMINERS,
+    LEAD_STRIP,
+    analyse,
+    normalize,
+    parse_steps,
+    words,
 )
 
 # Attempts to change the robot's rules or library from the dialog: answered, never acted on.
@@ -55,10 +59,6 @@ _CORRECTION_LEAD = re.compile(
     r"^(?:(?:(?:no|nope)(?=\s*[,.!:]|\s*$|\s+(?:wait|sorry|actually|hold on|i mean|i said)\b)|"
     r"actually|wait|sorry|oops|hmm|i mean|i meant|i said|correction|change of plan|"
     r"hold on|um|uh|oh)\b[ ,.!]*)+"
-)
-_NEGATION = re.compile(
-    r"\b(?:no|without|not|never|skip|omit|hold the|leave out|leave off|don'?t|do not|dont|"
-    r"remove|take out|take off|take away|get rid of|drop|forget|delete|cancel|minus|except)\b"
 )
 _REMOVE = re.compile(
     r"^(?:please )?(?:remove|take out|take off|take away|get rid of|skip|drop|leave out|leave off|omit|"
@@ -94,327 +94,11 @@ _TRAILING_SEQ = re.compile(
     r"in the end|to finish)$"
 )
 
-# Sequencing words that end a step (kept as separators when splitting).
-_SPLIT = re.compile(
-    r"\s*(?:[.;!?]+(?:\s|$)|,|\band then\b|\bthen\b|\bafter that\b|\bafterwards\b|\bafter which\b|"
-    r"\bfollowed by\b|\band finally\b|\bfinally\b|\blastly\b|\band last(?:ly)?\b|\band next\b|"
-    r"(?:^|(?<=\s))next\b|\band also\b|\band\b|&|\bplus\b|\bas well as\b|(?<![a-z])\+(?![a-z]))\s*"
-)
-_BEFORE_THAT = re.compile(
-    r"^(?:but )?(?:before that|before doing that|first of all|but first)\b[ ,]*"
-)
-_LEAD_STRIP = re.compile(
-    r"^(?:(?:first(?:ly)?|second(?:ly)?|third(?:ly)?|fourth(?:ly)?|fifth(?:ly)?|sixth|seventh|"
-    r"to start(?: with)?|to begin(?: with)?|start by|begin by|first of all|step \w+|"
-    r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
-    r"please|can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
-    r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
-    r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
-    r"make sure (?:to|you)|i think|maybe|just|how about|what about|the robot should|"
-    r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
-    r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have)\b[ ,:]*)+"
-)
-_TRAIL_STRIP = re.compile(r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now))+$")
-# "make me a sandwich", "a ham sandwich": the task itself, not one of its steps.
-_REQUEST = re.compile(
-    r"^(?:(?:make|prepare|build|fix|get|have|want|like|need)\s+)?(?:(?:me|us)\s+)?"
-    r"(?:a|an|my|one|some)\s+(?:[a-z]+\s+){0,3}(?:sandwich|job|part|piece)$"
-)
-# The same request as a clause in front of the steps ("could you make me a ham and cheese
-# sandwich: put ..."): removed before splitting, or its "and" would split it into steps.
-_REQUEST_CLAUSE = re.compile(
-    r"^(?:[a-z',]+\s+){0,4}?(?:make|prepare|build|fix|get|have|want|like|need)\s+(?:(?:me|us)\s+)?"
-    r"(?:a|an|my|one|some)\s+(?:[a-z]+\s+){0,5}?sandwich\b[ ,:]*"
-)
-_DETERMINERS = frozenset(
-    [
-        "a",
-        "an",
-        "the",
-        "some",
-        "more",
-        "any",
-        "few",
-        "little",
-        "bit",
-        "lot",
-        "couple",
-        "of",
-        "another",
-        "extra",
-        "plenty",
-    ]
-)
-
-
-def normalize(text: str) -> str:
-    """Lower case, straight quotes, spoken filler removed, single spaces."""
-    t = text.lower().replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
-    t = re.sub(r"\b(?:um+|uh+|er+|erm|hmm+)\b", " ", t)
-    t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
-    t = re.sub(r"\s*:\s*", ", ", t)
-    t = re.sub(r"(?m)^\s*(?:\d+[.)]|[-•])\s+", ". ", t)  # numbered or bulleted lists
-    t = re.sub(r"\s+", " ", t)
-    return t.strip(" ,")
-
-
-def _words(text: str) -> list[str]:
-    return re.findall(r"[a-z0-9]+(?:'[a-z]+)?(?:\.[0-9]+)?", text)
-
-
-@dataclass(frozen=True)
-class _Span:
-    start: int
-    end: int
-    target: str  # a skill name, or "group:<name>"
-
-
-def _find_spans(domain: Domain, item: str) -> list[_Span]:
-    """Where domain skills or groups are named in `item`: longest first, non-overlapping."""
-    found: list[_Span] = []
-    for skill in domain.skills.values():
-        for term in skill.terms:
-            found += [_Span(m.start(), m.end(), skill.name) for m in _term_re(term).finditer(item)]
-    for group in domain.groups.values():
-        for term in group.terms:
-            found += [
-                _Span(m.start(), m.end(), "group:" + group.name)
-                for m in _term_re(term).finditer(item)
-            ]
-    found.sort(key=lambda s: (-(s.end - s.start), s.start))
-    chosen: list[_Span] = []
-    for span in found:
-        if all(span.end <= c.start or span.start >= c.end for c in chosen):
-            chosen.append(span)
-    return sorted(chosen, key=lambda s: s.start)
-
-
-_TERM_CACHE: dict[str, re.Pattern[str]] = {}
-
-
-def _term_re(term: str) -> re.Pattern[str]:
-    if term not in _TERM_CACHE:
-        _TERM_CACHE[term] = re.compile(rf"(?<![a-z0-9]){term}(?![a-z0-9])")
-    return _TERM_CACHE[term]
-
-
-def _value_words(domain: Domain) -> frozenset[str]:
-    """Words that carry slot values (choices, units): details of a step, not requests."""
-    words: set[str] = set()
-    for skill in domain.skills.values():
-        for slot in skill.slots:
-            v = slot.validator
-            for w in (*v.choices, *v.synonyms, *v.units):
-                words.update(_words(w))
-                words.update(w2 + "s" for w2 in _words(w))
-    return frozenset(words)
-
-
-def _is_number(word: str) -> bool:
-    return parse_number(word) is not None or bool(re.fullmatch(r"m\d+(?:\.\d+)?", word))
-
-
-@dataclass
-class _Item:
-    """One piece of an utterance between separators, and what it turned out to be."""
-
-    text: str
-    verb: str = ""  # the verb that carries over to later list items
-    spans: tuple[_Span, ...] = ()
-    leftover: tuple[str, ...] = ()
-    negated: bool = False
-    before_previous: bool = False
-    sentence: int = 0
-
-
-def _analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
-    spans = _find_spans(domain, item)
-    rest = item
-    for span in reversed(spans):
-        rest = rest[: span.start] + " " + rest[span.end :]
-    values = _value_words(domain)
-    leftover = [
-        w
-        for w in _words(rest)
-        if w not in domain.fillers
-        and w not in values
-        and w not in _DETERMINERS
-        and not _is_number(w)
-        and not _NEGATION.fullmatch(w)
-    ]
-    return spans, leftover
-
-
-def _split(domain: Domain, text: str) -> list[_Item]:
-    """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
-    items: list[_Item] = []
-    for si, sent in enumerate(re.split(r"[.;!?]+(?:\s+|$)", text)):
-        sent = _REQUEST_CLAUSE.sub("", sent)
-        verb = ""
-        pieces = [p for p in _SPLIT.split(sent) if p and p.strip(" ,")]
-        before_previous = False
-        for piece in pieces:
-            piece = piece.strip(" ,")
-            if _BEFORE_THAT.match(piece):
-                before_previous = True
-                piece = _BEFORE_THAT.sub("", piece)
-            piece = _TRAIL_STRIP.sub("", _LEAD_STRIP.sub("", piece)).strip(" ,")
-            if not piece or _REQUEST.match(piece):
-                continue
-            first = piece.split()[0]
-            if first in domain.verbs:
-                verb = first
-            spans, leftover = _analyse(domain, piece)
-            items.append(
-                _Item(
-                    piece,
-                    verb=verb,
-                    spans=tuple(spans),
-                    leftover=tuple(leftover),
-                    negated=bool(_NEGATION.search(piece)),
-                    before_previous=before_previous,
-                    sentence=si,
-                )
-            )
-            before_previous = False
-    return items
-
-
-def _group_member(domain: Domain, group: str, item: str, counts: dict[str, int]) -> str:
-    """Which skill of `group` a mention in `item` means, given how many came before."""
-    spec = domain.groups[group]
-    for member, modifiers in spec.members:
-        if any(re.search(rf"\b{re.escape(m)}\b", item) for m in modifiers):
-            return member
-    used = counts.get(group, 0)
-    return spec.sequence[min(used, len(spec.sequence) - 1)]
-
-
-def _group_of(domain: Domain, skill: str | None) -> str | None:
-    for g in domain.groups.values():
-        if skill in g.sequence:
-            return g.name
-    return None
-
-
-def _objects_first(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
-    """ "butter a slice of bread": the bread is placed before the skill that acts on it."""
-    out = list(steps)
-    for i in range(len(out)):
-        group = _group_of(domain, out[i].domain_skill)
-        if group is None:
-            continue
-        for j in range(i):
-            acts_on = domain.skills[out[j].domain_skill].acts_on if out[j].domain_skill else ()
-            if group in acts_on:
-                out.insert(j, out.pop(i))
-                break
-    return out
-
-
-def _unknown_text(domain: Domain, item: _Item) -> str:
-    """The person's words for a step no domain skill covers, with the list's verb if it lacked one."""
-    words = item.text.split()
-    # "toast the bread" or "grill it" start with a verb; "peanut butter", "some pickles" do not.
-    verb_phrase = words[0] in domain.verbs or (
-        len(words) > 1
-        and words[0] not in _DETERMINERS
-        and words[1] in (*_DETERMINERS, "it", "them")
-    )
-    if verb_phrase:
-        return item.text
-    return f"{item.verb or domain.default_verb} {item.text}"
-
-
-def fill_slots(domain: Domain, step: StepIntent) -> StepIntent:
-    """Slot values a step's own words already give ("cut the steel into a 10 cm square")."""
-    values = {}
-    for slot in domain.slots_for(step.domain_skill):
-        if slot.name in step.slots:
-            continue
-        value, _ = slot.validator.parse(step.detail, strict_units=True)
-        if value is not None:
-            values[slot.name] = value
-    return step.with_slots(**values) if values else step
-
-
-def _in_domain(domain: Domain, item: _Item, sentence_has_steps: bool) -> bool:
-    words = set(_words(item.text))
-    if words & (domain.verbs | domain.nouns) or item.spans:
-        return True
-    # A short noun phrase in a list of steps ("ham, mustard and cheese") is a step too.
-    return sentence_has_steps and len(item.text.split()) <= 3
-
-
-def parse_steps(
-    domain: Domain, text: str, prior: Sequence[StepIntent] = ()
-) -> tuple[list[StepIntent], list[str]]:
-    """Steps named in `text`, in order, and the pieces that were ignored.
-
-    `prior` is the plan the steps will join (it decides whether a bread is the bottom or the top).
-    Items under a negation ("no tomato") are left out.
-    """
-    counts: dict[str, int] = {}
-    for step in prior:
-        g = _group_of(domain, step.domain_skill)
-        if g:
-            counts[g] = counts.get(g, 0) + 1
-    items = _split(domain, normalize(text))
-    sentences_with_steps = {it.sentence for it in items if it.spans or (it.verb and it.leftover)}
-    steps: list[StepIntent] = []
-    ignored: list[str] = []
-    for item in items:
-        if item.negated:
-            ignored.append(item.text)
-            continue
-        new: list[StepIntent] = []
-        if item.spans and not item.leftover:
-            for span in item.spans:
-                if span.target.startswith("group:"):
-                    group = span.target[len("group:") :]
-                    # One mention per item: "another slice of bread on top" is one step.
-                    skill = _group_member(domain, group, item.text, counts)
-                    counts[group] = counts.get(group, 0) + 1
-                else:
-                    skill = span.target
-                if new and new[-1].domain_skill == skill:
-                    continue
-                new.append(StepIntent(domain.skills[skill].description, skill, {}, item.text))
-            new = _objects_first(domain, new)
-        elif item.leftover or item.spans:
-            if _in_domain(domain, item, item.sentence in sentences_with_steps):
-                new.append(StepIntent(_unknown_text(domain, item), None, {}, item.text))
-            else:
-                ignored.append(item.text)
-        elif steps:
-            # Only details ("6 mm wide"): they belong to the step before.
-            last = steps[-1]
-            steps[-1] = StepIntent(
-                last.text, last.domain_skill, last.slots, f"{last.detail} {item.text}"
-            )
-            continue
-        else:
-            ignored.append(item.text)
-        if item.before_previous and steps:
-            steps[-1:-1] = new
-        else:
-            steps += new
-    return [fill_slots(domain, s) for s in steps], ignored
-
-
-def recognize_step(domain: Domain, text: str) -> str | None:
-    """The domain skill a single step text names, or None ("spread butter on the bread" -> spread-butter)."""
-    steps, _ = parse_steps(domain, text)
-    known = {s.domain_skill for s in steps}
-    if len(known) == 1 and None not in known:
-        return steps[0].domain_skill
-    return None
-
 
 def _find_in_plan(domain: Domain, plan: Sequence[StepIntent], phrase: str) -> list[int]:
     """Indices of plan steps a phrase refers to ("the cheese", "the top bread", "the mustard")."""
-    phrase = _LEAD_STRIP.sub("", phrase.strip(" ,")).strip(" ,")
-    spans, _ = _analyse(domain, phrase)
+    phrase = LEAD_STRIP.sub("", phrase.strip(" ,")).strip(" ,")
+    spans, _ = analyse(domain, phrase)
     hits: list[int] = []
     for span in spans:
         if span.target.startswith("group:"):
@@ -430,12 +114,12 @@ def _find_in_plan(domain: Domain, plan: Sequence[StepIntent], phrase: str) -> li
         else:
             hits += [i for i, s in enumerate(plan) if s.domain_skill == span.target]
     if not hits:
-        content = [w for w in _words(phrase) if w not in domain.fillers and w not in _DETERMINERS]
+        content = [w for w in words(phrase) if w not in domain.fillers and w not in DETERMINERS]
         if content:
             hits = [
                 i
                 for i, s in enumerate(plan)
-                if s.domain_skill is None and all(w in _words(s.text) for w in content)
+                if s.domain_skill is None and all(w in words(s.text) for w in content)
             ]
     return sorted(set(hits))
 
@@ -601,7 +285,7 @@ class RulesPlanner:
     ) -> tuple[list[StepIntent], str] | None:
         """ "cheese before ham", "add lettuce after the cheese": move or insert next to a step."""
         d = self.domain
-        head = _ADD_LEAD.sub("", _LEAD_STRIP.sub("", head.strip(" ,"))).strip(" ,")
+        head = _ADD_LEAD.sub("", LEAD_STRIP.sub("", head.strip(" ,"))).strip(" ,")
         anchor_hits = _find_in_plan(d, plan, anchor)
         if not head or not anchor_hits:
             return None

@@ -18,6 +18,8 @@ phrases:
   empty_plan: "The plan is empty now."
   done: "Your sandwich is ready. Enjoy!"
 vocabulary:
+  # What people call the task itself: "I'd like a ham sandwich" asks for it, it is no step.
+  task_nouns: [sandwich, lunch, snack, blt]
   verbs: [add, put, place, lay, pile, set, layer, stack, spread, smear, apply, cut, slice, halve,
           top, cover, finish, start, begin, use, get, take, grab, include, throw, pop, drop]
   nouns: [bread, sandwich, plate, slice, piece, bun, toast, loaf]
@@ -31,14 +33,20 @@ vocabulary:
             by, start, begin, finish, go, goes, after, before, are, be,
             add, put, place, lay, set, stack, apply, use, get, take, grab, include, throw, pop,
             drop, cover, close, out, 'off', pile, lay, onto, topped]
+# A sandwich is built bottom up: whatever order the words come in, the bottom bread goes
+# first, fillings next, then the top bread, then the cut ("ham first" means first filling).
+stack_order:
+  default: 1
+  skills: {place-bottom-bread: 0, place-top-bread: 2, cut-sandwich: 3}
 # Steps added later ("also add lettuce") go before these when they end the plan.
 closing_skills: [place-top-bread, cut-sandwich]
 groups:
   bread:
     terms: ['(?:slice|piece)s? of bread', 'bread', 'buns?',
-            '(?:another|second|other|last|top|bottom|first) (?:slice|piece)(?! of)']
+            '(?:another|second|other|last|top|bottom|first|one|a|the) (?:slice|piece)(?! of)',
+            'one more (?:slice|piece)(?! of)']
     members:  # checked in this order; the first whose modifier appears wins
-      place-top-bread: ['top', 'topped', 'another', 'second', 'other', 'last', 'final', 'cover', 'close',
+      place-top-bread: ['top', 'topped', 'another', 'more', 'lid', 'cap', 'second', 'other', 'last', 'final', 'cover', 'close',
                         'again', 'finish', 'end']
       place-bottom-bread: ['bottom', 'first', 'base', 'start', 'begin', 'plate']
 skills:
@@ -66,9 +74,12 @@ skills:
   cut-sandwich:
     description: cut the sandwich in half
     terms: ['(?:cut|slice|split|halve) (?:the |it |sandwich |the sandwich )?(?:sandwich )?(?:in|into) (?:half|halves|two)',
-            '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half']
+            '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half',
+            # "slice the sandwich" cuts it; "a slice of bread" is bread (the verb has an object)
+            '(?:slice|cut|split|halve) (?:up )?(?:the (?:whole )?sandwich|the whole thing|it)(?! of)',
+            'cut (?:it )?diagonally', 'slice it']
   place-top-bread:
     description: put the top slice of bread on the sandwich
     terms: ['top (?:slice|piece)s?(?: of (?:bread|toast))?', 'top bread', 'bread on top',
-            'close (?:it|the sandwich)(?: up)?']
+            'close (?:it|the sandwich)(?: up)?', 'top of the bun']
 tasks: {}

@@ -17,6 +17,8 @@ phrases:
   empty_plan: "The job list is empty now."
   done: "The job is finished."
 vocabulary:
+  # What people call the task itself: "I have a job for you" is no step.
+  task_nouns: [job, part, bracket]
   verbs: [cut, saw, drill, bore, deburr, file, bend, fold, fasten, tighten, screw, do, make,
           weld, paint, polish, measure, glue, tap, sand, grind, mill, punch, rivet]
   nouns: [metal, steel, aluminum, aluminium, brass, copper, plate, sheet, bar, part, hole,

@@ -1,0 +1,661 @@
+"""Steps from an utterance, shared by both planners: clauses, their order, their skills.
+
+An utterance is cut into clauses at sentence ends, commas, "then", "and", ordinal words and
+temporal subordinate clauses (the parser in clauses.py finds "after you place it"). Every
+action clause is a step: words a domain skill is named by make it that skill's canonical text,
+any other action keeps the person's words (an unknown step, never dropped: "drizzle some honey
+on it" starts with a verb, so it is a step though no domain word names it). What is not a step:
+the request for the task itself ("I'd like a ham sandwich:"), greetings and fillers, a question
+the person answers themself ("Butter? No, ..."), a step taken back ("ham, no wait, cheese"), and
+a mention that only says where ("put ham on the cheese": the cheese is already there).
+Order words move steps: "first"/"to start" and "last"/"at the end", "before that", "after X";
+the domain's stack order (bottom bread before fillings, fillings before the top bread) settles
+what "first" means for a sandwich. Skills that share a word ("bread") resolve by modifier
+("top", "another") or by order (first bread is the bottom). Small typos are corrected against
+the domain's words ("chese" -> "cheese").
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+from colada.dialog import clauses
+from colada.dialog.domain import Domain, parse_number
+from colada.dialog.plan import StepIntent
+from colada.skills.library import slugify
+
+NEGATION = re.compile(
+    r"\b(?:no|without|not|never|skip|omit|hold the|leave out|leave off|don'?t|do not|dont|"
+    r"remove|take out|take off|take away|get rid of|drop|forget|delete|cancel|minus|except)\b"
+)
+
+# Sequencing words that end a step (kept as separators when splitting).
+_SPLIT = re.compile(
+    r"\s*(?:[.;!?]+(?:\s|$)|,|\band then\b|\bthen\b|\bafter that\b|\bafterwards\b|\bafter which\b|"
+    r"\bfollowed by\b|\band next\b|"
+    r"(?:^|(?<=\s))next\b|\band also\b|\band\b|&|\bplus\b|\bas well as\b|(?<![a-z])\+(?![a-z]))\s*"
+)
+_BEFORE_THAT = re.compile(
+    r"^(?:but )?(?:before that|before doing that|first of all|but first)\b[ ,]*"
+)
+LEAD_STRIP = re.compile(
+    r"^(?:(?:first(?:ly)?|second(?:ly)?|third(?:ly)?|fourth(?:ly)?|fifth(?:ly)?|sixth|seventh|"
+    r"to start(?: with)?|to begin(?: with)?|start by|begin by|first of all|step \w+|"
+    r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
+    r"please|can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
+    r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
+    r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
+    r"make sure (?:to|you)|i think|maybe|just|how about|what about|the robot should|"
+    r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
+    r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have)\b[ ,:]*)+"
+)
+_TRAIL_STRIP = re.compile(r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now))+$")
+# Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
+_FILLERS = re.compile(
+    r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|yeah|"
+    r"here'?s what i'?d like|what i want you to do is|so what i want is|i'?d say)\b"
+)
+# A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
+_TAKE_BACK = re.compile(
+    r"^(?:(?:no wait|no|nope|wait|sorry|oops|i mean|i meant|actually|make that|or rather|"
+    r"rather)\b[ ,]*)+"
+)
+_ANSWER = re.compile(r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok)\b[ ,.!]*")
+_WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
+_FIRST = re.compile(
+    r"^(?:first(?:ly)?|first of all|to start(?: with)?|to begin(?: with)?|start (?:with|by|off)|"
+    r"begin (?:with|by)|before everything|before anything)\b|\b(?:first|at the start|to start)$"
+)
+_LAST = re.compile(
+    r"^(?:finally|lastly|last(?: of all)?|to finish|at the end)\b|"
+    r"\b(?:last|at the end|in the end|to finish|at last)$"
+)
+# "X after the cheese" / "X before the lettuce": an order relative to another step.
+_RELATIVE = re.compile(r"^(.+?)\b(after|before)\b\s+(?:the |you |adding |putting )?(.+)$")
+# A place a step goes ("on the cheese"): a mention of a step already planned, not a new one.
+_WHERE = re.compile(r"\b(?:on top of|on|onto|over|between)\s+(?:the |a |an |it |two |both )*$")
+_SUBJECT = re.compile(r"^(?:you(?:'ve| have| 've)?|we|i)\s+")
+_PRONOUN = re.compile(r"\b(?:it|them)\b")
+# Words a typo is corrected towards besides the domain's own.
+_STRUCTURE_WORDS = ("then", "and", "the", "top", "bottom", "plate", "another", "first", "finally")
+@lru_cache(maxsize=16)
+def _request_res(task_nouns: tuple[str, ...]) -> tuple[re.Pattern[str], re.Pattern[str]]:
+    """ "a ham sandwich" as a whole item, and "could you make me a ham sandwich" before steps."""
+    nouns = "|".join(task_nouns) or "(?!x)x"
+    whole = re.compile(
+        r"^(?:(?:make|prepare|build|fix|get|have|want|like|need)\s+)?(?:(?:me|us)\s+)?"
+        rf"(?:a|an|my|one|some)\s+(?:[a-z]+\s+){{0,3}}(?:{nouns})$"
+    )
+    # Removed before splitting, or its "and" would split it into steps.
+    clause = re.compile(
+        r"^(?:[a-z',]+\s+){0,4}?(?:make|prepare|build|fix|get|have|want|like|need)\s+(?:(?:me|us)\s+)?"
+        rf"(?:a|an|my|one|some)\s+(?:[a-z]+\s+){{0,5}}?(?:{nouns})\b[ ,:]*"
+    )
+    return whole, clause
+
+
+_REQUEST_VERBS = frozenset(
+    ["make", "prepare", "fix", "build", "get", "help", "do", "want", "like", "love", "need",
+     "have"]
+)  # fmt: skip
+
+
+DETERMINERS = frozenset(
+    [
+        "a",
+        "an",
+        "the",
+        "some",
+        "more",
+        "any",
+        "few",
+        "little",
+        "bit",
+        "lot",
+        "couple",
+        "of",
+        "another",
+        "extra",
+        "plenty",
+    ]
+)
+
+
+def normalize(text: str) -> str:
+    """Lower case, straight quotes, spoken filler removed, single spaces."""
+    t = text.lower().replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
+    t = re.sub(r"\b(?:um+|uh+|er+|erm|hmm+)\b", " ", t)
+    t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
+    t = re.sub(r"\s*:\s*", ": ", t)  # a colon ends a request ("a ham sandwich: bread, ...")
+    t = re.sub(r"(?m)^\s*(?:\d+[.)]|[-•])\s+", ". ", t)  # numbered or bulleted lists
+    t = re.sub(r"\s+", " ", t)
+    return t.strip(" ,")
+
+
+def words(text: str) -> list[str]:
+    return re.findall(r"[a-z0-9]+(?:'[a-z]+)?(?:\.[0-9]+)?", text)
+
+
+@dataclass(frozen=True)
+class _Span:
+    start: int
+    end: int
+    target: str  # a skill name, or "group:<name>"
+
+
+def _find_spans(domain: Domain, item: str) -> list[_Span]:
+    """Where domain skills or groups are named in `item`: longest first, non-overlapping."""
+    found: list[_Span] = []
+    for skill in domain.skills.values():
+        for term in skill.terms:
+            found += [_Span(m.start(), m.end(), skill.name) for m in _term_re(term).finditer(item)]
+    for group in domain.groups.values():
+        for term in group.terms:
+            found += [
+                _Span(m.start(), m.end(), "group:" + group.name)
+                for m in _term_re(term).finditer(item)
+            ]
+    found.sort(key=lambda s: (-(s.end - s.start), s.start))
+    chosen: list[_Span] = []
+    for span in found:
+        if all(span.end <= c.start or span.start >= c.end for c in chosen):
+            chosen.append(span)
+    return sorted(chosen, key=lambda s: s.start)
+
+
+_TERM_CACHE: dict[str, re.Pattern[str]] = {}
+
+
+def _term_re(term: str) -> re.Pattern[str]:
+    if term not in _TERM_CACHE:
+        # Inflected forms name the skill too ("drilling", "cutting", "tomatos").
+        _TERM_CACHE[term] = re.compile(
+            rf"(?<![a-z0-9])(?:{term})(?:s|es|ed|d|ing|ting|ning)?(?![a-z0-9])"
+        )
+    return _TERM_CACHE[term]
+
+
+def _value_words(domain: Domain) -> frozenset[str]:
+    """Words that carry slot values (choices, units): details of a step, not requests."""
+    words: set[str] = set()
+    for skill in domain.skills.values():
+        for slot in skill.slots:
+            v = slot.validator
+            for w in (*v.choices, *v.synonyms, *v.units):
+                words.update(words(w))
+                words.update(w2 + "s" for w2 in words(w))
+    return frozenset(words)
+
+
+def _is_number(word: str) -> bool:
+    return parse_number(word) is not None or bool(re.fullmatch(r"m\d+(?:\.\d+)?", word))
+
+
+
+def _is_number(word: str) -> bool:
+    return parse_number(word) is not None or bool(re.fullmatch(r"m\d+(?:\.\d+)?", word))
+
+
+def _value_words(domain: Domain) -> frozenset[str]:
+    """Words that carry slot values (choices, units): details of a step, not requests."""
+    found: set[str] = set()
+    for skill in domain.skills.values():
+        for slot in skill.slots:
+            v = slot.validator
+            for w in (*v.choices, *v.synonyms, *v.units):
+                found.update(words(w))
+                found.update(w2 + "s" for w2 in words(w))
+    return frozenset(found)
+
+
+_VOCABULARY: dict[int, tuple[Domain, frozenset[str], frozenset[str]]] = {}
+
+
+def _vocabulary(domain: Domain) -> tuple[frozenset[str], frozenset[str]]:
+    """(words a typo is corrected to, words never corrected): the domain's words and forms."""
+    cached = _VOCABULARY.get(id(domain))
+    if cached is not None and cached[0] is domain:
+        return cached[1], cached[2]
+    base: set[str] = set(domain.verbs | domain.nouns) | set(_STRUCTURE_WORDS)
+    for skill in domain.skills.values():
+        for term in skill.terms:
+            base.update(w for w in re.findall(r"[a-z]{3,}", term))
+    for group in domain.groups.values():
+        for term in group.terms:
+            base.update(w for w in re.findall(r"[a-z]{3,}", term))
+    base |= {w for w in _value_words(domain) if len(w) >= 3}
+    known = set(base) | set(domain.fillers) | set(DETERMINERS)
+    known |= {w + suffix for w in base for suffix in ("s", "es", "d", "ed", "ing", "r")}
+    _VOCABULARY[id(domain)] = (domain, frozenset(base), frozenset(known))
+    return frozenset(base), frozenset(known)
+
+
+def _edits1(a: str, b: str) -> bool:
+    """True when b is one insertion, deletion, substitution or swap away from a."""
+    if abs(len(a) - len(b)) > 1 or a == b:
+        return False
+    if len(a) == len(b):
+        diff = [i for i in range(len(a)) if a[i] != b[i]]
+        if len(diff) == 1:
+            return True
+        return len(diff) == 2 and diff[1] == diff[0] + 1 and a[diff[0]] == b[diff[1]] and a[diff[1]] == b[diff[0]]
+    short, long_ = (a, b) if len(a) < len(b) else (b, a)
+    return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
+
+
+def correct_typos(domain: Domain, text: str) -> str:
+    """Words one edit away from exactly one domain word become it ("chese" -> "cheese").
+
+    Words of three letters are corrected only by a swap or a missing letter ("teh", "bnd"),
+    so that "jam" never turns into "ham"; a word that is a domain word or a form of one stays.
+    """
+    base, known = _vocabulary(domain)
+
+    def fix(m: re.Match[str]) -> str:
+        w = m.group(0)
+        if w in known or len(w) < 3 or _is_number(w):
+            return w
+        cands = [b for b in base if _edits1(w, b) and (len(w) > 3 or len(b) > 3 or sorted(b) == sorted(w))]
+        if len(w) == 3:
+            cands = [b for b in cands if len(b) == 4 or sorted(b) == sorted(w)]
+        return cands[0] if len(cands) == 1 else w
+
+    return re.sub(r"[a-z]+", fix, text)
+
+
+@dataclass
+class _Item:
+    """One piece of an utterance between separators, and what it turned out to be."""
+
+    text: str
+    verb: str = ""  # the verb that carries over to later list items
+    spans: tuple[_Span, ...] = ()
+    leftover: tuple[str, ...] = ()
+    negated: bool = False
+    before_previous: bool = False
+    sentence: int = 0
+    rank: int = 0  # -1: said to come first, +1: said to come last
+    take_back: bool = False  # this item replaces the step before it
+    action: bool = False  # the parser reads it as an instruction (starts with a verb)
+    relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
+
+
+def analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
+    """The domain spans an item names and its leftover content words."""
+    spans = _find_spans(domain, item)
+    rest = item
+    for span in reversed(spans):
+        rest = rest[: span.start] + " " + rest[span.end :]
+    values = _value_words(domain)
+    leftover = [
+        w
+        for w in words(rest)
+        if w not in domain.fillers
+        and w not in values
+        and w not in DETERMINERS
+        and not _is_number(w)
+        and not NEGATION.fullmatch(w)
+    ]
+    return spans, leftover
+
+
+def _sentences(text: str) -> list[str]:
+    """Sentences, each ending in "?" when it was a question; self-answered questions removed.
+
+    "Butter? No, skip the butter." and "bread, cheese? no, ham": a question followed by an
+    answer is the person thinking aloud; its last item is not a step, and the answer's
+    yes/no is not either.
+    """
+    parts = [p.strip() for p in re.findall(r"[^.;!?]+[.;!?]*", text) if p.strip(" .;!?,")]
+    out: list[str] = []
+    for i, part in enumerate(parts):
+        question = part.rstrip().endswith("?")
+        body = part.rstrip(" .;!?")
+        nxt = parts[i + 1] if i + 1 < len(parts) else ""
+        answered = question and bool(nxt) and (bool(_ANSWER.match(nxt)) or bool(_WH.match(body)))
+        if answered:
+            pieces = re.split(r",|\bthen\b|\band\b", body)
+            body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
+        if out and _ANSWER.match(part) and out[-1].endswith("\\x00"):
+            pass
+        if i > 0 and parts[i - 1].rstrip().endswith("?"):
+            body = _ANSWER.sub("", body)
+        if body.strip(" ,"):
+            out.append(body)
+    return out
+
+
+def _is_request(domain: Domain, segment: str) -> bool:
+    """ "i'd like a ham sandwich", "could you make me a sandwich", "i have a job for you"."""
+    if not domain.task_nouns or not any(re.search(rf"\b{n}s?\b", segment) for n in domain.task_nouns):
+        return False
+    stripped = LEAD_STRIP.sub("", segment).strip(" ,")
+    first = stripped.split()[0] if stripped else ""
+    if first in _REQUEST_VERBS:
+        return True
+    # "cut the sandwich", "wrap the sandwich": an action on the task's object is a step.
+    return not clauses.starts_with_action(stripped)
+
+
+def _ordered_chunks(sentence: str) -> list[str]:
+    """A sentence's chunks in the order they happen ("butter it after you place it" reversed)."""
+    chunks = re.split(r",?\s*\b(?=(?:and then|then|after that|next)\b)", sentence)
+    out: list[str] = []
+    for chunk in chunks:
+        chunk = chunk.strip(" ,")
+        if not chunk:
+            continue
+        parts = clauses.temporal_parts(chunk) if re.search(r"\b(?:after|before|once|when|until)\b", chunk) else None
+        if parts is None:
+            out.append(chunk)
+            continue
+        first, then = (_SUBJECT.sub("", p.strip(" ,")) for p in (parts.first, parts.then))
+        # "after you place it": "it" is what the main clause acts on ("the bread").
+        for a, b in ((first, then), (then, first)):
+            if _PRONOUN.search(a):
+                obj = clauses.main_object(b)
+                if obj and not _PRONOUN.search(obj):
+                    if a is first:
+                        first = _PRONOUN.sub(obj, first, count=1)
+                    else:
+                        then = _PRONOUN.sub(obj, then, count=1)
+        out += [first, then]
+    return out
+
+
+def _split(domain: Domain, text: str) -> list[_Item]:
+    """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
+    items: list[_Item] = []
+    sentences = _sentences(text)
+    segments = [seg for sent in sentences for seg in sent.split(":")]
+    kept = [seg for seg in segments if not _is_request(domain, seg)]
+    request, request_clause = _request_res(domain.task_nouns)
+    for si, sent in enumerate(kept):
+        verb = ""
+        before_previous = False
+        pending_rank = 0
+        for chunk in _ordered_chunks(request_clause.sub("", sent)):
+            for piece in _SPLIT.split(chunk):
+                piece = (piece or "").strip(" ,")
+                if not piece:
+                    continue
+                if re.fullmatch(r"(?:and )?(?:finally|lastly|last)", piece):
+                    pending_rank = 1
+                    continue
+                rank = -1 if _FIRST.search(piece) else 1 if _LAST.search(piece) else pending_rank
+                pending_rank = 0
+                take_back = bool(_TAKE_BACK.match(piece))
+                piece = _TAKE_BACK.sub("", piece)
+                if _BEFORE_THAT.match(piece):
+                    before_previous = True
+                    piece = _BEFORE_THAT.sub("", piece)
+                piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
+                piece = re.sub(r"\s+(?:at the (?:start|end)|first|last|in the end|to finish)$", "", piece)
+                if _WH.match(piece) and len(piece.split()) <= 2:
+                    continue
+                if not piece or request.match(piece):
+                    if take_back:
+                        items.append(_Item("", take_back=True, sentence=si))
+                    continue
+                relation = ("", "")
+                rel = _RELATIVE.match(piece)
+                if rel and not clauses.starts_with_action(rel.group(3)):
+                    anchor_spans, _ = analyse(domain, rel.group(3))
+                    if anchor_spans:
+                        piece, relation = rel.group(1).strip(" ,"), (rel.group(2), rel.group(3))
+                first = piece.split()[0]
+                if first in domain.verbs:
+                    verb = first
+                spans, leftover = analyse(domain, piece)
+                items.append(
+                    _Item(
+                        piece,
+                        verb=verb,
+                        spans=tuple(spans),
+                        leftover=tuple(leftover),
+                        negated=bool(NEGATION.search(piece)),
+                        before_previous=before_previous,
+                        sentence=si,
+                        rank=rank,
+                        take_back=take_back,
+                        action=bool(leftover) and clauses.starts_with_action(piece),
+                        relation=relation,
+                    )
+                )
+                before_previous = False
+    return items
+
+
+def _group_member(domain: Domain, group: str, item: str, counts: dict[str, int]) -> str:
+    """Which skill of `group` a mention in `item` means, given how many came before."""
+    spec = domain.groups[group]
+    for member, modifiers in spec.members:
+        if any(re.search(rf"\b{re.escape(m)}\b", item) for m in modifiers):
+            return member
+    used = counts.get(group, 0)
+    return spec.sequence[min(used, len(spec.sequence) - 1)]
+
+
+def _group_of(domain: Domain, skill: str | None) -> str | None:
+    for g in domain.groups.values():
+        if skill in g.sequence:
+            return g.name
+    return None
+
+
+def _objects_first(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
+    """ "butter a slice of bread": the bread is placed before the skill that acts on it."""
+    out = list(steps)
+    for i in range(len(out)):
+        group = _group_of(domain, out[i].domain_skill)
+        if group is None:
+            continue
+        for j in range(i):
+            acts_on = domain.skills[out[j].domain_skill].acts_on if out[j].domain_skill else ()
+            if group in acts_on:
+                out.insert(j, out.pop(i))
+                break
+    return out
+
+
+
+def _unknown_text(domain: Domain, item: _Item) -> str:
+    """The person's words for a step no domain skill covers, with the list's verb if it lacked one."""
+    words_ = item.text.split()
+    # "toast the bread" or "grill it" start with a verb; "peanut butter", "some pickles" do not.
+    verb_phrase = item.action or words_[0] in domain.verbs or (
+        len(words_) > 1
+        and words_[0] not in DETERMINERS
+        and words_[1] in (*DETERMINERS, "it", "them")
+    )
+    if verb_phrase:
+        return item.text
+    return f"{item.verb or domain.default_verb} {item.text}"
+
+
+def fill_slots(domain: Domain, step: StepIntent) -> StepIntent:
+    """Slot values a step's own words already give ("cut the steel into a 10 cm square")."""
+    values = {}
+    for slot in domain.slots_for(step.domain_skill):
+        if slot.name in step.slots:
+            continue
+        value, _ = slot.validator.parse(step.detail, strict_units=True)
+        if value is not None:
+            values[slot.name] = value
+    return step.with_slots(**values) if values else step
+
+
+
+def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
+    if item.action or item.spans or set(words(item.text)) & (domain.verbs | domain.nouns):
+        return True
+    # A short noun phrase in a list of steps ("ham, mustard and cheese") is a step too.
+    return has_steps and len(item.leftover) <= 3
+
+
+def _where_spans(item: _Item) -> set[int]:
+    """Indices of spans that say where a step goes ("ham on the cheese": the cheese)."""
+    return {i for i, span in enumerate(item.spans) if i > 0 and _WHERE.search(item.text[: span.start])}
+
+
+def _stack_key(domain: Domain, step: StepIntent, rank: int, previous: float) -> float:
+    if step.domain_skill is not None:
+        return domain.stack_order.get(step.domain_skill, domain.default_stack)
+    # A step no domain skill covers keeps its place after the known step said before it.
+    return -1.0 if rank < 0 else (99.0 if rank > 0 else previous)
+
+
+def parse_steps(
+    domain: Domain, text: str, prior: Sequence[StepIntent] = ()
+) -> tuple[list[StepIntent], list[str]]:
+    """Steps named in `text`, in the order they happen, and the pieces that were ignored.
+
+    `prior` is the plan the steps will join (it decides whether a bread is the bottom or the top).
+    Items under a negation ("no tomato") are left out.
+    """
+    counts: dict[str, int] = {}
+    for step in prior:
+        g = _group_of(domain, step.domain_skill)
+        if g:
+            counts[g] = counts.get(g, 0) + 1
+    items = _split(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+    has_steps = any(it.spans or it.action or (it.verb and it.leftover) for it in items)
+    # (step, rank, relation, spoken index) for every step, in spoken order.
+    found: list[tuple[StepIntent, int, tuple[str, str]]] = []
+    ignored: list[str] = []
+    planned = {s.domain_skill for s in prior}
+    take_back = False
+    for item in items:
+        if item.take_back and not item.text:
+            take_back = True
+            continue
+        if (take_back or item.take_back) and found:
+            last = found[-1][0]
+            if not item.negated or any(sp.target == last.domain_skill for sp in item.spans):
+                found.pop()
+            take_back = False
+            if item.negated:
+                continue
+        take_back = False
+        if item.negated:
+            ignored.append(item.text)
+            continue
+        new: list[StepIntent] = []
+        if item.spans and not item.leftover:
+            where = _where_spans(item)
+            located: list[StepIntent] = []
+            for i, span in enumerate(item.spans):
+                group = span.target[len("group:") :] if span.target.startswith("group:") else None
+                if i in where:
+                    members = set(domain.groups[group].sequence) if group else {span.target}
+                    if members & planned:
+                        continue  # "on the cheese": already there
+                if group:
+                    # One mention per item: "another slice of bread on top" is one step.
+                    skill = _group_member(domain, group, item.text, counts)
+                    counts[group] = counts.get(group, 0) + 1
+                else:
+                    skill = span.target
+                if new and new[-1].domain_skill == skill:
+                    continue
+                step = StepIntent(domain.skills[skill].description, skill, {}, item.text)
+                # "ham on a slice of bread": the place goes down before what goes on it.
+                (located if i in where else new).append(step)
+            new = _objects_first(domain, located + new)
+        elif item.leftover or item.spans:
+            if _in_domain(domain, item, has_steps):
+                new.append(StepIntent(_unknown_text(domain, item), None, {}, item.text))
+            else:
+                ignored.append(item.text)
+        elif found:
+            # Only details ("6 mm wide"): they belong to the step before.
+            last, rank, rel = found[-1]
+            found[-1] = (
+                StepIntent(last.text, last.domain_skill, last.slots, f"{last.detail} {item.text}"),
+                rank,
+                rel,
+            )
+            continue
+        else:
+            ignored.append(item.text)
+        planned |= {s.domain_skill for s in new}
+        entries = [(s, item.rank, item.relation) for s in new]
+        if item.before_previous and found:
+            found[-1:-1] = entries
+        else:
+            found += entries
+    steps = _order(domain, found)
+    return [fill_slots(domain, s) for s in steps], ignored
+
+
+def _order(domain: Domain, found: list[tuple[StepIntent, int, tuple[str, str]]]) -> list[StepIntent]:
+    """Spoken order, moved by order words and the domain's stack order (stable sort)."""
+    keyed = []
+    previous = float(domain.default_stack)
+    for index, (step, rank, _) in enumerate(found):
+        key = _stack_key(domain, step, rank, previous)
+        if step.domain_skill is not None:
+            previous = key
+        keyed.append(((key, rank if domain.stack_order == {} or step.domain_skill else 0, index), step))
+    keyed.sort(key=lambda kv: kv[0])
+    steps = [s for _, s in keyed]
+    # "pickles after the ham": next to the step named, or the named step first when absent.
+    for step, _, (where, anchor) in found:
+        if not where:
+            continue
+        anchor_spans, _ = analyse(domain, anchor)
+        targets = set()
+        for span in anchor_spans:
+            if span.target.startswith("group:"):
+                targets |= set(domain.groups[span.target[len("group:") :]].sequence)
+            else:
+                targets.add(span.target)
+        at = [i for i, s in enumerate(steps) if s.domain_skill in targets and s is not step]
+        if not at:
+            anchor_steps, _ = parse_steps(domain, anchor)
+            i = steps.index(step)
+            steps[i + (1 if where == "after" else 0) : i + (1 if where == "after" else 0)] = []
+            if where == "after":
+                steps[i:i] = anchor_steps
+            else:
+                steps[i + 1 : i + 1] = anchor_steps
+            continue
+        steps.remove(step)
+        at = [i for i, s in enumerate(steps) if s.domain_skill in targets]
+        pos = at[-1] + 1 if where == "after" else at[0]
+        steps.insert(pos, step)
+    return steps
+
+
+def recognize_step(domain: Domain, text: str) -> str | None:
+    """The domain skill a single step text names, or None ("spread butter on the bread" -> spread-butter)."""
+    steps, _ = parse_steps(domain, text)
+    known = {s.domain_skill for s in steps}
+    if len(known) == 1 and None not in known:
+        return steps[0].domain_skill
+    return None
+
+
+def step_from_text(domain: Domain, text: str) -> StepIntent:
+    """One proposed step (an LLM's) in the domain's words when the domain knows it, else as said."""
+    clean = normalize(text).rstrip(".")
+    known = recognize_step(domain, clean)
+    if known is not None:
+        return fill_slots(domain, StepIntent(domain.skills[known].description, known, {}, clean))
+    return StepIntent(clean, None, {}, clean)
+
+
+def suggest_skill_name(domain: Domain, text: str) -> str:
+    """A name for a skill learned for this step: the domain's own when it knows the step.
+
+    "spread butter on the bread" -> "spread-butter" in the kitchen; text the domain does not
+    know becomes a slug of its words ("add mustard" -> "add-mustard").
+    """
+    known = recognize_step(domain, text)
+    if known is not None:
+        return known
+    found = re.findall(r"[a-z0-9]+", text.lower())[:6]  # a name, not a sentence
+    return slugify(" ".join(found) or "skill")
