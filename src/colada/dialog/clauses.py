@@ -51,7 +51,8 @@ def starts_with_action(text: str) -> bool:
     for tok in doc:
         if tok.pos_ in ("ADV", "INTJ", "PUNCT") or tok.dep_ in ("advmod", "intj"):
             continue  # "then drizzle", "just sprinkle"
-        return tok.pos_ == "VERB" and tok.tag_ in ("VB", "VBP")
+        # Any verb form: the tagger reads a sentence-initial "cut" or "bore" as past tense.
+        return tok.pos_ == "VERB" and tok.tag_ != "VBG"
     return False
 
 
@@ -83,6 +84,9 @@ def temporal_parts(text: str) -> Ordered | None:
             mark = tok.head  # "after placing the bread": a preposition with a gerund
         if mark is None:
             continue
+        after_mark = doc[mark.i + 1] if mark.i + 1 < len(doc) else None
+        if after_mark is not None and after_mark.lower_ in ("that", "this", "everything", "anything", "all"):
+            continue  # "before that", "before everything": order words, not clauses
         sub = sorted([mark, *tok.subtree], key=lambda t: t.i)
         lo, hi = sub[0].idx, sub[-1].idx + len(sub[-1].text)
         clause = text[mark.idx + len(mark.text) : hi].strip(" ,")
@@ -102,3 +106,4 @@ def main_object(text: str) -> str:
         if tok.dep_ == "dobj" and tok.pos_ in ("NOUN", "PROPN"):
             return " ".join(t.text for t in tok.subtree)
     return ""
+

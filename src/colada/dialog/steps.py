@@ -25,6 +25,7 @@ from functools import lru_cache
 from colada.dialog import clauses
 from colada.dialog.domain import Domain, parse_number
 from colada.dialog.plan import StepIntent
+from colada.policies.text_encoder import model_path
 from colada.skills.library import slugify
 
 NEGATION = re.compile(
@@ -44,25 +45,33 @@ _BEFORE_THAT = re.compile(
 LEAD_STRIP = re.compile(
     r"^(?:(?:first(?:ly)?|second(?:ly)?|third(?:ly)?|fourth(?:ly)?|fifth(?:ly)?|sixth|seventh|"
     r"to start(?: with)?|to begin(?: with)?|start by|begin by|first of all|step \w+|"
+    r"before everything|before anything|at the start|once|as soon as|when|"
     r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
     r"please|can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
     r"make sure (?:to|you)|i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
-    r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have)\b[ ,:]*)+"
+    r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
 )
 _TRAIL_STRIP = re.compile(r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now))+$")
 # Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
 _FILLERS = re.compile(
-    r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|yeah|"
+    r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
     r"here'?s what i'?d like|what i want you to do is|so what i want is|i'?d say)\b"
 )
 # A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
 _TAKE_BACK = re.compile(
-    r"^(?:(?:no wait|no|nope|wait|sorry|oops|i mean|i meant|actually|make that|or rather|"
-    r"rather)\b[ ,]*)+"
+    r"^(?:(?:no wait|no(?=\s*$)|nope(?=\s*$)|wait|sorry|oops|i mean|i meant|actually|make that|"
+    r"or rather|rather)\b[ ,]*)+"
 )
+# Greetings, thanks and closings: said around the steps, never a step.
+_SOCIAL = re.compile(
+    r"^(?:that'?s (?:all|it|everything)|that is (?:all|it)|thanks?(?: you)?(?: so much| very much)?|"
+    r"thanks for [a-z ]+|good (?:morning|afternoon|evening)|hello|hi|hey|how are you|"
+    r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple)$"
+)
+_RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
 _ANSWER = re.compile(r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok)\b[ ,.!]*")
 _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
@@ -233,6 +242,18 @@ def _vocabulary(domain: Domain) -> tuple[frozenset[str], frozenset[str]]:
     return frozenset(base), frozenset(known)
 
 
+@lru_cache(maxsize=1)
+def _english_words() -> frozenset[str]:
+    """Whole English words of the shared sentence encoder's vocabulary (WordPiece, 30k).
+
+    A word listed there is a real word ("make", "once", "jam"), never a typo to correct.
+    """
+    path = model_path() / "vocab.txt"
+    return frozenset(
+        w for w in path.read_text("utf-8").split() if w.isalpha() and w.islower()
+    )
+
+
 def _edits1(a: str, b: str) -> bool:
     """True when b is one insertion, deletion, substitution or swap away from a."""
     if abs(len(a) - len(b)) > 1 or a == b:
@@ -256,11 +277,13 @@ def correct_typos(domain: Domain, text: str) -> str:
 
     def fix(m: re.Match[str]) -> str:
         w = m.group(0)
-        if w in known or len(w) < 3 or _is_number(w):
+        if w in known or len(w) < 3 or _is_number(w) or w in _english_words():
             return w
-        cands = [b for b in base if _edits1(w, b) and (len(w) > 3 or len(b) > 3 or sorted(b) == sorted(w))]
+        cands = [b for b in base if _edits1(w, b)]
         if len(w) == 3:
             cands = [b for b in cands if len(b) == 4 or sorted(b) == sorted(w)]
+        if len(cands) > 1:  # "thne": "then" (a swap) over "the" (a letter more)
+            cands = [b for b in cands if len(b) == len(w)]
         return cands[0] if len(cands) == 1 else w
 
     return re.sub(r"[a-z]+", fix, text)
@@ -281,6 +304,7 @@ class _Item:
     take_back: bool = False  # this item replaces the step before it
     action: bool = False  # the parser reads it as an instruction (starts with a verb)
     relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
+    restated: bool = False  # "maybe some tomato, yeah tomato": said again, not again added
 
 
 def analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
@@ -294,12 +318,89 @@ def analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
         w
         for w in words(rest)
         if w not in domain.fillers
+        and not (w.endswith("ing") and {w[:-3], w[:-3] + "e", w[:-4]} & domain.fillers)
+        and not (w.endswith("ed") and {w[:-2], w[:-1]} & domain.fillers)
         and w not in values
         and w not in DETERMINERS
         and not _is_number(w)
         and not NEGATION.fullmatch(w)
     ]
     return spans, leftover
+
+
+def _outside(text: str, spans: Sequence[_Span]) -> str:
+    """`text` with the spans blanked out."""
+    for span in reversed(spans):
+        text = text[: span.start] + " " + text[span.end :]
+    return text
+
+
+def _sentences(text: str) -> list[str]:
+    """Sentences, each ending in "?" when it was a question; self-answered questions removed.
+
+    "Butter? No, skip the butter." and "bread, cheese? no, ham": a question followed by an
+    answer is the person thinking aloud; its last item is not a step, and the answer's
+    yes/no is not either.
+    """
+    parts = [p.strip() for p in re.findall(r"[^.;!?]+[.;!?]*", text) if p.strip(" .;!?,")]
+    out: list[str] = []
+    for i, part in enumerate(parts):
+        question = part.rstrip().endswith("?")
+        body = part.rstrip(" .;!?")
+        nxt = parts[i + 1] if i + 1 < len(parts) else ""
+        answered = question and bool(nxt) and (bool(_ANSWER.match(nxt)) or bool(_WH.match(body)))
+        if answered:
+            pieces = re.split(r",|\bthen\b|\band\b", body)
+            body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
+        if out and _ANSWER.match(part) and out[-1].endswith("\\x00"):
+            pass
+        if i > 0 and parts[i - 1].rstrip().endswith("?"):
+            body = _ANSWER.sub("", body)
+        if body.strip(" ,"):
+            out.append(body)
+    return out
+
+
+def _drop_request(domain: Domain, segment: str) -> str:
+    """The segment without the request for the task itself ("i'd like a ham sandwich").
+
+    The clause naming the task (its noun, "sandwich", "job") is a request when it does not
+    start with an action on it ("cut the sandwich", "wrap the sandwich" are steps); the
+    request runs to the end of the noun's phrase ("a sandwich with ham and mustard") and takes
+    the rest of its clause along when that holds no step ("let's make a sandwich together").
+    """
+    if not domain.task_nouns:
+        return segment
+    nouns = "|".join(domain.task_nouns)
+    found = re.search(rf"\b(?:{nouns})s?\b", segment)
+    if not found:
+        return segment
+    bounds = [m.end() for m in re.finditer(r",|\b(?:and then|then)\b", segment[: found.start()])]
+    lo = bounds[-1] if bounds else 0
+    nxt = re.search(r",|\b(?:and then|then)\b", segment[found.end() :])
+    hi = found.end() + nxt.start() if nxt else len(segment)
+    clause = segment[lo:hi]
+    if any(sp.start <= found.start() - lo < sp.end for sp in _find_spans(domain, clause)):
+        return segment  # "cut the sandwich", "screw the parts together": a skill names it
+    stripped = LEAD_STRIP.sub("", clause.strip(" ,")).strip(" ,")
+    first = stripped.split()[0] if stripped else ""
+    if first not in _REQUEST_VERBS and clauses.starts_with_action(stripped):
+        return segment
+    end = found.end()
+    rest = segment[end:hi]
+    # "a sandwich with ham and mustard", "a job for you", "together": all the request's.
+    if re.match(r"\s*(?:with|without|for|of|to|that)\b", rest) or (
+        not _find_spans(domain, rest) and not clauses.starts_with_action(rest.strip(" ,"))
+    ):
+        end = hi
+    return (segment[:lo] + " " + segment[end:]).strip(" ,")
+
+
+def _outside(text: str, spans: Sequence[_Span]) -> str:
+    """`text` with the spans blanked out."""
+    for span in reversed(spans):
+        text = text[: span.start] + " " + text[span.end :]
+    return text
 
 
 def _sentences(text: str) -> list[str]:
@@ -340,7 +441,7 @@ def _is_request(domain: Domain, segment: str) -> bool:
     return not clauses.starts_with_action(stripped)
 
 
-def _ordered_chunks(sentence: str) -> list[str]:
+def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
     """A sentence's chunks in the order they happen ("butter it after you place it" reversed)."""
     chunks = re.split(r",?\s*\b(?=(?:and then|then|after that|next)\b)", sentence)
     out: list[str] = []
@@ -355,9 +456,17 @@ def _ordered_chunks(sentence: str) -> list[str]:
         first, then = (_SUBJECT.sub("", p.strip(" ,")) for p in (parts.first, parts.then))
         # "after you place it": "it" is what the main clause acts on ("the bread").
         for a, b in ((first, then), (then, first)):
-            if _PRONOUN.search(a):
-                obj = clauses.main_object(b)
-                if obj and not _PRONOUN.search(obj):
+            if _PRONOUN.search(a) and not _find_spans(domain, a):
+                # "it" is the thing acted on: a shared word of the domain ("the bread") when
+                # the other clause has one, else that clause's object.
+                spans_b = _find_spans(domain, b)
+                grouped = [sp for sp in spans_b if sp.target.startswith("group:")]
+                acted = [g for sp in spans_b if sp.target in domain.skills for g in domain.skills[sp.target].acts_on]
+                if grouped:
+                    obj = b[grouped[0].start : grouped[0].end]
+                else:  # "spread butter on the bread once you placed it": what butter acts on
+                    obj = acted[0] if acted else clauses.main_object(b)
+                if obj and not _PRONOUN.search(obj) and len(obj.split()) <= 3:
                     if a is first:
                         first = _PRONOUN.sub(obj, first, count=1)
                     else:
@@ -371,13 +480,13 @@ def _split(domain: Domain, text: str) -> list[_Item]:
     items: list[_Item] = []
     sentences = _sentences(text)
     segments = [seg for sent in sentences for seg in sent.split(":")]
-    kept = [seg for seg in segments if not _is_request(domain, seg)]
+    kept = [d for d in (_drop_request(domain, seg) for seg in segments) if d.strip(" ,")]
     request, request_clause = _request_res(domain.task_nouns)
     for si, sent in enumerate(kept):
         verb = ""
         before_previous = False
         pending_rank = 0
-        for chunk in _ordered_chunks(request_clause.sub("", sent)):
+        for chunk in _ordered_chunks(domain, request_clause.sub("", sent)):
             for piece in _SPLIT.split(chunk):
                 piece = (piece or "").strip(" ,")
                 if not piece:
@@ -387,14 +496,18 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     continue
                 rank = -1 if _FIRST.search(piece) else 1 if _LAST.search(piece) else pending_rank
                 pending_rank = 0
+                if _SOCIAL.match(piece):
+                    continue
                 take_back = bool(_TAKE_BACK.match(piece))
                 piece = _TAKE_BACK.sub("", piece)
+                restated = bool(_RESTATE.match(piece))
+                piece = _RESTATE.sub("", piece)
                 if _BEFORE_THAT.match(piece):
                     before_previous = True
                     piece = _BEFORE_THAT.sub("", piece)
                 piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
                 piece = re.sub(r"\s+(?:at the (?:start|end)|first|last|in the end|to finish)$", "", piece)
-                if _WH.match(piece) and len(piece.split()) <= 2:
+                if (_WH.match(piece) and len(piece.split()) <= 2) or _SOCIAL.match(piece):
                     continue
                 if not piece or request.match(piece):
                     if take_back:
@@ -416,13 +529,15 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         verb=verb,
                         spans=tuple(spans),
                         leftover=tuple(leftover),
-                        negated=bool(NEGATION.search(piece)),
+                        # "remove the burrs" names a skill; "no tomato" negates one
+                        negated=bool(NEGATION.search(_outside(piece, spans))),
                         before_previous=before_previous,
                         sentence=si,
                         rank=rank,
                         take_back=take_back,
                         action=bool(leftover) and clauses.starts_with_action(piece),
                         relation=relation,
+                        restated=restated,
                     )
                 )
                 before_previous = False
@@ -522,7 +637,17 @@ def parse_steps(
         if g:
             counts[g] = counts.get(g, 0) + 1
     items = _split(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
-    has_steps = any(it.spans or it.action or (it.verb and it.leftover) for it in items)
+    # A short noun phrase is a step in a list of steps ("ham, mustard and cheese"), and in a
+    # sentence of its own between such sentences ("Bread. Avocado. Tomato."), not elsewhere.
+    stepped = {it.sentence for it in items if it.spans or it.action or (it.verb and it.leftover)}
+    per_sentence: dict[int, int] = {}
+    for it in items:
+        per_sentence[it.sentence] = per_sentence.get(it.sentence, 0) + 1
+    dictated = {
+        si
+        for si, n in per_sentence.items()
+        if n == 1 and any(per_sentence.get(j) == 1 and j in stepped for j in (si - 1, si + 1))
+    }
     # (step, rank, relation, spoken index) for every step, in spoken order.
     found: list[tuple[StepIntent, int, tuple[str, str]]] = []
     ignored: list[str] = []
@@ -544,15 +669,34 @@ def parse_steps(
             ignored.append(item.text)
             continue
         new: list[StepIntent] = []
-        if item.spans and not item.leftover:
+        first_span = item.spans[0] if item.spans else None
+        led_by_skill = (
+            first_span is not None
+            and first_span.start == 0
+            and not first_span.target.startswith("group:")
+            and item.text.split()[0] in domain.verbs
+        )
+        if item.spans and (not item.leftover or led_by_skill):
             where = _where_spans(item)
             located: list[StepIntent] = []
+            closing: list[StepIntent] = []
             for i, span in enumerate(item.spans):
                 group = span.target[len("group:") :] if span.target.startswith("group:") else None
                 if i in where:
                     members = set(domain.groups[group].sequence) if group else {span.target}
                     if members & planned:
                         continue  # "on the cheese": already there
+                if group and re.search(r"\b(?:two|both|2)\b", item.text[max(0, span.start - 5) : span.end]):
+                    # "cheese between two slices of bread": one below, one on top.
+                    for into in (located, closing):
+                        skill = domain.groups[group].sequence[min(counts.get(group, 0), len(domain.groups[group].sequence) - 1)]
+                        counts[group] = counts.get(group, 0) + 1
+                        into.append(StepIntent(domain.skills[skill].description, skill, {}, item.text))
+                    continue
+                if group and re.match(r"(?:it|them)\b", item.text[span.start :]) and found:
+                    # "take a slice of bread and put it on the plate": the same bread
+                    if _group_of(domain, found[-1][0].domain_skill) == group:
+                        continue
                 if group:
                     # One mention per item: "another slice of bread on top" is one step.
                     skill = _group_member(domain, group, item.text, counts)
@@ -564,9 +708,9 @@ def parse_steps(
                 step = StepIntent(domain.skills[skill].description, skill, {}, item.text)
                 # "ham on a slice of bread": the place goes down before what goes on it.
                 (located if i in where else new).append(step)
-            new = _objects_first(domain, located + new)
+            new = _objects_first(domain, located + new) + closing
         elif item.leftover or item.spans:
-            if _in_domain(domain, item, has_steps):
+            if _in_domain(domain, item, item.sentence in stepped | dictated):
                 new.append(StepIntent(_unknown_text(domain, item), None, {}, item.text))
             else:
                 ignored.append(item.text)
@@ -581,6 +725,8 @@ def parse_steps(
             continue
         else:
             ignored.append(item.text)
+        if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
+            continue
         planned |= {s.domain_skill for s in new}
         entries = [(s, item.rank, item.relation) for s in new]
         if item.before_previous and found:

@@ -32,7 +32,8 @@ vocabulary:
             just, again, right, side, middle, center, all, way, bunch, generous, well, is, end,
             by, start, begin, finish, go, goes, after, before, are, be,
             add, put, place, lay, set, stack, apply, use, get, take, grab, include, throw, pop,
-            drop, cover, close, out, 'off', pile, lay, onto, topped]
+            drop, cover, close, out, 'off', pile, lay, onto, topped, cap, lid, stick, toss, very,
+            whole, thing, at, goes, together, layered, slather, between, two]
 # A sandwich is built bottom up: whatever order the words come in, the bottom bread goes
 # first, fillings next, then the top bread, then the cut ("ham first" means first filling).
 stack_order:
@@ -44,7 +45,8 @@ groups:
   bread:
     terms: ['(?:slice|piece)s? of bread', 'bread', 'buns?',
             '(?:another|second|other|last|top|bottom|first|one|a|the) (?:slice|piece)(?! of)',
-            'one more (?:slice|piece)(?! of)']
+            'one more (?:slice|piece)(?! of)', '(?:it|them) (?:on|onto) the plate',
+            'between (?:two|2|both|the two) (?:slices|pieces)(?: of bread)?']
     members:  # checked in this order; the first whose modifier appears wins
       place-top-bread: ['top', 'topped', 'another', 'more', 'lid', 'cap', 'second', 'other', 'last', 'final', 'cover', 'close',
                         'again', 'finish', 'end']
@@ -68,13 +70,15 @@ skills:
   spread-butter:
     description: spread butter on the bread
     acts_on: [bread]  # "butter a slice of bread": the bread goes down first
-    terms: ['(?:spread|smear|put|apply|add) (?:some |the )?butter(?: (?:on|onto|over|to) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
+    terms: ['(?:spread|smear|cover) (?:it|them|the bread|the slice) with butter',
+            '(?:spread|smear|put|apply|add) (?:a |some )?(?:thin |thick |little )?(?:layer |bit )?(?:of )?butter(?: (?:on|onto|over|to|across) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
+            '(?:spread|smear|put|apply|add) (?:some |the )?butter(?: (?:on|onto|over|to) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
             'butter (?:the |both )?(?:bread|slices?|toast|it|bottom slice)',
             'butter (?:on|onto) (?:the |it)?(?:bread|toast|slice)?', 'butter']
   cut-sandwich:
     description: cut the sandwich in half
     terms: ['(?:cut|slice|split|halve) (?:the |it |sandwich |the sandwich )?(?:sandwich )?(?:in|into) (?:half|halves|two)',
-            '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half',
+            '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half', 'cut',
             # "slice the sandwich" cuts it; "a slice of bread" is bread (the verb has an object)
             '(?:slice|cut|split|halve) (?:up )?(?:the (?:whole )?sandwich|the whole thing|it)(?! of)',
             'cut (?:it )?diagonally', 'slice it']
