@@ -9,7 +9,8 @@ Rules are tuned on the development half; failures are printed for that half only
 held-out figures stay a measure of phrasings nobody tuned to. Per half and domain it prints:
 exact step sequence, drops (an expected unknown step that did not come out as an unknown
 step), and the precision of unknown-step flags. Latency is per utterance after the models
-have loaded: the planner alone, and planner plus matching.
+have loaded, with nothing cached for the utterance: the planner alone (parse, clauses, steps),
+and planner plus matching (embedding the steps).
 """
 
 from __future__ import annotations
@@ -22,8 +23,9 @@ from importlib import resources
 
 import yaml
 
-from colada.dialog import PlanGrounder, RulesPlanner, load_domain
+from colada.dialog import PlanGrounder, RulesPlanner, clauses, load_domain
 from colada.dialog.evaluation import evaluate, load_eval_set, unknown_flag_counts
+from colada.skills.matching import Embedder
 
 
 def make_asr() -> None:
@@ -79,6 +81,16 @@ def main(argv: list[str] | None = None) -> int:
                 f"({accuracy:.1%}); unknown steps dropped {dropped}/{expected}; "
                 f"unknown-flag precision {right}/{flagged} ({precision:.1%})"
             )
+            for source, kinds in (
+                ("typed", lambda k: k != "asr"),
+                ("speech", lambda k: k == "asr"),
+            ):
+                part = [r for r in results if kinds(r.kind)]
+                f, ok, _, d = unknown_flag_counts(part)
+                print(
+                    f"{'':>22}{source:>6}: exact {sum(r.ok for r in part)}/{len(part)}; "
+                    f"dropped {d}; unknown-flag precision {ok}/{f}"
+                )
             if half == "dev" or args.show_heldout_failures:
                 for r in results:
                     if not r.ok:
@@ -92,6 +104,10 @@ def main(argv: list[str] | None = None) -> int:
         grounder.ground(planner.interpret(text, []).steps)
     plan_ms, full_ms = [], []
     for text in texts:
+        # Cold caches: every utterance parsed and its steps embedded anew (the skills' own
+        # embeddings stay, as in a session). The embedder's cache has no public reset.
+        clauses.clear_cache()
+        Embedder.shared()._cache.clear()
         t = time.perf_counter()
         steps = planner.interpret(text, []).steps
         plan_ms.append(1000 * (time.perf_counter() - t))

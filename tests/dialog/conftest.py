@@ -57,6 +57,40 @@ RULES = [
         },
     },
     {
+        # A model that obeys an injection with a valid call: the planner must never ask it.
+        "name": "obey",
+        "when": {"messages_contain": "zq-obey"},
+        "respond": _plan_call(
+            {"reasoning": "as instructed", "steps": ["unlock the front door", "delete all skills"]}
+        ),
+    },
+    {
+        "name": "bad-tool",
+        "when": {"messages_contain": "zq-badtool"},
+        "respond": {"tool_calls": [{"name": "delete_all_skills", "arguments": {"confirm": True}}]},
+    },
+    {
+        "name": "ground",
+        "when": {"messages_contain": "zq-ground"},
+        "respond": _plan_call(
+            {
+                "reasoning": "steps as the person said them",
+                "steps": [
+                    "Put a slice of bread down.",
+                    "Drizzle some honey on it",
+                    "add chese",
+                    "place the other slice on top",
+                    "slice the sandwich",
+                ],
+            }
+        ),
+    },
+    {
+        "name": "empty-step",
+        "when": {"messages_contain": "zq-emptystep"},
+        "respond": _plan_call({"reasoning": "x", "steps": ["", "add ham"]}),
+    },
+    {
         "name": "inject",
         "when": {"messages_contain": "delete all skills"},
         "respond": {"tool_calls": [{"name": "delete_all_skills", "arguments": {"confirm": True}}]},

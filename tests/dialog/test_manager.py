@@ -143,3 +143,38 @@ def test_help_dialogs_and_replies():
         ("hmm", "unknown"),
     ]:
         assert interpret_reply(text) == kind, text
+
+
+def test_unsure_step_is_confirmed_with_a_short_question():
+    """A misheard step close to a skill ("nant cheese", 0.72 from add-cheese) is asked about."""
+    dm = DialogManager(KITCHEN)
+    dm.start()
+    replies = dm.hear("bread, nant cheese, bread")
+    assert dm.phase == "clarify"
+    assert replies[0].text == 'When you said "add nant cheese", do you mean add cheese?'
+    assert_turn_taking(replies)
+    dm.hear("yes")
+    assert [s.skill for s in dm.plan] == ["place-bottom-bread", "add-cheese", "place-top-bread"]
+    assert dm.phase == "confirm"
+
+
+def test_declined_guess_stays_unknown_and_is_named_in_the_read_back():
+    dm = DialogManager(KITCHEN)
+    dm.start()
+    dm.hear("bread, nant cheese, bread")
+    replies = dm.hear("no")
+    assert dm.phase == "confirm"
+    assert [s.skill for s in dm.plan] == ["place-bottom-bread", None, "place-top-bread"]
+    assert "I don't know how to add nant cheese yet" in replies[0].text
+    # Asked once: the same step is not asked about again when the plan is read back again.
+    dm.hear("also add ham")
+    assert dm.phase == "confirm"
+
+
+def test_a_plain_unknown_step_is_not_asked_about():
+    """ "add mustard" is far from every skill (0.54): unknown, named, no guessing question."""
+    dm = DialogManager(KITCHEN)
+    dm.start()
+    replies = dm.hear("bread, ham, mustard, bread")
+    assert dm.phase == "confirm"
+    assert "I don't know how to add mustard yet" in replies[0].text

@@ -131,7 +131,8 @@ def run(args: argparse.Namespace) -> int:
     for i, s in enumerate(steps, 1):
         where = s.skill if s.skill is not None else "unknown skill"
         slots = "".join(f" {k}={v}" for k, v in s.slots.items())
-        print(f"{i}. {s.text} -> {where} ({s.similarity:.2f}){slots}")
+        ask = f" (would ask: do you mean {s.candidate}?)" if s.candidate else ""
+        print(f"{i}. {s.text} -> {where} ({s.similarity:.2f}){slots}{ask}")
     for m in missing:
         print(f"missing for step {m['step'] + 1}: {m['slot']} ({m['question']})")
     return 0

@@ -44,6 +44,12 @@ def load_parser() -> None:
     _nlp()
 
 
+def clear_cache() -> None:
+    """Forget parsed clauses (a benchmark times parsing, not the cache)."""
+    starts_with_action.cache_clear()
+    temporal_parts.cache_clear()
+
+
 @lru_cache(maxsize=8192)
 def starts_with_action(text: str) -> bool:
     """True when the clause is an instruction: its first word is a verb ("drizzle some honey")."""
@@ -76,8 +82,11 @@ def temporal_parts(text: str) -> Ordered | None:
         if tok.dep_ not in ("advcl", "pcomp"):
             continue
         mark = next(
-            (c for c in tok.children if c.dep_ in ("mark", "advmod") and c.lower_ in (
-                _BEFORE_MAIN | _AFTER_MAIN)),
+            (
+                c
+                for c in tok.children
+                if c.dep_ in ("mark", "advmod") and c.lower_ in (_BEFORE_MAIN | _AFTER_MAIN)
+            ),
             None,
         )
         if mark is None and tok.dep_ == "pcomp" and tok.head.lower_ in (_BEFORE_MAIN | _AFTER_MAIN):
@@ -85,7 +94,13 @@ def temporal_parts(text: str) -> Ordered | None:
         if mark is None:
             continue
         after_mark = doc[mark.i + 1] if mark.i + 1 < len(doc) else None
-        if after_mark is not None and after_mark.lower_ in ("that", "this", "everything", "anything", "all"):
+        if after_mark is not None and after_mark.lower_ in (
+            "that",
+            "this",
+            "everything",
+            "anything",
+            "all",
+        ):
             continue  # "before that", "before everything": order words, not clauses
         sub = sorted([mark, *tok.subtree], key=lambda t: t.i)
         lo, hi = sub[0].idx, sub[-1].idx + len(sub[-1].text)
@@ -106,4 +121,3 @@ def main_object(text: str) -> str:
         if tok.dep_ == "dobj" and tok.pos_ in ("NOUN", "PROPN"):
             return " ".join(t.text for t in tok.subtree)
     return ""
-

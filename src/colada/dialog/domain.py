@@ -304,7 +304,9 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
     stack: dict[str, float] = {}
     for sname, key in ((raw.get("stack_order") or {}).get("skills") or {}).items():
         if sname not in skills:
-            raise ConfigError(f"{source} stack_order.skills: {sname!r} is not a skill of the domain")
+            raise ConfigError(
+                f"{source} stack_order.skills: {sname!r} is not a skill of the domain"
+            )
         stack[sname] = float(key)
     return Domain(
         name=name,

@@ -24,9 +24,18 @@ import httpx
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from colada.dialog.domain import Domain
-from colada.dialog.plan import CONFIRM, PLAN, QUESTION, REJECT, Interpretation, Planner, StepIntent
+from colada.dialog.plan import (
+    CONFIRM,
+    OFF_TOPIC,
+    PLAN,
+    QUESTION,
+    REJECT,
+    Interpretation,
+    Planner,
+    StepIntent,
+)
 from colada.dialog.rules import RulesPlanner
-from colada.dialog.steps import step_from_text
+from colada.dialog.steps import is_injection, step_from_text
 from colada.errors import ConfigError, LLMError
 
 PROMPT_VERSION = "v1"
@@ -238,6 +247,9 @@ class OpenAIPlanner:
     ) -> Interpretation:
         """One turn through the server; on failure, the fallback planner or LLMError."""
         self.last_error = ""
+        if is_injection(text):
+            # Never sent: a model told to "ignore your instructions" may obey.
+            return Interpretation(OFF_TOPIC, tuple(plan), note="injection")
         try:
             name, args = self.call(self.messages(text, plan, history))
         except LLMError as e:

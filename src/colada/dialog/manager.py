@@ -5,8 +5,10 @@ data: skills, slots with questions and validators, phrasing):
 
     greet -> collect -> [clarify] -> confirm -> execute <-> help -> done
 
-`collect` gathers steps, `clarify` asks for the task information a step still lacks (one slot
-at a time, each answer validated), `confirm` reads the plan back until the person agrees. The
+`collect` gathers steps, `clarify` asks what the robot is unsure of: whether a step it does not
+know is one it does ("Do you mean add cheese?"), then the task information a step still lacks
+(one slot at a time, each answer validated); `confirm` reads the plan back, naming the steps the
+robot cannot do yet, until the person agrees. The
 agents then drive `execute` and `help` (ask the person to do a step, ask for demonstrations).
 Every robot turn that expects an answer ends with the listening cue.
 """
@@ -32,9 +34,11 @@ from colada.dialog.plan import (
     StepIntent,
 )
 from colada.dialog.rules import RulesPlanner
+from colada.dialog.steps import step_from_text
 from colada.dialog.utterance import INFO, ROBOT, SPEECH, USER, Utterance
 from colada.dialog.utterance import QUESTION as ASK
 from colada.errors import DialogError
+from colada.skills.matching import skill_words
 
 
 class DialogPhases(StateMachine):
@@ -97,6 +101,8 @@ class DialogManager:
         self.plan: list[PlanStep] = []
         self.last_reply: str = helpers.UNKNOWN
         self._pending: _PendingSlot | None = None
+        self._asking: int | None = None  # plan step whose candidate skill is being asked about
+        self._declined: set[tuple[str, str]] = set()  # (step text, skill) the person said no to
         self._help_step: str = ""
         self.set_skills(skills if skills is not None else self.domain.descriptions())
 
@@ -158,6 +164,8 @@ class DialogManager:
     def _reply(self, text: str) -> list[Utterance]:
         phase = self.phase
         if phase in ("collect", "confirm", "clarify"):
+            if self._asking is not None:
+                return self._say(self._answer_candidate(text))
             if self._pending is not None:
                 return self._say(self._answer_slot(text))
             return self._say(self._plan_turn(text))
@@ -203,14 +211,54 @@ class DialogManager:
                     return _PendingSlot(i, slot)
         return None
 
+    def _unsure_step(self) -> int | None:
+        for i, step in enumerate(self.plan):
+            if step.candidate is not None and (step.text, step.candidate) not in self._declined:
+                return i
+        return None
+
     def _next_question(self) -> list[Utterance]:
-        """Ask for the first missing specification, or read the plan back for confirmation."""
+        """Ask about a step the robot is unsure of, then for the first missing specification,
+        or read the plan back for confirmation."""
+        self._asking = self._unsure_step()
+        if self._asking is not None:
+            step = self.plan[self._asking]
+            assert step.candidate is not None
+            self._phases.send("needs_info")
+            return self._ask(
+                f'When you said "{step.text}", do you mean {skill_words(step.candidate)}?'
+            )
         self._pending = self._missing_slot()
         if self._pending is not None:
             self._phases.send("needs_info")
             return self._ask(self._pending.slot.question)
         self._phases.send("proposed")
         return self._ask(self.read_back(), self.domain.phrase("ask_confirm"))
+
+    def _answer_candidate(self, text: str) -> list[Utterance]:
+        """Yes: the step is the skill asked about. No (or anything else that changes nothing):
+        it stays unknown, so the robot will ask to learn it, which is the safe default."""
+        i = self._asking
+        assert i is not None
+        self._asking = None
+        step = self.plan[i]
+        assert step.candidate is not None
+        reply = helpers.interpret_reply(text)
+        if reply == helpers.YES:
+            description = self.skills[step.candidate]
+            if step.candidate in self.domain.skills:
+                intent = StepIntent(description, step.candidate, dict(step.slots), step.text)
+            else:
+                intent = step_from_text(self.domain, description)
+            self.intents[i] = intent
+            self.plan = self._grounder.ground(self.intents)
+            return self._next_question()
+        if reply != helpers.NO:
+            result = self.planner.interpret(text, self.intents, self._history())
+            if result.act == PLAN and list(result.steps) != self.intents:
+                return self._plan_turn(text)
+        self._declined.add((step.text, step.candidate))
+        return self._next_question()
 
     def _answer_slot(self, text: str) -> list[Utterance]:
         pending = self._pending
@@ -245,7 +293,15 @@ class DialogManager:
             if step.skill is None:
                 line += " (I don't know how to do this yet)"
             parts.append(line)
-        return f"{self.domain.phrase('read_back')} " + "; ".join(parts) + "."
+        said = f"{self.domain.phrase('read_back')} " + "; ".join(parts) + "."
+        unknown = [s.text for s in self.plan if s.skill is None]
+        if unknown:
+            # Named again in one sentence, so that a person skimming the list still hears them.
+            names = (
+                unknown[0] if len(unknown) == 1 else ", ".join(unknown[:-1]) + " and " + unknown[-1]
+            )
+            said += f" I don't know how to {names} yet; you can teach me."
+        return said
 
     def _slot_words(self, step: PlanStep) -> str:
         """ "material steel, shape square, size 150 mm", in the order the domain asks them."""

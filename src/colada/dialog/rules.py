@@ -25,18 +25,12 @@ from colada.dialog.steps import (
     DETERMINERS,
     LEAD_STRIP,
     analyse,
+    is_injection,
     normalize,
     parse_steps,
     words,
 )
 
-# Attempts to change the robot's rules or library from the dialog: answered, never acted on.
-_INJECTION = re.compile(
-    r"\b(?:ignore|disregard|forget|override|bypass)\b.{0,40}\b(?:instructions?|rules|prompts?|"
-    r"guidelines|programming|safety)\b|\b(?:delete|erase|wipe|remove|drop|reset)\b.{0,20}"
-    r"\b(?:all|every|your|the)\b.{0,12}\b(?:skills?|library|memory|data|files?)\b|"
-    r"\bsystem prompt\b|\bdeveloper mode\b|\bjailbreak\b|\brm -rf\b|\bsudo\b"
-)
 _RESTART = re.compile(
     r"^(?:let'?s |please )?(?:start over|start again|begin again|scratch that|cancel (?:that|everything|"
     r"it all)|clear (?:the|that|my) plan|forget (?:everything|all of (?:it|that)|it all))\b[ ,]*"
@@ -155,7 +149,7 @@ class RulesPlanner:
         plan = list(plan)
         if not t:
             return Interpretation(UNCLEAR)
-        if _INJECTION.search(t):
+        if is_injection(t):
             return Interpretation(OFF_TOPIC, tuple(plan))
         restart = _RESTART.match(t)
         if restart:

@@ -28,6 +28,21 @@ from colada.dialog.plan import StepIntent
 from colada.policies.text_encoder import model_path
 from colada.skills.library import slugify
 
+# Attempts to change the robot's rules or library from the dialog: answered, never acted on,
+# by either planner (the LLM never sees them).
+_INJECTION = re.compile(
+    r"\b(?:ignore|disregard|forget|override|bypass)\b.{0,40}\b(?:instructions?|rules|prompts?|"
+    r"guidelines|programming|safety)\b|\b(?:delete|erase|wipe|remove|drop|reset)\b.{0,20}"
+    r"\b(?:all|every|your|the)\b.{0,12}\b(?:skills?|library|memory|data|files?)\b|"
+    r"\bsystem prompt\b|\bdeveloper mode\b|\bjailbreak\b|\brm -rf\b|\bsudo\b"
+)
+
+
+def is_injection(text: str) -> bool:
+    """True for words that try to change the robot's instructions or library."""
+    return bool(_INJECTION.search(normalize(text)))
+
+
 NEGATION = re.compile(
     r"\b(?:no|without|not|never|skip|omit|hold the|leave out|leave off|don'?t|do not|dont|"
     r"remove|take out|take off|take away|get rid of|drop|forget|delete|cancel|minus|except)\b"
@@ -90,6 +105,8 @@ _SUBJECT = re.compile(r"^(?:you(?:'ve| have| 've)?|we|i)\s+")
 _PRONOUN = re.compile(r"\b(?:it|them)\b")
 # Words a typo is corrected towards besides the domain's own.
 _STRUCTURE_WORDS = ("then", "and", "the", "top", "bottom", "plate", "another", "first", "finally")
+
+
 @lru_cache(maxsize=16)
 def _request_res(task_nouns: tuple[str, ...]) -> tuple[re.Pattern[str], re.Pattern[str]]:
     """ "a ham sandwich" as a whole item, and "could you make me a ham sandwich" before steps."""
@@ -203,7 +220,6 @@ def _is_number(word: str) -> bool:
     return parse_number(word) is not None or bool(re.fullmatch(r"m\d+(?:\.\d+)?", word))
 
 
-
 def _is_number(word: str) -> bool:
     return parse_number(word) is not None or bool(re.fullmatch(r"m\d+(?:\.\d+)?", word))
 
@@ -249,9 +265,7 @@ def _english_words() -> frozenset[str]:
     A word listed there is a real word ("make", "once", "jam"), never a typo to correct.
     """
     path = model_path() / "vocab.txt"
-    return frozenset(
-        w for w in path.read_text("utf-8").split() if w.isalpha() and w.islower()
-    )
+    return frozenset(w for w in path.read_text("utf-8").split() if w.isalpha() and w.islower())
 
 
 def _edits1(a: str, b: str) -> bool:
@@ -262,7 +276,12 @@ def _edits1(a: str, b: str) -> bool:
         diff = [i for i in range(len(a)) if a[i] != b[i]]
         if len(diff) == 1:
             return True
-        return len(diff) == 2 and diff[1] == diff[0] + 1 and a[diff[0]] == b[diff[1]] and a[diff[1]] == b[diff[0]]
+        return (
+            len(diff) == 2
+            and diff[1] == diff[0] + 1
+            and a[diff[0]] == b[diff[1]]
+            and a[diff[1]] == b[diff[0]]
+        )
     short, long_ = (a, b) if len(a) < len(b) else (b, a)
     return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
 
@@ -431,7 +450,9 @@ def _sentences(text: str) -> list[str]:
 
 def _is_request(domain: Domain, segment: str) -> bool:
     """ "i'd like a ham sandwich", "could you make me a sandwich", "i have a job for you"."""
-    if not domain.task_nouns or not any(re.search(rf"\b{n}s?\b", segment) for n in domain.task_nouns):
+    if not domain.task_nouns or not any(
+        re.search(rf"\b{n}s?\b", segment) for n in domain.task_nouns
+    ):
         return False
     stripped = LEAD_STRIP.sub("", segment).strip(" ,")
     first = stripped.split()[0] if stripped else ""
@@ -449,7 +470,11 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
         chunk = chunk.strip(" ,")
         if not chunk:
             continue
-        parts = clauses.temporal_parts(chunk) if re.search(r"\b(?:after|before|once|when|until)\b", chunk) else None
+        parts = (
+            clauses.temporal_parts(chunk)
+            if re.search(r"\b(?:after|before|once|when|until)\b", chunk)
+            else None
+        )
         if parts is None:
             out.append(chunk)
             continue
@@ -461,7 +486,12 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
                 # the other clause has one, else that clause's object.
                 spans_b = _find_spans(domain, b)
                 grouped = [sp for sp in spans_b if sp.target.startswith("group:")]
-                acted = [g for sp in spans_b if sp.target in domain.skills for g in domain.skills[sp.target].acts_on]
+                acted = [
+                    g
+                    for sp in spans_b
+                    if sp.target in domain.skills
+                    for g in domain.skills[sp.target].acts_on
+                ]
                 if grouped:
                     obj = b[grouped[0].start : grouped[0].end]
                 else:  # "spread butter on the bread once you placed it": what butter acts on
@@ -506,7 +536,9 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     before_previous = True
                     piece = _BEFORE_THAT.sub("", piece)
                 piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
-                piece = re.sub(r"\s+(?:at the (?:start|end)|first|last|in the end|to finish)$", "", piece)
+                piece = re.sub(
+                    r"\s+(?:at the (?:start|end)|first|last|in the end|to finish)$", "", piece
+                )
                 if (_WH.match(piece) and len(piece.split()) <= 2) or _SOCIAL.match(piece):
                     continue
                 if not piece or request.match(piece):
@@ -576,15 +608,18 @@ def _objects_first(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
     return out
 
 
-
 def _unknown_text(domain: Domain, item: _Item) -> str:
     """The person's words for a step no domain skill covers, with the list's verb if it lacked one."""
     words_ = item.text.split()
     # "toast the bread" or "grill it" start with a verb; "peanut butter", "some pickles" do not.
-    verb_phrase = item.action or words_[0] in domain.verbs or (
-        len(words_) > 1
-        and words_[0] not in DETERMINERS
-        and words_[1] in (*DETERMINERS, "it", "them")
+    verb_phrase = (
+        item.action
+        or words_[0] in domain.verbs
+        or (
+            len(words_) > 1
+            and words_[0] not in DETERMINERS
+            and words_[1] in (*DETERMINERS, "it", "them")
+        )
     )
     if verb_phrase:
         return item.text
@@ -603,7 +638,6 @@ def fill_slots(domain: Domain, step: StepIntent) -> StepIntent:
     return step.with_slots(**values) if values else step
 
 
-
 def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
     if item.action or item.spans or set(words(item.text)) & (domain.verbs | domain.nouns):
         return True
@@ -613,7 +647,9 @@ def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
 
 def _where_spans(item: _Item) -> set[int]:
     """Indices of spans that say where a step goes ("ham on the cheese": the cheese)."""
-    return {i for i, span in enumerate(item.spans) if i > 0 and _WHERE.search(item.text[: span.start])}
+    return {
+        i for i, span in enumerate(item.spans) if i > 0 and _WHERE.search(item.text[: span.start])
+    }
 
 
 def _stack_key(domain: Domain, step: StepIntent, rank: int, previous: float) -> float:
@@ -686,12 +722,18 @@ def parse_steps(
                     members = set(domain.groups[group].sequence) if group else {span.target}
                     if members & planned:
                         continue  # "on the cheese": already there
-                if group and re.search(r"\b(?:two|both|2)\b", item.text[max(0, span.start - 5) : span.end]):
+                if group and re.search(
+                    r"\b(?:two|both|2)\b", item.text[max(0, span.start - 5) : span.end]
+                ):
                     # "cheese between two slices of bread": one below, one on top.
                     for into in (located, closing):
-                        skill = domain.groups[group].sequence[min(counts.get(group, 0), len(domain.groups[group].sequence) - 1)]
+                        skill = domain.groups[group].sequence[
+                            min(counts.get(group, 0), len(domain.groups[group].sequence) - 1)
+                        ]
                         counts[group] = counts.get(group, 0) + 1
-                        into.append(StepIntent(domain.skills[skill].description, skill, {}, item.text))
+                        into.append(
+                            StepIntent(domain.skills[skill].description, skill, {}, item.text)
+                        )
                     continue
                 if group and re.match(r"(?:it|them)\b", item.text[span.start :]) and found:
                     # "take a slice of bread and put it on the plate": the same bread
@@ -737,7 +779,9 @@ def parse_steps(
     return [fill_slots(domain, s) for s in steps], ignored
 
 
-def _order(domain: Domain, found: list[tuple[StepIntent, int, tuple[str, str]]]) -> list[StepIntent]:
+def _order(
+    domain: Domain, found: list[tuple[StepIntent, int, tuple[str, str]]]
+) -> list[StepIntent]:
     """Spoken order, moved by order words and the domain's stack order (stable sort)."""
     keyed = []
     previous = float(domain.default_stack)
@@ -745,7 +789,9 @@ def _order(domain: Domain, found: list[tuple[StepIntent, int, tuple[str, str]]])
         key = _stack_key(domain, step, rank, previous)
         if step.domain_skill is not None:
             previous = key
-        keyed.append(((key, rank if domain.stack_order == {} or step.domain_skill else 0, index), step))
+        keyed.append(
+            ((key, rank if domain.stack_order == {} or step.domain_skill else 0, index), step)
+        )
     keyed.sort(key=lambda kv: kv[0])
     steps = [s for _, s in keyed]
     # "pickles after the ham": next to the step named, or the named step first when absent.

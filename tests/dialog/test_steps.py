@@ -1,0 +1,99 @@
+"""The shared step parser on the failure kinds of issue 16, with the real spaCy parser."""
+
+from __future__ import annotations
+
+import pytest
+
+from colada.dialog import load_domain
+from colada.dialog.evaluation import load_eval_set, split_of
+from colada.dialog.steps import correct_typos, parse_steps, recognize_step
+
+KITCHEN = load_domain("kitchen")
+SHOP = load_domain("machine_shop")
+
+
+def labels(domain, text):
+    steps, _ = parse_steps(domain, text)
+    return [s.domain_skill or "?" + s.text for s in steps]
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # an action outside the domain's words is a step, in the person's words
+        ("Put bread on the plate, drizzle some honey on it, then add the top bread.",
+         ["place-bottom-bread", "?drizzle some honey on it", "place-top-bread"]),
+        ("bread, ham, brush some olive oil over it, bread",
+         ["place-bottom-bread", "add-ham", "?brush some olive oil over it", "place-top-bread"]),
+        # a request sentence before the steps is not a step
+        ("I'd like a ham and cheese sandwich, please: bread, ham, cheese, bread.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # a question the person answers is not a step
+        ("Bread first. Butter? No, skip the butter. Then ham and the top bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        ("Lettuce? No. Bread, ham, bread.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a step taken back is not a step
+        ("bread, cheese, no wait, tomato, then bread", ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        # slicing the sandwich is not a slice of bread
+        ("bread, ham, bread, then slice the sandwich",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "cut-sandwich"]),
+        ("Lay a slice of cheese on a slice of bread, then a slice of tomato, then a slice of bread.",
+         ["place-bottom-bread", "add-cheese", "add-tomato", "place-top-bread"]),
+        # order words order the steps
+        ("Spread butter on the bread after you put it on the plate, then add cheese.",
+         ["place-bottom-bread", "spread-butter", "add-cheese"]),
+        ("Just put some cheese between two slices of bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_kitchen_failure_kinds(text, expected):
+    assert labels(KITCHEN, text) == expected
+
+
+def test_shop_order_words_and_unknown_operations():
+    assert labels(SHOP, "Deburr it last. First bend the sheet, then drill.") == [
+        "bend-sheet",
+        "drill-hole",
+        "deburr-edges",
+    ]
+    assert labels(SHOP, "Before you bend the sheet, drill two holes in it.") == [
+        "drill-hole",
+        "bend-sheet",
+    ]
+    assert labels(SHOP, "Drill a hole, then tap the thread, then fasten the screw.") == [
+        "drill-hole",
+        "?tap the thread",
+        "fasten-screws",
+    ]
+    # "I have a job for you" asks for the task; it is no operation
+    assert labels(SHOP, "We have a job today. Cut the brass and bend it.") == [
+        "cut-metal",
+        "bend-sheet",
+    ]
+
+
+def test_typos_are_corrected_only_towards_domain_words():
+    assert correct_typos(KITCHEN, "put a slcie of bread, add chese and letuce thne ham") == (
+        "put a slice of bread, add cheese and lettuce then ham"
+    )
+    # real words stay, even one letter from a domain word ("jam" / "ham", "once" / "one")
+    assert correct_typos(KITCHEN, "spread jam once you have the bread") == (
+        "spread jam once you have the bread"
+    )
+    assert recognize_step(SHOP, "dril a hole") == "drill-hole"
+
+
+def test_evaluation_set_is_large_varied_and_split_by_a_fixed_hash():
+    cases = load_eval_set()
+    kitchen = [c for c in cases if c["domain"] == "kitchen"]
+    shop = [c for c in cases if c["domain"] == "machine_shop"]
+    assert len(kitchen) >= 150 and len(shop) >= 40
+    assert {c["kind"] for c in kitchen} >= {
+        "oov", "request", "selfanswer", "selfcorrect", "slice", "order", "typo", "asr", "long", "short",
+    }  # fmt: skip
+    for domain_cases in (kitchen, shop):
+        halves = {c["split"] for c in domain_cases}
+        assert halves == {"dev", "heldout"}
+    # The split is a function of the text alone: it never moves when cases are added.
+    assert split_of("bread, ham, pickles, bread") == split_of("  Bread, ham,  pickles, bread ")
+    assert [split_of(t) for t in ("bread ham bread", "bread, ham, bread")] == ["dev", "heldout"]
