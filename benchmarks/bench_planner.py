@@ -24,7 +24,7 @@ from importlib import resources
 import yaml
 
 from colada.dialog import PlanGrounder, RulesPlanner, clauses, load_domain
-from colada.dialog.evaluation import evaluate, load_eval_set, unknown_flag_counts
+from colada.dialog.evaluation import evaluate, load_cases, load_eval_set, unknown_flag_counts
 from colada.skills.matching import Embedder
 
 
@@ -96,6 +96,15 @@ def main(argv: list[str] | None = None) -> int:
                     if not r.ok:
                         print(f"    {r.id} [{r.kind}] {r.text!r}\n      expected {list(r.expected)}"
                               f"\n      got      {list(r.got)}")  # fmt: skip
+    # The multi-turn dialogs (corrections, additions, removals) the planners' tests use.
+    for name, subset in (
+        ("dialogs", load_cases()),
+        ("dialogs, held-out", load_cases(heldout=True)),
+    ):
+        accuracy, results = evaluate(subset, RulesPlanner)
+        print(
+            f"multi-turn {name}: exact {sum(r.ok for r in results)}/{len(results)} ({accuracy:.1%})"
+        )
     kitchen = load_domain("kitchen")
     planner = RulesPlanner(kitchen)
     grounder = PlanGrounder(kitchen, kitchen.descriptions())
@@ -104,10 +113,12 @@ def main(argv: list[str] | None = None) -> int:
         grounder.ground(planner.interpret(text, []).steps)
     plan_ms, full_ms = [], []
     for text in texts:
-        # Cold caches: every utterance parsed and its steps embedded anew (the skills' own
-        # embeddings stay, as in a session). The embedder's cache has no public reset.
+        # Cold caches: every utterance parsed anew and its person's-words steps embedded anew;
+        # the skills' descriptions stay embedded, as after a session's first plan. The
+        # embedder's cache has no public reset.
         clauses.clear_cache()
         Embedder.shared()._cache.clear()
+        Embedder.shared().encode(list(kitchen.descriptions().values()))
         t = time.perf_counter()
         steps = planner.interpret(text, []).steps
         plan_ms.append(1000 * (time.perf_counter() - t))

@@ -57,8 +57,14 @@ def starts_with_action(text: str) -> bool:
     for tok in doc:
         if tok.pos_ in ("ADV", "INTJ", "PUNCT") or tok.dep_ in ("advmod", "intj"):
             continue  # "then drizzle", "just sprinkle"
-        # Any verb form: the tagger reads a sentence-initial "cut" or "bore" as past tense.
-        return tok.pos_ == "VERB" and tok.tag_ != "VBG"
+        if tok.pos_ != "VERB" or tok.tag_ == "VBG" or len(doc) < 2:
+            return False  # one word alone ("avocado") is too ambiguous to call a verb
+        if tok.tag_ in ("VBD", "VBN"):
+            # The tagger reads a sentence-initial "cut" or "bore" as past tense; with an
+            # object after it it is an instruction, not an adjective ("sliced pickles").
+            nxt = doc[tok.i + 1] if tok.i + 1 < len(doc) else None
+            return nxt is not None and nxt.pos_ in ("DET", "PRON", "NUM")
+        return True
     return False
 
 

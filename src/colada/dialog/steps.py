@@ -403,8 +403,15 @@ def _drop_request(domain: Domain, segment: str) -> str:
         return segment  # "cut the sandwich", "screw the parts together": a skill names it
     stripped = LEAD_STRIP.sub("", clause.strip(" ,")).strip(" ,")
     first = stripped.split()[0] if stripped else ""
-    if first not in _REQUEST_VERBS and clauses.starts_with_action(stripped):
-        return segment
+    parts = stripped.split()
+    second = parts[1] if len(parts) > 1 else ""
+    acts_on_it = second in DETERMINERS or second in ("it", "this", "my", "your", "our")
+    if (
+        first not in _REQUEST_VERBS
+        and first not in ("for", "with", "about")
+        and (acts_on_it or clauses.starts_with_action(stripped))
+    ):
+        return segment  # "toast the sandwich": an action on it
     end = found.end()
     rest = segment[end:hi]
     # "a sandwich with ham and mustard", "a job for you", "together": all the request's.
