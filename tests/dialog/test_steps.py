@@ -44,6 +44,15 @@ def labels(domain, text):
          ["place-bottom-bread", "spread-butter", "add-cheese"]),
         ("Just put some cheese between two slices of bread.",
          ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # a question to the robot, a replacement said in passing, "with" joining two steps
+        ("Start with bread. Is there mustard? Never mind. Add ham and put bread on top.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        ("bread, ham, bread; actually, cheese instead of ham",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        ("bread with a smear of pesto and some ham, then the other slice",
+         ["place-bottom-bread", "?add a smear of pesto", "add-ham", "place-top-bread"]),
+        ("lay bread, ham, cheese, then close it with bread",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
     ],
 )  # fmt: skip
 def test_kitchen_failure_kinds(text, expected):
@@ -64,6 +73,12 @@ def test_shop_order_words_and_unknown_operations():
         "drill-hole",
         "?tap the thread",
         "fasten-screws",
+    ]
+    # a corrected detail corrects the slot, not the step
+    steps, _ = parse_steps(SHOP, "drill four holes, uh, no, three holes, then fasten the screws")
+    assert [(s.domain_skill, s.slots.get("count")) for s in steps] == [
+        ("drill-hole", 3),
+        ("fasten-screws", None),
     ]
     # "I have a job for you" asks for the task; it is no operation
     assert labels(SHOP, "We have a job today. Cut the brass and bend it.") == [

@@ -87,7 +87,12 @@ _SOCIAL = re.compile(
     r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple)$"
 )
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
-_ANSWER = re.compile(r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok)\b[ ,.!]*")
+_ANSWER = re.compile(
+    r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
+    r"maybe not|probably not)\b[ ,.!]*"
+)
+# A question about what there is ("is there mustard?") asks the robot; it is no step.
+_ASKS_ABOUT = re.compile(r"^(?:is there|are there|do (?:we|you) have|have (?:we|you) got|is it)\b")
 _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
     r"^(?:first(?:ly)?|first of all|to start(?: with)?|to begin(?: with)?|start (?:with|by|off)|"
@@ -202,22 +207,6 @@ def _term_re(term: str) -> re.Pattern[str]:
             rf"(?<![a-z0-9])(?:{term})(?:s|es|ed|d|ing|ting|ning)?(?![a-z0-9])"
         )
     return _TERM_CACHE[term]
-
-
-def _value_words(domain: Domain) -> frozenset[str]:
-    """Words that carry slot values (choices, units): details of a step, not requests."""
-    words: set[str] = set()
-    for skill in domain.skills.values():
-        for slot in skill.slots:
-            v = slot.validator
-            for w in (*v.choices, *v.synonyms, *v.units):
-                words.update(words(w))
-                words.update(w2 + "s" for w2 in words(w))
-    return frozenset(words)
-
-
-def _is_number(word: str) -> bool:
-    return parse_number(word) is not None or bool(re.fullmatch(r"m\d+(?:\.\d+)?", word))
 
 
 def _is_number(word: str) -> bool:
@@ -368,6 +357,8 @@ def _sentences(text: str) -> list[str]:
         body = part.rstrip(" .;!?")
         nxt = parts[i + 1] if i + 1 < len(parts) else ""
         answered = question and bool(nxt) and (bool(_ANSWER.match(nxt)) or bool(_WH.match(body)))
+        if question and _ASKS_ABOUT.match(body.strip()):
+            continue
         if answered:
             pieces = re.split(r",|\bthen\b|\band\b", body)
             body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
@@ -422,53 +413,6 @@ def _drop_request(domain: Domain, segment: str) -> str:
     return (segment[:lo] + " " + segment[end:]).strip(" ,")
 
 
-def _outside(text: str, spans: Sequence[_Span]) -> str:
-    """`text` with the spans blanked out."""
-    for span in reversed(spans):
-        text = text[: span.start] + " " + text[span.end :]
-    return text
-
-
-def _sentences(text: str) -> list[str]:
-    """Sentences, each ending in "?" when it was a question; self-answered questions removed.
-
-    "Butter? No, skip the butter." and "bread, cheese? no, ham": a question followed by an
-    answer is the person thinking aloud; its last item is not a step, and the answer's
-    yes/no is not either.
-    """
-    parts = [p.strip() for p in re.findall(r"[^.;!?]+[.;!?]*", text) if p.strip(" .;!?,")]
-    out: list[str] = []
-    for i, part in enumerate(parts):
-        question = part.rstrip().endswith("?")
-        body = part.rstrip(" .;!?")
-        nxt = parts[i + 1] if i + 1 < len(parts) else ""
-        answered = question and bool(nxt) and (bool(_ANSWER.match(nxt)) or bool(_WH.match(body)))
-        if answered:
-            pieces = re.split(r",|\bthen\b|\band\b", body)
-            body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
-        if out and _ANSWER.match(part) and out[-1].endswith("\\x00"):
-            pass
-        if i > 0 and parts[i - 1].rstrip().endswith("?"):
-            body = _ANSWER.sub("", body)
-        if body.strip(" ,"):
-            out.append(body)
-    return out
-
-
-def _is_request(domain: Domain, segment: str) -> bool:
-    """ "i'd like a ham sandwich", "could you make me a sandwich", "i have a job for you"."""
-    if not domain.task_nouns or not any(
-        re.search(rf"\b{n}s?\b", segment) for n in domain.task_nouns
-    ):
-        return False
-    stripped = LEAD_STRIP.sub("", segment).strip(" ,")
-    first = stripped.split()[0] if stripped else ""
-    if first in _REQUEST_VERBS:
-        return True
-    # "cut the sandwich", "wrap the sandwich": an action on the task's object is a step.
-    return not clauses.starts_with_action(stripped)
-
-
 def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
     """A sentence's chunks in the order they happen ("butter it after you place it" reversed)."""
     chunks = re.split(r",?\s*\b(?=(?:and then|then|after that|next)\b)", sentence)
@@ -512,6 +456,24 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
     return out
 
 
+def _with_split(domain: Domain, pieces: Sequence[str | None]) -> list[str]:
+    """ "bread with a smear of pesto": two steps when the words before "with" name one."""
+    out: list[str] = []
+    for piece in pieces:
+        m = re.match(r"^(.+?)\s+with\s+(.+)$", piece or "")
+        # ...unless both sides name one step ("close it with bread" is the top bread).
+        if (
+            m
+            and _find_spans(domain, m.group(1))
+            and analyse(domain, m.group(1))[1] == []
+            and not _targets(domain, m.group(1)) & _targets(domain, m.group(2))
+        ):
+            out += [m.group(1), m.group(2)]
+        else:
+            out.append(piece or "")
+    return out
+
+
 def _split(domain: Domain, text: str) -> list[_Item]:
     """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
     items: list[_Item] = []
@@ -524,7 +486,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         before_previous = False
         pending_rank = 0
         for chunk in _ordered_chunks(domain, request_clause.sub("", sent)):
-            for piece in _SPLIT.split(chunk):
+            for piece in _with_split(domain, _SPLIT.split(chunk)):
                 piece = (piece or "").strip(" ,")
                 if not piece:
                     continue
@@ -553,7 +515,10 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         items.append(_Item("", take_back=True, sentence=si))
                     continue
                 relation = ("", "")
-                rel = _RELATIVE.match(piece)
+                instead = re.match(r"^(.+?)\s+instead of\s+(?:the )?(.+)$", piece)
+                if instead and analyse(domain, instead.group(2))[0]:
+                    piece, relation = instead.group(1).strip(" ,"), ("instead", instead.group(2))
+                rel = None if instead else _RELATIVE.match(piece)
                 if rel and not clauses.starts_with_action(rel.group(3)):
                     anchor_spans, _ = analyse(domain, rel.group(3))
                     if anchor_spans:
@@ -700,7 +665,14 @@ def parse_steps(
         if item.take_back and not item.text:
             take_back = True
             continue
-        if (take_back or item.take_back) and found:
+        if (take_back or item.take_back) and found and not item.spans and not item.leftover:
+            # "four holes, no, three holes": the detail is corrected, the step stays.
+            last, rank, rel = found[-1]
+            detail = f"{item.text} {last.detail}"
+            found[-1] = (StepIntent(last.text, last.domain_skill, last.slots, detail), rank, rel)
+            take_back = False
+            continue
+        if (take_back or item.take_back) and found and item.relation[0] != "instead":
             last = found[-1][0]
             if not item.negated or any(sp.target == last.domain_skill for sp in item.spans):
                 found.pop()
@@ -730,7 +702,7 @@ def parse_steps(
                     if members & planned:
                         continue  # "on the cheese": already there
                 if group and re.search(
-                    r"\b(?:two|both|2)\b", item.text[max(0, span.start - 5) : span.end]
+                    r"\b(?:two|both|2|between)\b", item.text[max(0, span.start - 12) : span.end]
                 ):
                     # "cheese between two slices of bread": one below, one on top.
                     for into in (located, closing):
@@ -776,6 +748,14 @@ def parse_steps(
             ignored.append(item.text)
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
+        if item.relation[0] == "instead":
+            # "bread, ham, bread; actually, cheese instead of ham": replaced where it stood.
+            targets = _targets(domain, item.relation[1])
+            at = [i for i, (s, _, _) in enumerate(found) if s.domain_skill in targets]
+            if at:
+                found[at[-1] : at[-1] + 1] = [(s, item.rank, ("", "")) for s in new]
+                planned |= {s.domain_skill for s in new}
+                continue
         planned |= {s.domain_skill for s in new}
         entries = [(s, item.rank, item.relation) for s in new]
         if item.before_previous and found:
@@ -803,15 +783,9 @@ def _order(
     steps = [s for _, s in keyed]
     # "pickles after the ham": next to the step named, or the named step first when absent.
     for step, _, (where, anchor) in found:
-        if not where:
+        if where not in ("after", "before"):
             continue
-        anchor_spans, _ = analyse(domain, anchor)
-        targets = set()
-        for span in anchor_spans:
-            if span.target.startswith("group:"):
-                targets |= set(domain.groups[span.target[len("group:") :]].sequence)
-            else:
-                targets.add(span.target)
+        targets = _targets(domain, anchor)
         at = [i for i, s in enumerate(steps) if s.domain_skill in targets and s is not step]
         if not at:
             anchor_steps, _ = parse_steps(domain, anchor)
@@ -827,6 +801,17 @@ def _order(
         pos = at[-1] + 1 if where == "after" else at[0]
         steps.insert(pos, step)
     return steps
+
+
+def _targets(domain: Domain, phrase: str) -> set[str]:
+    """The domain skills a phrase refers to ("the ham", "the bread": either bread)."""
+    targets: set[str] = set()
+    for span in analyse(domain, phrase)[0]:
+        if span.target.startswith("group:"):
+            targets |= set(domain.groups[span.target[len("group:") :]].sequence)
+        else:
+            targets.add(span.target)
+    return targets
 
 
 def recognize_step(domain: Domain, text: str) -> str | None:
