@@ -53,6 +53,12 @@ def labels(domain, text):
          ["place-bottom-bread", "?add a smear of pesto", "add-ham", "place-top-bread"]),
         ("lay bread, ham, cheese, then close it with bread",
          ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # remarks around the steps are no steps; things in a list are, whatever their words
+        ("bread, ham, bread, that would be great, thanks a lot - nothing fancy",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        ("bread, peanut butter, jelly, a dash of hot sauce, bread",
+         ["place-bottom-bread", "?add peanut butter", "?add jelly", "?add a dash of hot sauce",
+          "place-top-bread"]),
     ],
 )  # fmt: skip
 def test_kitchen_failure_kinds(text, expected):
@@ -73,6 +79,10 @@ def test_shop_order_words_and_unknown_operations():
         "drill-hole",
         "?tap the thread",
         "fasten-screws",
+    ]
+    assert labels(SHOP, "Drill a hole, careful with the edges, then deburr.") == [
+        "drill-hole",
+        "deburr-edges",
     ]
     # a corrected detail corrects the slot, not the step
     steps, _ = parse_steps(SHOP, "drill four holes, uh, no, three holes, then fasten the screws")

@@ -48,6 +48,7 @@ def clear_cache() -> None:
     """Forget parsed clauses (a benchmark times parsing, not the cache)."""
     starts_with_action.cache_clear()
     temporal_parts.cache_clear()
+    root_pos.cache_clear()
 
 
 @lru_cache(maxsize=8192)
@@ -66,6 +67,15 @@ def starts_with_action(text: str) -> bool:
             return nxt is not None and nxt.pos_ in ("DET", "PRON", "NUM")
         return True
     return False
+
+
+@lru_cache(maxsize=8192)
+def root_pos(text: str) -> str:
+    """The part of speech of the words' head: NOUN for a thing ("a dash of hot sauce"), ADJ
+    or AUX for a remark ("careful with it", "that would be great"), ADV for "quickly"."""
+    doc = _nlp()(text)
+    roots = [t for t in doc if t.dep_ == "ROOT"]
+    return roots[0].pos_ if roots else ""
 
 
 @dataclass(frozen=True)

@@ -73,7 +73,8 @@ _TRAIL_STRIP = re.compile(r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as wel
 # Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
 _FILLERS = re.compile(
     r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
-    r"here'?s what i'?d like|what i want you to do is|so what i want is|i'?d say)\b"
+    r"here'?s what i'?d like|what i want you to do is|so what i want is|i'?d say|"
+    r"if you (?:can|could|would|don'?t mind|please)|in (?:that|this) order|as follows)\b"
 )
 # A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
 _TAKE_BACK = re.compile(
@@ -84,7 +85,12 @@ _TAKE_BACK = re.compile(
 _SOCIAL = re.compile(
     r"^(?:that'?s (?:all|it|everything)|that is (?:all|it)|thanks?(?: you)?(?: so much| very much)?|"
     r"thanks for [a-z ]+|good (?:morning|afternoon|evening)|hello|hi|hey|how are you|"
-    r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple)$"
+    r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple|"
+    r"thanks a lot|that(?:'?s| is| would be| will be) (?:great|perfect|fine|lovely|it)|"
+    r"nothing (?:else|fancy|more)|simple as that|no rush|make it quick|done|"
+    r"here(?: is|'s) (?:the recipe|what i want|how)|make sure (?:it'?s|it is|that)\b.*|"
+    r"(?:alright |ok |okay |hey |hi )?(?:team|guys|folks|everyone|buddy|mate)|"
+    r"(?:quickly|carefully|gently|slowly|neatly)(?: please)?)$"
 )
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
 _ANSWER = re.compile(
@@ -160,6 +166,7 @@ def normalize(text: str) -> str:
     t = text.lower().replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     t = re.sub(r"\b(?:um+|uh+|er+|erm|hmm+)\b", " ", t)
     t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
+    t = re.sub(r"\s+[-–—]+\s+", ", ", t)  # a dash between words is a pause
     t = re.sub(r"\s*:\s*", ": ", t)  # a colon ends a request ("a ham sandwich: bread, ...")
     t = re.sub(r"(?m)^\s*(?:\d+[.)]|[-•])\s+", ". ", t)  # numbered or bulleted lists
     t = re.sub(r"\s+", " ", t)
@@ -611,7 +618,15 @@ def fill_slots(domain: Domain, step: StepIntent) -> StepIntent:
 
 
 def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
-    if item.action or item.spans or set(words(item.text)) & (domain.verbs | domain.nouns):
+    if item.action or item.spans:
+        return True
+    # Words that are neither an instruction nor a thing are a remark ("careful with the
+    # edges", "that would be great"), even with a domain word in them.
+    first = item.text.split()[0]
+    root = clauses.root_pos(item.text)
+    if first not in domain.verbs and (len(item.text.split()) > 1 and root not in ("NOUN", "PROPN")):
+        return False
+    if set(words(item.text)) & (domain.verbs | domain.nouns):
         return True
     # A short noun phrase in a list of steps ("ham, mustard and cheese") is a step too.
     return has_steps and len(item.leftover) <= 3

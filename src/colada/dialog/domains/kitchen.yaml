@@ -85,5 +85,5 @@ skills:
   place-top-bread:
     description: put the top slice of bread on the sandwich
     terms: ['top (?:slice|piece)s?(?: of (?:bread|toast))?', 'top bread', 'bread on top',
-            'close (?:it|the sandwich)(?: up)?', 'top of the bun']
+            'close (?:it|the sandwich)(?: up)?', 'top of the bun', 'top (?:it|the sandwich) off']
 tasks: {}
