@@ -325,9 +325,7 @@ class _Item:
 def analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
     """The domain spans an item names and its leftover content words."""
     spans = _find_spans(domain, item)
-    rest = item
-    for span in reversed(spans):
-        rest = rest[: span.start] + " " + rest[span.end :]
+    rest = _outside(item, spans)
     values = _value_words(domain)
     leftover = [
         w
@@ -351,11 +349,11 @@ def _outside(text: str, spans: Sequence[_Span]) -> str:
 
 
 def _sentences(text: str) -> list[str]:
-    """Sentences, each ending in "?" when it was a question; self-answered questions removed.
+    """The sentences of an utterance, without the questions that are no steps.
 
     "Butter? No, skip the butter." and "bread, cheese? no, ham": a question followed by an
     answer is the person thinking aloud; its last item is not a step, and the answer's
-    yes/no is not either.
+    yes/no is not either. "Is there mustard?" asks the robot; it is no step.
     """
     parts = [p.strip() for p in re.findall(r"[^.;!?]+[.;!?]*", text) if p.strip(" .;!?,")]
     out: list[str] = []
@@ -369,8 +367,6 @@ def _sentences(text: str) -> list[str]:
         if answered:
             pieces = re.split(r",|\bthen\b|\band\b", body)
             body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
-        if out and _ANSWER.match(part) and out[-1].endswith("\\x00"):
-            pass
         if i > 0 and parts[i - 1].rstrip().endswith("?"):
             body = _ANSWER.sub("", body)
         if body.strip(" ,"):
@@ -438,7 +434,9 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
             continue
         first, then = (_SUBJECT.sub("", p.strip(" ,")) for p in (parts.first, parts.then))
         # "after you place it": "it" is what the main clause acts on ("the bread").
-        for a, b in ((first, then), (then, first)):
+        pair = [first, then]
+        for k in (0, 1):
+            a, b = pair[k], pair[1 - k]
             if _PRONOUN.search(a) and not _find_spans(domain, a):
                 # "it" is the thing acted on: a shared word of the domain ("the bread") when
                 # the other clause has one, else that clause's object.
@@ -455,11 +453,8 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
                 else:  # "spread butter on the bread once you placed it": what butter acts on
                     obj = acted[0] if acted else clauses.main_object(b)
                 if obj and not _PRONOUN.search(obj) and len(obj.split()) <= 3:
-                    if a is first:
-                        first = _PRONOUN.sub(obj, first, count=1)
-                    else:
-                        then = _PRONOUN.sub(obj, then, count=1)
-        out += [first, then]
+                    pair[k] = _PRONOUN.sub(obj, a, count=1)
+        out += pair
     return out
 
 
@@ -671,7 +666,7 @@ def parse_steps(
         for si, n in per_sentence.items()
         if n == 1 and any(per_sentence.get(j) == 1 and j in stepped for j in (si - 1, si + 1))
     }
-    # (step, rank, relation, spoken index) for every step, in spoken order.
+    # (step, rank, relation) for every step, in spoken order.
     found: list[tuple[StepIntent, int, tuple[str, str]]] = []
     ignored: list[str] = []
     planned = {s.domain_skill for s in prior}
@@ -792,7 +787,7 @@ def _order(
         if step.domain_skill is not None:
             previous = key
         keyed.append(
-            ((key, rank if domain.stack_order == {} or step.domain_skill else 0, index), step)
+            ((key, rank if not domain.stack_order or step.domain_skill else 0, index), step)
         )
     keyed.sort(key=lambda kv: kv[0])
     steps = [s for _, s in keyed]
@@ -803,13 +798,10 @@ def _order(
         targets = _targets(domain, anchor)
         at = [i for i, s in enumerate(steps) if s.domain_skill in targets and s is not step]
         if not at:
+            # "put the ham on after the cheese" with no cheese yet: the cheese is a step too.
             anchor_steps, _ = parse_steps(domain, anchor)
-            i = steps.index(step)
-            steps[i + (1 if where == "after" else 0) : i + (1 if where == "after" else 0)] = []
-            if where == "after":
-                steps[i:i] = anchor_steps
-            else:
-                steps[i + 1 : i + 1] = anchor_steps
+            i = steps.index(step) + (0 if where == "after" else 1)
+            steps[i:i] = anchor_steps
             continue
         steps.remove(step)
         at = [i for i, s in enumerate(steps) if s.domain_skill in targets]
