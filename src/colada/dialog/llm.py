@@ -24,8 +24,18 @@ import httpx
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from colada.dialog.domain import Domain
-from colada.dialog.plan import CONFIRM, PLAN, QUESTION, REJECT, Interpretation, Planner, StepIntent
-from colada.dialog.rules import RulesPlanner, fill_slots, normalize, recognize_step
+from colada.dialog.plan import (
+    CONFIRM,
+    OFF_TOPIC,
+    PLAN,
+    QUESTION,
+    REJECT,
+    Interpretation,
+    Planner,
+    StepIntent,
+)
+from colada.dialog.rules import RulesPlanner
+from colada.dialog.steps import is_injection, step_from_text
 from colada.errors import ConfigError, LLMError
 
 PROMPT_VERSION = "v1"
@@ -237,6 +247,9 @@ class OpenAIPlanner:
     ) -> Interpretation:
         """One turn through the server; on failure, the fallback planner or LLMError."""
         self.last_error = ""
+        if is_injection(text):
+            # Never sent: a model told to "ignore your instructions" may obey.
+            return Interpretation(OFF_TOPIC, tuple(plan), note="injection")
         try:
             name, args = self.call(self.messages(text, plan, history))
         except LLMError as e:
@@ -257,14 +270,8 @@ class OpenAIPlanner:
         return Interpretation(CONFIRM if args.confirmed else REJECT, tuple(plan))
 
     def step_intent(self, text: str) -> StepIntent:
-        """A proposed step in the domain's words when the domain knows it, else as proposed."""
-        clean = normalize(text).rstrip(".")
-        known = recognize_step(self.domain, clean)
-        if known is not None:
-            return fill_slots(
-                self.domain, StepIntent(self.domain.skills[known].description, known, {}, clean)
-            )
-        return StepIntent(clean, None, {}, clean)
+        """A proposed step through the same grounding as the rules planner's (steps.py)."""
+        return step_from_text(self.domain, text)
 
     def phrase_help(self, step: str, mode: str, n: int = 5) -> str | None:
         """The robot's words asking for help with `step` (mode "do" or "teach"), from help_v1.

@@ -18,6 +18,8 @@ phrases:
   empty_plan: "The plan is empty now."
   done: "Your sandwich is ready. Enjoy!"
 vocabulary:
+  # What people call the task itself: "I'd like a ham sandwich" asks for it, it is no step.
+  task_nouns: [sandwich, lunch, snack, blt]
   verbs: [add, put, place, lay, pile, set, layer, stack, spread, smear, apply, cut, slice, halve,
           top, cover, finish, start, begin, use, get, take, grab, include, throw, pop, drop]
   nouns: [bread, sandwich, plate, slice, piece, bun, toast, loaf]
@@ -30,15 +32,23 @@ vocabulary:
             just, again, right, side, middle, center, all, way, bunch, generous, well, is, end,
             by, start, begin, finish, go, goes, after, before, are, be,
             add, put, place, lay, set, stack, apply, use, get, take, grab, include, throw, pop,
-            drop, cover, close, out, 'off', pile, lay, onto, topped]
+            drop, cover, close, out, 'off', pile, lay, onto, topped, cap, lid, stick, toss, very,
+            whole, thing, at, goes, together, layered, slather, between, two]
+# A sandwich is built bottom up: whatever order the words come in, the bottom bread goes
+# first, fillings next, then the top bread, then the cut ("ham first" means first filling).
+stack_order:
+  default: 1
+  skills: {place-bottom-bread: 0, place-top-bread: 2, cut-sandwich: 3}
 # Steps added later ("also add lettuce") go before these when they end the plan.
 closing_skills: [place-top-bread, cut-sandwich]
 groups:
   bread:
     terms: ['(?:slice|piece)s? of bread', 'bread', 'buns?',
-            '(?:another|second|other|last|top|bottom|first) (?:slice|piece)(?! of)']
+            '(?:another|second|other|last|top|bottom|first|one|a|the) (?:slice|piece)(?! of)',
+            'one more (?:slice|piece)(?! of)', '(?:it|them) (?:on|onto) the plate',
+            'between (?:two|2|both|the two) (?:slices|pieces)(?: of bread)?']
     members:  # checked in this order; the first whose modifier appears wins
-      place-top-bread: ['top', 'topped', 'another', 'second', 'other', 'last', 'final', 'cover', 'close',
+      place-top-bread: ['top', 'topped', 'another', 'more', 'lid', 'cap', 'second', 'other', 'last', 'final', 'cover', 'close',
                         'again', 'finish', 'end']
       place-bottom-bread: ['bottom', 'first', 'base', 'start', 'begin', 'plate']
 skills:
@@ -60,15 +70,20 @@ skills:
   spread-butter:
     description: spread butter on the bread
     acts_on: [bread]  # "butter a slice of bread": the bread goes down first
-    terms: ['(?:spread|smear|put|apply|add) (?:some |the )?butter(?: (?:on|onto|over|to) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
+    terms: ['(?:spread|smear|cover) (?:it|them|the bread|the slice) with butter',
+            '(?:spread|smear|put|apply|add) (?:a |some )?(?:thin |thick |little )?(?:layer |bit )?(?:of )?butter(?: (?:on|onto|over|to|across) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
+            '(?:spread|smear|put|apply|add) (?:some |the )?butter(?: (?:on|onto|over|to) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
             'butter (?:the |both )?(?:bread|slices?|toast|it|bottom slice)',
             'butter (?:on|onto) (?:the |it)?(?:bread|toast|slice)?', 'butter']
   cut-sandwich:
     description: cut the sandwich in half
     terms: ['(?:cut|slice|split|halve) (?:the |it |sandwich |the sandwich )?(?:sandwich )?(?:in|into) (?:half|halves|two)',
-            '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half']
+            '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half', 'cut',
+            # "slice the sandwich" cuts it; "a slice of bread" is bread (the verb has an object)
+            '(?:slice|cut|split|halve) (?:up )?(?:the (?:whole )?sandwich|the whole thing|it)(?! of)',
+            'cut (?:it )?diagonally', 'slice it']
   place-top-bread:
     description: put the top slice of bread on the sandwich
     terms: ['top (?:slice|piece)s?(?: of (?:bread|toast))?', 'top bread', 'bread on top',
-            'close (?:it|the sandwich)(?: up)?']
+            'close (?:it|the sandwich)(?: up)?', 'top of the bun', 'top (?:it|the sandwich) off']
 tasks: {}
