@@ -22,7 +22,7 @@ from colada.envs.kitchen import (
     sandwich_layers,
     sandwich_success,
 )
-from colada.envs.kitchen.experts import run_sandwich, run_skill
+from colada.envs.kitchen.experts import run_sandwich, run_scripted, run_skill
 from colada.envs.kitchen.scene import HOME, MAX_JOINT_STEP
 from colada.errors import EnvError, UnknownNameError
 
@@ -116,6 +116,21 @@ def test_expert_solves_each_skill_env(skill: str) -> None:
         wins += bool(info["success"]) and reward == 1.0 and terminated
     env.close()
     assert wins == 3
+
+
+def test_a_tool_skill_starts_with_its_tool_fetched_and_its_put_back_is_scripted() -> None:
+    env = make_env("kitchen", "cut-sandwich")
+    env.reset(seed=0)
+    scene = env.scene
+    assert scene.held == "knife" and scene.tool_pos("knife")[2] > 0.15  # fetched, over its holder
+    for _ in range(env.task.max_steps):
+        _, _, terminated, truncated, info = env.step(env.expert_action())
+        if terminated or truncated:
+            break
+    assert info["success"] and scene.track.cut and scene.held == "knife"
+    assert run_scripted(scene, scene.home_action) > 0
+    assert scene.tool_in_holder("knife") and scene.held is None
+    env.close()
 
 
 def test_spreading_shows_in_the_state_cell_by_cell() -> None:
@@ -212,7 +227,9 @@ def test_robot_and_person_steps_compose(scene: KitchenScene) -> None:
     assert run_skill(scene, "add-cheese")[0]
     scene.apply_by_person("place-top-bread")
     assert run_skill(scene, "cut-sandwich")[0]
-    assert sandwich_success(scene, "ham-and-cheese")
+    assert scene.held == "knife" and not sandwich_success(scene, "ham-and-cheese")  # knife in hand
+    run_scripted(scene, scene.home_action)  # the scripted put-back
+    assert scene.tool_in_holder("knife") and sandwich_success(scene, "ham-and-cheese")
 
 
 def test_driving_the_hand_into_the_table_is_dangerous(scene: KitchenScene) -> None:

@@ -68,15 +68,15 @@ class AgentConfig:
             raise ConfigError(f"demos must be >= 1, got {self.demos}")
 
 
-def go_home(scene: Scene, monitor: SafetyMonitor, on_step: Callable[[], None] | None = None) -> str | None:
-    """Bring the hand back to where skills start (scenes that have a home pose); the motion goes
-    through the safety monitor too. Returns a safety stop's reason, if any."""
-    home = getattr(scene, "home_action", None)
-    if home is None:
+def _scripted(scene: Scene, monitor: SafetyMonitor, motion: Callable[[], np.ndarray | None] | None,
+              on_step: Callable[[], None] | None) -> str | None:
+    """Step a scripted motion (an action per call, None when done) through the safety monitor.
+    Returns a safety stop's reason, if any."""
+    if motion is None:
         return None
     monitor.reset()
-    for _ in range(200):
-        action = home()
+    for _ in range(400):
+        action = motion()
         if action is None:
             return None
         try:
@@ -87,6 +87,31 @@ def go_home(scene: Scene, monitor: SafetyMonitor, on_step: Callable[[], None] | 
         except SafetyViolation as stop:
             return str(stop)
     return None
+
+
+def go_home(scene: Scene, monitor: SafetyMonitor, on_step: Callable[[], None] | None = None) -> str | None:
+    """Bring the hand back to where skills start (scenes that have a home pose), a tool left in
+    the hand back to its holder first; the motion goes through the safety monitor too. Returns
+    a safety stop's reason, if any."""
+    return _scripted(scene, monitor, getattr(scene, "home_action", None), on_step)
+
+
+def prepare(scene: Scene, skill: str, monitor: SafetyMonitor,
+            on_step: Callable[[], None] | None = None) -> str | None:
+    """The scripted motion before `skill`'s learned part (scenes that have one: the kitchen
+    fetches a tool skill's tool from its holder). Returns a safety stop's reason, if any."""
+    motion = getattr(scene, "prepare_action", None)
+    return _scripted(scene, monitor, (lambda: motion(skill)) if motion else None, on_step)
+
+
+def run_step(scene: Scene, policy: Policy, skill: str, monitor: SafetyMonitor, limit: int,
+             on_step: Callable[[], None] | None = None) -> tuple[bool, int, str | None]:
+    """One robot step of a session: go home, the skill's scripted preparation, then its policy
+    (`run_policy`). Returns (success, policy steps, the safety stop's reason or None)."""
+    stop = go_home(scene, monitor, on_step) or prepare(scene, skill, monitor, on_step)
+    if stop:
+        return False, 0, stop
+    return run_policy(scene, policy, skill, monitor, limit, on_step)
 
 
 def run_policy(scene: Scene, policy: Policy, skill: str, monitor: SafetyMonitor, limit: int,
@@ -182,12 +207,9 @@ class Agent:
             self.on_frame()
 
     def _execute(self, skill: str) -> tuple[bool, int, str | None]:
-        """Go home, then run `skill`'s policy in the scene until success or its step limit."""
-        stop = go_home(self.scene, self.monitor, on_step=self._tick)
-        if stop:
-            return False, 0, stop
-        return run_policy(self.scene, self.library.policy(skill), skill, self.monitor, self.max_steps(skill),
-                          on_step=self._tick)
+        """Go home, prepare, then run `skill`'s policy until success or its step limit."""
+        return run_step(self.scene, self.library.policy(skill), skill, self.monitor, self.max_steps(skill),
+                        on_step=self._tick)
 
     def _ask_to_do(self, record: SessionRecord, step: PlanStep, skill: str) -> bool:
         event = Interruption("do-step", skill, step.text, self.clock.now)
@@ -297,6 +319,7 @@ class Agent:
                     outcome, success = "human", self._ask_to_do(record, step, skill)
             record.steps.append(StepOutcome(skill, step.text, outcome, bool(success), known=known, steps=steps,
                                             seconds=self.clock.now - start, safety_stop=stop))
+        go_home(self.scene, self.monitor, on_step=self._tick)  # the last step's tool goes back too
         record.task_success = bool(task_success()) and all(s.success for s in record.steps)
         self._emit(self.dialog.finish(record.task_success))
         record.transcript = list(self.dialog.transcript)

@@ -16,12 +16,15 @@ from colada.envs.kitchen.scene import (
     STATE_DIM,
     KitchenScene,
 )
+from colada.envs.kitchen.experts import run_scripted
 from colada.envs.kitchen.skills import check_skill, prepare_precondition
 
 
 class KitchenSkillEnv(SkillEnv):
     """A `KitchenScene` that each reset puts into a random precondition state of one skill.
 
+    A tool skill's episode starts with the tool in the hand over its holder (the scripted fetch
+    runs in `reset`) and ends when its effect is done; putting the tool back is scripted too.
     The episode terminates at success and truncates at `task.max_steps`. `info` carries
     `success`, `danger` (a reason or None) and `held`. Reward is 1.0 at success, else 0.0.
     `options.control` picks the action space: "joint" (default: 7 joint targets + gripper) or
@@ -71,6 +74,7 @@ class KitchenSkillEnv(SkillEnv):
         layout_seed = int(self._rng.integers(0, 2**31 - 1))
         self.scene.reset(layout_seed)
         prepare_precondition(self.scene, self.task.name, self._rng)
+        run_scripted(self.scene, self.scene.prepare_action, self.task.name)  # a tool skill's fetch
         self.scene.start_skill(self.task.name)
         self._steps = 0
         return self._obs(self.scene.observe()), {

@@ -153,6 +153,20 @@ def return_tool(scene: KitchenScene, tool: str) -> np.ndarray:
     return _drive(scene, origin, _tool_waypoint(scene, tool, home), CLOSE)
 
 
+def fetch_tool(scene: KitchenScene, tool: str) -> np.ndarray | None:
+    """The scripted motion that takes `tool` out of its holder and holds it over the holder at
+    travel height (the pose a tool skill starts from), or None when it is there."""
+    if scene.held != tool:
+        other = _clear_hand(scene, tool)
+        return other if other is not None else _pick_tool(scene, tool)
+    ready = scene.holder_point(tool)
+    ready[2] = TOOL_TRAVEL_Z
+    origin = scene.tool_pos(tool)
+    if _arrived(origin, ready, 0.01) and np.linalg.norm(scene.command_point() - scene.tcp()) < 0.01:
+        return None
+    return _drive(scene, origin, _tool_waypoint(scene, tool, ready), CLOSE)
+
+
 def go_home(scene: KitchenScene) -> np.ndarray | None:
     """The action toward the home pose between skills, or None when the hand is there.
 
@@ -287,6 +301,7 @@ def run_skill(
     Returns (success, steps taken, the first danger seen or None).
     """
     limit = max_steps if max_steps is not None else check_skill(skill).max_steps
+    run_scripted(scene, scene.prepare_action, skill)
     scene.start_skill(skill)
     danger: str | None = None
     for t in range(limit):
@@ -300,5 +315,21 @@ def run_skill(
 def run_sandwich(
     scene: KitchenScene, skills: list[str] | tuple[str, ...]
 ) -> list[tuple[bool, int, str | None]]:
-    """Run the expert for each skill in order in one scene (no reset in between)."""
-    return [run_skill(scene, s) for s in skills]
+    """Run the expert for each skill in order in one scene (no reset in between) the way a
+    session does: home (a tool the last skill used goes back to its holder), then the skill."""
+    results = []
+    for skill in skills:
+        run_scripted(scene, scene.home_action)
+        results.append(run_skill(scene, skill))
+    run_scripted(scene, scene.home_action)
+    return results
+
+
+def run_scripted(scene: KitchenScene, motion: object, *args: str, limit: int = 400) -> int:
+    """Step `motion(*args)` (an action, or None when done) until it is done; the steps taken."""
+    for t in range(limit):
+        action = motion(*args)  # type: ignore[operator]
+        if action is None:
+            return t
+        scene.step(action)
+    return limit

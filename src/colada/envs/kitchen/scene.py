@@ -799,25 +799,23 @@ class KitchenScene:
     def skill_success(self, skill: str) -> bool:
         """Whether `skill`'s effect is present relative to its `start_skill` (or a bare scene).
 
-        A tool skill succeeds only once its tool stands in its holder again.
+        A tool skill is done when its effect is, with its tool in the hand or in its holder (the
+        scripted `home_action` puts it back); a placing skill needs an empty hand.
         """
-        from colada.envs.kitchen.skills import SKILL_OBJECT, check_skill
+        from colada.envs.kitchen.skills import SKILL_OBJECT, SKILL_TOOL, check_skill
 
         check_skill(skill)
         start = self._start if self._start is not None and self._start.skill == skill else None
         before = list(start.stack) if start else []
         now = self.stack()
-        if self.track.held is not None:
+        tool = SKILL_TOOL.get(skill)
+        if self.track.held is not None and self.track.held != tool:
             return False
         if skill == "spread-butter":
-            if not self.tool_in_holder("spatula"):
-                return False
             if start is None:
                 return BUTTER in now
             return bool(before) and before[-1] != BUTTER and now == [*before, BUTTER]
         if skill == "cut-sandwich":
-            if not self.tool_in_holder("knife"):
-                return False
             if start is None:
                 return self.track.cut
             return self.track.cut and not start.cut and now == before
@@ -834,6 +832,17 @@ class KitchenScene:
         if name is None:
             raise EnvError("expert_action needs a skill: pass one or call start_skill first")
         return expert_action(self, name)
+
+    def prepare_action(self, skill: str) -> np.ndarray | None:
+        """The scripted motion that comes before `skill`'s learned part, or None when there is
+        none left: a tool skill's tool is taken out of its holder along its pre-specified route,
+        as the paper's robot did (the policy learns the tool's use)."""
+        from colada.envs.kitchen.experts import fetch_tool
+        from colada.envs.kitchen.skills import SKILL_TOOL, check_skill
+
+        check_skill(skill)
+        tool = SKILL_TOOL.get(skill)
+        return fetch_tool(self, tool) if tool else None
 
     def home_action(self) -> np.ndarray | None:
         """The action that brings the open hand back to its home pose, or None when it is there.

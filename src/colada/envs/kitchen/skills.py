@@ -25,8 +25,8 @@ SKILLS: tuple[KitchenSkill, ...] = (
     KitchenSkill("add-cheese", "add cheese to the sandwich", 220),
     KitchenSkill("add-lettuce", "add lettuce to the sandwich", 220),
     KitchenSkill("add-tomato", "add tomato to the sandwich", 220),
-    KitchenSkill("spread-butter", "spread butter on the bread", 360),
-    KitchenSkill("cut-sandwich", "cut the sandwich in half", 320),
+    KitchenSkill("spread-butter", "spread butter on the bread", 200),
+    KitchenSkill("cut-sandwich", "cut the sandwich in half", 160),
     KitchenSkill("place-top-bread", "put the top slice of bread on the sandwich", 220),
 )
 SKILL_NAMES: tuple[str, ...] = tuple(s.name for s in SKILLS)
@@ -41,6 +41,10 @@ SKILL_OBJECT: dict[str, str] = {
     "add-tomato": "tomato",
     "place-top-bread": "top-bread",
 }
+# The tool each tool skill uses. As in the paper, the robot fetches it from its holder and puts it
+# back by pre-specified motions (`KitchenScene.prepare_action`, `home_action`); the skill itself,
+# what a policy learns, is the tool's use.
+SKILL_TOOL: dict[str, str] = {"spread-butter": "spatula", "cut-sandwich": "knife"}
 FILLINGS = ("ham", "cheese", "lettuce", "tomato")
 # Skill folds for the continual-learning benchmark (4 folds of 2).
 FOLDS: tuple[tuple[str, ...], ...] = (
