@@ -77,6 +77,42 @@ def test_learning_a_skill_forgets_nothing(tmp_path, spec, episodes, cameras):
         assert np.array_equal(rollout_actions(reopened, s, obs), before[s])
 
 
+def _gmm_spec():
+    from colada.skills.build import policy_spec
+
+    return policy_spec("gmm-lora", "cpu", 6, 3, d_model=32, n_heads=2, ff_dim=64, n_layers=1, head_hidden=64,
+                       history=2, chunk_size=5, dropout=0.0)
+
+
+def _actions(policy, observations) -> np.ndarray:
+    policy.reset()
+    return np.stack([policy.act(o) for o in observations])
+
+
+@pytest.mark.parametrize("kind", ["act-lora", "gmm-lora"])
+def test_the_base_alone_is_the_model_with_no_adapter_and_changes_nothing(tmp_path, spec, episodes, kind):
+    lib = SkillLibrary.create(tmp_path / "lib", spec() if kind == "act-lora" else _gmm_spec(), device="cpu")
+    lib.pretrain({"reach": ("reach the goal", episodes(0.0)), "push": ("push the block", episodes(1.0, seed=1))},
+                 train=FAST, progress=False)
+    obs = probe_obs()
+    before = {s: rollout_actions(lib, s, obs) for s in ("reach", "push")}
+    base = _actions(lib.base_policy("reach", "reach the goal"), obs)
+    # Pretraining moved the adapters away from zero, so the base alone acts otherwise...
+    assert not np.array_equal(base, before["reach"])
+    # ...and running it left every skill's routing as it was.
+    for s in ("reach", "push"):
+        assert np.array_equal(rollout_actions(lib, s, obs), before[s])
+    # A fresh adapter starts at zero (B = 0): exactly the base, bitwise.
+    lib.model.add_skill("fresh", "reach the goal")  # GMM-LoRA: the same language as the base gets
+    fresh = _actions(lib.model.runner("fresh", lib.stats("reach"), lib.device), obs)
+    assert np.array_equal(_actions(lib.base_policy("reach", "reach the goal"), obs), fresh)
+    with pytest.raises(UnknownSkillError):
+        lib.base_policy("juggle")
+    if kind == "gmm-lora":
+        with pytest.raises(ConfigError, match="description"):
+            lib.base_policy("reach")
+
+
 def test_act_baseline_fine_tunes_everything_and_forgets(tmp_path, spec, episodes):
     lib = SkillLibrary.create(tmp_path / "lib", spec("act"), device="cpu")
     lib.pretrain({"reach": ("reach", episodes(0.0))}, train=FAST, progress=False)

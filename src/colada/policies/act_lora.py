@@ -67,8 +67,14 @@ class _ACTFamily(SkillModel):
         self._require(skill)
         return ACTRunner(self, skill, stats, device)
 
-    def predict_chunk(self, skill: str, state: torch.Tensor, images: torch.Tensor | None) -> torch.Tensor:
-        """Normalized state [B, S] (+ images [B, N, 3, H, W] in [0, 1]) -> normalized chunk."""
+    def base_runner(self, stats: NormStats, device: torch.device, description: str = "") -> ACTRunner:
+        # ACT reads no language: the base alone is the network with every adapter off (for the
+        # `act` baseline, which has none, the network as it is).
+        return ACTRunner(self, None, stats, device)
+
+    def predict_chunk(self, skill: str | None, state: torch.Tensor, images: torch.Tensor | None) -> torch.Tensor:
+        """Normalized state [B, S] (+ images [B, N, 3, H, W] in [0, 1]) -> normalized chunk;
+        `skill` None runs the base alone."""
         if self.training:
             self.eval()
         self.set_skill(skill)
@@ -112,8 +118,9 @@ class ACTFull(_ACTFamily):
         self._require(skill)
         self.skills.remove(skill)
 
-    def set_skill(self, skill: str) -> None:
-        self._require(skill)
+    def set_skill(self, skill: str | None) -> None:
+        if skill is not None:
+            self._require(skill)
         self._active = skill
 
     def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
@@ -139,11 +146,13 @@ class ACTFull(_ACTFamily):
 
 
 class ACTRunner:
-    """Executes one skill: normalizes observations, predicts chunks, ensembles or queues them."""
+    """Executes one skill (None: the base alone): normalizes observations, predicts chunks,
+    ensembles or queues them."""
 
-    def __init__(self, model: _ACTFamily, skill: str, stats: NormStats, device: torch.device) -> None:
+    def __init__(self, model: _ACTFamily, skill: str | None, stats: NormStats, device: torch.device) -> None:
         self.model = model
         self.skill = skill
+        self._where = "the base" if skill is None else f"skill '{skill}'"
         self.stats = stats
         self.device = device
         cfg = model.config
@@ -160,11 +169,11 @@ class ACTRunner:
         cfg = self.model.config
         state = np.asarray(obs.get("state"), dtype=np.float32)
         if state.shape != (cfg.state_dim,):
-            raise ShapeMismatchError(f"skill '{self.skill}': obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)")
+            raise ShapeMismatchError(f"{self._where}: obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)")
         s = torch.from_numpy(self.stats.normalize_state(state))[None].to(self.device)
         images = None
         if cfg.cameras:
-            images = images_to_tensor(obs, cfg.cameras, cfg.image_size, self.device, where=f"skill '{self.skill}'")
+            images = images_to_tensor(obs, cfg.cameras, cfg.image_size, self.device, where=self._where)
         with torch.inference_mode():
             chunk = self.model.predict_chunk(self.skill, s, images)[0].float().cpu().numpy()
         return self.stats.unnormalize_action(chunk)

@@ -80,8 +80,8 @@ class SkillModel(nn.Module, abc.ABC):
         """Drop a skill's own parameters."""
 
     @abc.abstractmethod
-    def set_skill(self, skill: str) -> None:
-        """Route the forward pass through `skill` (activate its adapter)."""
+    def set_skill(self, skill: str | None) -> None:
+        """Route the forward pass through `skill` (activate its adapter); None: the base alone."""
 
     @abc.abstractmethod
     def compute_loss(self, batch: Batch) -> tuple[torch.Tensor, dict[str, float]]:
@@ -110,6 +110,12 @@ class SkillModel(nn.Module, abc.ABC):
     @abc.abstractmethod
     def runner(self, skill: str, stats: NormStats, device: torch.device) -> Runner:
         """An executor of `skill` with its normalization stats."""
+
+    def base_runner(self, stats: NormStats, device: torch.device, description: str = "") -> Runner:
+        """An executor of the shared base with no skill's adapter (what the model does on a task
+        before it has learned it), normalizing with `stats`; a language-conditioned family
+        conditions on `description`."""
+        raise ConfigError(f"policy '{self.kind}' cannot run its base alone")
 
     def parameter_counts(self) -> dict[str, int]:
         """Parameters of the base and of one adapter (for the adapter-share report)."""

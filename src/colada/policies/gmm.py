@@ -350,14 +350,29 @@ class GMMLoRA(AdapterSkills, SkillModel):
         self._require(skill)
         return GMMRunner(self, skill, stats, device)
 
+    def base_runner(self, stats: NormStats, device: torch.device, description: str = "") -> GMMRunner:
+        # The base conditions on language: no adapter, the task's own description.
+        if not description.strip():
+            raise ConfigError("GMM-LoRA's base alone needs the task's description to condition on")
+        return GMMRunner(self, None, stats, device, language=sentence_embedding(description))
+
     def action_distribution(
-        self, skill: str, state: torch.Tensor, features: torch.Tensor | None
+        self,
+        skill: str | None,
+        state: torch.Tensor,
+        features: torch.Tensor | None,
+        language: torch.Tensor | None = None,
     ) -> MixtureSameFamily:
-        """Normalized state history [B, H, S] (+ features [B, H, N, 512, h, w]) -> chunk distribution."""
+        """Normalized state history [B, H, S] (+ features [B, H, N, 512, h, w]) -> chunk
+        distribution; `skill` None runs the base alone on the `language` embedding."""
         if self.training:
             self.eval()
         self.set_skill(skill)
-        lang = self.language(skill).to(state.device)[None].expand(state.shape[0], -1)
+        if language is None:
+            if skill is None:
+                raise ConfigError("the base alone needs a language embedding")
+            language = self.language(skill)
+        lang = language.to(state.device)[None].expand(state.shape[0], -1)
         return self.net(state, lang, features)
 
 
@@ -369,10 +384,18 @@ class GMMRunner:
     """
 
     def __init__(
-        self, model: GMMLoRA, skill: str, stats: NormStats, device: torch.device, seed: int = 0
+        self,
+        model: GMMLoRA,
+        skill: str | None,
+        stats: NormStats,
+        device: torch.device,
+        seed: int = 0,
+        language: torch.Tensor | None = None,
     ) -> None:
         self.model = model
-        self.skill = skill
+        self.skill = skill  # None: the base alone, conditioned on `language`
+        self.language = language
+        self._where = "the base" if skill is None else f"skill '{skill}'"
         self.stats = stats
         self.device = device
         self.seed = seed
@@ -394,20 +417,20 @@ class GMMRunner:
         state = np.asarray(obs.get("state"), dtype=np.float32)
         if state.shape != (cfg.state_dim,):
             raise ShapeMismatchError(
-                f"skill '{self.skill}': obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)"
+                f"{self._where}: obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)"
             )
         with torch.inference_mode():
             self._states.append(torch.from_numpy(self.stats.normalize_state(state)).to(self.device))
             features = None
             if cfg.cameras:
                 images = images_to_tensor(
-                    obs, cfg.cameras, cfg.image_size, self.device, where=f"skill '{self.skill}'"
+                    obs, cfg.cameras, cfg.image_size, self.device, where=self._where
                 )
                 self._features.append(self.model.image_features(images)[0])
                 features = self._window(self._features[-cfg.history :], cfg.history)
             self._states = self._states[-cfg.history :]
             dist = self.model.action_distribution(
-                self.skill, self._window(self._states, cfg.history), features
+                self.skill, self._window(self._states, cfg.history), features, self.language
             )
             if cfg.execution == "mode":
                 probs = dist.mixture_distribution.probs[0, 0]  # [M]

@@ -100,11 +100,13 @@ class AdapterSkills:
         self.skills.remove(skill)
         self._active = None
 
-    def set_skill(self, skill: str) -> None:
-        if skill == self._active:
+    def set_skill(self, skill: str | None) -> None:
+        """Route every adapted layer through `skill`'s adapter; None: the base alone."""
+        if skill is not None and skill == self._active:
             return
-        self._require(skill)
-        name = adapter_name(skill)
+        if skill is not None:
+            self._require(skill)
+        name = None if skill is None else adapter_name(skill)
         for layer in self._layers:
             layer.active = name
         self._active = skill

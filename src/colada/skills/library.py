@@ -8,6 +8,7 @@
     lib.pretrain({name: (description, episodes), ...})
     lib.learn(name, description, episodes)      # a new adapter only; the base is frozen
     policy = lib.policy(name); policy.reset(); action = policy.act(obs)
+    base = lib.base_policy(stats_of=name)       # the base alone, no adapter (a baseline)
 
 Learning changes only the new skill's files; every write goes through a journaled commit, so a
 crash, kill -9 or Ctrl-C leaves the previous library intact.
@@ -230,6 +231,15 @@ class SkillLibrary:
         """An executor of skill `name`: `reset()`, then `act(obs) -> float32 [A]` each step."""
         self.info(name)
         return self.model.runner(name, self.stats(name), self.device)
+
+    def base_policy(self, stats_of: str, description: str = "") -> Runner:
+        """An executor of the shared base with no skill's adapter: what the library does on a
+        task before any adapter was learned for it (the baseline a new skill's rate is shown
+        beside). The base has no normalization of its own, so it uses skill `stats_of`'s;
+        GMM-LoRA's base conditions on `description` (ACT's reads no language). Running it
+        changes nothing: every skill's policy acts as before."""
+        self.info(stats_of)
+        return self.model.base_runner(self.stats(stats_of), self.device, description)
 
     def parameter_share(self) -> dict[str, float]:
         counts = self.model.parameter_counts()
