@@ -12,6 +12,8 @@ from colada.bench import PRESETS, get_preset, plan_cells, run_bench
 from colada.bench.metrics import fold_metrics, libero_metrics, mean_se, policy_metrics
 from colada.bench.protocol import suite_folds
 from colada.cli import main
+from colada.data.episodes import read_episodes
+from colada.envs.seeds import purpose_of
 from colada.errors import ConfigError
 from colada.skills import SkillLibrary
 
@@ -142,6 +144,20 @@ def test_tiny_run_writes_everything_forgets_nothing_with_adapters_and_resumes(tm
         and "Fine-tune Skills (2 traj.)" in tables
         and "door-close" in tables
     )
+    # Pooled rates carry their Wilson interval and episode count (tiny: 1 rollout per skill).
+    overall = saved["policies"]["act-lora"]["overall"]["2"]
+    assert overall["episodes"] == 3 and 0 <= overall["ci95"][0] <= overall["mean"] <= overall["ci95"][1] <= 1
+    assert "n=3" in tables
+
+    # No evaluation started from a layout a demonstration was recorded from.
+    recorded = {ep.seed for f in (out / "demos").glob("*.hdf5") for ep in read_episodes(f).episodes}
+    for name in ("act-lora_fold1", "act_fold1"):
+        cell = json.loads((out / "cells" / f"{name}.json").read_text())
+        evaluated = {s for seeds in cell["eval_seeds"].values() for s in seeds}
+        assert set(cell["eval_seeds"]) == {*cell["pretrain_tasks"], *cell["held_out"]}
+        assert evaluated and recorded and not evaluated & recorded
+        assert {purpose_of(s) for s in recorded} == {"record"}
+        assert {purpose_of(s) for s in evaluated} == {"evaluate"}
 
     # A rerun skips finished cells; a lost cell file is recomputed from its saved stages.
     cells = out / "cells"

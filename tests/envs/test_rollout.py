@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from colada.envs import EnvOptions
-from colada.envs.rollout import episode_seed, evaluate, expert_policy
+from colada.envs.rollout import evaluate, expert_policy
+from colada.envs.seeds import layout_seeds
 from colada.errors import ConfigError, UnknownNameError
 
 
@@ -38,7 +39,7 @@ def test_expert_scores_one_and_a_useless_policy_zero():
     assert res["suite"] == "mw-rlb15" and res["episodes"] == 3
     assert r["success_rate"] == 1.0 and r["stderr"] == 0.0 and r["n"] == 3
     assert all(0 < n < 150 for n in r["lengths"])  # ended at the first success
-    assert r["seeds"] == [episode_seed(1, "door-close", i) for i in range(3)]
+    assert r["seeds"] == layout_seeds("evaluate", 1, 3, task="door-close")
 
     bad = evaluate(constant_policy, "mw-rlb15", ["push"], 2, max_steps=20)
     b = bad["skills"]["push"]

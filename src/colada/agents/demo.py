@@ -3,7 +3,9 @@
 The first run pretrains a library on the kitchen's skills except the scenarios' unknown ones
 and keeps it in the user's cache; later runs reuse it. The COLADA agent works on its own copy
 (its memory), so what it learns in one session is there in the next - the seed's phase two -
-while the two baselines always start from the pretrained library.
+while the two baselines always start from the pretrained library. Each session's table is a
+new session-range layout (envs/seeds.py: session k of a seed starts from
+`layout_seed("session", seed, k)`), never one a demonstration was recorded from.
 """
 
 from __future__ import annotations
@@ -25,13 +27,14 @@ from colada.agents.user import SimulatedUser, User, UserTiming
 from colada.dialog import DialogManager, load_domain, make_planner
 from colada.dialog.utterance import Utterance
 from colada.envs import get_suite
+from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError, LibraryError
 from colada.io import write_json_atomic
 from colada.skills.library import SkillLibrary
 
 DEMO_SUITE = "kitchen"
 PRETRAIN_DEMOS = 20
-LIBRARY_VERSION = 4  # bump when the demo's pretraining recipe changes, to rebuild caches
+LIBRARY_VERSION = 5  # bump when the demo's pretraining recipe changes, to rebuild caches (5: seed ranges)
 
 Status = Callable[[str], None]
 
@@ -42,7 +45,8 @@ class DemoOptions:
     scenario: str = DEFAULT_SCENARIO
     planner: str = "rules"
     fresh: bool = False  # forget what the COLADA agent learned in earlier sessions
-    seed: int = 0
+    seed: int = 0  # the participant: session layouts and the simulated user's takes
+    pretrain_seed: int = 0  # the pretrained library's demonstrations and training
     demos: int = 5
     pretrain_steps: int | None = None
     pretrain_demos: int = PRETRAIN_DEMOS
@@ -72,6 +76,7 @@ def pretrained_library(
 ) -> Path:
     """The demo's pretrained library, built on first use."""
     name = f"{DEMO_SUITE}-act-lora-cpu-d{demos}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
+    name += f"-seed{seed}" if seed else ""
     path = cache / "libraries" / name
     if (path / "manifest.json").exists():
         try:
@@ -106,7 +111,7 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
 
     scenario: Scenario = get_scenario(options.scenario)
     cache = options.cache or cache_dir()
-    base = pretrained_library(cache, steps=options.pretrain_steps, demos=options.pretrain_demos, seed=options.seed,
+    base = pretrained_library(cache, steps=options.pretrain_steps, demos=options.pretrain_demos, seed=options.pretrain_seed,
                               device=options.device, status=status)
     memory = _memory(cache, options.agent, scenario.name if make_user is None else "chat")
     if options.fresh and memory.exists():
@@ -124,7 +129,7 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
 
     clock = SessionClock()
     scene = KitchenScene()
-    scene.reset(seed=options.seed)
+    scene.reset(seed=layout_seed("session", options.seed, sessions["sessions"]))
     domain = load_domain(scenario.domain)
     dialog = DialogManager(domain, make_planner(options.planner, domain), skills=library.descriptions(), clock=clock)
     if make_user is None:

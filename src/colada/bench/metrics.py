@@ -12,6 +12,8 @@ success on task k right after learning task t, t >= k):
 - LIBERO: FWT = mean_k c[k][k]; NBT = mean over k < K of mean_{t > k} (c[k][k] - c[k][t]);
   AUC = mean_k (c[k][k] + sum_{t > k} c[k][t]) / (K - k + 1).
 - se: standard error over folds, sqrt(var / n) with ddof 1; null with a single fold.
+- ci95: the 95% Wilson score interval of a success count (`wilson_interval`), the interval every
+  success rate is reported with; `success_counts` pools a cell's episodes over skills for it.
 """
 
 from __future__ import annotations
@@ -21,6 +23,42 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+
+from colada.errors import ConfigError
+
+Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
+
+
+def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval of `successes` out of `n` trials (95% by default).
+
+    Unlike p +- z se it stays inside [0, 1] and is not zero-width at 0/n or n/n: 20/20 gives
+    (0.839, 1.0), 0/20 gives (0.0, 0.161).
+    """
+    if n < 1:
+        raise ConfigError(f"a success interval needs n >= 1 trials, got {n}")
+    if not 0 <= successes <= n:
+        raise ConfigError(f"successes must be in 0..{n}, got {successes}")
+    p = successes / n
+    z2 = z * z
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = z * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
+    # At 0/n and n/n one bound is exactly 0 or 1; rounding would leave it a hair inside.
+    lo = 0.0 if successes == 0 else max(0.0, centre - half)
+    hi = 1.0 if successes == n else min(1.0, centre + half)
+    return lo, hi
+
+
+def rate(successes: int, n: int) -> dict[str, Any]:
+    """{"success_rate", "n", "successes", "ci95": [lo, hi]} of a success count."""
+    lo, hi = wilson_interval(successes, n)
+    return {"success_rate": successes / n, "n": n, "successes": successes, "ci95": [lo, hi]}
+
+
+def format_rate(successes: int, n: int) -> str:
+    """"0.85 [0.64, 0.95] (17/20)": a success rate with its 95% Wilson interval and n."""
+    lo, hi = wilson_interval(successes, n)
+    return f"{successes / n:.2f} [{lo:.2f}, {hi:.2f}] ({successes}/{n})"
 
 
 def mean_se(values: Sequence[float]) -> dict[str, Any]:
@@ -71,14 +109,42 @@ def fold_metrics(cell: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def policy_metrics(cells: Sequence[dict[str, Any]], tasks: Sequence[str]) -> dict[str, Any]:
-    """The results.json entry of one policy from its cells (one per fold)."""
+def pooled_rate(
+    cells: Sequence[dict[str, Any]], regime: str, groups: Sequence[str], rollouts: int
+) -> dict[str, Any]:
+    """Final success pooled over every episode of the skills in `groups` ("pretrain_tasks",
+    "held_out") of all cells: {"successes", "episodes", "ci95"} (Wilson)."""
+    k = n = 0
+    for c in cells:
+        if regime not in c["regimes"]:
+            continue
+        for t in (t for g in groups for t in c[g]):
+            k += round(c["regimes"][regime]["final"][t] * rollouts)
+            n += rollouts
+    return {"successes": k, "episodes": n, "ci95": list(wilson_interval(k, n)) if n else None}
+
+
+def policy_metrics(
+    cells: Sequence[dict[str, Any]], tasks: Sequence[str], rollouts: int | None = None
+) -> dict[str, Any]:
+    """The results.json entry of one policy from its cells (one per fold). With `rollouts`
+    (episodes per skill and evaluation), pretrained/finetuned/overall carry a pooled Wilson
+    interval (`ci95`) and their episode count beside the mean over folds."""
     folds = [fold_metrics(c) for c in cells]
     regimes = sorted({r for c in cells for r in c["regimes"]}, key=int)
     largest = regimes[-1]
+    groups = {
+        "pretrained": ("pretrain_tasks",),
+        "finetuned": ("held_out",),
+        "overall": ("pretrain_tasks", "held_out"),
+    }
 
     def over(key: str, r: str) -> dict[str, Any]:
-        return mean_se([f[r][key] for f in folds if r in f and f[r][key] is not None])
+        stat = mean_se([f[r][key] for f in folds if r in f and f[r][key] is not None])
+        if rollouts and key in groups:
+            pooled = pooled_rate(cells, r, groups[key], rollouts)
+            stat.update(episodes=pooled["episodes"], ci95=pooled["ci95"])
+        return stat
 
     per_skill: dict[str, Any] = {}
     for task in tasks:
@@ -134,7 +200,7 @@ def results(
         "config": preset,
         "tasks": list(tasks),
         "policies": {
-            p: policy_metrics(sorted(cs, key=lambda c: c["fold"]), tasks)
+            p: policy_metrics(sorted(cs, key=lambda c: c["fold"]), tasks, preset.get("rollouts"))
             for p, cs in policies.items()
         },
     }

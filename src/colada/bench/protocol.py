@@ -12,6 +12,11 @@ tasks, and success right after pretraining and at the end for the pretrained one
 approximation: LIBERO's FWT averages c_{k,k,e} over evaluations during task k's training; we
 evaluate once, when its training ends (c_{k,k}).
 
+Demonstrations come from the recording range of layout seeds and every evaluation from the
+evaluation range (envs/seeds.py, through `record_demos` and `evaluate`), so no skill is ever
+measured on a layout it was taught from; each cell's result lists the seeds it evaluated on
+(`eval_seeds`).
+
 A cell saves its pretrained library and each finished regime, so an interrupted cell resumes
 at the first unfinished stage; the cell's result is one JSON file (see runner.py).
 """
@@ -349,8 +354,14 @@ def cell_demos(
 
 
 def _evaluate(
-    library: Any, path: Path, cell: Cell, tasks: Sequence[str], preset: BenchPreset
+    library: Any,
+    path: Path,
+    cell: Cell,
+    tasks: Sequence[str],
+    preset: BenchPreset,
+    seeds: dict[str, list[int]],
 ) -> dict[str, float]:
+    """Success per task; the layout seeds each task was evaluated on go into `seeds`."""
     from colada.envs.rollout import evaluate
 
     factory = LibraryPolicies(
@@ -366,6 +377,7 @@ def _evaluate(
         seed=preset.seed,
         max_steps=preset.max_steps,
     )
+    seeds.update({t: list(s["seeds"]) for t, s in res["skills"].items()})
     return {t: float(s["success_rate"]) for t, s in res["skills"].items()}
 
 
@@ -438,9 +450,11 @@ def _run_cell(
         train_s = time.perf_counter() - t
         say(f"{cell.name}: evaluating {len(cell.pretrain_tasks)} pretrained skills")
         t = time.perf_counter()
-        after = _evaluate(lib, pre_path, cell, cell.pretrain_tasks, preset)
+        eval_seeds: dict[str, list[int]] = {}
+        after = _evaluate(lib, pre_path, cell, cell.pretrain_tasks, preset, eval_seeds)
         stage = {
             "after_pretrain": after,
+            "eval_seeds": eval_seeds,
             "pretrain_loss": result.final_loss,
             "seconds": {"pretrain_train": train_s, "pretrain_eval": time.perf_counter() - t},
             "parameter_share": lib.parameter_share(),
@@ -472,6 +486,10 @@ def _run_cell(
         "pretrain_loss": stage["pretrain_loss"],
         "parameter_share": stage["parameter_share"],
         "regimes": regimes,
+        "eval_seeds": {
+            **stage.get("eval_seeds", {}),
+            **{k: v for r in regimes.values() for k, v in r.get("eval_seeds", {}).items()},
+        },
         "seconds": {k: round(v, 2) for k, v in seconds.items()},
         "threads": torch.get_num_threads(),
         "pid": os.getpid(),
@@ -499,6 +517,7 @@ def _run_regime(
     steps: list[dict[str, float]] = []
     learn_s = eval_s = 0.0
     losses = {}
+    seeds: dict[str, list[int]] = {}
     for t, task in enumerate(cell.held_out):
         say(f"{cell.name}: learning {task} from {r} demos ({t + 1}/{len(cell.held_out)})")
         t0 = time.perf_counter()
@@ -512,16 +531,17 @@ def _run_regime(
         learn_s += time.perf_counter() - t0
         losses[task] = result.final_loss
         t0 = time.perf_counter()
-        steps.append(_evaluate(lib, path, cell, cell.held_out[: t + 1], preset))  # row t of c_{k,t}
+        steps.append(_evaluate(lib, path, cell, cell.held_out[: t + 1], preset, seeds))  # row t of c_{k,t}
         eval_s += time.perf_counter() - t0
     say(f"{cell.name}: evaluating the pretrained skills after learning from {r} demos")
     t0 = time.perf_counter()
-    final = {**_evaluate(lib, path, cell, cell.pretrain_tasks, preset), **steps[-1]}
+    final = {**_evaluate(lib, path, cell, cell.pretrain_tasks, preset, seeds), **steps[-1]}
     eval_s += time.perf_counter() - t0
     return {
         "steps": steps,
         "final": final,
         "learn_loss": losses,
+        "eval_seeds": seeds,
         "seconds": {"learn": learn_s, "eval": eval_s},
     }
 

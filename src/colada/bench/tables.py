@@ -14,6 +14,9 @@ def _pct(stat: dict[str, Any] | None, with_se: bool = True) -> str:
     text = f"{100 * stat['mean']:.2f}"
     if with_se:
         text += f" ± {100 * stat['se']:.2f}" if stat.get("se") is not None else " ± n/a"
+    if stat.get("ci95"):
+        lo, hi = stat["ci95"]
+        text += f" [{100 * lo:.0f}, {100 * hi:.0f}] n={stat['episodes']}"
     return text
 
 
@@ -91,7 +94,9 @@ def markdown(res: dict[str, Any]) -> str:
             [
                 f"# Continual-learning benchmark: {res['suite']} ({res['preset']} preset)",
                 f"Success rates in percent, mean ± standard error over folds ({', '.join(map(str, folds))}); "
-                "'n/a' where a single fold gives no standard error.",
+                "'n/a' where a single fold gives no standard error. Pooled rates also give the 95% Wilson "
+                "interval over all their episodes [lo, hi] and the number of episodes n. Every evaluation "
+                "starts from a layout no demonstration was recorded from.",
                 "## Overall (like Table 7)",
                 summary_table(res),
                 "## Forgetting and LIBERO metrics",

@@ -17,7 +17,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="output .hdf5 file")
     p.add_argument("--cameras", nargs="*", default=[], help="cameras to record (default: none)")
     p.add_argument("--size", type=int, default=128, help="image size in pixels (default 128)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the episodes (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="run seed (default 0): episodes start from layouts of the recording range, never an evaluation one")
     p.add_argument("--noise", type=float, default=0.0, help="std of action noise (default 0)")
     p.add_argument("--max-attempts", type=int, default=None, help="episodes to try (default 2N+10)")
     p.add_argument("--no-object-state", action="store_true", help="state without object poses")

@@ -1,7 +1,9 @@
 """Demonstrations from the scripted experts, in the episode-file format.
 
 Works for any registered suite through `make_env` and `env.expert_action()`. Only successful
-episodes are kept; attempt `i` uses `episode_seed(seed, task, i)`, so one seed fixes the file.
+episodes are kept; attempt `i` starts from `layout_seed("record", seed, i, task=task)` (a seed
+of the recording range, never an evaluation layout), so one seed fixes the file; each episode
+stores its layout seed.
 An episode ends at its first successful step (success at any step), plus `tail_steps` more.
 """
 
@@ -18,7 +20,7 @@ import numpy as np
 
 from colada.data.episodes import Episode, EpisodeFile, read_episodes, write_episodes
 from colada.envs.base import EnvOptions, get_suite, make_env
-from colada.envs.rollout import episode_seed
+from colada.envs.seeds import SCHEME_VERSION, layout_seed
 from colada.errors import ConfigError, EnvError, EpisodeError
 
 
@@ -63,7 +65,7 @@ def record_demos(
         for attempt in range(attempts):
             if len(kept) == n:
                 break
-            ep = _record_one(env, episode_seed(seed, task, attempt), limit, tail_steps)
+            ep = _record_one(env, layout_seed("record", seed, attempt, task=task), limit, tail_steps)
             if ep is not None:
                 kept.append(ep)
                 if progress is not None:
@@ -142,6 +144,7 @@ def _params(
         "options": opts,
         # A suite's version changes when its observations do, so old recordings are not reused.
         "suite_version": get_suite(suite).version,
+        "seed_scheme": SCHEME_VERSION,
     }
 
 

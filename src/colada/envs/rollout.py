@@ -5,8 +5,10 @@ environment's observation dict. A policy that needs the simulator itself (the sc
 also has `bind(env)`, which the rollout calls before `reset()`.
 
 Success is counted the way Meta-World counts it: an episode succeeds if `info["success"]` is
-true at any step, and it ends there. Each episode's seed depends only on (seed, task, episode
-index), so results do not depend on how episodes are spread over worker processes.
+true at any step, and it ends there. Episode `i` of a task starts from
+`layout_seed("evaluate", seed, i, task=task)`: a layout of the evaluation range, which no
+recording uses (envs/seeds.py), and one that does not depend on how episodes are spread over
+worker processes.
 """
 
 from __future__ import annotations
@@ -14,7 +16,6 @@ from __future__ import annotations
 import math
 import multiprocessing
 import os
-import zlib
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -24,6 +25,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from colada.envs.base import EnvOptions, SkillEnv, check_cameras, get_suite, make_env
+from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError, EnvError
 
 
@@ -61,13 +63,6 @@ class ExpertPolicy:
 def expert_policy(skill: str) -> ExpertPolicy:
     """A picklable policy factory that gives the scripted expert for any skill."""
     return ExpertPolicy()
-
-
-def episode_seed(seed: int, task: str, index: int) -> int:
-    """The seed of episode `index` of `task` under a run seed: stable across processes."""
-    # crc32, not hash(): Python salts str hashes per process.
-    ss = np.random.SeedSequence([int(seed) & 0xFFFFFFFF, zlib.crc32(task.encode()), int(index)])
-    return int(ss.generate_state(1)[0] & 0x7FFFFFFF)
 
 
 @dataclass
@@ -144,7 +139,7 @@ def _run_job(policy_factory: PolicyFactory, job: _Job) -> list[dict[str, Any]]:
             res = rollout_episode(
                 env,
                 policy,
-                episode_seed(job.seed, job.task, i),
+                layout_seed("evaluate", job.seed, i, task=job.task),
                 max_steps=job.max_steps,
                 video_camera=job.video_camera if want_video else None,
                 video_size=job.video_size,

@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from colada.data.episodes import Episode, validate_episodes
+from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError
 from colada.teleop.base import ACTION_DIM, Teleoperator, TeleopError
 
@@ -115,17 +116,20 @@ def record_teleop_episodes(
     max_attempts: int | None = None,
     on_take: Callable[[int, bool], None] | None = None,
 ) -> list[Episode]:
-    """`n` successful teleoperated episodes of `env`, each from a fresh seeded reset; a take
-    that fails is dropped (the person redoes it), up to `max_attempts` takes (default 2n + 3).
+    """`n` successful teleoperated episodes of `env`, each from a fresh seeded reset (take `i`
+    from `layout_seed("record", seed, i, task=...)`, a recording layout); a take that fails is
+    dropped (the person redoes it), up to `max_attempts` takes (default 2n + 3).
     `on_take(kept, success)` reports each take; `tick` paces the control loop."""
     if n < 1:
         raise ConfigError(f"episodes must be >= 1, got {n}")
     limit = max_attempts or 2 * n + 3
+    task = getattr(getattr(env, "task", None), "name", "")
     kept: list[Episode] = []
     for take in range(limit):
         if len(kept) == n:
             break
-        episode = record_teleop_demo(env, teleop, max_steps, seed=seed + take, tick=tick)
+        episode = record_teleop_demo(env, teleop, max_steps, seed=layout_seed("record", seed, take, task=task),
+                                   tick=tick)
         if episode.success:
             kept.append(episode)
         if on_take:
