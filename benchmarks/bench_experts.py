@@ -3,7 +3,8 @@
     python benchmarks/bench_experts.py                       # mw-rlb15 and mw-goal10, 20 episodes
     python benchmarks/bench_experts.py --suites cw10 --episodes 50 --workers 2
 
-Prints a table: success rate, standard error, longest and median successful episode, and the
+Episodes start from evaluation-range layouts (envs/seeds.py), as `colada eval`'s do.
+Prints a table: success rate, its 95% Wilson interval, standard error, longest and median successful episode, and the
 wall time per episode; exits 1 if any task is below --threshold (default 0.95).
 """
 
@@ -16,6 +17,7 @@ import time
 
 import numpy as np
 
+from colada.bench.metrics import wilson_interval
 from colada.envs import get_suite
 from colada.envs.rollout import evaluate, expert_policy
 
@@ -53,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
         everything[suite] = res
         print(f"\n{suite}: {args.episodes} episodes per task, seed {args.seed}, {wall:.1f} s total")
         print(
-            f"{'task':<20} {'success':>8} {'stderr':>7} {'max len':>8} {'median':>7} {'limit':>6}"
+            f"{'task':<20} {'success':>8} {'95% CI':>11} {'stderr':>7} {'max len':>8} {'median':>7} {'limit':>6}"
         )
         for name in tasks:
             r = res["skills"][name]
@@ -61,9 +63,10 @@ def main(argv: list[str] | None = None) -> int:
             longest = max(lens) if lens else 0
             median = float(np.median(lens)) if lens else 0.0
             limit = spec.task(name).max_steps
+            lo, hi = wilson_interval(sum(r["successes"]), r["n"])
             flag = "" if r["success_rate"] >= args.threshold else "  <-- below threshold"
             print(
-                f"{name:<20} {r['success_rate']:>8.2f} {r['stderr']:>7.3f} {longest:>8d} {median:>7.0f} "
+                f"{name:<20} {r['success_rate']:>8.2f} {f'{lo:.2f}-{hi:.2f}':>11} {r['stderr']:>7.3f} {longest:>8d} {median:>7.0f} "
                 f"{limit:>6d}{flag}"
             )
             if r["success_rate"] < args.threshold:

@@ -2,9 +2,9 @@
 
     python benchmarks/bench_kitchen_experts.py [--seeds 20] [--json FILE]
 
-Per skill: `make_env("kitchen", skill)` reset with seeds 0..N-1 (random layouts and random
-precondition stacks), the expert runs until success or the step limit. Per sandwich: one
-persistent `KitchenScene` per seed, the expert runs every skill of the plan in order, and the
+Per skill: `make_env("kitchen", skill)` reset with N evaluation-range layout seeds (random
+layouts and random precondition stacks; envs/seeds.py), the expert runs until success or the
+step limit. Per sandwich: one persistent `KitchenScene` per session-range layout seed, the expert runs every skill of the plan in order, and the
 task counts as a success when `sandwich_success` holds at the end. Speed: control steps per
 second of `KitchenScene.step` without rendering (expert time excluded), and with the expert.
 """
@@ -17,15 +17,17 @@ import time
 
 import numpy as np
 
+from colada.bench.metrics import wilson_interval
 from colada.envs import make_env
 from colada.envs.kitchen import SANDWICHES, SKILL_NAMES, KitchenScene, sandwich_success
 from colada.envs.kitchen.experts import run_sandwich
+from colada.envs.seeds import layout_seed, layout_seeds
 
 
 def bench_skill(skill: str, seeds: int) -> dict:
     env = make_env("kitchen", skill)
     wins, steps, dangers = [], [], 0
-    for seed in range(seeds):
+    for seed in layout_seeds("evaluate", 0, seeds, task=skill):
         env.reset(seed=seed)
         danger, n = False, 0
         while True:
@@ -40,6 +42,7 @@ def bench_skill(skill: str, seeds: int) -> dict:
     env.close()
     return {
         "success_rate": float(np.mean(wins)),
+        "ci95": list(wilson_interval(sum(wins), seeds)),
         "mean_steps": float(np.mean(steps)),
         "max_steps": int(max(steps)),
         "episodes_with_danger": dangers,
@@ -50,7 +53,7 @@ def bench_skill(skill: str, seeds: int) -> dict:
 def bench_sandwich(name: str, seeds: int) -> dict:
     scene = KitchenScene()
     wins, skill_wins, steps = [], [], []
-    for seed in range(seeds):
+    for seed in layout_seeds("session", 0, seeds, task=name):
         scene.reset(seed)
         results = run_sandwich(scene, SANDWICHES[name].skills)
         wins.append(sandwich_success(scene, name))
@@ -58,6 +61,7 @@ def bench_sandwich(name: str, seeds: int) -> dict:
         steps.append(sum(r[1] for r in results))
     return {
         "success_rate": float(np.mean(wins)),
+        "ci95": list(wilson_interval(sum(wins), seeds)),
         "skill_success_rate": float(np.mean(skill_wins)),
         "mean_steps": float(np.mean(steps)),
         "n": seeds,
@@ -66,7 +70,7 @@ def bench_sandwich(name: str, seeds: int) -> dict:
 
 def bench_speed(steps: int = 3000) -> dict:
     scene = KitchenScene()
-    scene.reset(0)
+    scene.reset(layout_seed("session", 0, 0))
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, (steps, 4)).astype(np.float32)
     actions[:, 2] = np.abs(actions[:, 2]) * 0.2  # stay off the table
@@ -74,7 +78,7 @@ def bench_speed(steps: int = 3000) -> dict:
     for a in actions:
         scene.step(a)
     raw = steps / (time.perf_counter() - t0)
-    scene.reset(1)
+    scene.reset(layout_seed("session", 0, 1))
     n, t0 = 0, time.perf_counter()
     for skill in SANDWICHES["club"].skills:
         scene.start_skill(skill)
@@ -86,23 +90,27 @@ def bench_speed(steps: int = 3000) -> dict:
     return {"steps_per_s": raw, "steps_per_s_with_expert": with_expert}
 
 
+def _ci(r: dict) -> str:
+    return f"{r['ci95'][0]:.2f}-{r['ci95'][1]:.2f}"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--json", default=None, help="also write the figures to this file")
     args = ap.parse_args()
     out: dict = {"skills": {}, "sandwiches": {}}
-    print(f"{'skill':<22}{'success':>9}{'steps (mean/max)':>20}{'danger eps':>12}")
+    print(f"{'skill':<22}{'success':>9}{'95% CI':>13}{'steps (mean/max)':>20}{'danger eps':>12}")
     for skill in SKILL_NAMES:
         r = out["skills"][skill] = bench_skill(skill, args.seeds)
         print(
-            f"{skill:<22}{r['success_rate']:>9.2f}{r['mean_steps']:>13.1f} / {r['max_steps']:<4}{r['episodes_with_danger']:>10}"
+            f"{skill:<22}{r['success_rate']:>9.2f}{_ci(r):>13}{r['mean_steps']:>13.1f} / {r['max_steps']:<4}{r['episodes_with_danger']:>10}"
         )
-    print(f"\n{'sandwich':<22}{'success':>9}{'skills ok':>11}{'steps':>9}")
+    print(f"\n{'sandwich':<22}{'success':>9}{'95% CI':>13}{'skills ok':>11}{'steps':>9}")
     for name in SANDWICHES:
         r = out["sandwiches"][name] = bench_sandwich(name, args.seeds)
         print(
-            f"{name:<22}{r['success_rate']:>9.2f}{r['skill_success_rate']:>11.3f}{r['mean_steps']:>9.1f}"
+            f"{name:<22}{r['success_rate']:>9.2f}{_ci(r):>13}{r['skill_success_rate']:>11.3f}{r['mean_steps']:>9.1f}"
         )
     out["speed"] = bench_speed()
     print(

@@ -5,8 +5,19 @@ in a session) and roll it out too. Last, make each scenario's sandwich from `--s
 fresh table layouts the way a session does (go home, the skill's policy, the safety monitor, the
 next step from whatever the last one left), which is where imprecise steps show.
 
-    python benchmarks/bench_kitchen_skills.py [--episodes 10] [--sandwiches 10] [--threads 0]
-        [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d20-v4]   # skip pretraining
+What the demos taught: on the same layouts as each new skill's own rate, before learning it,
+the base with no adapter (`SkillLibrary.base_policy`, normalized with the sibling's stats) and
+the nearest sibling skill's adapter (the pretrained skill whose description the library's skill
+matcher finds closest to the new skill's) are rolled out on the new skill's task.
+
+Every layout is unseen: demonstrations come from the recording range of layout seeds, the
+rollouts from the evaluation range and the sandwiches' tables from the session range
+(envs/seeds.py), all fixed by `--seed`. Every success rate prints with n and its 95% Wilson
+interval.
+
+    python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0]
+        [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d20-v5]   # skip pretraining
+        [--steps N --learn-steps N]                                          # N small: a smoke run
 
 Prints a table of successes per skill with the training times, and per sandwich the success of
 each step and of the whole sandwich.
@@ -19,6 +30,7 @@ import functools
 import shutil
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import torch
@@ -29,29 +41,46 @@ from colada.agents.pretraining import pretrain_suite
 from colada.agents.safety import SafetyMonitor
 from colada.agents.scenarios import DEMO_UNKNOWN, SCENARIOS
 from colada.agents.user import scripted_demonstration
+from colada.bench.metrics import format_rate
 from colada.envs import EnvOptions, get_suite
 from colada.envs.kitchen import KitchenScene, get_sandwich, sandwich_success
-from colada.envs.rollout import evaluate
+from colada.envs.rollout import PolicyFactory, evaluate
+from colada.envs.seeds import layout_seeds
 from colada.skills.library import SkillLibrary, open_policy
+from colada.skills.matching import SkillMatcher
 
 SUITE = "kitchen"
 
 
-def success_rate(lib: SkillLibrary, skill: str, episodes: int) -> float:
-    factory = functools.partial(open_policy, str(lib.root), device="cpu")
-    return evaluate(factory, SUITE, [skill], episodes, EnvOptions())["skills"][skill]["success_rate"]
+def successes(factory: PolicyFactory, skill: str, episodes: int, seed: int) -> tuple[int, int]:
+    """(successes, n) of `factory(skill)` over `episodes` evaluation layouts of `skill`."""
+    r = evaluate(factory, SUITE, [skill], episodes, EnvOptions(), seed=seed)["skills"][skill]
+    return sum(r["successes"]), r["n"]
 
 
-def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int) -> tuple[list[float], float]:
-    """Each step's success rate and the whole sandwich's over `layouts` fresh tables."""
+def own_policy(lib: SkillLibrary) -> PolicyFactory:
+    return functools.partial(open_policy, str(lib.root), device="cpu")
+
+
+def nearest_sibling(lib: SkillLibrary, description: str, among: list[str]) -> tuple[str, float]:
+    """Of the library skills `among`, the one whose description the skill matcher finds closest
+    to `description`, and its similarity."""
+    matcher = SkillMatcher({k: v for k, v in lib.descriptions().items() if k in among}, threshold=-1.0)
+    sims = matcher.similarities([description])[0]
+    best = int(sims.argmax())
+    return list(matcher.skills)[best], float(sims[best])
+
+
+def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int) -> tuple[list[int], int]:
+    """Each step's successes and the whole sandwich's over `layouts` fresh session tables."""
     suite = get_suite(SUITE)
     skills = get_sandwich(sandwich).skills
     done = [0] * len(skills)
     whole = 0
     scene = KitchenScene()
     try:
-        for layout in range(layouts):
-            scene.reset(seed=10_000 + layout)
+        for table in layout_seeds("session", seed, layouts, task=sandwich):
+            scene.reset(seed=table)
             monitor = SafetyMonitor.watching(scene, kitchen_limits())
             ok = []
             for skill in skills:
@@ -65,15 +94,17 @@ def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int) -> tuple[lis
             whole += all(ok) and sandwich_success(scene, sandwich)
     finally:
         scene.close()
-    return [d / layouts for d in done], whole / layouts
+    return done, whole
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--episodes", type=int, default=10, help="evaluation episodes per skill")
+    ap.add_argument("--episodes", type=int, default=20, help="evaluation layouts per skill (unseen)")
+    ap.add_argument("--seed", type=int, default=0, help="run seed: fixes every layout and the pretraining")
     ap.add_argument("--demos", type=int, default=PRETRAIN_DEMOS, help="demonstrations per pretrained skill")
     ap.add_argument("--teach", type=int, default=5, help="demonstrations per unknown skill")
     ap.add_argument("--steps", type=int, help="pretraining steps (default: the cpu recipe)")
+    ap.add_argument("--learn-steps", type=int, help="steps per learned skill (default: the cpu recipe)")
     ap.add_argument("--sandwiches", type=int, default=10, help="table layouts per scenario's sandwich (0: none)")
     ap.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     ap.add_argument("--library", type=Path, help="an already pretrained kitchen library to measure instead")
@@ -94,42 +125,55 @@ def main() -> None:
     else:
         t0 = time.perf_counter()
         lib, result = pretrain_suite(work / "lib", SUITE, tasks=tasks, demos=args.demos, steps=args.steps,
-                                     device="cpu", progress=False, demo_cache=args.cache or work / "demos")
+                                     seed=args.seed, device="cpu", progress=False,
+                                     demo_cache=args.cache or work / "demos")
         pretrain_s = time.perf_counter() - t0
         print(f"recorded and pretrained {len(tasks)} skills in {pretrain_s:.0f} s ({result.steps} steps, "
               f"{result.seconds:.0f} s training, final loss {result.final_loss:.3f})", flush=True)
-    rows: list[tuple[str, str, float, str]] = []
+    suite = get_suite(SUITE)
+    rows: list[tuple[str, str, tuple[int, int], str]] = []
     for skill in tasks:
-        rate = success_rate(lib, skill, args.episodes)
-        rows.append((skill, f"pretrained ({args.demos} demos)", rate, ""))
-        print(f"{skill}: {rate:.2f}", flush=True)
+        k, n = successes(own_policy(lib), skill, args.episodes, args.seed)
+        rows.append((skill, f"pretrained ({args.demos} demos)", (k, n), ""))
+        print(f"{skill}: {format_rate(k, n)}", flush=True)
+    learn = replace(lib.recipe("learn"), steps=args.learn_steps) if args.learn_steps else None
     for skill in args.unknown:
-        demos, seed = [], 0
+        description = suite.task(skill).description
+        # Before the demos, on the very layouts the learned skill is measured on.
+        sibling, similarity = nearest_sibling(lib, description, tasks)  # a pretrained skill
+        base = successes(lambda _task, s=sibling, d=description: lib.base_policy(s, d), skill, args.episodes, args.seed)
+        near = successes(lambda _task, s=sibling: lib.policy(s), skill, args.episodes, args.seed)
+        rows.append((skill, "before its demos: the base, no adapter", base, f"stats of {sibling}"))
+        rows.append((skill, f"before its demos: {sibling}'s adapter", near, f"nearest sibling, similarity {similarity:.2f}"))
+        print(f"{skill} before its demos: base {format_rate(*base)}, {sibling} {format_rate(*near)}", flush=True)
+        demos, take = [], 0
         while len(demos) < args.teach:
-            demo = scripted_demonstration(SUITE, skill, 50_000 + seed)
-            seed += 1
+            demo = scripted_demonstration(SUITE, skill, 50_000 + 1_000 * args.seed + take)
+            take += 1
             if demo is not None:
                 demos.append(demo)
         t1 = time.perf_counter()
-        learned = lib.learn(skill, skill.replace("-", " "), demos, progress=False)
+        learned = lib.learn(skill, description, demos, train=learn, progress=False)
         learn_s = time.perf_counter() - t1
-        rate = success_rate(lib, skill, args.episodes)
-        rows.append((skill, f"learned ({args.teach} demos)", rate, f"{learn_s:.0f} s, {learned.steps} steps"))
-        print(f"{skill}: {rate:.2f} (learned in {learn_s:.0f} s)", flush=True)
-    print(f"\n## Kitchen skills, {args.episodes} episodes each, {torch.get_num_threads()} torch threads\n")
-    print("| skill | how | success | learning |")
+        k, n = successes(own_policy(lib), skill, args.episodes, args.seed)
+        rows.append((skill, f"learned ({args.teach} demos)", (k, n), f"{learn_s:.0f} s, {learned.steps} steps"))
+        print(f"{skill}: {format_rate(k, n)} (learned in {learn_s:.0f} s)", flush=True)
+    print(f"\n## Kitchen skills, {args.episodes} unseen layouts each (seed {args.seed}), "
+          f"{torch.get_num_threads()} torch threads\n")
+    print("| skill | how | success [95% Wilson] (k/n) | note |")
     print("|---|---|---|---|")
-    for skill, how, rate, note in rows:
-        print(f"| {skill} | {how} | {rate:.2f} | {note} |")
+    for skill, how, (k, n), note in rows:
+        print(f"| {skill} | {how} | {format_rate(k, n)} | {note} |")
     if args.sandwiches <= 0:
         return
     for scenario in SCENARIOS.values():
-        steps, whole = make_sandwiches(lib, scenario.sandwich, args.sandwiches)
+        steps, whole = make_sandwiches(lib, scenario.sandwich, args.sandwiches, args.seed)
         skills = get_sandwich(scenario.sandwich).skills
         print(f"\n## The {scenario.sandwich} sandwich, whole sessions of robot steps, {args.sandwiches} layouts\n")
         print("| " + " | ".join(skills) + " | whole sandwich |")
         print("|" + "---|" * (len(skills) + 1))
-        print("| " + " | ".join(f"{r:.2f}" for r in steps) + f" | {whole:.2f} |")
+        n = args.sandwiches
+        print("| " + " | ".join(format_rate(k, n) for k in steps) + f" | {format_rate(whole, n)} |")
 
 
 if __name__ == "__main__":

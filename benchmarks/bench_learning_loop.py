@@ -9,6 +9,8 @@
 Targets (issue 3): the new skill reaches >= 0.6 success, learning it takes <= 3 minutes on two
 cores, and the pre-trained skills keep their success exactly (ACT-LoRA trains only the new
 adapter, and evaluation episodes are seeded, so their rollouts are bitwise the same).
+Demonstrations come from recording-range layouts and evaluations from evaluation-range ones
+(envs/seeds.py); success rates print with their 95% Wilson interval and n.
 """
 
 from __future__ import annotations
@@ -22,9 +24,14 @@ from pathlib import Path
 import torch
 
 from colada.agents.pretraining import demonstrations, pretrain_suite
+from colada.bench.metrics import format_rate
 from colada.envs import EnvOptions, get_suite
 from colada.envs.rollout import evaluate
 from colada.skills.library import open_policy
+
+
+def _rate(skill: dict) -> str:
+    return format_rate(sum(skill["successes"]), skill["n"])
 
 
 def main() -> None:
@@ -60,7 +67,7 @@ def main() -> None:
 
     factory = partial(open_policy, str((out / "lib").resolve()))
     t0 = time.perf_counter()
-    before = evaluate(factory, args.suite, args.pretrain, args.episodes, options, seed=1000)
+    before = evaluate(factory, args.suite, args.pretrain, args.episodes, options)
     times["evaluate pretrained"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -73,7 +80,7 @@ def main() -> None:
     times["learn new skill"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    after = evaluate(factory, args.suite, [*args.pretrain, args.new], args.episodes, options, seed=1000)
+    after = evaluate(factory, args.suite, [*args.pretrain, args.new], args.episodes, options)
     times["evaluate all"] = time.perf_counter() - t0
 
     print(f"\n{args.suite}: pretrained on {', '.join(args.pretrain)} ({args.demos} demos each), "
@@ -85,8 +92,8 @@ def main() -> None:
     print("\n| skill | success before learning | success after learning | unchanged |\n|---|---|---|---|")
     for task in args.pretrain:
         b, a = before["skills"][task], after["skills"][task]
-        print(f"| {task} | {b['success_rate']:.2f} | {a['success_rate']:.2f} | {b['successes'] == a['successes']} |")
-    print(f"| {args.new} (new) | - | {after['skills'][args.new]['success_rate']:.2f} | - |")
+        print(f"| {task} | {_rate(b)} | {_rate(a)} | {b['successes'] == a['successes']} |")
+    print(f"| {args.new} (new) | - | {_rate(after['skills'][args.new])} | - |")
     print(f"\nlibrary: {out / 'lib'}")
 
 
