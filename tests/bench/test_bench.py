@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 
 from colada.bench import PRESETS, get_preset, plan_cells, run_bench
-from colada.bench.metrics import fold_metrics, libero_metrics, mean_se, policy_metrics
+from colada.bench.metrics import (
+    fold_metrics,
+    format_rate,
+    libero_metrics,
+    mean_se,
+    policy_metrics,
+    wilson_interval,
+)
 from colada.bench.protocol import suite_folds
 from colada.cli import main
 from colada.data.episodes import read_episodes
@@ -64,7 +71,7 @@ def test_forgetting_counts_pretrained_and_learned_skills():
     )
     assert m["forgetting"] == pytest.approx((1.0 + 0.0 + 0.4 + 0.0) / 4)
     two = policy_metrics(
-        [
+        cells := [
             cell,
             _cell(
                 "act",
@@ -79,6 +86,29 @@ def test_forgetting_counts_pretrained_and_learned_skills():
     assert two["forgetting"]["n"] == 2 and two["forgetting"]["mean"] == pytest.approx(0.35 / 2)
     assert two["per_skill"]["p1"]["pretrained"]["before"]["mean"] == 0.5
     assert two["finetuned"]["5"]["se"] is not None
+    assert "ci95" not in two["finetuned"]["5"]  # no episode count, no interval
+
+    # With 10 rollouts per skill: the held-out skills' final episodes pool to 12 of 40.
+    pooled = policy_metrics(cells, ["p1", "p2", "h1", "h2"], rollouts=10)
+    fine = pooled["finetuned"]["5"]
+    assert fine["episodes"] == 40 and fine["ci95"] == pytest.approx(list(wilson_interval(12, 40)))
+    assert pooled["overall"]["5"]["episodes"] == 80 and pooled["pretrained_before"]["episodes"] == 40
+    assert pooled["pretrained_before"]["ci95"] == pytest.approx(list(wilson_interval(15, 40)))
+    h2 = pooled["per_skill"]["h2"]["finetuned"]["5"]  # 10/10 and 0/10
+    assert h2["episodes"] == 20 and h2["ci95"] == pytest.approx(list(wilson_interval(10, 20)))
+
+
+def test_wilson_interval_by_hand():
+    # (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n), z = 1.96: the textbook values.
+    assert wilson_interval(17, 20) == pytest.approx((0.6396, 0.9476), abs=1e-4)
+    assert wilson_interval(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    lo, hi = wilson_interval(20, 20)
+    assert hi == 1.0 and lo == pytest.approx(0.8389, abs=1e-4)
+    assert wilson_interval(0, 20)[0] == 0.0
+    assert format_rate(17, 20) == "0.85 [0.64, 0.95] (17/20)"
+    for bad in ((1, 0), (-1, 3), (4, 3)):
+        with pytest.raises(ConfigError):
+            wilson_interval(*bad)
 
 
 def test_plan_cells_and_folds():

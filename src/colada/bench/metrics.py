@@ -124,6 +124,17 @@ def pooled_rate(
     return {"successes": k, "episodes": n, "ci95": list(wilson_interval(k, n)) if n else None}
 
 
+def before_learning(cells: Sequence[dict[str, Any]], rollouts: int | None) -> dict[str, Any]:
+    """Success of the pretrained skills right after pretraining: mean and se over folds, and
+    with `rollouts` the Wilson interval over all their episodes."""
+    stat = mean_se([fold_metrics(c)["pretrained_before"] for c in cells])
+    if rollouts:
+        k = sum(round(c["after_pretrain"][t] * rollouts) for c in cells for t in c["pretrain_tasks"])
+        n = rollouts * sum(len(c["pretrain_tasks"]) for c in cells)
+        stat.update(episodes=n, ci95=list(wilson_interval(k, n)) if n else None)
+    return stat
+
+
 def policy_metrics(
     cells: Sequence[dict[str, Any]], tasks: Sequence[str], rollouts: int | None = None
 ) -> dict[str, Any]:
@@ -146,22 +157,30 @@ def policy_metrics(
             stat.update(episodes=pooled["episodes"], ci95=pooled["ci95"])
         return stat
 
+    def one_skill(values: list[float]) -> dict[str, Any]:
+        # One skill's rates in several cells: its episodes pool into one Wilson interval.
+        stat = mean_se(values)
+        if rollouts and values:
+            k, n = sum(round(v * rollouts) for v in values), rollouts * len(values)
+            stat.update(episodes=n, ci95=list(wilson_interval(k, n)))
+        return stat
+
     per_skill: dict[str, Any] = {}
     for task in tasks:
         entry: dict[str, Any] = {}
         pre_cells = [c for c in cells if task in c["pretrain_tasks"]]
         if pre_cells:
             entry["pretrained"] = {
-                "before": mean_se([c["after_pretrain"][task] for c in pre_cells])
+                "before": one_skill([c["after_pretrain"][task] for c in pre_cells])
             }
             for r in regimes:
-                entry["pretrained"][r] = mean_se(
+                entry["pretrained"][r] = one_skill(
                     [c["regimes"][r]["final"][task] for c in pre_cells if r in c["regimes"]]
                 )
         held_cells = [c for c in cells if task in c["held_out"]]
         if held_cells:
             entry["finetuned"] = {
-                r: mean_se(
+                r: one_skill(
                     [c["regimes"][r]["final"][task] for c in held_cells if r in c["regimes"]]
                 )
                 for r in regimes
@@ -174,7 +193,7 @@ def policy_metrics(
     return {
         "folds": sorted(c["fold"] for c in cells),
         "pretrained": over("pretrained", largest),
-        "pretrained_before": mean_se([f["pretrained_before"] for f in folds]),
+        "pretrained_before": before_learning(cells, rollouts),
         "pretrained_by_regime": {r: over("pretrained", r) for r in regimes},
         "finetuned": {r: over("finetuned", r) for r in regimes},
         "overall": {r: over("overall", r) for r in regimes},
