@@ -92,6 +92,22 @@ def test_metaworld_recordings_and_evaluations_start_from_different_layouts(suite
     _assert_no_shared_layout(firsts, _first_states(suite, task, res["seeds"]))
 
 
+def test_teleoperated_takes_start_from_recording_layouts():
+    from colada.teleop import ScriptedTeleop
+    from colada.teleop.record import record_teleop_episodes
+
+    env = make_env("mw-rlb15", "door-close", EnvOptions())
+    try:
+        takes = record_teleop_episodes(env, ScriptedTeleop(env, seed=1), 2, env.task.max_steps, seed=0)
+    finally:
+        env.close()
+    seeds = [ep.seed for ep in takes]
+    assert seeds == layout_seeds("record", 0, 2, task="door-close")  # the expert succeeds at once
+    evaluated = evaluate(expert_policy, "mw-rlb15", ["door-close"], 2, max_steps=1)["skills"]["door-close"]["seeds"]
+    assert not set(seeds) & set(evaluated)
+    _assert_no_shared_layout([ep.obs["state"][0] for ep in takes], _first_states("mw-rlb15", "door-close", evaluated))
+
+
 def test_kitchen_recordings_and_evaluations_start_from_different_layouts():
     # Through the suite's public API only: whatever the kitchen's state holds, a layout shows in it.
     task = get_suite("kitchen").task_names[0]
