@@ -13,7 +13,9 @@ Inside a range, the seed is a hash of (base_seed, task, index), so one user seed
 layout of a run, each task gets its own layouts, and results do not depend on how episodes are
 spread over processes. The ranges are disjoint by construction: whatever base seeds two callers
 pass, an evaluation seed is never a recording seed. All seeds stay below 2^31 (what Meta-World and
-numpy accept).
+numpy accept). A small raw seed (`env.reset(seed=0)` in a test) lies in the recording range, so
+code that evaluates must never pass raw seeds; `tests/envs/test_seeds.py` checks the benchmarks,
+the agents and the CLI for it.
 """
 
 from __future__ import annotations
