@@ -9,9 +9,18 @@ import numpy as np
 import pytest
 
 from colada.bench import PRESETS, get_preset, plan_cells, run_bench
-from colada.bench.metrics import fold_metrics, libero_metrics, mean_se, policy_metrics
+from colada.bench.metrics import (
+    fold_metrics,
+    format_rate,
+    libero_metrics,
+    mean_se,
+    policy_metrics,
+    wilson_interval,
+)
 from colada.bench.protocol import suite_folds
 from colada.cli import main
+from colada.data.episodes import read_episodes
+from colada.envs.seeds import purpose_of
 from colada.errors import ConfigError
 from colada.skills import SkillLibrary
 
@@ -62,7 +71,7 @@ def test_forgetting_counts_pretrained_and_learned_skills():
     )
     assert m["forgetting"] == pytest.approx((1.0 + 0.0 + 0.4 + 0.0) / 4)
     two = policy_metrics(
-        [
+        cells := [
             cell,
             _cell(
                 "act",
@@ -77,6 +86,29 @@ def test_forgetting_counts_pretrained_and_learned_skills():
     assert two["forgetting"]["n"] == 2 and two["forgetting"]["mean"] == pytest.approx(0.35 / 2)
     assert two["per_skill"]["p1"]["pretrained"]["before"]["mean"] == 0.5
     assert two["finetuned"]["5"]["se"] is not None
+    assert "ci95" not in two["finetuned"]["5"]  # no episode count, no interval
+
+    # With 10 rollouts per skill: the held-out skills' final episodes pool to 12 of 40.
+    pooled = policy_metrics(cells, ["p1", "p2", "h1", "h2"], rollouts=10)
+    fine = pooled["finetuned"]["5"]
+    assert fine["episodes"] == 40 and fine["ci95"] == pytest.approx(list(wilson_interval(12, 40)))
+    assert pooled["overall"]["5"]["episodes"] == 80 and pooled["pretrained_before"]["episodes"] == 40
+    assert pooled["pretrained_before"]["ci95"] == pytest.approx(list(wilson_interval(15, 40)))
+    h2 = pooled["per_skill"]["h2"]["finetuned"]["5"]  # 10/10 and 0/10
+    assert h2["episodes"] == 20 and h2["ci95"] == pytest.approx(list(wilson_interval(10, 20)))
+
+
+def test_wilson_interval_by_hand():
+    # (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n), z = 1.96: the textbook values.
+    assert wilson_interval(17, 20) == pytest.approx((0.6396, 0.9476), abs=1e-4)
+    assert wilson_interval(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    lo, hi = wilson_interval(20, 20)
+    assert hi == 1.0 and lo == pytest.approx(0.8389, abs=1e-4)
+    assert wilson_interval(0, 20)[0] == 0.0
+    assert format_rate(17, 20) == "0.85 [0.64, 0.95] (17/20)"
+    for bad in ((1, 0), (-1, 3), (4, 3)):
+        with pytest.raises(ConfigError):
+            wilson_interval(*bad)
 
 
 def test_plan_cells_and_folds():
@@ -142,6 +174,20 @@ def test_tiny_run_writes_everything_forgets_nothing_with_adapters_and_resumes(tm
         and "Fine-tune Skills (2 traj.)" in tables
         and "door-close" in tables
     )
+    # Pooled rates carry their Wilson interval and episode count (tiny: 1 rollout per skill).
+    overall = saved["policies"]["act-lora"]["overall"]["2"]
+    assert overall["episodes"] == 3 and 0 <= overall["ci95"][0] <= overall["mean"] <= overall["ci95"][1] <= 1
+    assert "n=3" in tables
+
+    # No evaluation started from a layout a demonstration was recorded from.
+    recorded = {ep.seed for f in (out / "demos").glob("*.hdf5") for ep in read_episodes(f).episodes}
+    for name in ("act-lora_fold1", "act_fold1"):
+        cell = json.loads((out / "cells" / f"{name}.json").read_text())
+        evaluated = {s for seeds in cell["eval_seeds"].values() for s in seeds}
+        assert set(cell["eval_seeds"]) == {*cell["pretrain_tasks"], *cell["held_out"]}
+        assert evaluated and recorded and not evaluated & recorded
+        assert {purpose_of(s) for s in recorded} == {"record"}
+        assert {purpose_of(s) for s in evaluated} == {"evaluate"}
 
     # A rerun skips finished cells; a lost cell file is recomputed from its saved stages.
     cells = out / "cells"
