@@ -35,7 +35,7 @@ from pathlib import Path
 
 import torch
 
-from colada.agents.agent import go_home, run_policy
+from colada.agents.agent import go_home, run_step
 from colada.agents.demo import PRETRAIN_DEMOS, kitchen_limits
 from colada.agents.pretraining import pretrain_suite
 from colada.agents.safety import SafetyMonitor
@@ -84,12 +84,9 @@ def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int) -
             monitor = SafetyMonitor.watching(scene, kitchen_limits())
             ok = []
             for skill in skills:
-                stop = go_home(scene, monitor)
-                success = False
-                if stop is None:
-                    success, _, stop = run_policy(scene, lib.policy(skill), skill, monitor,
-                                                  suite.task(skill).max_steps)
+                success, _, _ = run_step(scene, lib.policy(skill), skill, monitor, suite.task(skill).max_steps)
                 ok.append(success)
+            go_home(scene, monitor)  # the last step's tool goes back, as at the end of a session
             done = [d + o for d, o in zip(done, ok)]
             whole += all(ok) and sandwich_success(scene, sandwich)
     finally:

@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from colada.envs.base import EnvOptions, SkillEnv, TaskSpec, check_cameras
+from colada.envs.kitchen.experts import run_scripted
 from colada.envs.kitchen.scene import (
     ACTION_DIM,
     CAMERAS,
@@ -16,7 +17,6 @@ from colada.envs.kitchen.scene import (
     STATE_DIM,
     KitchenScene,
 )
-from colada.envs.kitchen.experts import run_scripted
 from colada.envs.kitchen.skills import check_skill, prepare_precondition
 
 
