@@ -34,9 +34,9 @@ def main() -> None:
         f"{sandwich.name}: skills {[r[0] for r in results]}, stack {scene.stack()}, sandwich success {ok}"
     )
     park = np.array([0.22, 0.45, 0.28])  # move the arm out of the front camera's way
-    for _ in range(60):
-        delta = np.clip((park - scene.tcp()) / 0.01, -1, 1)
-        scene.step(np.array([*delta, -1.0]))
+    for _ in range(80):
+        delta = np.clip((park - scene.command_point()) / 0.01, -1, 1)
+        scene.step(scene.ee_action(np.array([*delta, -1.0])))
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     iio.imwrite(args.out, scene.render("front", args.size))
     print(f"wrote {args.out}")
