@@ -87,3 +87,22 @@ class HardwareError(ColadaError):
 
 class StudyError(ColadaError):
     """The user-study store or analysis got bad input."""
+
+
+class MissingSystemPackage(ColadaError):
+    """An optional system library or program is not installed; `package` is what to install.
+
+    The message names the Debian/Ubuntu package, e.g. "PortAudio library not found, needed for
+    the microphone and speaker: apt-get install libportaudio2".
+    """
+
+    def __init__(self, what: str, package: str, needed_for: str, hint: str = ""):
+        super().__init__(
+            f"{what} not found, needed for {needed_for}: apt-get install {package}"
+            + (f" ({hint})" if hint else "")
+        )
+        self.what, self.package, self.needed_for = what, package, needed_for
+
+
+class MissingAudioPackage(MissingSystemPackage, SpeechError):
+    """PortAudio (sound devices) or espeak-ng (a voice) is missing."""

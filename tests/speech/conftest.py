@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from colada.errors import SpeechError
+from colada.errors import MissingSystemPackage, SpeechError
 
 # The kitchen domain's skills as a user would name them, plus whole requests: the plain data
 # the dialog part hands to speech (speech never imports dialog).
@@ -44,6 +44,25 @@ def _build(factory, **kwargs):
         return factory(**kwargs)
     except SpeechError as e:  # only when the package or program is truly absent
         pytest.skip(f"backend unavailable here: {e}")
+
+
+def sound_devices():
+    """sounddevice, or a skip that names the system package when PortAudio is not installed."""
+    from colada.speech.devices import _sounddevice
+
+    try:
+        return _sounddevice()
+    except MissingSystemPackage as e:
+        pytest.skip(str(e))
+
+
+def input_device_present() -> bool:
+    sd = sound_devices()
+    try:
+        sd.query_devices(None, kind="input")
+    except sd.PortAudioError:
+        return False
+    return True
 
 
 @pytest.fixture(scope="session")

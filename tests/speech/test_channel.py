@@ -27,6 +27,8 @@ from colada.speech import (
     write_wav,
 )
 
+from .conftest import input_device_present
+
 
 def channel(whisper, tts, source, silero, **kw):
     events, cues = [], []
@@ -164,13 +166,7 @@ def test_an_unreadable_recording_fails_when_its_turn_comes(whisper, piper, siler
 
 
 def test_microphone_without_a_device_is_a_clear_error():
-    import sounddevice as sd
-
-    try:
-        sd.query_devices(None, kind="input")
-    except sd.PortAudioError:
-        pass
-    else:
+    if input_device_present():
         pytest.skip("this machine has an audio input device")
     with pytest.raises(SpeechError, match="no audio input device"):
         Microphone()
@@ -187,7 +183,7 @@ def test_text_channel_has_the_same_interface():
     assert out.getvalue().startswith("robot: What would you like?\n")
 
 
-def test_open_voice_channel_from_wav_files(kitchen_phrases, say, tmp_path):
+def test_open_voice_channel_from_wav_files(kitchen_phrases, say, espeak, tmp_path):
     audio, rate = say("Yes, that is right.")
     wav = write_wav(tmp_path / "answer.wav", audio, rate)
     events = []
@@ -202,13 +198,7 @@ def test_open_voice_channel_from_wav_files(kitchen_phrases, say, tmp_path):
 
 
 def test_open_voice_channel_without_a_microphone_is_a_clear_error(kitchen_phrases):
-    import sounddevice as sd
-
-    try:
-        sd.query_devices(None, kind="input")
-    except sd.PortAudioError:
-        pass
-    else:
+    if input_device_present():
         pytest.skip("this machine has an audio input device")
     with pytest.raises(SpeechError, match=r"no audio input device.*WAV files"):
         open_voice_channel(kitchen_phrases)

@@ -19,7 +19,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from colada.errors import SpeechError
+from colada.errors import MissingAudioPackage, SpeechError
 from colada.speech.audio import STT_RATE, as_mono_float32, read_audio, resample, silence, write_wav
 
 
@@ -122,8 +122,10 @@ def _sounddevice() -> Any:
         import sounddevice as sd
     except ImportError as e:
         raise SpeechError("sounddevice is not installed: pip install 'colada[speech]'") from e
-    except OSError as e:  # raised at import when the PortAudio shared library is missing
-        raise SpeechError(f"PortAudio is missing ({e}): apt-get install libportaudio2") from e
+    except OSError as e:  # sounddevice raises it at import when libportaudio is not installed
+        raise MissingAudioPackage(
+            "PortAudio library", "libportaudio2", "the microphone and speaker", "or use WAV files"
+        ) from e
     return sd
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from colada.errors import SpeechError
+from colada.errors import MissingAudioPackage, SpeechError
 from colada.speech.audio import read_audio
 from colada.speech.base import register_tts
 
@@ -29,7 +29,7 @@ class EspeakTTS:
     ):
         exe = shutil.which(executable)
         if exe is None:
-            raise SpeechError(f"{executable} not found on PATH: apt-get install espeak-ng")
+            raise MissingAudioPackage(f"{executable} (on PATH)", "espeak-ng", "the espeak voice")
         self.executable, self.voice, self.rate_wpm, self.pitch = exe, voice, rate_wpm, pitch
 
     def synthesize(self, text: str) -> tuple[np.ndarray, int]:
