@@ -22,8 +22,15 @@ COMMANDS = (
 )
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (the usage block is one `--help` away)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="colada", description="Continual robot skill and task learning via dialogue."
     )
     parser.add_argument("--version", action="version", version=f"colada {__version__}")
@@ -39,8 +46,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-
-
 def main(argv: list[str] | None = None) -> int:
     # Warnings that the commands also print (safety stops, ...) go to logs only when asked for.
     if not os.environ.get("COLADA_LOG"):
@@ -49,7 +54,10 @@ def main(argv: list[str] | None = None) -> int:
     else:
         logging.basicConfig(level=os.environ["COLADA_LOG"].upper())
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help, --version, or a one-line argument error
+        return int(e.code or 0)
     if not getattr(args, "func", None):
         parser.print_help()
         return 0
@@ -57,6 +65,10 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except ColadaError as e:
         print(f"colada {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # the file system or the network said no: one line, not a traceback
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"colada {args.command}: error: {where}{e.strerror or e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"colada {args.command}: interrupted", file=sys.stderr)

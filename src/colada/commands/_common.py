@@ -1,8 +1,12 @@
-"""Argument helpers shared by subcommands (parsing only)."""
+"""Argument helpers shared by subcommands: parsing, and the checks every command makes first."""
 
 from __future__ import annotations
 
 import argparse
+import os
+from pathlib import Path
+
+from colada.errors import ConfigError
 
 
 def add_device(parser: argparse.ArgumentParser, threads: int = 0) -> None:
@@ -24,3 +28,42 @@ def add_training(parser: argparse.ArgumentParser, steps: int | None = None) -> N
     parser.add_argument("--steps", type=int, default=steps, help="optimizer steps (default: the preset's)")
     parser.add_argument("--seed", type=int, default=0, help="seed for data, training and evaluation")
     add_device(parser)
+
+
+def _nearest_existing(path: Path) -> Path:
+    for p in (path, *path.parents):
+        if p.exists():
+            return p
+    return Path(".")
+
+
+def check_destination(path: str | os.PathLike[str] | None, option: str, kind: str = "file") -> Path | None:
+    """Refuse a destination that cannot be written, before any work starts.
+
+    `kind` is "file" (the path must not be a folder) or "folder" (it must not be a file). The
+    nearest existing ancestor must be a writable folder: a path under a file, or in a read-only
+    folder, is one line of error (ConfigError) instead of a traceback after minutes of work.
+    """
+    if path is None:
+        return None
+    p = Path(path)
+    if not str(path).strip():
+        raise ConfigError(f"{option}: empty path")
+    if kind == "file" and p.is_dir():
+        raise ConfigError(f"{option} {p}: is a folder, expected a file path")
+    if kind == "folder" and p.exists() and not p.is_dir():
+        raise ConfigError(f"{option} {p}: is a file, expected a folder")
+    base = _nearest_existing(p if kind == "folder" else p.parent)
+    if not base.is_dir():
+        raise ConfigError(f"{option} {p}: {base} is a file, so nothing can be written under it")
+    target = p if p.exists() else base
+    if not os.access(target, os.W_OK | (os.X_OK if target.is_dir() else 0)):
+        raise ConfigError(f"{option} {p}: {target} is not writable")
+    return p
+
+
+def require_text(text: str | None, option: str) -> str:
+    """Empty or whitespace-only text is bad input; returns it stripped."""
+    if text is None or not text.strip():
+        raise ConfigError(f"{option}: empty text, expected words (e.g. {option} \"make a sandwich\")")
+    return text.strip()

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from colada.commands._common import check_destination
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="run (or resume) the continual-learning benchmark on a suite")
@@ -44,7 +46,11 @@ def run(args: argparse.Namespace) -> int:
     from colada.bench.tables import summary_table
 
     console = Console(stderr=True)
+    from colada.envs.base import get_suite
+
+    get_suite(args.suite)  # an unknown suite fails before the output folder is made
     out = args.out or f"bench-{args.suite}-{args.preset}"
+    check_destination(out, "--out", "folder")
     res = run_bench(
         args.suite,
         args.preset,

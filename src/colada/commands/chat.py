@@ -12,7 +12,7 @@ import json
 import sys
 from pathlib import Path
 
-from colada.commands._common import add_device, apply_threads
+from colada.commands._common import add_device, apply_threads, check_destination
 from colada.commands.plan import add_llm_options, add_skill_options, build_dialog_parts
 
 
@@ -88,6 +88,8 @@ def _dialog_only(args: argparse.Namespace, channel) -> int:
 def run(args: argparse.Namespace) -> int:
     from colada.dialog import load_domain
 
+    check_destination(args.speech_out, "--speech-out", "folder")
+    check_destination(args.cache, "--cache", "folder")
     apply_threads(args)
     domain = load_domain(args.domain)
     vocabulary = [*domain.descriptions().values(), "yes", "no", "done", "ready", "that's all"]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from colada.commands._common import add_device, apply_threads
+from colada.commands._common import add_device, apply_threads, check_destination
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -40,6 +40,9 @@ def run(args: argparse.Namespace) -> int:
     from colada.agents.demo import DemoOptions, run_demo
     from colada.io import write_json_atomic
 
+    check_destination(args.json, "--json")
+    check_destination(args.video, "--video")
+    check_destination(args.cache, "--cache", "folder")
     console = Console(highlight=False)
     apply_threads(args)
     options = DemoOptions(agent=args.agent, scenario=args.scenario, planner=args.llm, fresh=args.fresh,

@@ -6,6 +6,8 @@ import argparse
 from functools import partial
 from pathlib import Path
 
+from colada.commands._common import check_destination
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("eval", help="evaluate a library's skills in simulation")
@@ -33,6 +35,8 @@ def run(args: argparse.Namespace) -> int:
     from colada.io import write_json_atomic
     from colada.skills.library import SkillLibrary, open_policy
 
+    check_destination(args.json, "--json")
+    check_destination(args.video, "--video", "folder")
     lib = SkillLibrary.open(args.library, device="cpu")
     suite = get_suite(args.suite)
     skills = args.skills or [s for s in lib.names if s in suite.task_names]

@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from colada.commands._common import require_text
 from colada.errors import ConfigError
 
 
@@ -107,8 +108,9 @@ def run(args: argparse.Namespace) -> int:
     from colada.dialog import PlanGrounder
     from colada.dialog.plan import PLAN
 
+    text = require_text(args.text, "--text")
     domain, planner, skills = build_dialog_parts(args)
-    result = planner.interpret(args.text, [])
+    result = planner.interpret(text, [])
     if getattr(planner, "last_error", ""):
         print(
             f"colada plan: warning: used the rules planner ({planner.last_error})", file=sys.stderr

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from colada.commands._common import add_training, apply_threads
+from colada.commands._common import add_training, apply_threads, check_destination
 from colada.errors import ConfigError
 
 
@@ -32,6 +32,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_destination(args.library, "--library", "folder")
     apply_threads(args)
     from colada.skills.build import pretrain_from_files
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from colada.commands._common import check_destination
 from colada.errors import ConfigError
 
 
@@ -44,6 +45,7 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
     if not str(args.out).endswith((".hdf5", ".h5")):
         raise ConfigError(f"--out must name an .hdf5 file, got '{args.out}'")
+    check_destination(args.out, "--out")
     spec = get_suite(args.suite)
     spec.task(args.task)
     check_cameras(args.cameras, spec.cameras, f"suite '{args.suite}'")

@@ -7,6 +7,8 @@ import os
 import secrets
 from pathlib import Path
 
+from colada.commands._common import check_destination
+
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("study", help="user-study web app, simulated study and analysis")
@@ -57,6 +59,7 @@ def _serve(args: argparse.Namespace) -> int:
     from colada.study.server import serve
     from colada.study.store import EventStore
 
+    check_destination(args.db, "--db")
     token = args.token or os.environ.get("COLADA_STUDY_TOKEN") or secrets.token_urlsafe(24)
     store = EventStore(args.db, store_text=args.store_text)
     app = create_app(store, token)
@@ -67,14 +70,16 @@ def _serve(args: argparse.Namespace) -> int:
 
 
 def _out(db: str, out: str | None) -> Path:
-    return Path(out) if out else Path(f"{Path(db).with_suffix('')}-analysis")
+    path = Path(out) if out else Path(f"{Path(db).with_suffix('')}-analysis")
+    check_destination(path, "--out", "folder")
+    return path
 
 
 def _analyze(args: argparse.Namespace) -> int:
     from colada.study.analysis import analyze, open_for_analysis, write_analysis
 
-    result = analyze(open_for_analysis(args.db))
     out = _out(args.db, args.out)
+    result = analyze(open_for_analysis(args.db))
     write_analysis(result, out)
     print((out / "tables.md").read_text(), end="")
     print(f"wrote {out}/ (tables as .md, .csv, .tex; results.json)")
@@ -85,6 +90,8 @@ def _simulate(args: argparse.Namespace) -> int:
     from colada.study.analysis import analyze, write_analysis
     from colada.study.simulate import records_from_folder, simulate_into
 
+    check_destination(args.db, "--db")
+    out = _out(args.db, args.out)
     records = records_from_folder(args.records) if args.records else None
     store, result = simulate_into(args.db, args.participants, records, args.seed)
     requests = sum(result.posted.values())
@@ -92,7 +99,6 @@ def _simulate(args: argparse.Namespace) -> int:
         f"simulated {len(result.participants)} participants, {len(result.sessions)} sessions, "
         f"{requests} requests"
     )
-    out = _out(args.db, args.out)
     write_analysis(analyze(store), out)
     print((out / "tables.md").read_text(), end="")
     print(f"wrote {out}/")
