@@ -122,7 +122,8 @@ def test_oversized_body_is_413(live: LiveStudy) -> None:
 
 def test_ranking_needs_the_whole_phase(live: LiveStudy) -> None:
     pid, token = live.participant()
-    ranks = {"colada": 1, "inverse-semantics": 2, "inarticulate": 3}
+    labels = live.store.condition_of(pid)["labels"]  # the participant ranks robots by label
+    ranks = {labels["colada"]: 1, labels["inverse-semantics"]: 2, labels["inarticulate"]: 3}
     responses = {d: ranks for d in ("helpful", "useful", "efficient", "competent")}
     responses.update({d: ranks for d in ("uncooperative", "inefficient", "incompetent")})
     body = {"instrument": "ranking", "phase": 2, "responses": responses}

@@ -19,8 +19,8 @@ def test_metrics_of_one_hand_built_session(tmp_path: Path) -> None:
     clock = SimClock(start=0.0)
     store = EventStore(tmp_path / "hand.sqlite", clock=clock)
     pid, _ = store.create_participant()
-    sid, _ = store.create_session(pid, "colada", 1)
-    other, _ = store.create_session(pid, "inarticulate", 1)  # never started: left out
+    sid, _, _ = store.create_session(pid, "colada", 1)
+    other, _, _ = store.create_session(pid, "inarticulate", 1)  # never started: left out
     seq = {"p": 0, "a": 0}
 
     def at(t: float) -> None:

@@ -110,9 +110,12 @@ class Resolve(_Sequenced):
 
 
 class SessionIn(_Strict):
-    """A researcher registers one agent run for a participant."""
+    """A researcher registers one agent run for a participant.
+
+    `agent` left out: the next one of the participant's counterbalanced order. The label the
+    participant sees comes from their condition, never from the request.
+    """
 
     pid: str = Field(min_length=1, max_length=64)
-    agent: Literal[AGENTS]  # type: ignore[valid-type]
+    agent: Literal[AGENTS] | None = None  # type: ignore[valid-type]
     phase: int = Field(ge=1, le=2)
-    label: str | None = Field(default=None, max_length=64)

@@ -36,7 +36,7 @@ from colada.study.questionnaires import (
     TLX_KEYS,
     TLX_PAIRS,
 )
-from colada.study.store import AGENTS, INTERRUPTION_KINDS, PHASES, EventStore
+from colada.study.store import INTERRUPTION_KINDS, PHASES, EventStore
 
 SessionRecords = Callable[[str, int, int], dict[str, Any]]
 _RECORD_KEYS = ("agent", "total_time_s", "task_time_s", "task_success", "interruption_events")
@@ -411,7 +411,8 @@ def simulate_study(
     seed: int = 0,
     gap_s: float = 180.0,
 ) -> SimulatedStudyResult:
-    """Run every participant through both phases and all three agents (random order each phase)."""
+    """Run every participant through both phases and all three agents, in the counterbalanced
+    order the server gave that participant; the ranking names robots by their labels."""
     if n_participants < 1:
         raise StudyError(f"n_participants is {n_participants}, expected >= 1")
     records = records or fixture_records(seed)
@@ -429,6 +430,7 @@ def simulate_study(
                     f"POST /admin/participants answered {r.status_code}: {r.text[:200]}"
                 )
             pid, token = r.json()["pid"], r.json()["token"]
+            order, labels = r.json()["agent_order"], r.json()["labels"]
             pids.append(pid)
             page = _Page(client, token)
             writer = _Writer(m, rng)
@@ -439,8 +441,6 @@ def simulate_study(
                 "/api/me/events", {"type": "load", "client_t": 0.0, "data": {"focused": False}}
             )
             for phase in PHASES:
-                order = list(AGENTS)
-                rng.shuffle(order)
                 opinions: dict[str, float] = {}
                 for agent in order:
                     record = records(agent, phase, index)
@@ -493,7 +493,9 @@ def simulate_study(
                         {
                             "instrument": "ranking",
                             "phase": phase,
-                            "responses": ranking_answers(opinions, rng),
+                            "responses": ranking_answers(
+                                {labels[a]: u for a, u in opinions.items()}, rng
+                            ),
                         },
                     )
                     posted["ranking"] = posted.get("ranking", 0) + 1

@@ -7,6 +7,12 @@ is updated in the same transaction as its event, so the log and the state never 
 
 Privacy: participants are random pseudonyms; no names, IP addresses or audio are stored, and
 typed email text is reduced to word counts unless the store is opened with `store_text=True`.
+
+Blinding: each participant gets a condition of a Graeco-Latin square of order three when created:
+the order in which they meet the three agents and the robot label ("Robot A/B/C") each agent
+wears. Over every three participants each agent comes once in each position and under each
+label, and each label once in each position. The condition lives in `participants` for the
+researcher; `participant_view` (what a participant may read) carries labels only.
 """
 
 from __future__ import annotations
@@ -24,7 +30,7 @@ from typing import Any
 
 from colada.errors import StudyError
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 AGENTS = ("colada", "inverse-semantics", "inarticulate")
 PHASES = (1, 2)
 INTERRUPTION_KINDS = ("ask", "do-step", "demonstrate")
@@ -35,7 +41,10 @@ CREATE TABLE IF NOT EXISTS participants (
     pid TEXT PRIMARY KEY,
     token_hash TEXT NOT NULL UNIQUE,
     prompt_seed INTEGER NOT NULL,
-    created_t REAL NOT NULL
+    created_t REAL NOT NULL,
+    condition INTEGER NOT NULL DEFAULT 0,
+    agent_order TEXT NOT NULL DEFAULT '[]',
+    labels TEXT NOT NULL DEFAULT '{}'
 );
 CREATE TABLE IF NOT EXISTS sessions (
     sid TEXT PRIMARY KEY,
@@ -94,7 +103,31 @@ CREATE TABLE IF NOT EXISTS questionnaires (
     server_t REAL NOT NULL,
     UNIQUE (pid, scope, instrument)
 );
+CREATE TABLE IF NOT EXISTS web_sessions (
+    id_hash TEXT PRIMARY KEY,
+    role TEXT NOT NULL,
+    pid TEXT,
+    csrf TEXT NOT NULL,
+    created_t REAL NOT NULL,
+    expires_t REAL NOT NULL
+);
 """
+LABELS = ("Robot A", "Robot B", "Robot C")
+# Schema 1 -> 2: the counterbalancing columns (a schema-1 participant keeps fixed labels).
+_MIGRATE_1_2 = (
+    "ALTER TABLE participants ADD COLUMN condition INTEGER NOT NULL DEFAULT 0",
+    "ALTER TABLE participants ADD COLUMN agent_order TEXT NOT NULL DEFAULT '[]'",
+    "ALTER TABLE participants ADD COLUMN labels TEXT NOT NULL DEFAULT '{}'",
+    "UPDATE meta SET value = '2' WHERE key = 'schema_version'",
+)
+
+
+def condition(index: int) -> tuple[list[str], dict[str, str]]:
+    """Agent order and agent -> label for condition `index` (a Graeco-Latin square of order 3)."""
+    i = index % len(AGENTS)
+    order = [AGENTS[(i + j) % len(AGENTS)] for j in range(len(AGENTS))]
+    labels = {a: LABELS[(k + i) % len(LABELS)] for k, a in enumerate(AGENTS)}
+    return order, labels
 
 
 class ReplayError(StudyError):
@@ -152,6 +185,13 @@ class EventStore:
         try:
             con = self._con()
             with self._write_lock:
+                has_meta = con.execute("SELECT 1 FROM sqlite_master WHERE name = 'meta'").fetchone()
+                old = has_meta and con.execute(
+                    "SELECT value FROM meta WHERE key = 'schema_version'"
+                ).fetchone()
+                if old and old[0] == "1":
+                    for sql in _MIGRATE_1_2:
+                        con.execute(sql)
                 con.executescript(_SCHEMA)
                 con.execute(
                     "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', ?)",
@@ -201,14 +241,25 @@ class EventStore:
 
     # -- participants and sessions -----------------------------------------------------------
     def create_participant(self) -> tuple[str, str]:
-        """A new pseudonymous participant; returns (pid, participant token)."""
+        """A new pseudonymous participant in the next counterbalancing condition; (pid, token)."""
         pid, token = _new_id("P", 4), secrets.token_urlsafe(24)
         with self._write() as con:
+            index = int(con.execute("SELECT COUNT(*) FROM participants").fetchone()[0])
+            order, labels = condition(index)
             con.execute(
-                "INSERT INTO participants (pid, token_hash, prompt_seed, created_t) VALUES (?, ?, ?, ?)",
-                (pid, hash_token(token), secrets.randbelow(2**31), self.clock()),
+                "INSERT INTO participants (pid, token_hash, prompt_seed, created_t, condition,"
+                " agent_order, labels) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                (pid, hash_token(token), secrets.randbelow(2**31), self.clock(),
+                 index % len(AGENTS), json.dumps(order), json.dumps(labels)),
             )
         return pid, token
+
+    def condition_of(self, pid: str) -> dict[str, Any]:
+        """{"condition", "agent_order", "labels"} of a participant (for the researcher only)."""
+        p = self.participant(pid)
+        labels = json.loads(p["labels"]) or {a: LABELS[k] for k, a in enumerate(AGENTS)}
+        order = json.loads(p["agent_order"]) or list(AGENTS)
+        return {"condition": p["condition"], "agent_order": order, "labels": labels}
 
     def participant_for_token(self, token: str) -> str | None:
         row = (
@@ -224,17 +275,24 @@ class EventStore:
             raise NotFoundError(f"participant {pid!r} does not exist")
         return dict(row)
 
-    def create_session(
-        self, pid: str, agent: str, phase: int, label: str | None = None
-    ) -> tuple[str, str]:
-        """Register one agent run (agent x phase) for a participant; returns (sid, agent token)."""
-        if agent not in AGENTS:
+    def create_session(self, pid: str, agent: str | None, phase: int) -> tuple[str, str, str]:
+        """Register one agent run (agent x phase) for a participant; (sid, agent token, agent).
+
+        `agent` None: the next agent of the participant's order in that phase. The session's
+        label is the one the participant's condition gives that agent.
+        """
+        if agent is not None and agent not in AGENTS:
             raise StudyError(f"session agent {agent!r}: expected one of {', '.join(AGENTS)}")
         if phase not in PHASES:
             raise StudyError(f"session phase {phase!r}: expected 1 or 2")
-        self.participant(pid)
+        cond = self.condition_of(pid)
+        if agent is None:
+            taken = {s["agent"] for s in self.rows("sessions", pid) if s["phase"] == phase}
+            agent = next((a for a in cond["agent_order"] if a not in taken), None)
+            if agent is None:
+                raise ConflictError(f"participant {pid} has sessions with every agent in phase {phase}")
         sid, token = _new_id("S"), secrets.token_urlsafe(24)
-        label = label or f"Robot {'ABC'[AGENTS.index(agent)]}"
+        label = cond["labels"][agent]
         try:
             with self._write() as con:
                 con.execute(
@@ -246,7 +304,7 @@ class EventStore:
             raise ConflictError(
                 f"participant {pid} already has a {agent} phase-{phase} session"
             ) from e
-        return sid, token
+        return sid, token, agent
 
     def session(self, sid: str) -> dict[str, Any]:
         row = self._con().execute("SELECT * FROM sessions WHERE sid = ?", (sid,)).fetchone()
@@ -488,6 +546,10 @@ class EventStore:
             if row["answered_t"] is not None:
                 raise ConflictError(f"interruption {iid} was already answered")
             session = self.session(row["sid"])
+            if session["ended_t"] is not None:
+                raise ConflictError(f"interruption {iid}: its session has ended")
+            if row["resolved_t"] is not None:
+                raise ConflictError(f"interruption {iid}: the robot no longer needs this help")
             eid, now = self._insert_event(
                 con,
                 stream=f"p:{pid}",
@@ -599,7 +661,11 @@ class EventStore:
         }
         if table not in order:
             raise StudyError(f"table {table!r}: expected one of {', '.join(order)}")
-        columns = "pid, prompt_seed, created_t" if table == "participants" else "*"
+        columns = (
+            "pid, prompt_seed, created_t, condition, agent_order, labels"
+            if table == "participants"
+            else "*"
+        )
         sql = f"SELECT {columns} FROM {table}"
         args: tuple[Any, ...] = ()
         if pid is not None:
@@ -620,3 +686,73 @@ class EventStore:
         """Every table as lists of dicts (token digests left out)."""
         tables = ("participants", "sessions", "events", "interruptions", "questionnaires")
         return {t: self.rows(t, pid) for t in tables}
+
+    # -- what a participant may read ---------------------------------------------------------
+    def participant_view(self, pid: str) -> dict[str, list[dict[str, Any]]]:
+        """Everything stored about one participant, blinded: robot labels, never agent names.
+
+        Left out: the counterbalancing condition, agent and score columns (a ranking's scores
+        are keyed by agent), the agents' session records, and token digests.
+        """
+        keep = {
+            "participants": ("pid", "created_t"),
+            "sessions": ("sid", "label", "phase", "created_t", "started_t", "task_started_t", "ended_t"),
+            "events": ("id", "stream", "seq", "source", "sid", "type", "server_t", "client_t", "data"),
+            "interruptions": ("iid", "sid", "kind", "text", "skill", "created_t", "shown_t",
+                              "answered_t", "answer", "resolved_t"),
+            "questionnaires": ("id", "scope", "sid", "phase", "instrument", "responses", "server_t"),
+        }
+        out = {t: [{k: r[k] for k in cols} for r in self.rows(t, pid)] for t, cols in keep.items()}
+        for e in out["events"]:
+            e["stream"] = "agent" if e["stream"].startswith("a:") else "page"
+        return out
+
+    # -- browser sessions --------------------------------------------------------------------
+    def create_web_session(self, role: str, pid: str | None, ttl_s: float) -> tuple[str, str]:
+        """A browser login (cookie): returns (random session id, its CSRF token)."""
+        sid, csrf = secrets.token_urlsafe(32), secrets.token_urlsafe(24)
+        now = self.clock()
+        with self._write() as con:
+            con.execute("DELETE FROM web_sessions WHERE expires_t < ?", (now,))
+            con.execute(
+                "INSERT INTO web_sessions (id_hash, role, pid, csrf, created_t, expires_t)"
+                " VALUES (?, ?, ?, ?, ?, ?)",
+                (hash_token(sid), role, pid, csrf, now, now + ttl_s),
+            )
+        return sid, csrf
+
+    def web_session(self, session_id: str, role: str) -> dict[str, Any] | None:
+        """The live browser session with this id and role, or None (unknown or expired)."""
+        row = (
+            self._con()
+            .execute(
+                "SELECT role, pid, csrf, expires_t FROM web_sessions WHERE id_hash = ? AND role = ?",
+                (hash_token(session_id), role),
+            )
+            .fetchone()
+        )
+        if row is None or row["expires_t"] < self.clock():
+            return None
+        return dict(row)
+
+    def end_web_session(self, session_id: str) -> None:
+        with self._write() as con:
+            con.execute("DELETE FROM web_sessions WHERE id_hash = ?", (hash_token(session_id),))
+
+    # -- withdrawal --------------------------------------------------------------------------
+    def withdraw(self, pid: str) -> dict[str, int]:
+        """Delete every row about participant `pid`; returns the rows removed per table.
+
+        SQLite's secure_delete overwrites the freed pages and a checkpoint folds the WAL back
+        into the file, so the data is gone from the disk, not only from the tables.
+        """
+        self.participant(pid)
+        con = self._con()
+        con.execute("PRAGMA secure_delete=ON")
+        removed: dict[str, int] = {}
+        with self._write() as con:
+            for table in ("questionnaires", "interruptions", "events", "web_sessions", "sessions",
+                          "participants"):  # fmt: skip
+                removed[table] = con.execute(f"DELETE FROM {table} WHERE pid = ?", (pid,)).rowcount
+        con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+        return removed

@@ -2,6 +2,12 @@
 // Every write goes through one queue so sequence numbers reach the server in order.
 "use strict";
 
+// A browser session's writes carry its CSRF token (the server also checks Origin).
+function csrfHeaders(extra) {
+  const meta = document.querySelector('meta[name="csrf-token"]');
+  return Object.assign(meta ? { "X-CSRF-Token": meta.content } : {}, extra || {});
+}
+
 const Study = {
   seq: 0,
   queue: [],
@@ -46,7 +52,7 @@ const Study = {
           body.seq = this.seq;
           const r = await fetch(item.url, {
             method: "POST", credentials: "same-origin",
-            headers: { "Content-Type": "application/json" }, body: JSON.stringify(body),
+            headers: csrfHeaders({ "Content-Type": "application/json" }), body: JSON.stringify(body),
           });
           const data = await r.json().catch(() => ({}));
           if (r.ok) { item.resolve(data); break; }
@@ -207,9 +213,10 @@ function collect(form) {
     if (!el.name) continue;
     if (el.type === "radio") { radios.add(el.name); continue; }
     if (el.tagName === "SELECT" && el.name.startsWith("rank:")) {
-      const [, descriptor, agent] = el.name.split(":");
+      const [, descriptor, ...rest] = el.name.split(":");
+      const label = rest.join(":");
       if (el.value === "") { missing.push(el.name); continue; }
-      (responses[descriptor] = responses[descriptor] || {})[agent] = Number(el.value);
+      (responses[descriptor] = responses[descriptor] || {})[label] = Number(el.value);
     } else if (el.type === "range") {
       responses[el.name] = Number(el.value);
     }
@@ -242,19 +249,23 @@ async function initForm(form, bodyOf) {
 function initAdmin() {
   const out = (id, data) => { document.getElementById(id).textContent = JSON.stringify(data); };
   document.getElementById("new-participant").addEventListener("click", async () => {
-    const r = await fetch("/admin/participants", { method: "POST", credentials: "same-origin" });
+    const r = await fetch("/admin/participants", { method: "POST", credentials: "same-origin", headers: csrfHeaders() });
     out("new-participant-out", await r.json());
   });
   document.getElementById("new-session").addEventListener("submit", async (ev) => {
     ev.preventDefault();
     const f = new FormData(ev.target);
-    const body = { pid: f.get("pid"), agent: f.get("agent"), phase: Number(f.get("phase")) };
-    if (f.get("label")) body.label = f.get("label");
+    const body = { pid: f.get("pid"), phase: Number(f.get("phase")) };
+    if (f.get("agent")) body.agent = f.get("agent");
     const r = await fetch("/admin/sessions", {
       method: "POST", credentials: "same-origin",
-      headers: { "Content-Type": "application/json" }, body: JSON.stringify(body),
+      headers: csrfHeaders({ "Content-Type": "application/json" }), body: JSON.stringify(body),
     });
     out("new-session-out", await r.json());
+  });
+  document.getElementById("logout").addEventListener("click", async () => {
+    await fetch("/logout", { method: "POST", credentials: "same-origin", headers: csrfHeaders() });
+    window.location.href = "/admin/login";
   });
 }
 
