@@ -1,4 +1,4 @@
-"""`colada study serve|analyze|simulate`: the user-study web app and its analysis."""
+"""`colada study serve|analyze|simulate|withdraw`: the user-study web app and its analysis."""
 
 from __future__ import annotations
 
@@ -28,6 +28,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="researcher token (default: $COLADA_STUDY_TOKEN or a new random one)",
     )
     serve.add_argument(
+        "--base-url",
+        help="the address participants use, e.g. https://study.example.org (join links are built "
+        "from it; https makes cookies Secure). Default: http://HOST:PORT",
+    )
+    serve.add_argument(
         "--store-text",
         action="store_true",
         help="keep typed email text (default: word counts only)",
@@ -53,6 +58,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     sim.add_argument("--out", default=None, help="analysis folder (default: <db>-analysis)")
     sim.set_defaults(func=_simulate)
 
+    withdraw = sub.add_parser("withdraw", help="delete everything stored about a participant")
+    withdraw.add_argument("pid", help="the participant's pseudonym (P-xxxxxxxx)")
+    withdraw.add_argument("--db", required=True, help="study database")
+    withdraw.set_defaults(func=_withdraw)
+
 
 def _serve(args: argparse.Namespace) -> int:
     from colada.study.app import create_app
@@ -61,10 +71,11 @@ def _serve(args: argparse.Namespace) -> int:
 
     check_destination(args.db, "--db")
     token = args.token or os.environ.get("COLADA_STUDY_TOKEN") or secrets.token_urlsafe(24)
+    base_url = (args.base_url or f"http://{args.host}:{args.port}").rstrip("/")
     store = EventStore(args.db, store_text=args.store_text)
-    app = create_app(store, token)
-    print(f"study app: http://{args.host}:{args.port}/  database: {args.db}")
-    print(f"researcher pages: http://{args.host}:{args.port}/admin/login  token: {token}")
+    app = create_app(store, token, base_url=base_url)
+    print(f"study app: {base_url}/  database: {args.db}")
+    print(f"researcher pages: {base_url}/admin/login  token: {token}")
     serve(app, args.host, args.port)
     return 0
 
@@ -102,4 +113,16 @@ def _simulate(args: argparse.Namespace) -> int:
     write_analysis(analyze(store), out)
     print((out / "tables.md").read_text(), end="")
     print(f"wrote {out}/")
+    return 0
+
+
+def _withdraw(args: argparse.Namespace) -> int:
+    from colada.errors import StudyError
+    from colada.study.store import EventStore
+
+    if not Path(args.db).is_file():
+        raise StudyError(f"{args.db}: no such study database")
+    removed = EventStore(args.db).withdraw(args.pid)
+    what = ", ".join(f"{n} {table.replace('_', ' ')}" for table, n in removed.items())
+    print(f"withdrew {args.pid} from {args.db}: removed {what}")
     return 0

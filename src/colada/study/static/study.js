@@ -1,4 +1,4 @@
-// COLADA study pages. Plain JavaScript, no build step.
+// The study pages. Plain JavaScript, no build step.
 // Every write goes through one queue so sequence numbers reach the server in order.
 "use strict";
 
