@@ -341,7 +341,7 @@ def test_logins_are_rate_limited(served) -> None:
 
 
 def test_session_cookies_are_random_ids_that_expire_and_log_out(served) -> None:
-    url, store, token, clock = served
+    url, _, token, clock = served
     with httpx.Client() as c:
         r = _login(c, url, token)
         cookie = r.headers["set-cookie"]
@@ -377,7 +377,7 @@ def test_behind_https_cookies_are_secure_and_join_links_use_the_base_url(tmp_pat
 
 # -- 8. headers on every page ------------------------------------------------------------------
 def test_every_response_has_the_security_headers(live: LiveStudy) -> None:
-    pid, token = live.participant()
+    _, token = live.participant()
     targets = [("/", None), ("/admin/login", None), ("/admin", None), ("/task", token), ("/api/me/state", token),
                ("/api/me/data", token), ("/admin/export", live.token), ("/admin/export/events.csv", live.token),
                ("/no/such/page", None), ("/static/study.js", None)]
