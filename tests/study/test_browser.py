@@ -7,6 +7,7 @@ import shutil
 import tempfile
 from collections.abc import Iterator
 
+import httpx
 import pytest
 
 from .conftest import LiveStudy, get, nonce, post
@@ -65,7 +66,8 @@ def test_participant_email_interruption_questionnaire(
     page.fill("#subject", "Cannot attend the dinner")
     page.fill("#body", "Dear colleague, I am sorry but I have a prior engagement on Friday.")
     page.click("#send")
-    page.wait_for_function("document.getElementById('sent-count').textContent === '1'")
+    # Locator waits, not wait_for_function: that evaluates a string, which the pages' CSP refuses.
+    sync_api.expect(page.locator("#sent-count")).to_have_text("1")
     assert page.inner_text("#status") == "Email sent."
     assert page.input_value("#subject") == ""
 
@@ -124,9 +126,7 @@ def test_participant_email_interruption_questionnaire(
     page.wait_for_selector("body[data-ready='1']")
     page.click("#finish")
     page.wait_for_selector("#finish-overlay", state="visible")
-    page.wait_for_function(
-        "document.querySelectorAll('.survey-link').length === 1"
-    )  # godspeed left
+    sync_api.expect(page.locator(".survey-link")).to_have_count(1)  # godspeed left
     page.close()
 
     events = live.store.rows("events", pid)
@@ -184,7 +184,49 @@ def test_researcher_login_and_admin_page(live: LiveStudy, browser_context: objec
     page.wait_for_url("**/admin")
     assert pid in page.inner_text("body")
     page.click("#new-participant")
-    page.wait_for_function(
-        "document.getElementById('new-participant-out').textContent.includes('join_url')"
-    )
+    sync_api.expect(page.locator("#new-participant-out")).to_contain_text("join_url")
+    # The page's own buttons carry the CSRF token; log out ends the session on the server.
+    page.click("#logout")
+    page.wait_for_url("**/admin/login")
+    response = page.goto(f"{live.url}/admin")
+    assert response is not None and response.status == 401
     page.close()
+
+
+def test_ranking_page_names_robots_by_label(live: LiveStudy, browser_context: object) -> None:
+    import re
+
+    from colada.study.store import AGENTS
+
+    pid, token = live.participant()
+    for _ in AGENTS:  # the participant's phase-two sessions, in their counterbalanced order
+        made = live_session_next(live, pid, 2)
+        base = f"{live.url}/api/sessions/{made['sid']}"
+        for seq, kind in ((1, "start"), (2, "end")):
+            post(f"{base}/events", made["agent_token"], {"seq": seq, "nonce": nonce(), "type": kind})
+    labels = live.store.condition_of(pid)["labels"]
+    page = browser_context.new_page()  # type: ignore[attr-defined]
+    page.goto(f"{live.url}/join/{token}")
+    page.wait_for_selector("body[data-ready='1']")
+    page.click("a.survey-link >> text=Compare the robots")
+    page.wait_for_selector("body[data-ready='1']")
+    html = page.content()
+    assert not re.search("|".join(AGENTS), html, re.IGNORECASE), "the ranking page names an agent"
+    names = page.eval_on_selector_all("select", "els => els.map(e => e.name)")
+    assert len(names) == 21 and {n.split(":", 2)[2] for n in names} == {"Robot A", "Robot B", "Robot C"}
+    rank = {labels["colada"]: "1", labels["inverse-semantics"]: "2", labels["inarticulate"]: "3"}
+    for name in names:
+        page.select_option(f"select[name='{name}']", rank[name.split(":", 2)[2]])
+    page.click("#submit")
+    page.wait_for_url("**/task")
+    page.close()
+    (row,) = [r for r in live.store.rows("questionnaires", pid) if r["instrument"] == "ranking"]
+    assert json.loads(row["responses"])["helpful"] == {label: int(r) for label, r in rank.items()}
+    assert json.loads(row["scores"])["comparative_colada"] == 1.0  # 4 x (+1) + 3 x (-1)
+
+
+def live_session_next(live: LiveStudy, pid: str, phase: int) -> dict[str, str]:
+    """Register the participant's next session (the agent comes from their order)."""
+    r = httpx.post(f"{live.url}/admin/sessions", headers=live.admin, json={"pid": pid, "phase": phase})
+    r.raise_for_status()
+    return r.json()

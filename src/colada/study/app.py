@@ -358,14 +358,26 @@ def create_app(
 
     @app.post("/logout")
     def logout(request: Request) -> Response:
-        """End this browser's sessions (participant and researcher) and clear their cookies."""
+        """End the browser session whose CSRF token the request carries, and clear its cookie.
+
+        A browser may hold a participant and a researcher session at once; each page carries
+        only its own token, so logging out of one leaves the other.
+        """
         ended = []
+        refused: HTTPError | None = None
         for cookie, role in ((PARTICIPANT_COOKIE, "participant"), (RESEARCHER_COOKIE, "researcher")):
-            if cookie_session(request, cookie, role) is not None:
+            try:
+                session = cookie_session(request, cookie, role)
+            except HTTPError as e:
+                refused = e
+                continue
+            if session is not None:
                 store.end_web_session(request.cookies[cookie])
-                ended.append(role)
-        response = JSONResponse({"logged_out": ended})
-        for cookie in (PARTICIPANT_COOKIE, RESEARCHER_COOKIE):
+                ended.append((cookie, role))
+        if not ended and refused is not None:
+            raise refused
+        response = JSONResponse({"logged_out": [role for _, role in ended]})
+        for cookie, _ in ended:
             response.delete_cookie(cookie, path="/", httponly=True, samesite="strict")
         return response
 
