@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -153,6 +154,20 @@ def test_bad_input_is_one_line_and_exit_2(root: Path, argv: list[str], fragment:
     assert "Traceback" not in err and "Traceback" not in out
     assert lines[0].startswith("colada"), lines[0]
     assert fragment in lines[0], lines[0]
+    assert snapshot(root) == before
+
+
+def test_study_serve_on_a_port_in_use(root: Path, capsys) -> None:
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        before = snapshot(root)
+        rc = main(["study", "serve", "--port", str(port), "--db", str(root / "new.sqlite")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.strip().splitlines() == [
+        f"colada study: error: cannot listen on 127.0.0.1:{port} (Address already in use)"
+    ]
     assert snapshot(root) == before
 
 

@@ -248,8 +248,6 @@ def test_a_ranking_that_is_not_a_permutation_is_422(live: LiveStudy, rank: objec
     _run_phase(live, pid, 2, record_agent=False)
     ranks: dict[str, object] = {"Robot A": 1, "Robot B": 2, "Robot C": 3}
     ranks["Robot B"] = 1 if rank == "dup" else rank
-    if rank in (0, 4):
-        ranks["Robot B"] = rank
     responses = {d: {"Robot A": 1, "Robot B": 2, "Robot C": 3} for d in ("helpful", "useful", "efficient",
                  "competent", "uncooperative", "inefficient", "incompetent")}
     responses["useful"] = ranks

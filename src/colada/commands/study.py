@@ -66,17 +66,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def _serve(args: argparse.Namespace) -> int:
     from colada.study.app import create_app
-    from colada.study.server import serve
+    from colada.study.server import bind, serve
     from colada.study.store import EventStore
 
     check_destination(args.db, "--db")
+    sock = bind(args.host, args.port)  # a port in use fails before the database is made
     token = args.token or os.environ.get("COLADA_STUDY_TOKEN") or secrets.token_urlsafe(24)
     base_url = (args.base_url or f"http://{args.host}:{args.port}").rstrip("/")
     store = EventStore(args.db, store_text=args.store_text)
     app = create_app(store, token, base_url=base_url)
     print(f"study app: {base_url}/  database: {args.db}")
     print(f"researcher pages: {base_url}/admin/login  token: {token}")
-    serve(app, args.host, args.port)
+    serve(app, sock)
     return 0
 
 

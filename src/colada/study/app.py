@@ -617,11 +617,14 @@ def create_app(
         if origin is not None and origin.lower() != allowed_origin(request):
             raise HTTPError(403, f"cross-origin login from {origin} refused")
 
-    @app.post("/admin/login", dependencies=[Depends(login_allowed)])
-    async def admin_login(request: Request) -> Response:
+    async def login_token(request: Request, _: Annotated[None, Depends(login_allowed)]) -> str:
         form = await request.form()  # read only after the rate limit and Origin checks
         token = form.get("token")
-        if not isinstance(token, str) or not hmac.compare_digest(token.encode(), researcher_token.encode()):
+        return token if isinstance(token, str) else ""
+
+    @app.post("/admin/login")
+    def admin_login(request: Request, token: Annotated[str, Depends(login_token)]) -> Response:
+        if not hmac.compare_digest(token.encode(), researcher_token.encode()):
             logins.failed(_client(request))
             raise HTTPError(401, "researcher token wrong")
         session_id, _ = store.create_web_session("researcher", None, session_ttl_s)

@@ -15,9 +15,26 @@ from fastapi import FastAPI
 from colada.errors import StudyError
 
 
-def serve(app: FastAPI, host: str, port: int) -> None:
-    """Serve until interrupted. Access logs are off: they would record participants' IPs."""
-    uvicorn.run(app, host=host, port=port, access_log=False, log_level="warning")
+def bind(host: str, port: int) -> socket.socket:
+    """The server's socket, bound before anything else starts: a port in use is one line."""
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+        sock = socket.socket(infos[0][0], socket.SOCK_STREAM)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind(infos[0][4])
+    except OSError as e:
+        raise StudyError(f"cannot listen on {host}:{port} ({e.strerror or e})") from e
+    return sock
+
+
+def serve(app: FastAPI, sock: socket.socket) -> None:
+    """Serve on `sock` (from `bind`) until interrupted. Access logs are off: they would record
+    participants' IPs."""
+    config = uvicorn.Config(app, access_log=False, log_level="warning")
+    try:
+        uvicorn.Server(config).run(sockets=[sock])
+    finally:
+        sock.close()
 
 
 @contextlib.contextmanager
