@@ -416,6 +416,7 @@ def test_study_withdraw_deletes_a_participant_and_says_what(tmp_path: Path) -> N
     after = EventStore(db)
     assert after.export(gone) == {t: [] for t in ("participants", "sessions", "events", "interruptions", "questionnaires")}
     assert len(after.rows("events", kept)) == 4
+    assert after.condition_of(after.create_participant()[0])["condition"] == 2  # not the freed 0 again
     raw = b"".join(p.read_bytes() for p in tmp_path.iterdir() if p.name.startswith("study.sqlite"))
     assert f"{secret} {gone}".encode() not in raw and f"{secret} {kept}".encode() in raw  # gone from the disk
     r = subprocess.run([sys.executable, "-m", "colada.cli", "study", "withdraw", gone, "--db", str(db)],

@@ -244,7 +244,11 @@ class EventStore:
         """A new pseudonymous participant in the next counterbalancing condition; (pid, token)."""
         pid, token = _new_id("P", 4), secrets.token_urlsafe(24)
         with self._write() as con:
-            index = int(con.execute("SELECT COUNT(*) FROM participants").fetchone()[0])
+            # A counter, not COUNT(*): a withdrawal must not hand its condition out twice.
+            row = con.execute("SELECT value FROM meta WHERE key = 'participants_created'").fetchone()
+            index = int(row[0]) if row else int(con.execute("SELECT COUNT(*) FROM participants").fetchone()[0])
+            con.execute("INSERT OR REPLACE INTO meta (key, value) VALUES ('participants_created', ?)",
+                        (str(index + 1),))  # fmt: skip
             order, labels = condition(index)
             con.execute(
                 "INSERT INTO participants (pid, token_hash, prompt_seed, created_t, condition,"
