@@ -23,7 +23,7 @@ from colada.envs.kitchen import (
     sandwich_success,
 )
 from colada.envs.kitchen.experts import run_sandwich, run_scripted, run_skill
-from colada.envs.kitchen.scene import HOME, MAX_JOINT_STEP
+from colada.envs.kitchen.scene import HOME, MAX_EE_STEP, MAX_JOINT_STEP
 from colada.errors import EnvError, UnknownNameError
 
 
@@ -83,15 +83,19 @@ def test_the_state_does_not_depend_on_the_running_skill(scene: KitchenScene) -> 
     np.testing.assert_array_equal(states[0], states[1])
     np.testing.assert_array_equal(states[0], states[2])
     tomato = STATE_LAYOUT.index("tomato_x")
-    np.testing.assert_allclose(states[0][tomato : tomato + 3], scene.food_pos("tomato"), atol=1e-6)
+    np.testing.assert_allclose(states[0][tomato : tomato + 3], scene.food_pos("tomato") - scene.tcp(), atol=1e-6)
 
 
 def test_joint_targets_move_the_arm_within_the_step_limit(scene: KitchenScene) -> None:
     scene.reset(0)
     q = scene.joint_targets()
-    far = np.append(q + 0.5, -1.0)  # half a radian on every joint in one step
-    scene.step(far)
-    np.testing.assert_allclose(scene.joint_targets(), q + MAX_JOINT_STEP, atol=1e-9)
+    wrist = q.copy()
+    wrist[6] += 0.5  # half a radian on the last joint, which moves the fingertips hardly at all
+    scene.step(np.append(wrist, -1.0))
+    np.testing.assert_allclose(scene.joint_targets(), q + np.eye(7)[6] * MAX_JOINT_STEP, atol=1e-9)
+    start = scene.command_point()
+    scene.step(np.append(q + 0.5, -1.0))  # half a radian on every joint: a big hand motion
+    assert 0.002 < np.linalg.norm(scene.command_point() - start) <= MAX_EE_STEP + 1e-9
     scene.reset(0)
     start = scene.tcp()
     for _ in range(30):

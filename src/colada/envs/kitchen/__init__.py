@@ -52,8 +52,9 @@ SUITE = register_suite(
         # 4: proportional expert drive, spreading in two strokes, the spread grid in the state;
         # 5: straight-line expert drive, the destination relative to the skill's object;
         # 6: the Franka FR3 in joint-position control, contact-honest grasps and tools, and a
-        # state with no per-skill entries
-        version=6,
+        # state with no per-skill entries; 7: object positions relative to the hand, fillings
+        # 12 mm thick, commanded fingertip steps bounded at 1.5 cm
+        version=7,
     )
 )
 

@@ -57,6 +57,7 @@ ACTION_DIM = ARM_DOF + 1  # joint-position control
 EE_ACTION_DIM = 4
 EE_SCALE = 0.01  # metres of commanded fingertip motion per unit of an end-effector action
 MAX_JOINT_STEP = 0.06  # rad per control step (3 rad/s, about the FR3's joint speed limits)
+MAX_EE_STEP = 0.015  # m of commanded fingertip motion per control step (0.75 m/s)
 CONTROLS = ("joint", "ee")
 GRIPPER_OPEN_WIDTH = 0.08
 
@@ -405,9 +406,15 @@ class KitchenScene:
         return self._fk_tcp(q)[0]
 
     def _clip_targets(self, q: np.ndarray) -> np.ndarray:
+        """Joint targets within the joint limits, `MAX_JOINT_STEP` of the previous ones, and
+        moving the commanded fingertips at most `MAX_EE_STEP` (the motion generator's bounds)."""
         prev = self.joint_targets()
         q = np.clip(q, prev - MAX_JOINT_STEP, prev + MAX_JOINT_STEP)
-        return np.clip(q, self._arm_range[:, 0], self._arm_range[:, 1])
+        q = np.clip(q, self._arm_range[:, 0], self._arm_range[:, 1])
+        moved = float(np.linalg.norm(self._fk_tcp(q)[0] - self._fk_tcp(prev)[0]))
+        if moved > MAX_EE_STEP:  # a policy's chunk that starts off the current command
+            q = prev + (q - prev) * (MAX_EE_STEP / moved)
+        return q
 
     def ee_action(self, delta: np.ndarray) -> np.ndarray:
         """An end-effector delta [dx, dy, dz, gripper] (a teleoperation device's) as an action of
@@ -563,9 +570,10 @@ class KitchenScene:
         return float(self.track.cut_cells.mean())
 
     # ------------------------------------------------------------ observing
-    def _pose(self, body: str) -> np.ndarray:
+    def _pose(self, body: str, origin: np.ndarray) -> np.ndarray:
+        """Position relative to `origin`, and orientation (w >= 0)."""
         q = self.data.xquat[self._body[body]]
-        return np.concatenate([self.data.xpos[self._body[body]], q if q[0] >= 0 else -q])
+        return np.concatenate([self.data.xpos[self._body[body]] - origin, q if q[0] >= 0 else -q])
 
     def _spread_grid(self, top: str | None) -> np.ndarray:
         """Which cells of the top ingredient are buttered (1.0), row by row: what a camera sees."""
@@ -575,17 +583,26 @@ class KitchenScene:
         return self.track.spread.get(top, np.zeros(n, dtype=bool)).astype(np.float64)
 
     def state(self) -> np.ndarray:
-        """The fixed-layout state vector (`STATE_LAYOUT`): the same entries whatever skill runs."""
+        """The fixed-layout state vector (`STATE_LAYOUT`): the same entries whatever skill runs.
+
+        Object positions are given relative to the fingertips (the hand's position is in it
+        too, from the arm's forward kinematics), as robosuite's object observations do: the
+        same fetch looks the same wherever the table put the object, which is what lets a few
+        demonstrations generalize to layouts they did not come from. Absolute positions made
+        the pretrained placing skills fail on unseen layouts (0-10/20) while they mostly
+        succeeded on the layouts they were recorded from.
+        """
         fs = self.food_stack()
+        tcp = self.tcp()
         parts = [
             self.joint_positions(),
             [self.gripper_width()],
-            self.plate_center(),
-            *[self._pose(n) for n in FOOD],
-            *[self._pose(t) for t in TOOLS],
-            self.prop_pos("butter-dish"),
-            self.prop_pos("knife-holder"),
-            self.prop_pos("spatula-holder"),
+            tcp,
+            self.plate_center() - tcp,
+            [self.stack_top()],
+            *[self._pose(n, tcp) for n in FOOD],
+            *[self._pose(t, tcp) for t in TOOLS],
+            *[self.prop_pos(n) - tcp for n in ("butter-dish", "knife-holder", "spatula-holder")],
             [float(self.track.butter_loaded), self.cut_progress()],
             self._spread_grid(fs[-1] if fs else None),
         ]
@@ -904,7 +921,10 @@ _POSED = (*FOOD, *TOOLS)
 STATE_LAYOUT: tuple[str, ...] = (
     *(f"joint_{i}" for i in range(1, ARM_DOF + 1)),
     "gripper_width",
+    *(f"hand_{a}" for a in "xyz"),
+    # Positions below are relative to the hand (the fingertip centre).
     *(f"plate_{a}" for a in "xyz"),
+    "stack_top",
     *(f"{n}_{a}" for n in _POSED for a in ("x", "y", "z", "qw", "qx", "qy", "qz")),
     *(f"{n}_{a}" for n in ("butter_dish", "knife_holder", "spatula_holder") for a in "xyz"),
     "butter_loaded",

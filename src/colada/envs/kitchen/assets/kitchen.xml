@@ -95,7 +95,8 @@
             <geom class="fixed" type="box" size="0.01 0.006 0.028" pos="0 -0.044 0.028" material="holder_mat"/>
         </body>
 
-        <!-- Toy food: every piece fits between the Franka hand's fingers (8 cm open). -->
+        <!-- Toy food: every piece fits between the Franka hand's fingers (8 cm open) and is at least
+             12 mm thick, so the finger pads (17 mm tall) meet it over a centimetre of height. -->
         <body name="bottom-bread" pos="-0.22 0.465 0.007">
             <freejoint name="bottom-bread"/>
             <geom name="bottom-bread_col" class="food" size="0.03 0.03 0.007" mass="0.03" material="bread_mat"/>
@@ -106,19 +107,19 @@
             <geom name="top-bread_col" class="food" size="0.03 0.03 0.007" mass="0.03" material="bread_mat"/>
             <geom class="look" type="box" size="0.031 0.031 0.0065" material="crust_mat"/>
         </body>
-        <body name="ham" pos="0.21 0.465 0.005">
+        <body name="ham" pos="0.21 0.465 0.006">
             <freejoint name="ham"/>
-            <geom name="ham_col" class="food" size="0.027 0.027 0.005" mass="0.02" rgba="0 0 0 0"/>
-            <geom class="look" type="cylinder" size="0.032 0.005" material="ham_mat"/>
+            <geom name="ham_col" class="food" size="0.027 0.027 0.006" mass="0.02" rgba="0 0 0 0"/>
+            <geom class="look" type="cylinder" size="0.032 0.006" material="ham_mat"/>
         </body>
-        <body name="cheese" pos="0.21 0.63 0.004">
+        <body name="cheese" pos="0.21 0.63 0.006">
             <freejoint name="cheese"/>
-            <geom name="cheese_col" class="food" size="0.028 0.028 0.004" mass="0.02" material="cheese_mat"/>
+            <geom name="cheese_col" class="food" size="0.028 0.028 0.006" mass="0.02" material="cheese_mat"/>
         </body>
-        <body name="lettuce" pos="-0.075 0.465 0.005">
+        <body name="lettuce" pos="-0.075 0.465 0.006">
             <freejoint name="lettuce"/>
-            <geom name="lettuce_col" class="food" size="0.027 0.027 0.005" mass="0.015" rgba="0 0 0 0"/>
-            <geom class="look" type="ellipsoid" size="0.034 0.032 0.006" material="lettuce_mat"/>
+            <geom name="lettuce_col" class="food" size="0.027 0.027 0.006" mass="0.015" rgba="0 0 0 0"/>
+            <geom class="look" type="ellipsoid" size="0.034 0.032 0.007" material="lettuce_mat"/>
         </body>
         <body name="tomato" pos="0.07 0.465 0.006">
             <freejoint name="tomato"/>
