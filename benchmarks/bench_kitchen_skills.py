@@ -16,7 +16,7 @@ rollouts from the evaluation range and the sandwiches' tables from the session r
 interval.
 
     python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0]
-        [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d20-v5]   # skip pretraining
+        [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d50-v6]   # skip pretraining
         [--steps N --learn-steps N]                                          # N small: a smoke run
 
 Prints a table of successes per skill with the training times, and per sandwich the success of

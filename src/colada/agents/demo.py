@@ -33,8 +33,8 @@ from colada.io import write_json_atomic
 from colada.skills.library import SkillLibrary
 
 DEMO_SUITE = "kitchen"
-PRETRAIN_DEMOS = 20
-LIBRARY_VERSION = 5  # bump when the demo's pretraining recipe changes, to rebuild caches (5: FR3, seed ranges)
+PRETRAIN_DEMOS = 50  # per pretrained skill: layouts enough for the honest state to generalize
+LIBRARY_VERSION = 6  # bump when the demo's pretraining recipe changes, to rebuild caches (6: FR3 kitchen v7, seed ranges)
 
 Status = Callable[[str], None]
 

@@ -53,7 +53,7 @@ SUITE = register_suite(
         # 5: straight-line expert drive, the destination relative to the skill's object;
         # 6: the Franka FR3 in joint-position control, contact-honest grasps and tools, and a
         # state with no per-skill entries; 7: object positions relative to the hand, fillings
-        # 12 mm thick, commanded fingertip steps bounded at 1.5 cm
+        # 12 mm thick, commanded fingertip steps bounded at 1.5 cm, one arm posture per hand pose
         version=7,
     )
 )

@@ -57,6 +57,8 @@ ACTION_DIM = ARM_DOF + 1  # joint-position control
 EE_ACTION_DIM = 4
 EE_SCALE = 0.01  # metres of commanded fingertip motion per unit of an end-effector action
 MAX_JOINT_STEP = 0.06  # rad per control step (3 rad/s, about the FR3's joint speed limits)
+REST_POSTURE = np.array([0.0, -0.2, 0.0, -2.5, 0.0, 2.3, np.pi / 4])  # elbow up, hand down
+POSTURE_GAIN = 0.2  # share of the way to the rest posture per IK iteration, in the null space
 MAX_EE_STEP = 0.015  # m of commanded fingertip motion per control step (0.75 m/s)
 CONTROLS = ("joint", "ee")
 GRIPPER_OPEN_WIDTH = 0.08
@@ -278,7 +280,7 @@ class KitchenScene:
         self._blades = {m.geom(f"{t}_blade").id: t for t in TOOLS}
         self.track = _Tracking()
         self._start: SkillStart | None = None
-        self._home_q = self.solve_ik(np.array([0, 0, 0, -2.2, 0, 2.2, np.pi / 4]), HOME, iters=200)
+        self._home_q = self.solve_ik(REST_POSTURE, HOME, iters=200)
         self.reset(0)
 
     # ----------------------------------------------------------------- set-up
@@ -354,7 +356,14 @@ class KitchenScene:
 
     def solve_ik(self, q0: np.ndarray, point: np.ndarray, iters: int = 3) -> np.ndarray:
         """Joint positions near `q0` that put the fingertip centre at `point`, the hand pointing
-        down with its fingers opening along x (damped least squares, joint limits respected)."""
+        down with its fingers opening along x (damped least squares, joint limits respected).
+
+        The arm has one joint more than the task needs; the spare motion is pulled toward
+        `REST_POSTURE` in the Jacobian's null space, so a hand pose has one arm pose whatever path
+        led there. Without it the elbow drifted along long motions, and a policy that met its
+        skill's start pose with the elbow elsewhere asked for 0.4-0.7 rad jumps (the safety
+        monitor stopped them) or failed.
+        """
         mj, m, d = self._mj, self.model, self._ik_data
         q = np.array(q0, dtype=np.float64)
         jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
@@ -364,13 +373,13 @@ class KitchenScene:
             # Orientation error as a rotation vector (small-angle form of R_des R^T).
             r = DOWN @ rot.T
             err_r = 0.5 * np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-            if np.linalg.norm(err_p) < 1e-5 and np.linalg.norm(err_r) < 1e-4:
-                break
             mj.mj_comPos(m, d)
             mj.mj_jacSite(m, d, jacp, jacr, self._tcp)
             jac = np.vstack([jacp[:, self._arm_vadr], jacr[:, self._arm_vadr]])
             err = np.concatenate([err_p, 0.5 * err_r])
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), err)
+            pinv = jac.T @ np.linalg.inv(jac @ jac.T + 1e-4 * np.eye(6))
+            null = np.eye(ARM_DOF) - pinv @ jac
+            dq = pinv @ err + null @ (POSTURE_GAIN * (REST_POSTURE - q))
             q = np.clip(q + dq, self._arm_range[:, 0] + 0.01, self._arm_range[:, 1] - 0.01)
         return q
 
