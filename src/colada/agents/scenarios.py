@@ -52,10 +52,9 @@ SCENARIOS: dict[str, Scenario] = {
 
 # Skills the demo's pretrained library leaves out: every scenario's unknown skills.
 DEMO_UNKNOWN = tuple(sorted({s for sc in SCENARIOS.values() for s in sc.unknown}))
-# `colada demo`'s scenario. Adding tomato, learned from five demonstrations, succeeds 10/10 in
-# its own environment, and the veggie sandwich 10/10 from fresh layouts made the way a session
-# makes it; spreading butter (ham-and-cheese) is taught and learned too, but the learned spreading
-# does not succeed yet (benchmarks/bench_kitchen_skills.py), so that sandwich fails.
+# `colada demo`'s scenario: the robot is taught "add tomato". On unseen layouts the learned skill
+# succeeds 0.40 and the veggie sandwich made in sessions does not succeed yet (docs/kitchen.md,
+# benchmarks/bench_kitchen_skills.py).
 DEFAULT_SCENARIO = "veggie"
 
 
