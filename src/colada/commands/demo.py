@@ -20,7 +20,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--demos", type=int, default=5, help="demonstrations COLADA asks for")
     p.add_argument("--learn-steps", type=int, help="training steps for a new skill (default: the recipe's)")
     p.add_argument("--pretrain-steps", type=int, help="training steps for the first run's pretraining")
-    p.add_argument("--pretrain-demos", type=int, default=20, help="demonstrations per skill for pretraining")
+    p.add_argument("--pretrain-demos", type=int, help="demonstrations per skill for pretraining (default: the demo's, 50)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="write the session record here")
     p.add_argument("--video", type=Path, help="save the robot's execution as a video (MP4 or GIF)")
@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    from colada.agents.demo import DemoOptions, run_demo
+    from colada.agents.demo import PRETRAIN_DEMOS, DemoOptions, run_demo
     from colada.io import write_json_atomic
 
     check_destination(args.json, "--json")
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     apply_threads(args)
     options = DemoOptions(agent=args.agent, scenario=args.scenario, planner=args.llm, fresh=args.fresh,
                           seed=args.seed, demos=args.demos, learn_steps=args.learn_steps,
-                          pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos, device=args.device, video=args.video, cache=args.cache)
+                          pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS, device=args.device, video=args.video, cache=args.cache)
 
     def say(u) -> None:
         if args.quiet or u.kind == "listening":
