@@ -26,7 +26,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--fresh", action="store_true", help="forget what the robot learned in earlier chats")
     p.add_argument("--cache", type=Path)
     p.add_argument("--pretrain-steps", type=int, help="training steps if the kitchen library must be built")
-    p.add_argument("--pretrain-demos", type=int, default=20, help="demonstrations per skill for that pretraining")
+    p.add_argument("--pretrain-demos", type=int, help="demonstrations per skill for that pretraining (default: the demo's, 50)")
     p.add_argument("--speech", action="store_true", help="talk instead of typing (microphone, or --speech-in)")
     p.add_argument("--speech-in", nargs="+", type=Path, metavar="WAV", help="your turns as WAV files")
     p.add_argument("--speech-out", type=Path, help="write the robot's speech here as WAV files")
@@ -105,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _agent_chat(args: argparse.Namespace, channel) -> int:
-    from colada.agents.demo import DemoOptions, run_demo
+    from colada.agents.demo import PRETRAIN_DEMOS, DemoOptions, run_demo
     from colada.agents.user import TerminalUser, scripted_demonstration
 
     def teleop(skill: str, i: int, n: int):
@@ -130,7 +130,7 @@ def _agent_chat(args: argparse.Namespace, channel) -> int:
             channel.say(u.text)
 
     options = DemoOptions(agent=args.agent, planner=args.llm, demos=args.demos, fresh=args.fresh, cache=args.cache,
-                          device=args.device, pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos)
+                          device=args.device, pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS)
     try:
         record = run_demo(options, on_say=say, make_user=make_user, status=lambda m: print(f"• {m}", file=sys.stderr))
     except EOFError:
