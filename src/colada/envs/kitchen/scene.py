@@ -531,6 +531,8 @@ class KitchenScene:
             if name == self.track.held:
                 continue
             p = self.food_pos(name)
+            # Each layer may sit 5 mm further off the plate's centre than the one below it: a
+            # stack leans a little, and its top layers are judged against the layer they rest on.
             if np.linalg.norm(p[:2] - c[:2]) < STACK_RADIUS + 0.005 * len(on) and p[2] > PLATE_TOP:
                 on.append((p[2], name))
         on.sort()
