@@ -6,8 +6,9 @@ None when the operator's deadman is released (the robot holds still and nothing 
 
 Actions follow the kitchen's convention: 4 floats in [-1, 1], the first three an end-effector
 displacement (0.01 m per unit in simulation, `action_scale_m` on the arm), the fourth gripper
-effort (+1 closes, -1 opens). Rotations of the twist are read but not used: like the simulated
-Sawyer, the arm keeps a fixed hand orientation.
+effort (+1 closes, -1 opens). Rotations of the twist are read but not used: as in the simulated
+kitchen, the hand keeps a fixed orientation (pointing down). A target whose own action is joint
+positions (the kitchen's FR3) converts the delta with its `ee_action` when it is recorded.
 """
 
 from __future__ import annotations
@@ -122,8 +123,8 @@ class ScriptedTeleop:
     `source` is a `SkillEnv` (its `expert_action()`) or a `KitchenScene` (its
     `expert_action(skill)`). Gaussian noise of std `noise` (seeded) is added to the expert's
     action, which is then clipped to [-1, 1]; a source with `perturb(action, noise)` (the
-    kitchen, whose actions are joint targets) applies the noise to the commanded hand itself. It never releases a deadman; the recorder stops it
-    at success or at its step limit. `time_cost_s` estimates what the last demonstration would
+    kitchen, whose actions are joint targets) applies the noise to the commanded hand itself.
+    It never releases a deadman; the recorder stops it at success or at its step limit. `time_cost_s` estimates what the last demonstration would
     have cost a person driving at `control_hz` with `setup_s` of preparation.
     """
 
@@ -165,8 +166,9 @@ class ScriptedTeleop:
         self.steps += 1
         perturb = getattr(getattr(self.source, "scene", self.source), "perturb", None)
         if callable(perturb):  # joint-position actions: the noise moves the commanded hand
-            noise = self._rng.normal(0.0, self.noise, 4) if self.noise > 0 else np.zeros(4)
-            return np.asarray(perturb(a, noise), dtype=np.float32)
+            if self.noise > 0:
+                a = perturb(a, self._rng.normal(0.0, self.noise, 4))
+            return np.asarray(a, dtype=np.float32)
         if self.noise > 0:
             a = a + self._rng.normal(0.0, self.noise, a.shape)
         return np.clip(a, -1.0, 1.0).astype(np.float32)

@@ -86,15 +86,12 @@ class KitchenSkillEnv(SkillEnv):
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
         a = np.asarray(action, dtype=np.float64)
         if self.options.action_noise > 0 and a.shape == self.action_space.shape:
-            a = self._perturb(a)
+            a = self.scene.perturb(a, self._noise_rng.normal(0.0, self.options.action_noise, 4))
         obs, info = self.scene.step(a)
         self._steps += 1
         success = bool(info.get("success", False))
         truncated = not success and self._steps >= self.task.max_steps
         return self._obs(obs), float(success), success, truncated, info
-
-    def _perturb(self, a: np.ndarray) -> np.ndarray:
-        return self.scene.perturb(a, self._noise_rng.normal(0.0, self.options.action_noise, 4))
 
     def ee_action(self, delta: np.ndarray) -> np.ndarray:
         """A teleoperation device's end-effector delta as an action of this env's control mode."""
