@@ -145,6 +145,7 @@ class ACT(nn.Module):
         self.decoder = Decoder(cfg.n_decoder_layers, **enc)
         self.queries = nn.Parameter(torch.zeros(1, cfg.chunk_size, d))
         self.action_head = nn.Linear(d, cfg.action_dim)
+        self._prefix: tuple[Any, tuple[torch.Tensor, torch.Tensor]] | None = None
         self._reset_parameters()
 
     def _reset_parameters(self) -> None:
@@ -184,7 +185,7 @@ class ACT(nn.Module):
         )
         tokens = tokens + self.vae_pos[:, : tokens.shape[1]]
         pad = torch.cat([torch.zeros(B, 2, dtype=torch.bool, device=state.device), is_pad], dim=1)
-        out = self.vae_encoder(tokens, key_padding=pad)[:, 0]
+        out = self.vae_encoder(tokens, key_padding=pad, first_only=True)[:, 0]
         mu, logvar = self.latent_proj(out).chunk(2, dim=-1)
         return mu, logvar
 
@@ -211,8 +212,21 @@ class ACT(nn.Module):
                 raise ConfigError("this ACT model uses cameras but got no image features")
             tokens = torch.cat([tokens, self._image_tokens(features)], dim=1)
         memory = self.encoder(tokens)
-        out = self.decoder(self.queries.expand(B, -1, -1), memory)
+        prefix = None if self.training or torch.is_grad_enabled() else self._query_prefix()
+        out = self.decoder(self.queries, memory, prefix)
         return self.action_head(out), mu, logvar
+
+    def _query_prefix(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """The decoder's first layer up to the memory: the queries' self-attention and their
+        cross-attention queries. It reads only weights, so inference computes it once per set of
+        weights (and adapter) and every chunk after that reuses it."""
+        layer = self.decoder.layers[0]
+        deps = [self.queries, *layer.parameters()]
+        key = (tuple(m.active for m in layer.modules() if hasattr(m, "active")),
+               tuple((p.data_ptr(), p._version) for p in deps))
+        if self._prefix is None or self._prefix[0] != key:
+            self._prefix = (key, layer.prefix(self.queries))
+        return self._prefix[1]
 
     def loss(
         self, state: torch.Tensor, features: torch.Tensor | None, actions: torch.Tensor, is_pad: torch.Tensor

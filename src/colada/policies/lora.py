@@ -3,7 +3,15 @@
 `AdaptedLinear` is an `nn.Linear` (same weight and bias names, so a base saved from ACT and from
 ACT-LoRA is the same file) that can carry any number of named rank-r adapters. With an adapter
 active, the layer computes x (W + s B A)^T + b, s = alpha / r; B starts at zero, so a new
-adapter starts as the base.
+adapter starts as the base. It computes that three ways, each where it costs least:
+- inference (no gradient): through W + s B A merged once and kept until a weight changes, so an
+  adapted layer costs exactly a plain linear;
+- learning a skill (the base frozen): forward through the merged weight, backward by hand
+  (`_FrozenBaseLoRA`): the adapter's gradients from the rank-r factors, never the d x d gradient
+  of a weight nobody trains, and every skinny product in the layout MKL runs fast (a [T, out] x
+  [out, 8] product as written costs 3-10x its transpose on one core);
+- pretraining (base and adapter train together): through W + s B A formed per call, whose
+  gradient the base needs anyway.
 
 Why not peft: we measured peft's LoRA layers at 3.5x the cost of a plain training step on the
 cpu preset (84 adapted linears; per-call dispatch over adapter dicts, dropout modules and dtype
@@ -34,6 +42,7 @@ class AdaptedLinear(nn.Linear):
         self.lora_B = nn.ParameterDict()
         self.lora_scale: dict[str, float] = {}
         self.active: str | None = None
+        self._merged: tuple[Any, torch.Tensor] | None = None  # (key, W + s B A) for inference
 
     def add_adapter(self, name: str, rank: int, alpha: float) -> None:
         a = torch.empty(rank, self.in_features, device=self.weight.device, dtype=self.weight.dtype)
@@ -48,13 +57,56 @@ class AdaptedLinear(nn.Linear):
         del self.lora_scale[name]
         if self.active == name:
             self.active = None
+        self._merged = None
+
+    def merged_weight(self) -> torch.Tensor:
+        """W + s B A of the active adapter, merged once per adapter and set of weights."""
+        name = self.active
+        assert name is not None
+        a, b = self.lora_A[name], self.lora_B[name]
+        key = (name, *((t.data_ptr(), t._version) for t in (self.weight, a, b)))
+        if self._merged is None or self._merged[0] != key:
+            with torch.no_grad():
+                self._merged = (key, torch.addmm(self.weight, b, a, alpha=self.lora_scale[name]))
+        return self._merged[1]
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         name = self.active
         if name is None:
             return F.linear(x, self.weight, self.bias)
-        delta = (self.lora_B[name] @ self.lora_A[name]) * self.lora_scale[name]
-        return F.linear(x, self.weight + delta, self.bias)
+        if not torch.is_grad_enabled():
+            return F.linear(x, self.merged_weight(), self.bias)
+        a, b, s = self.lora_A[name], self.lora_B[name], self.lora_scale[name]
+        if not self.weight.requires_grad and (self.bias is None or not self.bias.requires_grad):
+            return _FrozenBaseLoRA.apply(x, self.weight, self.bias, a, b, s)
+        return F.linear(x, torch.addmm(self.weight, b, a, alpha=s), self.bias)
+
+
+class _FrozenBaseLoRA(torch.autograd.Function):
+    """y = x (W + s B A)^T + bias with W and bias frozen: gradients for x, A and B only.
+
+    dA = s (B^T g^T) x and dB = s ((A x^T) g)^T come from rank-r products; dW = g^T x, the
+    layer's largest product after the forward's, is never formed.
+    """
+
+    @staticmethod
+    def forward(ctx: Any, x: torch.Tensor, weight: torch.Tensor, bias: torch.Tensor | None, a: torch.Tensor,
+                b: torch.Tensor, scale: float) -> torch.Tensor:
+        merged = torch.addmm(weight, b, a, alpha=scale)
+        ctx.save_for_backward(x, merged, a, b)
+        ctx.scale = scale
+        return F.linear(x, merged, bias)
+
+    @staticmethod
+    def backward(ctx: Any, grad: torch.Tensor) -> tuple[torch.Tensor | None, ...]:
+        x, merged, a, b = ctx.saved_tensors
+        s = ctx.scale
+        g = grad.reshape(-1, grad.shape[-1])
+        x2 = x.reshape(-1, x.shape[-1])
+        grad_x = (g @ merged).view(x.shape) if ctx.needs_input_grad[0] else None
+        grad_a = (b.t() @ g.t() @ x2).mul_(s) if ctx.needs_input_grad[3] else None
+        grad_b = (a @ x2.t() @ g).t().mul(s) if ctx.needs_input_grad[4] else None
+        return grad_x, None, None, grad_a, grad_b, None
 
 
 def adapted_layers(module: nn.Module) -> list[AdaptedLinear]:

@@ -1,0 +1,123 @@
+"""The fast paths compute what the plain ones do: merged adapters at inference, the hand-written
+frozen-base LoRA backward, the cached decoder prefix, the CLS-only last CVAE layer, and the
+cheap dropout."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+import torch.nn.functional as F
+
+from colada.policies.act import act_config
+from colada.policies.act_lora import ACTLoRA
+from colada.policies.lora import AdaptedLinear, _FrozenBaseLoRA
+from colada.policies.transformer import Encoder, dropout
+
+SIZE = dict(d_model=32, n_heads=4, ff_dim=64, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
+            chunk_size=6, dropout=0.0)
+
+
+def unmerged(layer: AdaptedLinear, x: torch.Tensor) -> torch.Tensor:
+    """x W^T + b + s (x A^T) B^T: the adapter as its definition reads."""
+    n = layer.active
+    return F.linear(x, layer.weight, layer.bias) + layer.lora_scale[n] * (x @ layer.lora_A[n].t()) @ layer.lora_B[n].t()
+
+
+def layer_with_adapter() -> AdaptedLinear:
+    torch.manual_seed(0)
+    layer = AdaptedLinear(16, 12)
+    layer.add_adapter("s", 4, 8.0)
+    with torch.no_grad():
+        layer.lora_B["s"].normal_()
+    layer.active = "s"
+    return layer
+
+
+def test_merged_inference_matches_the_unmerged_adapter_and_follows_weight_changes():
+    layer = layer_with_adapter()
+    x = torch.randn(5, 16)
+    with torch.inference_mode():
+        assert torch.allclose(layer(x), unmerged(layer, x), atol=1e-5)
+    with torch.no_grad():  # an optimizer step changes B in place; the merged weight must follow
+        layer.lora_B["s"].add_(1.0)
+    with torch.inference_mode():
+        assert torch.allclose(layer(x), unmerged(layer, x), atol=1e-5)
+    layer.load_state_dict({k: v + 0.5 for k, v in layer.state_dict().items()})
+    with torch.inference_mode():
+        assert torch.allclose(layer(x), unmerged(layer, x), atol=1e-5)
+
+
+def test_frozen_base_backward_is_the_adapters_true_gradient():
+    layer = layer_with_adapter().double()
+    a, b = layer.lora_A["s"], layer.lora_B["s"]
+    x = torch.randn(3, 5, 16, dtype=torch.float64, requires_grad=True)
+    assert torch.autograd.gradcheck(lambda x, a, b: _FrozenBaseLoRA.apply(x, layer.weight, layer.bias, a, b, 2.0), (x, a, b))
+
+
+def test_learning_through_the_fast_path_trains_only_the_adapter():
+    layer = layer_with_adapter()
+    layer.weight.requires_grad_(False)
+    layer.bias.requires_grad_(False)
+    x = torch.randn(7, 16)
+    layer(x).square().sum().backward()
+    reference = [p.grad.clone() for p in (layer.lora_A["s"], layer.lora_B["s"])]
+    for p in (layer.lora_A["s"], layer.lora_B["s"]):
+        p.grad = None
+    unmerged(layer, x).square().sum().backward()
+    assert layer.weight.grad is None
+    for got, p in zip(reference, (layer.lora_A["s"], layer.lora_B["s"])):
+        assert torch.allclose(got, p.grad, rtol=1e-4, atol=1e-5)
+
+
+@pytest.mark.parametrize("pre_norm", [False, True])
+def test_cached_decoder_prefix_gives_the_uncached_chunk(pre_norm):
+    torch.manual_seed(0)
+    model = ACTLoRA(act_config("cpu", 6, 3, pre_norm=pre_norm, **SIZE))
+    model.add_skill("a")
+    model.add_skill("b")
+    with torch.no_grad():
+        for n, p in model.named_parameters():
+            if "lora_B" in n:
+                p.normal_(0, 0.1)
+    model.eval()
+    state = torch.randn(3, 6)
+
+    def uncached(skill: str) -> torch.Tensor:
+        model.set_skill(skill)
+        with torch.enable_grad():  # grad on: no merged weights, no cached prefix
+            return model.net(state)[0].detach()
+
+    for skill in ("a", "b", "a"):  # switching skills must not reuse the other's cache
+        with torch.inference_mode():
+            fast = model.predict_chunk(skill, state, None)
+        assert torch.allclose(fast, uncached(skill), atol=1e-5), skill
+    with torch.no_grad():
+        model.net.queries.add_(0.3)  # a weight the prefix reads changes
+    with torch.inference_mode():
+        fast = model.predict_chunk("a", state, None)
+    assert torch.allclose(fast, uncached("a"), atol=1e-5)
+
+
+@pytest.mark.parametrize("pre_norm", [False, True])
+def test_cvae_reads_only_its_cls_token_and_gets_what_the_full_pass_gives(pre_norm):
+    torch.manual_seed(0)
+    enc = Encoder(2, 32, 4, 64, 0.0, pre_norm).eval()
+    x = torch.randn(2, 9, 32)
+    pad = torch.zeros(2, 9, dtype=torch.bool)
+    pad[0, 6:] = True
+    full = enc(x, key_padding=pad)[:, :1]
+    assert torch.allclose(enc(x, key_padding=pad, first_only=True), full, atol=1e-6)
+
+
+def test_dropout_keeps_one_minus_p_unbiased_and_is_seeded():
+    x = torch.ones(400_000)
+    torch.manual_seed(3)
+    y = dropout(x, 0.1, True)
+    kept = (y != 0).float().mean().item()
+    assert kept == pytest.approx(0.9, abs=0.003)
+    assert y.mean().item() == pytest.approx(1.0, abs=0.005)  # inverted: the mean is kept
+    torch.manual_seed(3)
+    assert torch.equal(dropout(x, 0.1, True), y)
+    assert dropout(x, 0.1, False) is x and dropout(x, 0.0, True) is x
+    odd = torch.randn(3, 5, 7)  # an odd element count, any shape
+    assert dropout(odd, 0.5, True).shape == odd.shape
