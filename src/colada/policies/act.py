@@ -146,6 +146,7 @@ class ACT(nn.Module):
         self.queries = nn.Parameter(torch.zeros(1, cfg.chunk_size, d))
         self.action_head = nn.Linear(d, cfg.action_dim)
         self._prefix: tuple[Any, tuple[torch.Tensor, torch.Tensor]] | None = None
+        self._prefix_reads: list[nn.Module] | None = None
         self._reset_parameters()
 
     def _reset_parameters(self) -> None:
@@ -221,9 +222,14 @@ class ACT(nn.Module):
         cross-attention queries. It reads only weights, so inference computes it once per set of
         weights (and adapter) and every chunk after that reuses it."""
         layer = self.decoder.layers[0]
-        deps = [self.queries, *layer.parameters()]
-        key = (tuple(m.active for m in layer.modules() if hasattr(m, "active")),
-               tuple((p.data_ptr(), p._version) for p in deps))
+        if self._prefix_reads is None:
+            self._prefix_reads = [m for m in layer.modules() if isinstance(m, (nn.Linear, nn.LayerNorm))]
+        key = [self.queries.data_ptr(), self.queries._version]
+        for m in self._prefix_reads:  # the modules' own tensors and the active adapter's
+            active = getattr(m, "active", None)
+            tensors = [m.weight, m.bias] if active is None else [m.weight, m.bias, m.lora_A[active], m.lora_B[active]]
+            key.append(active)
+            key += [v for t in tensors if t is not None for v in (t.data_ptr(), t._version)]
         if self._prefix is None or self._prefix[0] != key:
             self._prefix = (key, layer.prefix(self.queries))
         return self._prefix[1]

@@ -63,8 +63,8 @@ class AdaptedLinear(nn.Linear):
         """W + s B A of the active adapter, merged once per adapter and set of weights."""
         name = self.active
         assert name is not None
-        a, b = self.lora_A[name], self.lora_B[name]
-        key = (name, *((t.data_ptr(), t._version) for t in (self.weight, a, b)))
+        a, b, w = self.lora_A[name], self.lora_B[name], self.weight
+        key = (name, w.data_ptr(), w._version, a.data_ptr(), a._version, b.data_ptr(), b._version)
         if self._merged is None or self._merged[0] != key:
             with torch.no_grad():
                 self._merged = (key, torch.addmm(self.weight, b, a, alpha=self.lora_scale[name]))
