@@ -8,7 +8,10 @@ planner_asr.yaml) is split once into a development and a held-out half by a hash
 Rules are tuned on the development half; failures are printed for that half only, so the
 held-out figures stay a measure of phrasings nobody tuned to. Per half and domain it prints:
 exact step sequence, drops (an expected unknown step that did not come out as an unknown
-step), and the precision of unknown-step flags. Latency is per utterance after the models
+step), and the precision of unknown-step flags, first strictly (a step the robot asks about,
+"do you mean add cheese?", counts as an unknown step) and then after a truthful person answered
+those questions (evaluation.answer_questions: the flags left are the steps the robot will ask
+to be taught). Latency is per utterance after the models
 have loaded, with nothing cached for the utterance: the planner alone (parse, clauses, steps),
 and planner plus matching (embedding the steps).
 """
@@ -81,21 +84,33 @@ def main(argv: list[str] | None = None) -> int:
                 f"({accuracy:.1%}); unknown steps dropped {dropped}/{expected}; "
                 f"unknown-flag precision {right}/{flagged} ({precision:.1%})"
             )
+            flagged, right, _, dropped = unknown_flag_counts(results, answered=True)
+            asked, yes = sum(r.asked for r in results), sum(r.yes for r in results)
+            print(
+                f"{'':>14}after questions: asked {asked} (yes {yes}); exact "
+                f"{sum(r.ok_answered for r in results)}/{len(results)}; dropped {dropped}; "
+                f"unknown-flag precision {right}/{flagged} "
+                f"({right / flagged if flagged else 1.0:.1%})"
+            )
             for source, kinds in (
                 ("typed", lambda k: k != "asr"),
                 ("speech", lambda k: k == "asr"),
             ):
                 part = [r for r in results if kinds(r.kind)]
                 f, ok, _, d = unknown_flag_counts(part)
+                fa, oka, _, da = unknown_flag_counts(part, answered=True)
                 print(
                     f"{'':>22}{source:>6}: exact {sum(r.ok for r in part)}/{len(part)}; "
-                    f"dropped {d}; unknown-flag precision {ok}/{f}"
+                    f"dropped {d}; unknown-flag precision {ok}/{f}; after questions: exact "
+                    f"{sum(r.ok_answered for r in part)}/{len(part)}, dropped {da}, "
+                    f"precision {oka}/{fa}"
                 )
             if half == "dev" or args.show_heldout_failures:
                 for r in results:
-                    if not r.ok:
+                    if not r.ok or not r.ok_answered:
                         print(f"    {r.id} [{r.kind}] {r.text!r}\n      expected {list(r.expected)}"
-                              f"\n      got      {list(r.got)}")  # fmt: skip
+                              f"\n      got      {list(r.got)}"
+                              f"\n      answered {list(r.answered)} (asked {r.asked}, yes {r.yes})")  # fmt: skip
     # The multi-turn dialogs (corrections, additions, removals) the planners' tests use.
     for name, subset in (
         ("dialogs", load_cases()),

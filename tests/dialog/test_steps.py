@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from colada.dialog import load_domain
-from colada.dialog.evaluation import load_eval_set, split_of
+from colada.dialog.evaluation import answer_questions, load_eval_set, split_of
+from colada.dialog.grounding import PlanStep
 from colada.dialog.steps import correct_typos, parse_steps, recognize_step
 
 KITCHEN = load_domain("kitchen")
@@ -122,3 +123,16 @@ def test_evaluation_set_is_large_varied_and_split_by_a_fixed_hash():
     # The split is a function of the text alone: it never moves when cases are added.
     assert split_of("bread, ham, pickles, bread") == split_of("  Bread, ham,  pickles, bread ")
     assert [split_of(t) for t in ("bread ham bread", "bread, ham, bread")] == ["dev", "heldout"]
+
+
+def test_a_truthful_person_answers_the_robots_questions():
+    expected = ["place-bottom-bread", "add-cheese", "?add bacon", "place-top-bread"]
+    steps = [
+        PlanStep("place the bottom slice of bread on the plate", "place-bottom-bread", 1.0),
+        PlanStep("add nant cheese", None, 0.72, candidate="add-cheese"),  # meant: yes
+        PlanStep("add bacon", None, 0.57, candidate="add-ham"),  # bacon is what they meant: no
+        PlanStep("add red", None, 0.47, candidate="place-bottom-bread"),  # already there: no
+    ]
+    answered, asked, yes = answer_questions(expected, steps)
+    assert answered == ("place-bottom-bread", "add-cheese", "?add bacon", "?add red")
+    assert (asked, yes) == (3, 1)

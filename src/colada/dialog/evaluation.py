@@ -7,6 +7,12 @@ A case passes when the plan after its last turn, matched to the case's library, 
 expected sequence: the right skills in the right order, and each step no library skill covers
 flagged unknown and holding the expected words ("?drizzle honey" is met by "drizzle some honey
 on it": which words a person used for a step the robot lacks is theirs, not the label's).
+
+A step the robot is unsure of carries a `candidate` skill, and the dialog asks about it ("When
+you said "add nant cheese", do you mean add cheese?") before it reads the plan back. The
+strict figures take the plan as planned, each such step an unknown one; `answered` is the plan
+after a truthful person answered each question (`answer_questions`), which is the plan the
+robot goes on with: the steps it still flags unknown are the ones it will ask to be taught.
 """
 
 from __future__ import annotations
@@ -36,12 +42,21 @@ class CaseResult:
     got: tuple[str, ...]
     kind: str = ""
     text: str = ""
+    answered: tuple[str, ...] = ()  # the plan after the robot's questions were answered
+    asked: int = 0  # questions "do you mean <skill>?" the robot asked
+    yes: int = 0  # of them, answered yes
 
     @property
     def ok(self) -> bool:
-        return len(self.expected) == len(self.got) and all(
-            label_matches(e, g) for e, g in zip(self.expected, self.got)
-        )
+        return _same(self.expected, self.got)
+
+    @property
+    def ok_answered(self) -> bool:
+        return _same(self.expected, self.answered)
+
+
+def _same(expected: Sequence[str], got: Sequence[str]) -> bool:
+    return len(expected) == len(got) and all(label_matches(e, g) for e, g in zip(expected, got))
 
 
 def _label_words(label: str) -> set[str]:
@@ -55,15 +70,18 @@ def label_matches(expected: str, got: str) -> bool:
     return expected == got
 
 
-def unknown_flag_counts(results: Sequence[CaseResult]) -> tuple[int, int, int, int]:
+def unknown_flag_counts(
+    results: Sequence[CaseResult], answered: bool = False
+) -> tuple[int, int, int, int]:
     """(unknown steps flagged, flags that are an expected unknown step, expected, dropped).
 
     Each expected unknown step pairs with at most one flagged step holding its words; an
     expected one left without a pair is dropped (the person's step vanished or became a skill).
+    `answered`: count the plans after the robot's questions were answered (CaseResult.answered).
     """
     flagged = right = expected = 0
     for r in results:
-        got = [g for g in r.got if g.startswith("?")]
+        got = [g for g in (r.answered if answered else r.got) if g.startswith("?")]
         want = [e for e in r.expected if e.startswith("?")]
         flagged, expected = flagged + len(got), expected + len(want)
         for e in want:
@@ -132,6 +150,33 @@ def plan_labels(steps: Sequence[PlanStep]) -> tuple[str, ...]:
     return tuple(s.skill if s.skill is not None else "?" + s.text for s in steps)
 
 
+def answer_questions(
+    expected: Sequence[str], steps: Sequence[PlanStep]
+) -> tuple[tuple[str, ...], int, int]:
+    """(labels after answering, questions asked, answered yes): a truthful person's answers.
+
+    The robot asks "do you mean <candidate>?" about each step that carries a candidate, in plan
+    order. The person says yes when they meant that skill and the plan still lacks it (the
+    expected sequence holds it more often than the plan does) and the step is not one of the
+    unknown steps they did mean ("add bacon" is bacon, whatever it is close to); else no, and
+    the step stays unknown, as in the dialog (DialogManager._answer_candidate).
+    """
+    labels = list(plan_labels(steps))
+    wanted = [e for e in expected if e.startswith("?")]
+    asked = yes = 0
+    for i, step in enumerate(steps):
+        if step.skill is not None or step.candidate is None:
+            continue
+        asked += 1
+        meant_unknown = any(label_matches(e, labels[i]) for e in wanted)
+        if not meant_unknown and list(expected).count(step.candidate) > labels.count(
+            step.candidate
+        ):
+            labels[i] = step.candidate
+            yes += 1
+    return tuple(labels), asked, yes
+
+
 def library_of(domain: Domain, spec: Any) -> dict[str, str]:
     """A case's library: all domain skills, a list of them, or a name -> description mapping."""
     if spec is None:
@@ -172,14 +217,18 @@ def evaluate(
         if key not in grounders:
             kwargs = {} if threshold is None else {"threshold": threshold}
             grounders[key] = PlanGrounder(domain, library, **kwargs)
-        grounder = grounders[key]
+        grounded = grounders[key].ground(plan)
+        answered, asked, yes = answer_questions(case["expect"], grounded)
         results.append(
             CaseResult(
                 str(case["id"]),
                 tuple(case["expect"]),
-                plan_labels(grounder.ground(plan)),
+                plan_labels(grounded),
                 str(case.get("kind", "")),
                 " / ".join(case["turns"]),
+                answered,
+                asked,
+                yes,
             )
         )
     accuracy = sum(r.ok for r in results) / len(results) if results else 0.0
