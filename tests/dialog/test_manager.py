@@ -158,6 +158,29 @@ def test_unsure_step_is_confirmed_with_a_short_question():
     assert dm.phase == "confirm"
 
 
+def test_a_word_that_sounds_like_a_domain_word_is_asked_about():
+    """Whisper heard "Bread, then tomato, ..." as "Bred. Then tomato. ...": "bred" sounds as
+    "bread" does, so the robot asks instead of asking to be taught "add bred"."""
+    dm = DialogManager(KITCHEN)
+    dm.start()
+    replies = dm.hear("Bred. Then tomato. Then cheese. Then bread. Then cut it.")
+    assert replies[0].text == 'When you said "add bred", do you mean place bottom bread?'
+    dm.hear("yes")
+    assert [s.skill for s in dm.plan] == [
+        "place-bottom-bread", "add-tomato", "add-cheese", "place-top-bread", "cut-sandwich",
+    ]  # fmt: skip
+    assert dm.phase == "confirm" and not dm.unknown_steps
+
+
+def test_a_sounds_like_skill_the_library_lacks_is_not_asked_about():
+    library = {k: v for k, v in KITCHEN.descriptions().items() if k != "add-tomato"}
+    dm = DialogManager(KITCHEN, skills=library)
+    dm.start()
+    dm.hear("Bread. Nantamado. Bread.")
+    assert dm.phase == "confirm"
+    assert [s.skill for s in dm.plan] == ["place-bottom-bread", None, "place-top-bread"]
+
+
 def test_declined_guess_stays_unknown_and_is_named_in_the_read_back():
     dm = DialogManager(KITCHEN)
     dm.start()

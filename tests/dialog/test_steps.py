@@ -7,7 +7,7 @@ import pytest
 from colada.dialog import load_domain
 from colada.dialog.evaluation import answer_questions, load_eval_set, split_of
 from colada.dialog.grounding import PlanStep
-from colada.dialog.steps import correct_typos, parse_steps, recognize_step
+from colada.dialog.steps import correct_typos, parse_steps, recognize_step, step_from_text
 
 KITCHEN = load_domain("kitchen")
 SHOP = load_domain("machine_shop")
@@ -96,6 +96,51 @@ def test_shop_order_words_and_unknown_operations():
         "cut-metal",
         "bend-sheet",
     ]
+
+
+def near(domain, text):
+    steps, _ = parse_steps(domain, text)
+    return [(s.domain_skill or "?" + s.text, s.near_skill) for s in steps]
+
+
+def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
+    # Whisper's transcripts of "Bread, then tomato, then cheese, then bread, then cut it."
+    # (the development half of planner_asr.yaml): "bred" sounds as "bread" does, and the
+    # later bread is the top one.
+    assert near(KITCHEN, "Bred. Then tomato. Then cheese. Then bread. Then cut it.") == [
+        ("?add bred", "place-bottom-bread"),
+        ("add-tomato", None),
+        ("add-cheese", None),
+        ("place-top-bread", None),
+        ("cut-sandwich", None),
+    ]
+    # no English word: noise ("nant"), or a domain word run into another ("nantamado");
+    # "red" is one sound from "bread"
+    assert near(KITCHEN, "Bread. Nantamado. Nant cheese. Nant red. Nantat.") == [
+        ("place-bottom-bread", None),
+        ("?add nantamado", "add-tomato"),
+        ("?add nant cheese", "add-cheese"),
+        ("?add nant red", "place-top-bread"),
+    ]
+    # an adjective the domain has no use for: the slice is still the other bread
+    assert near(KITCHEN, "Put bread on the plate. Add tomato and the under slice.")[-1] == (
+        "?add the under slice",
+        "place-top-bread",
+    )
+    # the OpenAI-compatible planner's steps are read the same way
+    assert step_from_text(KITCHEN, "add bred").near_skill == "place-bottom-bread"
+
+
+def test_real_words_are_not_heard_as_domain_words_they_do_not_sound_like():
+    for domain, text in [
+        (KITCHEN, "bread, jam, bread"),  # "jam" is jam, not ham
+        (KITCHEN, "bread, some olives, bread"),  # a noun one sound off "halves" stays itself
+        (KITCHEN, "bread, peanut butter, bread"),  # a noun before the domain's word
+        (KITCHEN, "bread, add red onion, bread"),  # "onion" is not the domain's
+        (SHOP, "Bend the sheet, then paint the part."),  # a verb is never "bend"
+        (SHOP, "Bend the sheet, then weld the corner."),  # nor "fold"
+    ]:
+        assert [n for _, n in near(domain, text)] == [None] * len(near(domain, text)), text
 
 
 def test_typos_are_corrected_only_towards_domain_words():

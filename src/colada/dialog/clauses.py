@@ -49,6 +49,7 @@ def clear_cache() -> None:
     starts_with_action.cache_clear()
     temporal_parts.cache_clear()
     root_pos.cache_clear()
+    word_tags.cache_clear()
 
 
 @lru_cache(maxsize=8192)
@@ -76,6 +77,13 @@ def root_pos(text: str) -> str:
     doc = _nlp()(text)
     roots = [t for t in doc if t.dep_ == "ROOT"]
     return roots[0].pos_ if roots else ""
+
+
+@lru_cache(maxsize=8192)
+def word_tags(text: str) -> tuple[tuple[str, str, str], ...]:
+    """(word, part of speech, dependency) per word: "add the under slice" -> ..., ("under",
+    "ADJ", "amod"), ...: "under" only describes the slice."""
+    return tuple((t.lower_, t.pos_, t.dep_) for t in _nlp()(text))
 
 
 @dataclass(frozen=True)

@@ -85,7 +85,12 @@ class PlanGrounder:
         for idx, matcher in ((inside, self._known), (outside, self._extra)):
             for i, m in zip(idx, matcher.match([steps[i].text for i in idx])):
                 matches[i] = m
-        candidates: dict[int, str] = {}
+        # A step whose words come close to a domain skill's (a misheard "bred") asks about it.
+        candidates = {
+            i: steps[i].near_skill
+            for i in outside
+            if steps[i].near_skill in self.skills and matches[i].skill is None
+        }
         if outside and self.skills:
             # Report how close an unknown step came to the library, and ask when it is close.
             sims = self._known.similarities([steps[i].text for i in outside])
@@ -93,7 +98,7 @@ class PlanGrounder:
                 j = int(sims[row].argmax())
                 if matches[i].skill is None:
                     matches[i] = Match(steps[i].text, None, float(sims[row, j]))
-                    if sims[row, j] >= self.ask_threshold:
+                    if sims[row, j] >= self.ask_threshold and i not in candidates:
                         candidates[i] = names[j]
         return [
             PlanStep(

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 # Kinds of `Interpretation.act`.
@@ -25,15 +25,18 @@ class StepIntent:
     ("spread butter on the bread"), the person's own words otherwise ("add mustard").
     `domain_skill` names the domain skill the step is (None outside the domain's vocabulary);
     `slots` holds the task information gathered so far; `detail` the words it came from.
+    `near_skill` is, for a step outside the domain's words, the domain skill those words come
+    close to ("add bred": place-bottom-bread), which the dialog asks about rather than guess.
     """
 
     text: str
     domain_skill: str | None = None
     slots: Mapping[str, Any] = field(default_factory=dict)
     detail: str = ""
+    near_skill: str | None = None
 
     def with_slots(self, **values: Any) -> StepIntent:
-        return StepIntent(self.text, self.domain_skill, {**self.slots, **values}, self.detail)
+        return replace(self, slots={**self.slots, **values})
 
 
 @dataclass(frozen=True)

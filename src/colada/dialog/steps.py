@@ -19,8 +19,10 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
+
+import jellyfish
 
 from colada.dialog import clauses
 from colada.dialog.domain import Domain, parse_number
@@ -341,6 +343,96 @@ def analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
     return spans, leftover
 
 
+_NAMING: dict[int, tuple[Domain, dict[str, tuple[str, str]]]] = {}
+
+
+def _naming_words(domain: Domain) -> dict[str, tuple[str, str]]:
+    """Words that name one skill or group alone ("bread", "ham", "cut"): word -> (target,
+    phonetic key). The key is Metaphone's (jellyfish), which hears "bred" as "bread" (BRT)."""
+    cached = _NAMING.get(id(domain))
+    if cached is not None and cached[0] is domain:
+        return cached[1]
+    naming = {}
+    for w in sorted(_vocabulary(domain)[0]):
+        spans = _find_spans(domain, w)
+        if len(spans) == 1 and (spans[0].start, spans[0].end) == (0, len(w)):
+            naming[w] = (spans[0].target, jellyfish.metaphone(w))
+    _NAMING[id(domain)] = (domain, naming)
+    return naming
+
+
+def _sounds_like(domain: Domain, word: str, loose: bool) -> str | None:
+    """The domain word `word` sounds like, when one target does: the same phonetic key (of
+    two sounds or more), or (`loose`) one sound apart from a key of three or more ("red" /
+    "bread": the first sound lost, as Whisper loses it)."""
+    naming = _naming_words(domain)
+    key = jellyfish.metaphone(word)
+    if word in naming or len(word) < 3 or not key:
+        return None
+    hits = {n: t for n, (t, k) in naming.items() if k == key and len(k) >= 2}
+    if not hits and loose:
+        hits = {
+            n: t
+            for n, (t, k) in naming.items()
+            if len(k) >= 3 and jellyfish.levenshtein_distance(k, key) == 1
+        }
+    return min(hits) if len(set(hits.values())) == 1 else None
+
+
+def _hidden_word(domain: Domain, word: str) -> str | None:
+    """A domain word of three sounds or more said inside a word that is none ("nantamado":
+    "then tomato" run together)."""
+    naming = _naming_words(domain)
+    hits: dict[str, str] = {}
+    for i in range(3, len(word) - 2):
+        for part in (word[:i], word[i:]):
+            key = jellyfish.metaphone(part)
+            hits |= {n: t for n, (t, k) in naming.items() if k == key and len(k) >= 3}
+    return min(hits) if len(set(hits.values())) == 1 else None
+
+
+def _replace_word(text: str, word: str, by: str) -> str:
+    return " ".join(re.sub(rf"(?<![a-z0-9']){re.escape(word)}(?![a-z0-9'])", by, text).split())
+
+
+def _near_target(domain: Domain, item: _Item) -> str | None:
+    """The one skill or group ("group:<name>") an unknown step's words come close to, or None.
+
+    The words no domain skill explains are read again. One that is no English word is noise
+    ("nant cheese") or hides a domain word ("nantamado"); one that sounds like a domain word is
+    that word ("bred": bread, as speech recognition mishears it; "red", one sound off, only
+    when it is neither a verb nor a noun: "paint the part" is not "bend", "olives" are not
+    "halves"); an adjective the domain has no use for is dropped ("the under slice"). When what
+    is left names exactly one skill or group, the dialog asks whether it is meant instead of
+    taking the step as unknown.
+    """
+    if item.negated or not item.leftover:
+        return None
+    _, known = _vocabulary(domain)
+    english = _english_words()
+    text = item.text
+    rest = []
+    for w in dict.fromkeys(item.leftover):
+        if w in english or w in known or _sounds_like(domain, w, loose=False):
+            rest.append(w)
+        else:
+            text = _replace_word(text, w, _hidden_word(domain, w) or "")
+    tags = {t: (pos, dep) for t, pos, dep in clauses.word_tags(text)} if text else {}
+    for w in rest:
+        pos, dep = tags.get(w, ("", ""))
+        heard = _sounds_like(domain, w, loose=pos not in ("VERB", "AUX", "NOUN", "PROPN"))
+        if heard is None and dep == "amod" and pos == "ADJ":
+            heard = ""
+        if heard is None:
+            return None
+        text = _replace_word(text, w, heard)
+    spans, leftover = analyse(domain, text)
+    targets = {s.target for s in spans}
+    if leftover or len(targets) != 1 or NEGATION.search(_outside(text, spans)):
+        return None
+    return targets.pop()
+
+
 def _outside(text: str, spans: Sequence[_Span]) -> str:
     """`text` with the spans blanked out."""
     for span in reversed(spans):
@@ -635,8 +727,9 @@ def _where_spans(item: _Item) -> set[int]:
 
 
 def _stack_key(domain: Domain, step: StepIntent, rank: int, previous: float) -> float:
-    if step.domain_skill is not None:
-        return domain.stack_order.get(step.domain_skill, domain.default_stack)
+    skill = step.domain_skill or step.near_skill  # a step asked about stands where it would go
+    if skill is not None:
+        return domain.stack_order.get(skill, domain.default_stack)
     # A step no domain skill covers keeps its place after the known step said before it.
     return -1.0 if rank < 0 else (99.0 if rank > 0 else previous)
 
@@ -679,7 +772,7 @@ def parse_steps(
             # "four holes, no, three holes": the detail is corrected, the step stays.
             last, rank, rel = found[-1]
             detail = f"{item.text} {last.detail}"
-            found[-1] = (StepIntent(last.text, last.domain_skill, last.slots, detail), rank, rel)
+            found[-1] = (replace(last, detail=detail), rank, rel)
             take_back = False
             continue
         if (take_back or item.take_back) and found and item.relation[0] != "instead":
@@ -742,17 +835,20 @@ def parse_steps(
             new = _objects_first(domain, located + new) + closing
         elif item.leftover or item.spans:
             if _in_domain(domain, item, item.sentence in stepped | dictated):
-                new.append(StepIntent(_unknown_text(domain, item), None, {}, item.text))
+                near = _near_target(domain, item)
+                if near is not None and near.startswith("group:"):
+                    group = near[len("group:") :]
+                    near = _group_member(domain, group, item.text, counts)
+                    counts[group] = counts.get(group, 0) + 1
+                new.append(
+                    StepIntent(_unknown_text(domain, item), None, {}, item.text, near_skill=near)
+                )
             else:
                 ignored.append(item.text)
         elif found:
             # Only details ("6 mm wide"): they belong to the step before.
             last, rank, rel = found[-1]
-            found[-1] = (
-                StepIntent(last.text, last.domain_skill, last.slots, f"{last.detail} {item.text}"),
-                rank,
-                rel,
-            )
+            found[-1] = (replace(last, detail=f"{last.detail} {item.text}"), rank, rel)
             continue
         else:
             ignored.append(item.text)
@@ -784,11 +880,10 @@ def _order(
     previous = float(domain.default_stack)
     for index, (step, rank, _) in enumerate(found):
         key = _stack_key(domain, step, rank, previous)
-        if step.domain_skill is not None:
+        known = step.domain_skill or step.near_skill
+        if known is not None:
             previous = key
-        keyed.append(
-            ((key, rank if not domain.stack_order or step.domain_skill else 0, index), step)
-        )
+        keyed.append(((key, rank if not domain.stack_order or known else 0, index), step))
     keyed.sort(key=lambda kv: kv[0])
     steps = [s for _, s in keyed]
     # "pickles after the ham": next to the step named, or the named step first when absent.
@@ -836,7 +931,9 @@ def step_from_text(domain: Domain, text: str) -> StepIntent:
     known = recognize_step(domain, clean)
     if known is not None:
         return fill_slots(domain, StepIntent(domain.skills[known].description, known, {}, clean))
-    return StepIntent(clean, None, {}, clean)
+    steps, _ = parse_steps(domain, clean)
+    near = steps[0].near_skill if len(steps) == 1 else None
+    return StepIntent(clean, None, {}, clean, near_skill=near)
 
 
 def suggest_skill_name(domain: Domain, text: str) -> str:
