@@ -143,6 +143,40 @@ def test_real_words_are_not_heard_as_domain_words_they_do_not_sound_like():
         assert [n for _, n in near(domain, text)] == [None] * len(near(domain, text)), text
 
 
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # words about the result or to the robot are no step
+        (KITCHEN, "Bread, ham and cheese, bread, make it tasty.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread, simple.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread, surprise me.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Could you help me out? Bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Let's do this: bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Cut the plate, keep it clean, then deburr.", ["cut-metal", "deburr-edges"]),
+        (SHOP, "Cut the steel and bend it. Sounds good?", ["cut-metal", "bend-sheet"]),
+        # ...but an instruction on a thing is, known or not, and so is a change asked for
+        (SHOP, "Bend the sheet, then paint it red.", ["bend-sheet", "?paint it red"]),
+        (SHOP, "Drill a hole, then make it bigger.", ["drill-hole", "?drill bigger"]),
+        (KITCHEN, "Bread, ham, bread, and wash your hands first.",
+         ["?wash your hands", "place-bottom-bread", "add-ham", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_remarks_are_no_steps(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
+def test_an_adverb_the_domain_has_no_use_for_is_asked_about():
+    assert near(KITCHEN, "Okay so basically bread, then ham, then bread.") == [
+        ("?add basically bread", "place-bottom-bread"),
+        ("add-ham", None),
+        ("place-top-bread", None),
+    ]
+
+
 def test_typos_are_corrected_only_towards_domain_words():
     assert correct_typos(KITCHEN, "put a slcie of bread, add chese and letuce thne ham") == (
         "put a slice of bread, add cheese and lettuce then ham"

@@ -50,6 +50,7 @@ def clear_cache() -> None:
     temporal_parts.cache_clear()
     root_pos.cache_clear()
     word_tags.cache_clear()
+    is_remark.cache_clear()
 
 
 @lru_cache(maxsize=8192)
@@ -77,6 +78,38 @@ def root_pos(text: str) -> str:
     doc = _nlp()(text)
     roots = [t for t in doc if t.dep_ == "ROOT"]
     return roots[0].pos_ if roots else ""
+
+
+# Who a remark is addressed to or about: the person or the robot, never a thing to act on.
+_PERSONS = frozenset(["me", "us", "you", "yourself", "yourselves", "myself"])
+
+
+@lru_cache(maxsize=8192)
+def is_remark(text: str) -> bool:
+    """True for words about the result or to the robot, not an instruction to act on a thing:
+    adjectives alone ("tasty", "nice and simple"), a verb whose only objects are the person,
+    the robot or "it" and that says how it should be ("surprise me", "help me out", "keep it
+    light", "sounds good"), or "do" with a pronoun ("let's do this")."""
+    doc = _nlp()(text)
+    content = [t for t in doc if t.pos_ not in ("PUNCT", "DET", "PART", "CCONJ", "ADV", "INTJ")]
+    if content and all(t.pos_ == "ADJ" and t.tag_ != "JJR" for t in content):
+        return True
+    roots = [t for t in doc if t.dep_ == "ROOT"]
+    if not roots or roots[0].pos_ != "VERB":
+        return False
+    root = roots[0]
+    args = [c for c in root.children if c.dep_ not in ("advmod", "punct", "intj", "aux", "neg")]
+    pronouns = [c for c in args if c.pos_ == "PRON"]
+    # "make it bigger" asks for a change (a comparative): a step, not a remark.
+    how = [
+        c
+        for c in args
+        if c.pos_ == "ADJ" and c.tag_ != "JJR" and c.dep_ in ("oprd", "acomp", "ccomp")
+    ]
+    others = [c for c in args if c not in pronouns and c not in how and c.dep_ != "prt"]
+    if others or not (pronouns or how):
+        return False
+    return bool(how) or all(c.lower_ in _PERSONS for c in pronouns) or root.lower_ in ("do", "does")
 
 
 @lru_cache(maxsize=8192)

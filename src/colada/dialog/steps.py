@@ -402,7 +402,8 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
     ("nant cheese") or hides a domain word ("nantamado"); one that sounds like a domain word is
     that word ("bred": bread, as speech recognition mishears it; "red", one sound off, only
     when it is neither a verb nor a noun: "paint the part" is not "bend", "olives" are not
-    "halves"); an adjective the domain has no use for is dropped ("the under slice"). When what
+    "halves"); an adjective or adverb the domain has no use for is dropped ("the under slice",
+    "basically bread"). When what
     is left names exactly one skill or group, the dialog asks whether it is meant instead of
     taking the step as unknown.
     """
@@ -421,7 +422,7 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
     for w in rest:
         pos, dep = tags.get(w, ("", ""))
         heard = _sounds_like(domain, w, loose=pos not in ("VERB", "AUX", "NOUN", "PROPN"))
-        if heard is None and dep == "amod" and pos == "ADJ":
+        if heard is None and (dep, pos) in (("amod", "ADJ"), ("advmod", "ADV")):
             heard = ""
         if heard is None:
             return None
@@ -834,8 +835,11 @@ def parse_steps(
                 (located if i in where else new).append(step)
             new = _objects_first(domain, located + new) + closing
         elif item.leftover or item.spans:
-            if _in_domain(domain, item, item.sentence in stepped | dictated):
-                near = _near_target(domain, item)
+            step_like = _in_domain(domain, item, item.sentence in stepped | dictated)
+            near = _near_target(domain, item) if step_like else None
+            # Words to the robot or about the result ("surprise me", "make it tasty") are no
+            # step, unless they sound like one ("red": bread).
+            if step_like and (near is not None or item.spans or not clauses.is_remark(item.text)):
                 if near is not None and near.startswith("group:"):
                     group = near[len("group:") :]
                     near = _group_member(domain, group, item.text, counts)
