@@ -418,7 +418,7 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
             rest.append(w)
         else:
             text = _replace_word(text, w, _hidden_word(domain, w) or "")
-    tags = {t: (pos, dep) for t, pos, dep in clauses.word_tags(text)} if text else {}
+    tags = {t: (pos, dep) for t, pos, dep in clauses.word_tags(text)} if text and rest else {}
     for w in rest:
         pos, dep = tags.get(w, ("", ""))
         heard = _sounds_like(domain, w, loose=pos not in ("VERB", "AUX", "NOUN", "PROPN"))
