@@ -39,6 +39,12 @@ def _nlp():
             ) from e
 
 
+@lru_cache(maxsize=4096)
+def _parse(text: str):
+    """One parse per text, shared by the questions asked of it (action? remark? order?)."""
+    return _nlp()(text)
+
+
 def load_parser() -> None:
     """Load the parser now (it loads on first use otherwise, ~0.3 s)."""
     _nlp()
@@ -46,6 +52,7 @@ def load_parser() -> None:
 
 def clear_cache() -> None:
     """Forget parsed clauses (a benchmark times parsing, not the cache)."""
+    _parse.cache_clear()
     starts_with_action.cache_clear()
     temporal_parts.cache_clear()
     root_pos.cache_clear()
@@ -56,7 +63,7 @@ def clear_cache() -> None:
 @lru_cache(maxsize=8192)
 def starts_with_action(text: str) -> bool:
     """True when the clause is an instruction: its first word is a verb ("drizzle some honey")."""
-    doc = _nlp()(text)
+    doc = _parse(text)
     for tok in doc:
         if tok.pos_ in ("ADV", "INTJ", "PUNCT") or tok.dep_ in ("advmod", "intj"):
             continue  # "then drizzle", "just sprinkle"
@@ -75,7 +82,7 @@ def starts_with_action(text: str) -> bool:
 def root_pos(text: str) -> str:
     """The part of speech of the words' head: NOUN for a thing ("a dash of hot sauce"), ADJ
     or AUX for a remark ("careful with it", "that would be great"), ADV for "quickly"."""
-    doc = _nlp()(text)
+    doc = _parse(text)
     roots = [t for t in doc if t.dep_ == "ROOT"]
     return roots[0].pos_ if roots else ""
 
@@ -90,7 +97,7 @@ def is_remark(text: str) -> bool:
     adjectives alone ("tasty", "nice and simple"), a verb whose only objects are the person,
     the robot or "it" and that says how it should be ("surprise me", "help me out", "keep it
     light", "sounds good"), or "do" with a pronoun ("let's do this")."""
-    doc = _nlp()(text)
+    doc = _parse(text)
     content = [t for t in doc if t.pos_ not in ("PUNCT", "DET", "PART", "CCONJ", "ADV", "INTJ")]
     if content and all(t.pos_ == "ADJ" and t.tag_ != "JJR" for t in content):
         return True
@@ -116,7 +123,7 @@ def is_remark(text: str) -> bool:
 def word_tags(text: str) -> tuple[tuple[str, str, str], ...]:
     """(word, part of speech, dependency) per word: "add the under slice" -> ..., ("under",
     "ADJ", "amod"), ...: "under" only describes the slice."""
-    return tuple((t.lower_, t.pos_, t.dep_) for t in _nlp()(text))
+    return tuple((t.lower_, t.pos_, t.dep_) for t in _parse(text))
 
 
 @dataclass(frozen=True)
@@ -134,7 +141,7 @@ def temporal_parts(text: str) -> Ordered | None:
     Only adverbial clauses with a verb count ("after you place it", "before cutting it"); a
     plain "after the cheese" is a reference to a step, which the plan edits handle.
     """
-    doc = _nlp()(text)
+    doc = _parse(text)
     for tok in doc:
         if tok.dep_ not in ("advcl", "pcomp"):
             continue
@@ -173,7 +180,7 @@ def temporal_parts(text: str) -> Ordered | None:
 
 def main_object(text: str) -> str:
     """The direct object of a clause's verb with its words ("butter the bread" -> "the bread")."""
-    doc = _nlp()(text)
+    doc = _parse(text)
     for tok in doc:
         if tok.dep_ == "dobj" and tok.pos_ in ("NOUN", "PROPN"):
             return " ".join(t.text for t in tok.subtree)
