@@ -7,8 +7,9 @@ when a neighbour is similar ("add tomato" is not "add cheese"). A step outside t
 vocabulary ("add mustard") is matched only against skills the domain does not name (skills
 learned later), so it is unknown until one is learned. When such a step still comes close to a
 library skill (at least ASK_THRESHOLD: "add nant cheese", a speech-recognition slip, is 0.72
-from "add cheese"), the step carries that skill as a `candidate`, and the dialog asks
-"Do you mean add cheese?" instead of guessing either way.
+from "add cheese"), or when the planner found its words close to a domain skill's
+(`StepIntent.near_skill`: "add bred" sounds like the bread), the step carries that skill as a
+`candidate`, and the dialog asks "Do you mean add cheese?" instead of guessing either way.
 """
 
 from __future__ import annotations
