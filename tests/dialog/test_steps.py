@@ -5,8 +5,9 @@ from __future__ import annotations
 import pytest
 
 from colada.dialog import load_domain
-from colada.dialog.evaluation import load_eval_set, split_of
-from colada.dialog.steps import correct_typos, parse_steps, recognize_step
+from colada.dialog.evaluation import answer_questions, load_eval_set, split_of
+from colada.dialog.grounding import PlanStep
+from colada.dialog.steps import correct_typos, parse_steps, recognize_step, step_from_text
 
 KITCHEN = load_domain("kitchen")
 SHOP = load_domain("machine_shop")
@@ -97,6 +98,85 @@ def test_shop_order_words_and_unknown_operations():
     ]
 
 
+def near(domain, text):
+    steps, _ = parse_steps(domain, text)
+    return [(s.domain_skill or "?" + s.text, s.near_skill) for s in steps]
+
+
+def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
+    # Whisper's transcripts of "Bread, then tomato, then cheese, then bread, then cut it."
+    # (the development half of planner_asr.yaml): "bred" sounds as "bread" does, and the
+    # later bread is the top one.
+    assert near(KITCHEN, "Bred. Then tomato. Then cheese. Then bread. Then cut it.") == [
+        ("?add bred", "place-bottom-bread"),
+        ("add-tomato", None),
+        ("add-cheese", None),
+        ("place-top-bread", None),
+        ("cut-sandwich", None),
+    ]
+    # no English word: noise ("nant"), or a domain word run into another ("nantamado");
+    # "red" is one sound from "bread"
+    assert near(KITCHEN, "Bread. Nantamado. Nant cheese. Nant red. Nantat.") == [
+        ("place-bottom-bread", None),
+        ("?add nantamado", "add-tomato"),
+        ("?add nant cheese", "add-cheese"),
+        ("?add nant red", "place-top-bread"),
+    ]
+    # an adjective the domain has no use for: the slice is still the other bread
+    assert near(KITCHEN, "Put bread on the plate. Add tomato and the under slice.")[-1] == (
+        "?add the under slice",
+        "place-top-bread",
+    )
+    # the OpenAI-compatible planner's steps are read the same way
+    assert step_from_text(KITCHEN, "add bred").near_skill == "place-bottom-bread"
+
+
+def test_real_words_are_not_heard_as_domain_words_they_do_not_sound_like():
+    for domain, text in [
+        (KITCHEN, "bread, jam, bread"),  # "jam" is jam, not ham
+        (KITCHEN, "bread, some olives, bread"),  # a noun one sound off "halves" stays itself
+        (KITCHEN, "bread, peanut butter, bread"),  # a noun before the domain's word
+        (KITCHEN, "bread, add red onion, bread"),  # "onion" is not the domain's
+        (SHOP, "Bend the sheet, then paint the part."),  # a verb is never "bend"
+        (SHOP, "Bend the sheet, then weld the corner."),  # nor "fold"
+    ]:
+        assert [n for _, n in near(domain, text)] == [None] * len(near(domain, text)), text
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # words about the result or to the robot are no step
+        (KITCHEN, "Bread, ham and cheese, bread, make it tasty.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread, simple.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread, surprise me.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Could you help me out? Bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Let's do this: bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Cut the plate, keep it clean, then deburr.", ["cut-metal", "deburr-edges"]),
+        (SHOP, "Cut the steel and bend it. Sounds good?", ["cut-metal", "bend-sheet"]),
+        # ...but an instruction on a thing is, known or not, and so is a change asked for
+        (SHOP, "Bend the sheet, then paint it red.", ["bend-sheet", "?paint it red"]),
+        (SHOP, "Drill a hole, then make it bigger.", ["drill-hole", "?drill bigger"]),
+        (KITCHEN, "Bread, ham, bread, and wash your hands first.",
+         ["?wash your hands", "place-bottom-bread", "add-ham", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_remarks_are_no_steps(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
+def test_an_adverb_the_domain_has_no_use_for_is_asked_about():
+    assert near(KITCHEN, "Okay so basically bread, then ham, then bread.") == [
+        ("?add basically bread", "place-bottom-bread"),
+        ("add-ham", None),
+        ("place-top-bread", None),
+    ]
+
+
 def test_typos_are_corrected_only_towards_domain_words():
     assert correct_typos(KITCHEN, "put a slcie of bread, add chese and letuce thne ham") == (
         "put a slice of bread, add cheese and lettuce then ham"
@@ -122,3 +202,16 @@ def test_evaluation_set_is_large_varied_and_split_by_a_fixed_hash():
     # The split is a function of the text alone: it never moves when cases are added.
     assert split_of("bread, ham, pickles, bread") == split_of("  Bread, ham,  pickles, bread ")
     assert [split_of(t) for t in ("bread ham bread", "bread, ham, bread")] == ["dev", "heldout"]
+
+
+def test_a_truthful_person_answers_the_robots_questions():
+    expected = ["place-bottom-bread", "add-cheese", "?add bacon", "place-top-bread"]
+    steps = [
+        PlanStep("place the bottom slice of bread on the plate", "place-bottom-bread", 1.0),
+        PlanStep("add nant cheese", None, 0.72, candidate="add-cheese"),  # meant: yes
+        PlanStep("add bacon", None, 0.57, candidate="add-ham"),  # bacon is what they meant: no
+        PlanStep("add red", None, 0.47, candidate="place-bottom-bread"),  # already there: no
+    ]
+    answered, asked, yes = answer_questions(expected, steps)
+    assert answered == ("place-bottom-bread", "add-cheese", "?add bacon", "?add red")
+    assert (asked, yes) == (3, 1)

@@ -7,8 +7,9 @@ when a neighbour is similar ("add tomato" is not "add cheese"). A step outside t
 vocabulary ("add mustard") is matched only against skills the domain does not name (skills
 learned later), so it is unknown until one is learned. When such a step still comes close to a
 library skill (at least ASK_THRESHOLD: "add nant cheese", a speech-recognition slip, is 0.72
-from "add cheese"), the step carries that skill as a `candidate`, and the dialog asks
-"Do you mean add cheese?" instead of guessing either way.
+from "add cheese"), or when the planner found its words close to a domain skill's
+(`StepIntent.near_skill`: "add bred" sounds like the bread), the step carries that skill as a
+`candidate`, and the dialog asks "Do you mean add cheese?" instead of guessing either way.
 """
 
 from __future__ import annotations
@@ -85,7 +86,12 @@ class PlanGrounder:
         for idx, matcher in ((inside, self._known), (outside, self._extra)):
             for i, m in zip(idx, matcher.match([steps[i].text for i in idx])):
                 matches[i] = m
-        candidates: dict[int, str] = {}
+        # A step whose words come close to a domain skill's (a misheard "bred") asks about it.
+        candidates = {
+            i: steps[i].near_skill
+            for i in outside
+            if steps[i].near_skill in self.skills and matches[i].skill is None
+        }
         if outside and self.skills:
             # Report how close an unknown step came to the library, and ask when it is close.
             sims = self._known.similarities([steps[i].text for i in outside])
@@ -93,7 +99,7 @@ class PlanGrounder:
                 j = int(sims[row].argmax())
                 if matches[i].skill is None:
                     matches[i] = Match(steps[i].text, None, float(sims[row, j]))
-                    if sims[row, j] >= self.ask_threshold:
+                    if sims[row, j] >= self.ask_threshold and i not in candidates:
                         candidates[i] = names[j]
         return [
             PlanStep(
