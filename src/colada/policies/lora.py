@@ -42,7 +42,7 @@ class AdaptedLinear(nn.Linear):
         self.lora_B = nn.ParameterDict()
         self.lora_scale: dict[str, float] = {}
         self.active: str | None = None
-        self._merged: tuple[Any, torch.Tensor] | None = None  # (key, W + s B A) for inference
+        self._merged: tuple[Any, ...] | None = None  # (name, W, A, B, their stamp, W + s B A)
 
     def add_adapter(self, name: str, rank: int, alpha: float) -> None:
         a = torch.empty(rank, self.in_features, device=self.weight.device, dtype=self.weight.dtype)
@@ -50,6 +50,7 @@ class AdaptedLinear(nn.Linear):
         self.lora_A[name] = nn.Parameter(a)
         self.lora_B[name] = nn.Parameter(torch.zeros(self.out_features, rank, device=a.device, dtype=a.dtype))
         self.lora_scale[name] = alpha / rank
+        self._merged = None
 
     def remove_adapter(self, name: str) -> None:
         del self.lora_A[name]
@@ -62,13 +63,22 @@ class AdaptedLinear(nn.Linear):
     def merged_weight(self) -> torch.Tensor:
         """W + s B A of the active adapter, merged once per adapter and set of weights."""
         name = self.active
+        m = self._merged
+        # The tensors are held, so checking costs no lookups: a control step reads ~30 layers.
+        # In-place changes (optimizer steps, load_state_dict) bump _version; add/remove_adapter
+        # (the only places an adapter's tensors are replaced) clear the cache.
+        if m is not None and m[0] == name and m[1] is self.weight and m[4] == self._stamp(m[1], m[2], m[3]):
+            return m[5]
         assert name is not None
-        a, b, w = self.lora_A[name], self.lora_B[name], self.weight
-        key = (name, w.data_ptr(), w._version, a.data_ptr(), a._version, b.data_ptr(), b._version)
-        if self._merged is None or self._merged[0] != key:
-            with torch.no_grad():
-                self._merged = (key, torch.addmm(self.weight, b, a, alpha=self.lora_scale[name]))
-        return self._merged[1]
+        w, a, b = self.weight, self.lora_A[name], self.lora_B[name]
+        with torch.no_grad():
+            merged = torch.addmm(w, b, a, alpha=self.lora_scale[name])
+        self._merged = (name, w, a, b, self._stamp(w, a, b), merged)
+        return merged
+
+    @staticmethod
+    def _stamp(*tensors: torch.Tensor) -> tuple[int, ...]:
+        return tuple(v for t in tensors for v in (t._version, t.data_ptr()))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         name = self.active
