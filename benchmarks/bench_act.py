@@ -161,23 +161,25 @@ def adapter_vs_full(args: argparse.Namespace, extra: list[str]) -> None:
               f"{full.info['trainable']:,} / {learn.info['trainable']:,} |")
 
 
-def timed(fn, n: int) -> float:
-    """Median ms of n calls after one warm-up call."""
+def timed(fn, n: int, mean: bool = False) -> float:
+    """Median (or mean) ms of n calls after one warm-up call."""
     fn()
     ms = []
     for _ in range(n):
         t0 = time.perf_counter()
         fn()
         ms.append((time.perf_counter() - t0) * 1000)
-    return statistics.median(ms)
+    return statistics.fmean(ms) if mean else statistics.median(ms)
 
 
 def presets(names: list[str]) -> None:
     from colada.policies.act import PRESETS
 
     print("\n## This project's presets: control step, chunk, adapter share, skill switch\n")
-    print("| preset | cams | act() ms ensemble | act() ms chunk | chunk ms | adapter share | switch ms |")
-    print("|---|---|---|---|---|---|---|")
+    print("act() is the mean over 100 control steps (in chunk mode most steps pop a queued action); a switch")
+    print("is set_skill to the other skill plus that skill's first act(), which merges its adapter.\n")
+    print("| preset | cams | act() ms ensemble | act() ms chunk | chunk ms | adapter share | set_skill ms | switch + first act() ms |")
+    print("|---|---|---|---|---|---|---|---|")
     S, A = 91, 8
     for name in names:
         kw = {k: v for k, v in PRESETS[name].items() if k != "train_backbone"}
@@ -193,11 +195,13 @@ def presets(names: list[str]) -> None:
             for cam in cams:
                 obs[f"{cam}_rgb"] = np.zeros((cfg.image_size, cfg.image_size, 3), np.uint8)
             act_ms = {}
+            runners = {}
             for mode in ("ensemble", "chunk"):
                 object.__setattr__(model, "config", type(cfg)(**{**cfg.to_json(), "execution": mode}))
-                runner = model.runner("a", stats, torch.device("cpu"))
+                runners[mode] = {k: model.runner(k, stats, torch.device("cpu")) for k in ("a", "b")}
+                runner = runners[mode]["a"]
                 runner.reset()
-                act_ms[mode] = timed(lambda r=runner: r.act(obs), 50)
+                act_ms[mode] = timed(lambda r=runner: r.act(obs), 100, mean=True)
             images = torch.zeros(1, len(cams), 3, cfg.image_size, cfg.image_size) if cams else None
 
             def chunk() -> None:
@@ -205,9 +209,17 @@ def presets(names: list[str]) -> None:
                     model.predict_chunk("a", torch.zeros(1, S), images)
 
             counts = model.parameter_counts()
-            switch = timed(lambda: (model.set_skill("a"), model.set_skill("b")), 200) / 2
+            set_skill = timed(lambda: (model.set_skill("a"), model.set_skill("b")), 200) / 2
+            ens = runners["ensemble"]
+            turn = iter(("b", "a") * 20)
+
+            def switch() -> None:  # the other skill's first control step
+                r = ens[next(turn)]
+                r.reset()
+                r.act(obs)
+
             print(f"| {name} | {len(cams)} | {act_ms['ensemble']:.2f} | {act_ms['chunk']:.2f} | {timed(chunk, 20):.2f} | "
-                  f"{counts['adapter'] / counts['base']:.2%} | {switch:.3f} |", flush=True)
+                  f"{counts['adapter'] / counts['base']:.2%} | {set_skill:.3f} | {timed(switch, 20):.2f} |", flush=True)
 
 
 def main() -> None:

@@ -71,8 +71,7 @@ class AdaptedLinear(nn.Linear):
             return m[5]
         assert name is not None
         w, a, b = self.weight, self.lora_A[name], self.lora_B[name]
-        with torch.no_grad():
-            merged = torch.addmm(w, b, a, alpha=self.lora_scale[name])
+        merged = torch.addmm(w.detach(), b.detach(), a.detach(), alpha=self.lora_scale[name])
         self._merged = (name, w, a, b, self._stamp(w, a, b), merged)
         return merged
 
