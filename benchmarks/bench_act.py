@@ -11,12 +11,15 @@ parameters (every one, the ResNet-18 included). Each side runs in its own proces
 B-A, `--rounds` times), so both see the same machine. Printed per row: each side's median ms
 per call, and LeRobot's median over ours per round (min-max over rounds).
 
+With `--before`, the same rows for an older checkout of this project against the current one
+(the before/after table of docs/performance.md).
+
 Part 2, this project alone: an adapter-only learning step against a full training step at the
 same size (same alternation), and for the project's presets control-step (`act()`) latency in
 both execution modes, chunk prediction, adapter share of parameters, and skill-switch time.
 
     python benchmarks/bench_act.py [--threads 2] [--rounds 4] [--peer lerobot|none]
-        [--presets cpu libero]
+        [--presets cpu libero] [--before OLD_CHECKOUT/src]
 
 Needs network access once (PyPI) to make LeRobot's environment; `--peer none` skips part 1.
 """
@@ -73,10 +76,14 @@ def peer_python(root: Path) -> Path:
 
 
 class Worker:
-    """One side's worker process: built and warmed up once, then timed in bursts."""
+    """One side's worker process: built and warmed up once, then timed in bursts. `src`: import
+    colada from this source folder instead (an older checkout, for before/after figures)."""
 
-    def __init__(self, python: Path | str, side: str, row: str, threads: int, extra: list[str]) -> None:
+    def __init__(self, python: Path | str, side: str, row: str, threads: int, extra: list[str],
+                 src: str | None = None) -> None:
         env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads)}
+        if src is not None:
+            env["PYTHONPATH"] = src
         cmd = [str(python), str(WORKER), "--side", side, "--row", row, "--threads", str(threads), *extra]
         self.name = f"{side} {row}"
         self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
@@ -144,21 +151,43 @@ def side_by_side(args: argparse.Namespace, extra: list[str]) -> None:
         print(f"| {row} | {mp:.1f} | {mo:.1f} | {statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) | {trained} |")
 
 
+# The cpu preset as SkillLibrary.learn trains it (batch 32, no dropout), in the worker's flags.
+CPU_PRESET = ["--d-model", "64", "--heads", "4", "--ff", "256", "--encoder-layers", "2", "--decoder-layers", "2",
+              "--vae-layers", "2", "--chunk", "10", "--dropout", "0", "--batch", "32"]
+
+
+def before_after(args: argparse.Namespace, extra: list[str]) -> None:
+    print(f"\n## This project before ({args.before}) and now, same run\n")
+    print("| row | before ms | now ms | before / now (per-round range) |")
+    print("|---|---|---|---|")
+    for row in (*args.rows, "learn-state", "learn-cams"):
+        old = Worker(sys.executable, "colada", row, args.threads, extra, src=args.before)
+        new = Worker(sys.executable, "colada", row, args.threads, extra)
+        try:
+            ms_n, ms_o, ratios = alternate(new, old, BURST[row.split("-")[0]], args.rounds)
+        finally:
+            old.close()
+            new.close()
+        print(f"| {row} | {statistics.median(ms_o):.1f} | {statistics.median(ms_n):.1f} | "
+              f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) |", flush=True)
+
+
 def adapter_vs_full(args: argparse.Namespace, extra: list[str]) -> None:
     print("\n## Adapter-only learning step vs full training step (this project, same size, same run)\n")
-    print("| inputs | full step ms | adapter step ms | full / adapter (per-round range) | trained parameters full / adapter |")
-    print("|---|---|---|---|---|")
-    for kind in ("state", "cams"):
-        full = Worker(sys.executable, "colada", f"train-{kind}", args.threads, extra)
-        learn = Worker(sys.executable, "colada", f"learn-{kind}", args.threads, extra)
-        try:
-            ms_l, ms_f, ratios = alternate(learn, full, BURST["learn"], args.rounds)
-        finally:
-            full.close()
-            learn.close()
-        print(f"| {kind} | {statistics.median(ms_f):.1f} | {statistics.median(ms_l):.1f} | "
-              f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) | "
-              f"{full.info['trainable']:,} / {learn.info['trainable']:,} |")
+    print("| size | inputs | full step ms | adapter step ms | full / adapter (per-round range) | trained parameters full / adapter |")
+    print("|---|---|---|---|---|---|")
+    for size, flags in (("side-by-side size, batch 8", extra), ("cpu preset, batch 32", CPU_PRESET)):
+        for kind in ("state", "cams"):
+            full = Worker(sys.executable, "colada", f"train-{kind}", args.threads, flags)
+            learn = Worker(sys.executable, "colada", f"learn-{kind}", args.threads, flags)
+            try:
+                ms_l, ms_f, ratios = alternate(learn, full, BURST["learn"], args.rounds)
+            finally:
+                full.close()
+                learn.close()
+            print(f"| {size} | {kind} | {statistics.median(ms_f):.1f} | {statistics.median(ms_l):.1f} | "
+                  f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) | "
+                  f"{full.info['trainable']:,} / {learn.info['trainable']:,} |", flush=True)
 
 
 def timed(fn, n: int, mean: bool = False) -> float:
@@ -230,6 +259,7 @@ def main() -> None:
     ap.add_argument("--peer", choices=("lerobot", "none"), default="lerobot")
     ap.add_argument("--rows", nargs="+", choices=SIDE_BY_SIDE, default=list(SIDE_BY_SIDE), help="side-by-side rows")
     ap.add_argument("--no-adapter", action="store_true", help="skip the adapter-vs-full table")
+    ap.add_argument("--before", help="also time this project's code from this src folder (an older checkout)")
     ap.add_argument("--peer-root", default="~/.cache/colada/peers", help="where LeRobot's environment lives")
     ap.add_argument("--presets", nargs="*", default=["cpu", "libero"])
     args = ap.parse_args()
@@ -239,6 +269,8 @@ def main() -> None:
           f"{os.cpu_count()} CPUs, load {os.getloadavg()[0]:.2f}")
     if args.peer == "lerobot":
         side_by_side(args, extra)
+    if args.before:
+        before_after(args, extra)
     if not args.no_adapter:
         adapter_vs_full(args, extra)
     if args.presets:

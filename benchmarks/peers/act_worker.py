@@ -66,7 +66,18 @@ def inputs(a: argparse.Namespace, batch: int) -> dict[str, torch.Tensor]:
 def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Module, int]:
     from colada.policies.act import act_config
     from colada.policies.act_lora import ACTFull, ACTLoRA
-    from colada.train.trainer import make_optimizer, train_step
+    try:
+        from colada.train.trainer import make_optimizer, train_step
+    except ImportError:  # a checkout older than train_step (bench_act --before): Trainer.fit's loop body then
+        make_optimizer = torch.optim.AdamW
+
+        def train_step(model: Any, batch: dict, optimizer: Any, trainable: list, grad_clip: float) -> Any:
+            loss, _ = model.compute_loss(batch)
+            optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(trainable, grad_clip)
+            optimizer.step()
+            return loss.detach()
 
     cams = tuple(f"cam{i}" for i in range(a.cameras)) if a.row.endswith("cams") else ()
     cfg = act_config(
