@@ -70,7 +70,8 @@ class Attention(nn.Module):
         k = self.k_proj(memory).view(B, S, h, D // h).transpose(1, 2)
         v = self.v_proj(memory).view(B, S, h, D // h).transpose(1, 2)
         mask = None
-        if key_padding is not None and bool(key_padding.any()):  # True marks padded keys
+        # True marks padded keys; with none padded, no mask keeps SDPA on its fused kernel.
+        if key_padding is not None and bool(key_padding.any()):
             mask = (~key_padding)[:, None, None, :]
         if self.training and self.dropout > 0.0:
             scores = torch.matmul(q, k.transpose(-1, -2)).mul_((D // h) ** -0.5)
@@ -156,7 +157,7 @@ class DecoderLayer(nn.Module):
         x, q = prefix
         x = x.expand(B, -1, -1)
         if self.pre_norm:
-            x = x + self.drop(self.cross_attn(self.norm2(x), memory, None, q=q))
+            x = x + self.drop(self.cross_attn(x, memory, None, q=q))  # q holds norm2(x)'s queries
             return x + self.drop(self.ff(self.norm3(x)))
         x = self.norm2(x + self.drop(self.cross_attn(x, memory, None, q=q)))
         return self.norm3(x + self.drop(self.ff(x)))
