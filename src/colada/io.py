@@ -34,6 +34,41 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
             tmp_path.unlink()
 
 
+@contextlib.contextmanager
+def atomic_folder(path: str | os.PathLike[str], *, overwrite: bool = False) -> Iterator[Path]:
+    """Yield a temporary folder beside `path`; on success fsync its files and rename it to `path`.
+
+    A folder cannot be renamed over a non-empty one, so with `overwrite` an existing `path` is
+    first renamed aside and removed only once the new folder is in place: a crash leaves the old
+    folder, the new one, or both (the old one under a dot name), never a half-written `path`.
+    """
+    import shutil
+
+    path = Path(path)
+    if path.exists() and not overwrite and (not path.is_dir() or any(path.iterdir())):
+        raise FileExistsError(17, "exists (pass overwrite to replace it)", str(path))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
+    try:
+        yield tmp
+        for dirpath, _, filenames in os.walk(tmp):
+            for name in filenames:
+                with open(os.path.join(dirpath, name), "rb+") as f:
+                    os.fsync(f.fileno())
+            fsync_dir(dirpath)
+        old = None
+        if path.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent))
+            os.replace(path, old / path.name)
+        os.replace(tmp, path)
+        fsync_dir(path.parent)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 def fsync_dir(folder: str | os.PathLike[str]) -> None:
     """Make a rename in `folder` durable."""
     try:

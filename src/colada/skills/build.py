@@ -6,20 +6,10 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from colada.data.episodes import EpisodeFile, read_episodes
+from colada.data.formats import load_episode_file
 from colada.errors import ConfigError
 from colada.skills.library import PolicySpec, SkillLibrary, act_spec
 from colada.train.trainer import Progress, TrainConfig, TrainResult
-
-
-def load_episode_file(path: str | Path, cameras: tuple[str, ...] = ()) -> EpisodeFile:
-    """Read a COLADA episode file, or a LIBERO file (mapped to the same schema), loading the
-    images of `cameras` only (none for state-only policies)."""
-    from colada.data import libero
-
-    if libero.is_libero_file(path):
-        return libero.read_libero(path)
-    return read_episodes(path, cameras=cameras, load_images=bool(cameras))
 
 
 def policy_spec(kind: str, preset: str, state_dim: int, action_dim: int, cameras: tuple[str, ...] = (), **overrides: Any) -> PolicySpec:
