@@ -17,7 +17,7 @@ from colada import __version__
 from colada.errors import ColadaError
 
 COMMANDS = (
-    "demo", "chat", "plan", "record", "pretrain", "learn", "eval", "bench",
+    "demo", "chat", "plan", "record", "export", "pretrain", "learn", "eval", "bench",
     "library", "suites", "transcribe", "study",
 )
 

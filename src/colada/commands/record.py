@@ -10,12 +10,14 @@ from colada.errors import ConfigError
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "record", help="record demonstrations of a task into an HDF5 episode file"
+        "record", help="record demonstrations of a task into an HDF5 episode file or a LeRobot dataset"
     )
     p.add_argument("--suite", required=True, help="suite name (see `colada suites`)")
     p.add_argument("--task", required=True, help="task name (see `colada suites SUITE`)")
     p.add_argument("--episodes", type=int, required=True, help="successful episodes to keep")
-    p.add_argument("--out", required=True, help="output .hdf5 file")
+    p.add_argument("--out", required=True, help="output .hdf5 file (--format lerobot: a dataset folder)")
+    p.add_argument("--format", default="hdf5", choices=["hdf5", "lerobot"],
+                   help="hdf5 (COLADA's episode file, the default) or lerobot (a LeRobotDataset v3.0 folder)")
     p.add_argument("--cameras", nargs="*", default=[], help="cameras to record (default: none)")
     p.add_argument("--size", type=int, default=128, help="image size in pixels (default 128)")
     p.add_argument("--seed", type=int, default=0, help="run seed (default 0): episodes start from layouts of the recording range, never an evaluation one")
@@ -37,15 +39,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from colada.data.episodes import write_episodes
+    from colada.data.formats import write_episode_file
     from colada.envs.base import EnvOptions, check_cameras, get_suite
     from colada.envs.record import record_demos
 
     if args.episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
-    if not str(args.out).endswith((".hdf5", ".h5")):
+    if args.format == "hdf5" and not str(args.out).endswith((".hdf5", ".h5")):
         raise ConfigError(f"--out must name an .hdf5 file, got '{args.out}'")
-    check_destination(args.out, "--out")
+    if args.format == "lerobot" and str(args.out).endswith((".hdf5", ".h5")):
+        raise ConfigError(f"--format lerobot writes a dataset folder, --out names an HDF5 file '{args.out}'")
+    check_destination(args.out, "--out", "folder" if args.format == "lerobot" else "file")
     spec = get_suite(args.suite)
     spec.task(args.task)
     check_cameras(args.cameras, spec.cameras, f"suite '{args.suite}'")
@@ -76,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
             max_attempts=args.max_attempts,
             progress=lambda done, total: bar.update(job, completed=done),
         )
-    path = write_episodes(args.out, demos)
+    path = write_episode_file(args.out, demos, args.format, overwrite=True)
     steps = sum(len(e) for e in demos.episodes)
     print(
         f"wrote {len(demos.episodes)} episodes ({steps} steps, state {demos.state_dim}, "
@@ -98,7 +102,8 @@ def _teleoperator(args: argparse.Namespace):
 
 
 def _record_teleop(args: argparse.Namespace, spec, options) -> int:
-    from colada.data.episodes import EpisodeFile, write_episodes
+    from colada.data.episodes import EpisodeFile
+    from colada.data.formats import write_episode_file
     from colada.envs.base import make_env
     from colada.hardware.rate import RateController
     from colada.teleop.record import record_teleop_episodes
@@ -117,6 +122,6 @@ def _record_teleop(args: argparse.Namespace, spec, options) -> int:
         env.close()
     data = EpisodeFile(episodes, suite=args.suite, task=args.task, skill=args.task, description=task.description,
                        fps=args.hz, extra={"teleop": args.teleop})
-    path = write_episodes(args.out, data)
+    path = write_episode_file(args.out, data, args.format, overwrite=True)
     print(f"wrote {len(episodes)} teleoperated episodes to {path}")
     return 0
