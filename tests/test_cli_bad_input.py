@@ -51,6 +51,8 @@ def root(tmp_path_factory: pytest.TempPathFactory) -> Path:
     (root / "study.sqlite").write_text("not a database\n")
     (root / "out.json").mkdir()  # a folder where a file is wanted
     (root / "out.hdf5").mkdir()
+    (root / "ds-v21" / "meta").mkdir(parents=True)  # a LeRobot dataset of the older layout
+    (root / "ds-v21" / "meta" / "info.json").write_text('{"codebase_version": "v2.1", "fps": 10}\n')
     from colada.study.store import EventStore
 
     EventStore(root / "real.sqlite").close()
@@ -92,6 +94,19 @@ CASES = [
                                 "--out", "{root}/out.hdf5"], "is a folder"),
     ("record-out-not-hdf5", ["record", "--suite", "mw-rlb15", "--task", "door-close", "--episodes", "1",
                              "--out", "{root}/door.txt"], ".hdf5"),
+    ("record-lerobot-out-is-hdf5", ["record", "--suite", "mw-rlb15", "--task", "door-close", "--episodes", "1",
+                                    "--format", "lerobot", "--out", "{root}/door.hdf5"], "writes a dataset folder"),
+    ("export-unknown-format", ["export", "--data", "{root}/reach.hdf5", "--to", "zarr", "{root}/z"], "unknown format 'zarr'"),
+    ("export-hdf5-not-hdf5", ["export", "--data", "{root}/reach.hdf5", "--to", "hdf5", "{root}/r.txt"], ".hdf5"),
+    ("export-to-existing-file", ["export", "--data", "{root}/reach.hdf5", "--to", "hdf5", "{root}/wide.hdf5"], "exists (--overwrite"),
+    ("record-lerobot-onto-a-folder-of-files", ["record", "--suite", "mw-rlb15", "--task", "door-close", "--episodes", "1",
+                                               "--format", "lerobot", "--out", "{root}"], "refusing to replace"),
+    ("export-lerobot-onto-a-file", ["export", "--data", "{root}/reach.hdf5", "--to", "lerobot", "{root}/notes.txt"], "is a file"),
+    ("export-missing-source", ["export", "--data", "{root}/none.hdf5", "--to", "lerobot", "{root}/ds"], "no such file"),
+    ("export-from-lerobot-v21", ["export", "--data", "{root}/ds-v21", "--to", "hdf5", "{root}/v21.hdf5"], "codebase_version is 'v2.1'"),
+    ("learn-folder-not-a-dataset", ["learn", "--library", "{root}/lib", "--skill", "push", "--data", "{root}/out.json",
+                                    "--steps", "1"], "out.json: has no meta/info.json"),
+    ("pretrain-lerobot-v21", ["pretrain", "--library", "{root}/new", "--data", "a={root}/ds-v21", "--steps", "1"], "v2.1"),
     ("eval-json-is-a-folder", ["eval", "--library", "{root}/lib", "--suite", "mw-rlb15", "--json", "{root}/out.json"], "is a folder"),
     ("eval-video-is-a-file", ["eval", "--library", "{root}/lib", "--suite", "mw-rlb15", "--video", "{root}/notes.txt"], "is a file"),
     ("bench-out-is-a-file", ["bench", "--suite", "mw-rlb15", "--preset", "tiny", "--out", "{root}/notes.txt"], "is a file"),

@@ -15,17 +15,18 @@ import pytest
 from colada.cli import main
 from colada.data.episodes import EpisodeFile, read_episodes, write_episodes
 from colada.data.formats import load_episode_file
-from colada.data.lerobot import INFO_PATH, read_lerobot, write_lerobot
+from colada.data.lerobot import (
+    INFO_PATH,
+    frame_error,
+    read_lerobot,
+    within_frame_tolerance,
+    write_lerobot,
+)
 from colada.errors import EpisodeError
 
-# Frames go through AV1 (yuv420p, crf 30, LeRobot's defaults): lossy. On these 32 px pictures
-# with hard edges the mean error is ~2 levels of 255; edges (chroma subsampling) reach ~20.
-MEAN_TOLERANCE, MAX_TOLERANCE = 4.0, 48
-
-
-def frame_error(a: np.ndarray, b: np.ndarray) -> tuple[float, int]:
-    d = np.abs(a.astype(np.int16) - b.astype(np.int16))
-    return float(d.mean()), int(d.max())
+# Frames go through AV1 (yuv420p, crf 30, LeRobot's defaults): lossy; the tolerance the module
+# states (colada.data.lerobot.FRAME_TOLERANCE) is what the round trip is held to.
+close_frames = within_frame_tolerance
 
 
 @pytest.fixture
@@ -49,8 +50,7 @@ def test_round_trip_same_arrays_frames_within_tolerance(tmp_path, demo_file):
         assert (a.success, a.seed) == (b.success, b.seed)
         for cam in ("front", "wrist"):
             assert b.obs[f"{cam}_rgb"].dtype == np.uint8
-            mean, worst = frame_error(a.obs[f"{cam}_rgb"], b.obs[f"{cam}_rgb"])
-            assert mean <= MEAN_TOLERANCE and worst <= MAX_TOLERANCE, (cam, mean, worst)
+            assert close_frames(a.obs[f"{cam}_rgb"], b.obs[f"{cam}_rgb"]), frame_error(a.obs[f"{cam}_rgb"], b.obs[f"{cam}_rgb"])
     # LeRobot's own layout: one row per frame, the task as text, every episode in one mp4.
     info = json.loads((tmp_path / "ds" / INFO_PATH).read_text())
     assert info["codebase_version"] == "v3.0" and info["total_frames"] == 60 and info["fps"] == 20
@@ -72,7 +72,7 @@ def test_export_and_import_through_the_cli(tmp_path, demo_file, capsys):
     for a, b in zip(demo_file.episodes, back.episodes):
         np.testing.assert_array_equal(a.actions, b.actions)
         np.testing.assert_array_equal(a.obs["state"], b.obs["state"])
-        assert frame_error(a.obs["front_rgb"], b.obs["front_rgb"])[0] <= MEAN_TOLERANCE
+        assert close_frames(a.obs["front_rgb"], b.obs["front_rgb"])
     assert "wrote 3 episodes" in capsys.readouterr().out
     # A second export onto the dataset needs --overwrite, then replaces it whole.
     assert main(["export", "--data", str(src), "--to", "lerobot", str(tmp_path / "ds")]) == 2
@@ -173,3 +173,25 @@ def test_missing_camera_and_multi_task_are_named(tmp_path, dataset):
         read_lerobot(dataset, task="fly")
     with pytest.raises(EpisodeError, match="no such folder"):
         read_lerobot(tmp_path / "nothing")
+
+
+def test_record_writes_a_lerobot_folder(tmp_path, capsys):
+    argv = ["record", "--suite", "mw-goal10", "--task", "reach", "--episodes", "1", "--cameras", "corner",
+            "--size", "24", "--seed", "1"]
+    assert main([*argv, "--format", "lerobot", "--out", str(tmp_path / "reach")]) == 0
+    assert "wrote 1 episodes" in capsys.readouterr().out
+    assert main([*argv, "--out", str(tmp_path / "reach.hdf5")]) == 0
+    lr, h5 = read_lerobot(tmp_path / "reach"), read_episodes(tmp_path / "reach.hdf5")
+    assert (lr.suite, lr.skill, lr.description, lr.cameras) == (h5.suite, h5.skill, h5.description, ["corner"])
+    np.testing.assert_array_equal(lr.episodes[0].actions, h5.episodes[0].actions)
+    np.testing.assert_array_equal(lr.episodes[0].obs["state"], h5.episodes[0].obs["state"])
+    assert close_frames(lr.episodes[0].obs["corner_rgb"], h5.episodes[0].obs["corner_rgb"])
+    assert main([*argv, "--format", "lerobot", "--out", str(tmp_path / "x.hdf5")]) == 2
+    assert "writes a dataset folder" in capsys.readouterr().err
+
+
+def test_odd_frame_sizes_are_refused_before_writing(tmp_path, episodes):
+    eps = episodes(0.0, n=1, T=4, cameras=("front",), size=25)
+    with pytest.raises(EpisodeError, match="front_rgb: camera 'front' frames are 25x25"):
+        write_lerobot(tmp_path / "ds", EpisodeFile(eps))
+    assert not (tmp_path / "ds").exists()

@@ -21,13 +21,13 @@ import pytest
 from colada.cli import main
 from colada.data.episodes import EpisodeFile
 from colada.data.lerobot import read_lerobot, write_lerobot
+from colada.data.lerobot import within_frame_tolerance as close_frames
 
 HERE = Path(__file__).resolve().parent
 PEER = HERE / "lerobot_peer.py"
 PEERS = Path("~/.cache/colada/peers").expanduser()
 CANDIDATES = [os.environ.get("COLADA_LEROBOT_PYTHON", ""),
               str(PEERS / "lerobot-0.4.4-datasets/bin/python"), str(PEERS / "lerobot-0.4.4/bin/python")]
-MEAN_TOLERANCE, MAX_TOLERANCE = 4.0, 48  # as in test_lerobot.py: AV1 at LeRobot's defaults
 
 
 def _run(py: str, *args: str, home: Path) -> subprocess.CompletedProcess:
@@ -65,8 +65,7 @@ def test_lerobot_reads_what_colada_exports(tmp_path, peer, episodes):
         for i, ep in enumerate(eps):
             np.testing.assert_array_equal(got[f"observation.state/{i}"], ep.obs["state"])
             np.testing.assert_array_equal(got[f"action/{i}"], ep.actions)
-            d = np.abs(got[f"observation.images.front/{i}"].astype(np.int16) - ep.obs["front_rgb"])
-            assert d.mean() <= MEAN_TOLERANCE and d.max() <= MAX_TOLERANCE, (d.mean(), d.max())
+            assert close_frames(got[f"observation.images.front/{i}"], ep.obs["front_rgb"])
 
 
 def test_a_dataset_lerobot_wrote_learns_a_skill(tmp_path, peer, episodes, spec):
@@ -82,8 +81,7 @@ def test_a_dataset_lerobot_wrote_learns_a_skill(tmp_path, peer, episodes, spec):
         for i, ep in enumerate(data.episodes):
             np.testing.assert_array_equal(ep.obs["state"], made[f"state_{i}"])
             np.testing.assert_array_equal(ep.actions, made[f"action_{i}"])
-            d = np.abs(ep.obs["front_rgb"].astype(np.int16) - made[f"front_{i}"])
-            assert d.mean() <= MEAN_TOLERANCE and d.max() <= MAX_TOLERANCE, (d.mean(), d.max())
+            assert close_frames(ep.obs["front_rgb"], made[f"front_{i}"])
     # A library whose policy sees the front camera learns the skill from the folder as it is.
     lib = SkillLibrary.create(tmp_path / "lib", spec(cameras=("front",)), device="cpu")
     lib.pretrain({"reach": ("reach", episodes(0.0, n=2, cameras=("front",)))},

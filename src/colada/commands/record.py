@@ -50,6 +50,10 @@ def run(args: argparse.Namespace) -> int:
     if args.format == "lerobot" and str(args.out).endswith((".hdf5", ".h5")):
         raise ConfigError(f"--format lerobot writes a dataset folder, --out names an HDF5 file '{args.out}'")
     check_destination(args.out, "--out", "folder" if args.format == "lerobot" else "file")
+    if args.format == "lerobot":
+        from colada.data.lerobot import check_replaceable
+
+        check_replaceable(args.out)
     spec = get_suite(args.suite)
     spec.task(args.task)
     check_cameras(args.cameras, spec.cameras, f"suite '{args.suite}'")

@@ -35,7 +35,7 @@ def write_episode_file(path: str | os.PathLike[str], file: EpisodeFile, fmt: str
     """Write `file` as an HDF5 episode file or a LeRobot dataset folder (atomically either way)."""
     if fmt == "hdf5":
         if Path(path).exists() and not overwrite:
-            raise FileExistsError(17, "exists (pass overwrite to replace it)", str(path))
+            raise FileExistsError(17, "exists (--overwrite replaces it)", str(path))
         return write_episodes(path, file)
     if fmt == "lerobot":
         from colada.data.lerobot import write_lerobot

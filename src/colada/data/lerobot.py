@@ -54,8 +54,24 @@ INDEX_COLUMNS = ("timestamp", "frame_index", "episode_index", "index", "task_ind
 # LeRobot's default video settings (lerobot.datasets.video_utils.encode_video_frames).
 VIDEO_CODEC, PIX_FMT, GOP, CRF = "libsvtav1", "yuv420p", 2, 30
 QUANTILES = (0.01, 0.10, 0.50, 0.90, 0.99)
-# LeRobot matches frames to timestamps within 1e-4 s (LeRobotDataset's tolerance_s).
-TOLERANCE_S = 1e-4
+# What a frame keeps through AV1 at these settings, per camera and episode (tests hold the
+# round trip to it): mean absolute error <= 6 levels of 255 and PSNR >= 26 dB. Measured on
+# Meta-World frames: 24 px 4.8 / 27.9 dB, 64 px 3.3 / 30.5 dB, 128 px 2.3 / 32.5 dB. Single pixels
+# on thin edges can be far off (colour is kept once per 2x2 pixels), so there is no max bound.
+FRAME_TOLERANCE = {"mean_abs": 6.0, "psnr_db": 26.0}
+
+
+def frame_error(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
+    """Mean absolute error (levels of 255) and PSNR (dB) between two uint8 frame stacks."""
+    d = a.astype(np.float64) - b.astype(np.float64)
+    mse = float((d**2).mean())
+    return {"mean_abs": float(np.abs(d).mean()), "psnr_db": 99.0 if mse == 0 else float(10 * np.log10(255**2 / mse))}
+
+
+def within_frame_tolerance(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether `b` is `a` through the video codec, as FRAME_TOLERANCE states."""
+    e = frame_error(a, b)
+    return e["mean_abs"] <= FRAME_TOLERANCE["mean_abs"] and e["psnr_db"] >= FRAME_TOLERANCE["psnr_db"]
 
 
 def _pyarrow():
@@ -89,6 +105,14 @@ def _camera_of(key: str) -> str:
 
 
 # ----------------------------------------------------------------------------------- writing
+
+
+def check_replaceable(path: str | os.PathLike[str]) -> None:
+    """Replacing a folder deletes it: allow it only for a LeRobot dataset or an empty folder."""
+    path = Path(path)
+    if path.is_dir() and any(path.iterdir()) and not (path / INFO_PATH).is_file():
+        raise EpisodeError(path, f"is a folder with files but no {INFO_PATH}; refusing to replace it "
+                           "with a LeRobot dataset (name a new or empty folder)")
 
 
 def _stats(x: np.ndarray) -> dict[str, Any]:
@@ -137,10 +161,8 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
     """Validate and write `file` as a LeRobotDataset v3.0 folder, atomically (temp folder, rename)."""
     pa, pq = _pyarrow()
     path = Path(path)
-    if overwrite and path.is_dir() and any(path.iterdir()) and not (path / INFO_PATH).is_file():
-        # Replacing means deleting: only ever a dataset folder, never a folder of other things.
-        raise EpisodeError(path, f"is a folder with files but no {INFO_PATH}; refusing to replace it "
-                           "with a LeRobot dataset (name a new or empty folder)")
+    if overwrite:
+        check_replaceable(path)
     validate_episodes(file.episodes, path)
     fps = _integer_fps(file.fps)
     task = (file.description or file.skill or file.task or "demonstration").strip()
@@ -170,6 +192,9 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
     }
     for cam in cams:
         H, W = eps[0].obs[f"{cam}_rgb"].shape[1:3]
+        if H % 2 or W % 2:  # yuv420p keeps one colour sample per 2x2 pixels
+            raise EpisodeError(path, f"camera '{cam}' frames are {H}x{W}; LeRobot's yuv420p video needs "
+                               "even sizes", None, f"obs/{cam}_rgb")
         features[camera_key(cam)] = {
             "dtype": "video", "shape": [int(H), int(W), 3], "names": ["height", "width", "channels"],
             "info": {"video.height": int(H), "video.width": int(W), "video.codec": "av1",
@@ -308,7 +333,7 @@ def _decode_segments(root: Path, rel: str, segments: dict[int, tuple[float, floa
         raise EpisodeError(p, f"is not a readable video ({e.__class__.__name__})") from None
     times = np.array([t for t, _ in frames])
     out = {}
-    half = 0.5 / fps
+    half = 0.5 / fps  # a frame belongs to the segment its timestamp rounds into
     for ep, (start, end, length) in segments.items():
         picked = [i for i in np.flatnonzero((times >= start - half) & (times < end - half))]
         if len(picked) != length:
