@@ -3,6 +3,7 @@
     python lerobot_peer.py probe DIR          # LeRobot can write and decode a video here
     python lerobot_peer.py write DIR OUT.npz  # a dataset made by LeRobotDataset.create/add_frame
     python lerobot_peer.py read DIR OUT.npz   # every frame of a dataset as LeRobotDataset gives it
+    python lerobot_peer.py images DIR OUT.npz # two tasks, frames as PNG in the parquet (no video)
 
 Arrays travel as .npz (allow_pickle=False on both sides); the task texts as JSON.
 """
@@ -44,6 +45,24 @@ def write(root: Path, out: Path, episodes: int = 3, length: int = 20) -> None:
     np.savez(out, **arrays)
 
 
+def images(root: Path, out: Path) -> None:
+    """Two episodes of two tasks, the camera an `image` feature (LeRobot's use_videos=False)."""
+    features = {**FEATURES, "observation.images.front": {**FEATURES["observation.images.front"], "dtype": "image"}}
+    ds = LeRobotDataset.create("local/images", fps=10, root=root, features=features, use_videos=False,
+                               image_writer_threads=0)
+    rng = np.random.default_rng(1)
+    arrays = {}
+    for e, task in enumerate(("open the drawer", "close the drawer")):
+        s = rng.normal(size=(6, 6)).astype(np.float32)
+        img = rng.integers(0, 256, size=(6, 32, 32, 3), dtype=np.uint8)
+        for t in range(6):
+            ds.add_frame({"observation.state": s[t], "action": s[t, :3], "observation.images.front": img[t], "task": task})
+        ds.save_episode()
+        arrays.update({f"state_{e}": s, f"front_{e}": img})
+    ds.finalize()
+    np.savez(out, **arrays)
+
+
 def read(root: Path, out: Path) -> None:
     ds = LeRobotDataset("local/ours", root=root)
     arrays: dict[str, list[np.ndarray]] = {}
@@ -72,5 +91,7 @@ if __name__ == "__main__":
         write(root, Path(sys.argv[3]))
     elif mode == "read":
         read(root, Path(sys.argv[3]))
+    elif mode == "images":
+        images(root, Path(sys.argv[3]))
     else:
         raise SystemExit(f"unknown mode {mode}")

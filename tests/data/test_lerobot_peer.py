@@ -22,6 +22,7 @@ from colada.cli import main
 from colada.data.episodes import EpisodeFile
 from colada.data.lerobot import read_lerobot, write_lerobot
 from colada.data.lerobot import within_frame_tolerance as close_frames
+from colada.errors import EpisodeError
 
 HERE = Path(__file__).resolve().parent
 PEER = HERE / "lerobot_peer.py"
@@ -95,6 +96,19 @@ def test_a_dataset_lerobot_wrote_learns_a_skill(tmp_path, peer, episodes, spec):
     first = data.episodes[0]
     action = policy.act({"state": first.obs["state"][0], "front_rgb": first.obs["front_rgb"][0]})
     assert action.shape == (3,) and np.isfinite(action).all()
+
+
+def test_image_features_and_one_task_of_several(tmp_path, peer):
+    py, home = peer
+    done = _run(py, "images", str(tmp_path / "drawer"), str(tmp_path / "made.npz"), home=home)
+    assert done.returncode == 0, done.stderr[-2000:]
+    with pytest.raises(EpisodeError, match=r"holds 2 tasks \('open the drawer', 'close the drawer'\)"):
+        read_lerobot(tmp_path / "drawer")
+    data = read_lerobot(tmp_path / "drawer", task="close the drawer")
+    assert len(data.episodes) == 1 and data.description == "close the drawer"
+    with np.load(tmp_path / "made.npz", allow_pickle=False) as made:
+        np.testing.assert_array_equal(data.episodes[0].obs["state"], made["state_1"])
+        np.testing.assert_array_equal(data.episodes[0].obs["front_rgb"], made["front_1"])  # PNG: lossless
 
 
 if __name__ == "__main__":
