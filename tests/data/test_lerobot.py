@@ -103,6 +103,22 @@ def test_replacing_refuses_a_folder_that_is_not_a_dataset(tmp_path, demo_file):
     assert [p.name for p in tmp_path.iterdir()] == ["mine"]  # no temp folder left behind
 
 
+def test_a_failed_rewrite_leaves_the_old_dataset(tmp_path, demo_file, monkeypatch):
+    import colada.data.lerobot as lerobot
+
+    write_lerobot(tmp_path / "ds", demo_file)
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+
+    def disk_full(*_args, **_kw):  # the encoder dies halfway through the new dataset
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(lerobot, "_encode_video", disk_full)
+    with pytest.raises(OSError, match="No space"):
+        write_lerobot(tmp_path / "ds", demo_file, overwrite=True)
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
+    assert len(read_lerobot(tmp_path / "ds").episodes) == 3
+
+
 def _remove(rel):
     def f(root):
         p = root / rel

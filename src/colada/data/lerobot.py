@@ -328,7 +328,8 @@ def _decode_segments(root: Path, rel: str, segments: dict[int, tuple[float, floa
         with av.open(str(p)) as container:
             stream = container.streams.video[0]
             for frame in container.decode(stream):
-                frames.append((float(frame.time), frame.to_ndarray(format="rgb24")))
+                t = float(frame.time) if frame.time is not None else len(frames) / fps
+                frames.append((t, frame.to_ndarray(format="rgb24")))
     except (av.FFmpegError, IndexError) as e:
         raise EpisodeError(p, f"is not a readable video ({e.__class__.__name__})") from None
     times = np.array([t for t, _ in frames])
