@@ -8,11 +8,11 @@ from colada.commands._common import add_training, apply_threads, require_text
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("learn", help="learn a new skill from an episode file")
+    p = sub.add_parser("learn", help="learn a new skill from an episode file or a LeRobot dataset")
     p.add_argument("--library", required=True)
     p.add_argument("--skill", required=True, help="the new skill's name")
     p.add_argument("--description", help="what the skill does, in words (for dialog matching)")
-    p.add_argument("--data", required=True, help="episode file (COLADA or LIBERO HDF5)")
+    p.add_argument("--data", required=True, help="episode file (COLADA or LIBERO HDF5) or a LeRobotDataset v3.0 folder")
     p.add_argument("--replace", action="store_true", help="re-learn a skill that exists")
     add_training(p)
     p.set_defaults(func=run)

@@ -19,7 +19,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("pretrain", help="pretrain a base policy and one adapter per skill")
     p.add_argument("--library", required=True, help="library folder to create")
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--data", type=_pair, action="append", metavar="NAME=FILE", help="a skill's episode file (repeatable)")
+    src.add_argument("--data", type=_pair, action="append", metavar="NAME=FILE", help="a skill's episode file or LeRobot dataset folder (repeatable)")
     src.add_argument("--suite", help="record (or reuse cached) expert demonstrations of a suite's tasks")
     p.add_argument("--fold", type=int, help="with --suite: leave this fold's tasks out (1-based)")
     p.add_argument("--demos", type=int, default=50, help="with --suite: demonstrations per task")
