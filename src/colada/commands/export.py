@@ -29,8 +29,14 @@ def run(args: argparse.Namespace) -> int:
     if fmt == "hdf5" and not dest.endswith((".hdf5", ".h5")):
         raise ConfigError(f"--to hdf5 must name an .hdf5 file, got '{dest}'")
     check_destination(dest, "--to", "folder" if fmt == "lerobot" else "file")
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
     start = time.perf_counter()
-    data = convert_episodes(args.data, fmt, dest, overwrite=args.overwrite)
+    with Progress(TextColumn("encoding video frames"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  transient=True) as bar:
+        job = bar.add_task("encode", total=None)
+        data = convert_episodes(args.data, fmt, dest, overwrite=args.overwrite,
+                                progress=lambda done, total: bar.update(job, completed=done, total=total))
     steps = sum(len(e) for e in data.episodes)
     print(f"wrote {len(data.episodes)} episodes ({steps} steps, cameras {data.cameras or 'none'}) "
           f"as {fmt} to {dest} in {time.perf_counter() - start:.1f} s")

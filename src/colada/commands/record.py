@@ -84,7 +84,11 @@ def run(args: argparse.Namespace) -> int:
             max_attempts=args.max_attempts,
             progress=lambda done, total: bar.update(job, completed=done),
         )
-    path = write_episode_file(args.out, demos, args.format, overwrite=True)
+    with Progress(TextColumn("encoding video frames"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  transient=True) as bar:
+        job = bar.add_task("encode", total=None)
+        path = write_episode_file(args.out, demos, args.format, overwrite=True,
+                                  progress=lambda done, total: bar.update(job, completed=done, total=total))
     steps = sum(len(e) for e in demos.episodes)
     print(
         f"wrote {len(demos.episodes)} episodes ({steps} steps, state {demos.state_dim}, "

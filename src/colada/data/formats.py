@@ -7,7 +7,7 @@ LIBERO's schema -> colada.data.libero; any other file -> COLADA's own episode fi
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from colada.data.episodes import EpisodeFile, read_episodes, write_episodes
@@ -31,8 +31,10 @@ def load_episode_file(path: str | os.PathLike[str], cameras: Sequence[str] | Non
 
 
 def write_episode_file(path: str | os.PathLike[str], file: EpisodeFile, fmt: str = "hdf5",
-                       *, overwrite: bool = False) -> Path:
-    """Write `file` as an HDF5 episode file or a LeRobot dataset folder (atomically either way)."""
+                       *, overwrite: bool = False, progress: Callable[[int, int], None] | None = None) -> Path:
+    """Write `file` as an HDF5 episode file or a LeRobot dataset folder (atomically either way).
+
+    `progress(done, total)` follows the video encoding of a LeRobot folder."""
     if fmt == "hdf5":
         if Path(path).exists() and not overwrite:
             raise FileExistsError(17, "exists (--overwrite replaces it)", str(path))
@@ -40,15 +42,15 @@ def write_episode_file(path: str | os.PathLike[str], file: EpisodeFile, fmt: str
     if fmt == "lerobot":
         from colada.data.lerobot import write_lerobot
 
-        return write_lerobot(path, file, overwrite=overwrite)
+        return write_lerobot(path, file, overwrite=overwrite, progress=progress)
     raise ConfigError(f"unknown episode format '{fmt}' (known: {', '.join(FORMATS)})")
 
 
 def convert_episodes(source: str | os.PathLike[str], fmt: str, dest: str | os.PathLike[str],
-                     *, overwrite: bool = False) -> EpisodeFile:
+                     *, overwrite: bool = False, progress: Callable[[int, int], None] | None = None) -> EpisodeFile:
     """Read every episode of `source` (cameras included) and write them to `dest` as `fmt`."""
     if fmt not in FORMATS:
         raise ConfigError(f"unknown episode format '{fmt}' (known: {', '.join(FORMATS)})")
     data = load_episode_file(source, cameras=None)
-    write_episode_file(dest, data, fmt, overwrite=overwrite)
+    write_episode_file(dest, data, fmt, overwrite=overwrite, progress=progress)
     return data

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -132,7 +132,7 @@ def _stats(x: np.ndarray) -> dict[str, Any]:
     return out
 
 
-def _encode_video(path: Path, frames: np.ndarray, fps: int) -> None:
+def _encode_video(path: Path, frames: np.ndarray, fps: int, tick: Callable[[], None] = lambda: None) -> None:
     av = _av()
     # SVT-AV1 prints its whole configuration to stderr unless told to keep to errors.
     os.environ.setdefault("SVT_LOG", "1")
@@ -147,24 +147,28 @@ def _encode_video(path: Path, frames: np.ndarray, fps: int) -> None:
             frame.pts = i
             for packet in stream.encode(frame):
                 out.mux(packet)
+            tick()
         for packet in stream.encode():
             out.mux(packet)
 
 
-def _integer_fps(fps: float) -> int:
+def _integer_fps(fps: float, source: object) -> int:
     if fps <= 0 or abs(fps - round(fps)) > 1e-6:
-        raise EpisodeError("fps", f"{fps} Hz is not a whole number of frames per second, which LeRobot's videos need")
+        raise EpisodeError(source, f"fps {fps} is not a whole number of frames per second, which LeRobot's videos need")
     return int(round(fps))
 
 
-def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite: bool = False) -> Path:
-    """Validate and write `file` as a LeRobotDataset v3.0 folder, atomically (temp folder, rename)."""
+def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite: bool = False,
+                  progress: Callable[[int, int], None] | None = None) -> Path:
+    """Validate and write `file` as a LeRobotDataset v3.0 folder, atomically (temp folder, rename).
+
+    `progress(done, total)` is called per video frame encoded (the slow part)."""
     pa, pq = _pyarrow()
     path = Path(path)
     if overwrite:
         check_replaceable(path)
     validate_episodes(file.episodes, path)
-    fps = _integer_fps(file.fps)
+    fps = _integer_fps(file.fps, path)
     task = (file.description or file.skill or file.task or "demonstration").strip()
     eps = file.episodes
     cams = file.cameras
@@ -251,11 +255,18 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
         data_file.parent.mkdir(parents=True)
         table = pa.table({k: vector(v) if v.ndim == 2 else pa.array(v) for k, v in columns.items()})
         pq.write_table(table, data_file, compression="snappy")
+        encoded = [0]
+
+        def tick() -> None:
+            encoded[0] += 1
+            if progress is not None:
+                progress(encoded[0], total * len(cams))
+
         for cam in cams:
             frames = np.concatenate([e.obs[f"{cam}_rgb"] for e in eps])
             stats[camera_key(cam)] = _stats(frames)
             _encode_video(tmp / VIDEO_PATH.format(video_key=camera_key(cam), chunk_index=0, file_index=0),
-                          frames, fps)
+                          frames, fps, tick)
         episodes_file = tmp / EPISODES_PATH.format(chunk_index=0, file_index=0)
         episodes_file.parent.mkdir(parents=True)
         pq.write_table(pa.table(episode_rows), episodes_file, compression="snappy")
