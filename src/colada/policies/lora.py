@@ -4,8 +4,8 @@
 ACT-LoRA is the same file) that can carry any number of named rank-r adapters. With an adapter
 active, the layer computes x (W + s B A)^T + b, s = alpha / r; B starts at zero, so a new
 adapter starts as the base. It computes that three ways, each where it costs least:
-- inference (no gradient): through W + s B A merged once and kept until a weight changes, so an
-  adapted layer costs exactly a plain linear;
+- inference (no gradient): through W + s B A merged once (transposed, as addmm takes it) and
+  kept until a weight changes, so an adapted layer costs exactly a plain linear;
 - learning a skill (the base frozen): forward through the merged weight, backward by hand
   (`_FrozenBaseLoRA`): the adapter's gradients from the rank-r factors, never the d x d gradient
   of a weight nobody trains, and every skinny product in the layout MKL runs fast (a [T, out] x
@@ -42,7 +42,7 @@ class AdaptedLinear(nn.Linear):
         self.lora_B = nn.ParameterDict()
         self.lora_scale: dict[str, float] = {}
         self.active: str | None = None
-        self._merged: tuple[Any, ...] | None = None  # (name, W, A, B, their stamp, W + s B A)
+        self._merged: tuple[Any, ...] | None = None  # (name, W, A, B, their stamp, (W + s B A)^T)
 
     def add_adapter(self, name: str, rank: int, alpha: float) -> None:
         a = torch.empty(rank, self.in_features, device=self.weight.device, dtype=self.weight.dtype)
@@ -60,31 +60,39 @@ class AdaptedLinear(nn.Linear):
             self.active = None
         self._merged = None
 
-    def merged_weight(self) -> torch.Tensor:
-        """W + s B A of the active adapter, merged once per adapter and set of weights."""
+    def merged_weight_t(self) -> torch.Tensor:
+        """(W + s B A)^T of the active adapter (W^T with none), contiguous, made once per adapter
+        and set of weights: the inference path's weight, in the layout `addmm` takes as is."""
         name = self.active
         m = self._merged
         # The tensors are held, so checking costs no lookups: a control step reads ~30 layers.
         # In-place changes (optimizer steps, load_state_dict) bump _version; add/remove_adapter
         # (the only places an adapter's tensors are replaced) clear the cache.
-        if m is not None and m[0] == name and m[1] is self.weight and m[4] == self._stamp(m[1], m[2], m[3]):
+        if m is not None and m[0] == name and m[1] is self.weight and m[4] == self._stamp(*m[1:4]):
             return m[5]
-        assert name is not None
-        w, a, b = self.weight, self.lora_A[name], self.lora_B[name]
-        merged = torch.addmm(w.detach(), b.detach(), a.detach(), alpha=self.lora_scale[name])
-        self._merged = (name, w, a, b, self._stamp(w, a, b), merged)
-        return merged
+        w = self.weight
+        if name is None:
+            a = b = None
+            merged = w.detach()
+        else:
+            a, b = self.lora_A[name], self.lora_B[name]
+            merged = torch.addmm(w.detach(), b.detach(), a.detach(), alpha=self.lora_scale[name])
+        self._merged = (name, w, a, b, self._stamp(w, a, b), merged.t().contiguous())
+        return self._merged[5]
 
     @staticmethod
-    def _stamp(*tensors: torch.Tensor) -> tuple[int, ...]:
-        return tuple(v for t in tensors for v in (t._version, t.data_ptr()))
+    def _stamp(*tensors: torch.Tensor | None) -> tuple[int, ...]:
+        return tuple(v for t in tensors if t is not None for v in (t._version, t.data_ptr()))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if not torch.is_grad_enabled():  # acting: one addmm on a 2-D view (F.linear on 3-D costs 2x)
+            w_t = self.merged_weight_t()
+            x2 = x.reshape(-1, self.in_features)
+            y = torch.addmm(self.bias, x2, w_t) if self.bias is not None else x2 @ w_t
+            return y.view(*x.shape[:-1], self.out_features)
         name = self.active
         if name is None:
             return F.linear(x, self.weight, self.bias)
-        if not torch.is_grad_enabled():
-            return F.linear(x, self.merged_weight(), self.bias)
         a, b, s = self.lora_A[name], self.lora_B[name], self.lora_scale[name]
         if not self.weight.requires_grad and (self.bias is None or not self.bias.requires_grad):
             return _FrozenBaseLoRA.apply(x, self.weight, self.bias, a, b, s)
