@@ -10,7 +10,7 @@ import torch.nn.functional as F
 
 from colada.policies.act import act_config
 from colada.policies.act_lora import ACTLoRA
-from colada.policies.lora import AdaptedLinear, _FrozenBaseLoRA
+from colada.policies.lora import BY_HAND_MIN, AdaptedLinear, _FrozenBaseLoRA
 from colada.policies.transformer import Encoder, dropout
 
 SIZE = dict(d_model=32, n_heads=4, ff_dim=64, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
@@ -23,9 +23,9 @@ def unmerged(layer: AdaptedLinear, x: torch.Tensor) -> torch.Tensor:
     return F.linear(x, layer.weight, layer.bias) + layer.lora_scale[n] * (x @ layer.lora_A[n].t()) @ layer.lora_B[n].t()
 
 
-def layer_with_adapter() -> AdaptedLinear:
+def layer_with_adapter(n_in: int = 16, n_out: int = 12) -> AdaptedLinear:
     torch.manual_seed(0)
-    layer = AdaptedLinear(16, 12)
+    layer = AdaptedLinear(n_in, n_out)
     layer.add_adapter("s", 4, 8.0)
     with torch.no_grad():
         layer.lora_B["s"].normal_()
@@ -54,11 +54,13 @@ def test_frozen_base_backward_is_the_adapters_true_gradient():
     assert torch.autograd.gradcheck(lambda x, a, b: _FrozenBaseLoRA.apply(x, layer.weight, layer.bias, a, b, 2.0), (x, a, b))
 
 
-def test_learning_through_the_fast_path_trains_only_the_adapter():
-    layer = layer_with_adapter()
+@pytest.mark.parametrize("size", [(16, 12), (256, 320)])  # autograd's merged path; _FrozenBaseLoRA
+def test_learning_a_skill_trains_only_the_adapter_with_its_true_gradient(size):
+    layer = layer_with_adapter(*size)
+    assert layer._by_hand == (size[0] * size[1] >= BY_HAND_MIN)
     layer.weight.requires_grad_(False)
     layer.bias.requires_grad_(False)
-    x = torch.randn(7, 16)
+    x = torch.randn(7, size[0])
     layer(x).square().sum().backward()
     reference = [p.grad.clone() for p in (layer.lora_A["s"], layer.lora_B["s"])]
     for p in (layer.lora_A["s"], layer.lora_B["s"]):

@@ -33,6 +33,11 @@ from colada.errors import ConfigError
 from colada.policies.base import check_state_dict
 
 
+# Weights from this size on learn through _FrozenBaseLoRA: at d_model 256 it made an adapter step
+# 1.23x faster than autograd's merged path, at the cpu preset's 64 it was 0.88x (same run, one core).
+BY_HAND_MIN = 256 * 256
+
+
 class AdaptedLinear(nn.Linear):
     """A linear layer with named low-rank adapters; `active` selects one (None: the base)."""
 
@@ -43,6 +48,9 @@ class AdaptedLinear(nn.Linear):
         self.lora_scale: dict[str, float] = {}
         self.active: str | None = None
         self._merged: tuple[Any, ...] | None = None  # (name, W, A, B, their stamp, (W + s B A)^T)
+        # A small layer learns faster through autograd's merged path (fewer, tiny products); a
+        # large one through _FrozenBaseLoRA, which skips the d x d weight gradient.
+        self._by_hand = in_features * out_features >= BY_HAND_MIN
 
     def add_adapter(self, name: str, rank: int, alpha: float) -> None:
         a = torch.empty(rank, self.in_features, device=self.weight.device, dtype=self.weight.dtype)
@@ -94,7 +102,7 @@ class AdaptedLinear(nn.Linear):
         if name is None:
             return F.linear(x, self.weight, self.bias)
         a, b, s = self.lora_A[name], self.lora_B[name], self.lora_scale[name]
-        if not self.weight.requires_grad and (self.bias is None or not self.bias.requires_grad):
+        if self._by_hand and not self.weight.requires_grad and (self.bias is None or not self.bias.requires_grad):
             return _FrozenBaseLoRA.apply(x, self.weight, self.bias, a, b, s)
         return F.linear(x, torch.addmm(self.weight, b, a, alpha=s), self.bias)
 
