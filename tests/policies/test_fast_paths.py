@@ -67,8 +67,8 @@ def test_learning_a_skill_trains_only_the_adapter_with_its_true_gradient(size):
         p.grad = None
     unmerged(layer, x).square().sum().backward()
     assert layer.weight.grad is None
-    for got, p in zip(reference, (layer.lora_A["s"], layer.lora_B["s"])):
-        assert torch.allclose(got, p.grad, rtol=1e-4, atol=1e-5)
+    for got, p in zip(reference, (layer.lora_A["s"], layer.lora_B["s"])):  # float32, summed differently
+        assert (got - p.grad).abs().max() <= 1e-5 * p.grad.abs().max()
 
 
 @pytest.mark.parametrize("pre_norm", [False, True])
