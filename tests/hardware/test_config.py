@@ -24,7 +24,7 @@ def _write(tmp_path: Path, data: dict, name: str = "lab.yaml") -> Path:
 def test_the_shipped_config_matches_the_seed_setup():
     lab = load_lab_config(example_config_path())
     assert lab.cameras.roles == ("front", "top", "wrist")
-    assert lab.robot.control == "ee_delta" and lab.robot.policy_hz == 10
+    assert lab.robot.control == "joint_position" and lab.robot.policy_hz == 10
     assert lab.robot.max_step_m == pytest.approx(0.015)
     assert (
         lab.robot.collision.torques() == [20.0] * 7 and lab.robot.collision.forces() == [30.0] * 6

@@ -37,6 +37,11 @@ def _robot(lab, **changes) -> RobotConfig:
     return RobotConfig.model_validate({**lab.robot.model_dump(), **changes})
 
 
+def _ee(lab) -> RobotConfig:
+    """The lab's arm in end-effector delta mode (the shipped file's default is joint positions)."""
+    return _robot(lab, control="ee_delta")
+
+
 def _scene(
     robot: RobotConfig, rig: CameraRig | None = None, clock: ManualClock | None = None, **arm_kw
 ):
@@ -91,7 +96,7 @@ def test_joint_limits_speed_limits_and_box(lab):
 
 
 def test_scene_moves_and_never_leaves_the_box(lab):
-    scene, arm, clock = _scene(lab.robot)
+    scene, arm, clock = _scene(_ee(lab))
     obs = scene.reset()
     assert obs["state"].shape == (4,) and obs["state"].dtype == np.float32
     np.testing.assert_allclose(obs["state"][:3], [0.3069, 0.0, 0.4869], atol=1e-3)
@@ -111,7 +116,7 @@ def test_scene_moves_and_never_leaves_the_box(lab):
 
 
 def test_gripper_commands_only_on_change(lab):
-    scene, arm, _ = _scene(lab.robot)
+    scene, arm, _ = _scene(_ee(lab))
     scene.reset()
     arm.commands.clear()
     for effort in (1.0, 1.0, 0.1, -0.1, -1.0, -1.0, 0.5):
@@ -123,7 +128,7 @@ def test_gripper_commands_only_on_change(lab):
 
 def test_danger_from_external_torque_and_collision(lab):
     box = {"low": [0.25, -0.35, -0.06], "high": [0.70, 0.35, 0.55]}
-    scene, _, _ = _scene(_robot(lab, workspace=box, max_speed_m_s=0.3), table_z=0.0)
+    scene, _, _ = _scene(_robot(lab, workspace=box, max_speed_m_s=0.3, control="ee_delta"), table_z=0.0)
     scene.reset()
     reasons = []
     for _ in range(80):
@@ -149,7 +154,7 @@ def test_joint_position_mode(lab):
 
 
 def test_bad_actions_and_order(lab):
-    scene, _, _ = _scene(lab.robot)
+    scene, _, _ = _scene(_ee(lab))
     with pytest.raises(EnvError, match="reset"):
         scene.step(np.zeros(4))
     scene.reset()
@@ -163,7 +168,7 @@ def test_cameras_join_the_observation(lab):
     rig = CameraRig(
         {d.role: SyntheticCamera(d.serial, clock) for d in cams.devices}, cams, clock=clock
     )
-    scene, _, _ = _scene(lab.robot, rig=rig, clock=clock)
+    scene, _, _ = _scene(_ee(lab), rig=rig, clock=clock)
     clock.advance(0.1)
     obs = scene.reset()
     assert sorted(obs) == ["front_rgb", "state", "top_rgb", "wrist_rgb"]
@@ -173,7 +178,7 @@ def test_cameras_join_the_observation(lab):
 
 
 def test_real_robot_env_matches_the_sim_interface(lab):
-    scene, _, _ = _scene(lab.robot)
+    scene, _, _ = _scene(_ee(lab))
     env = RealRobotEnv(TaskSpec("place-bottom-bread", "put the bread down", max_steps=5), scene)
     obs, info = env.reset(seed=0)
     assert env.observation_space.contains(obs) and env.action_space.shape == (4,)
@@ -190,7 +195,7 @@ def test_real_robot_env_matches_the_sim_interface(lab):
 
 
 def test_spacemouse_demo_on_the_dry_run_arm(lab):
-    scene, _, clock = _scene(lab.robot)
+    scene, _, clock = _scene(_ee(lab))
     scene.reset()
     events = [{"t": 0.0, "buttons": [0, 0]}] * 3  # deadman released: the arm holds, at the rate
     events += [{"t": 0.1 * i, "y": 1.0, "buttons": [1, 0]} for i in range(8)]
@@ -234,7 +239,7 @@ def test_franky_motions_are_built_as_the_sdk_expects(lab):
 def test_safety_parameters_feed_the_agents_monitor(lab):
     from colada.agents.safety import SafetyLimits, SafetyMonitor
 
-    scene, _, _ = _scene(lab.robot)
+    scene, _, _ = _scene(_ee(lab))
     scene.reset()
     limits = SafetyLimits(**scene.safety_parameters())
     assert limits.max_step == pytest.approx(1.5) and limits.workspace_lo == (0.25, -0.35, 0.01)
@@ -243,7 +248,7 @@ def test_safety_parameters_feed_the_agents_monitor(lab):
 
 
 def test_teleop_demo_through_the_real_robot_env_holds_at_the_rate(lab):
-    scene, _, clock = _scene(lab.robot)
+    scene, _, clock = _scene(_ee(lab))
     env = RealRobotEnv(TaskSpec("place-bottom-bread", "put the bread down"), scene)
     events = [{"t": 0.0, "buttons": [0, 0]}] * 4 + [{"t": 1.0, "z": 1.0, "buttons": [1, 0]}] * 2
     events += [{"t": 2.0, "buttons": [0, 1]}]

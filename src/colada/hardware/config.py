@@ -103,7 +103,8 @@ class RobotConfig(_Model):
     """The arm: address, control mode, rate and hard limits the adapter enforces itself."""
 
     ip: str
-    control: Literal["ee_delta", "joint_position"] = "ee_delta"
+    # The seed's real robot and the FR3 kitchen take 7 joint targets + the gripper.
+    control: Literal["ee_delta", "joint_position"] = "joint_position"
     policy_hz: float = Field(10.0, ge=1.0, le=100.0)
     action_scale_m: float = Field(0.01, gt=0.0, le=0.05)
     workspace: WorkspaceBox
@@ -116,6 +117,12 @@ class RobotConfig(_Model):
     danger_torque_nm: float = Field(12.0, gt=0.0, le=100.0)
     gripper: GripperConfig = GripperConfig()
     state_joints: bool = False
+    # franky's real-time check: a lab PC wants PREEMPT_RT (True); a simulator or bench test not.
+    realtime: bool = True
+    # Whether the robot reports an external torque estimate (`tau_ext_hat_filtered`) that
+    # danger() can read. A real FR3 does; franky-sim puts the commanded joint torques there
+    # (gravity included, 20+ N m at rest), so its configuration turns the check off.
+    external_torque_estimate: bool = True
 
     @field_validator("ip")
     @classmethod
@@ -329,3 +336,8 @@ def load_lab_config(path: str | os.PathLike[str]) -> LabConfig:
 def example_config_path() -> Path:
     """The shipped configuration of the seed's setup: an FR3 with three D435 cameras."""
     return Path(__file__).parent / "configs" / "fr3_three_d435.yaml"
+
+
+def sim_config_path() -> Path:
+    """The shipped configuration of franky-sim's simulated FR3 on 127.0.0.1 (no cameras)."""
+    return Path(__file__).parent / "configs" / "fr3_franky_sim.yaml"

@@ -55,6 +55,7 @@ class ArmReading:
     cartesian_collision: np.ndarray = field(default_factory=lambda: np.zeros(6))
     gripper_width: float = 0.08
     errors: str | None = None
+    q_d: np.ndarray | None = None  # the joint command the robot last received (None: unknown)
 
 
 class Arm(Protocol):
@@ -95,7 +96,14 @@ def _franky():
 
 
 class FrankyArm:
-    """An FR3 (or Panda) through franky. Every SDK call of the project is in this class."""
+    """An FR3 (or Panda) through franky. Every SDK call of the project is in this class.
+
+    Every SDK failure (franky's `NetworkException`, `ControlException`, ... and the bare
+    `RuntimeError`s it raises after a lost connection) becomes one `HardwareError` naming the
+    robot and the call; after one, `connect()` again (the scene's `reconnect()`) starts afresh.
+    `realtime=False` lets franky run without a real-time kernel (a simulator, a bench test);
+    a real arm wants True.
+    """
 
     def __init__(
         self,
@@ -103,6 +111,8 @@ class FrankyArm:
         gripper_speed: float = 0.05,
         gripper_force: float = 20.0,
         max_width: float = 0.08,
+        *,
+        realtime: bool = True,
     ) -> None:
         self.ip = ip
         self.gripper_speed, self.gripper_force, self.max_width = (
@@ -110,19 +120,36 @@ class FrankyArm:
             gripper_force,
             max_width,
         )
+        self.realtime = realtime
         self._robot: Any = None
         self._gripper: Any = None
 
+    def _call(self, what: str, fn: Any, *args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except HardwareError:
+            raise
+        except Exception as e:  # franky's exceptions derive from Exception, some are RuntimeError
+            raise HardwareError(
+                f"Franka at {self.ip}: {what} failed: {e.__class__.__name__}: {e}"
+            ) from None
+
     def connect(self) -> None:
         franky = _franky()
-        # franky raises its own NetworkException, IncompatibleVersionException, ...
+        mode = franky.RealtimeConfig.Enforce if self.realtime else franky.RealtimeConfig.Ignore
+        # franky raises its own NetworkException, IncompatibleVersionException, RealtimeException
         try:
-            self._robot = franky.Robot(self.ip)
+            self._robot = franky.Robot(self.ip, realtime_config=mode)
             self._gripper = franky.Gripper(self.ip)
         except Exception as e:
+            self._robot = self._gripper = None
             raise HardwareError(
                 f"cannot reach the Franka at {self.ip}: {e.__class__.__name__}: {e}"
             ) from None
+
+    @property
+    def connected(self) -> bool:
+        return self._robot is not None
 
     def _need(self) -> Any:
         if self._robot is None:
@@ -131,14 +158,19 @@ class FrankyArm:
 
     def configure(self, dynamics_factor: float, torques: list[float], forces: list[float]) -> None:
         robot = self._need()
-        robot.relative_dynamics_factor = dynamics_factor
-        robot.set_collision_behavior(torques, forces)
+
+        def apply() -> None:
+            robot.relative_dynamics_factor = dynamics_factor
+            robot.set_collision_behavior(torques, forces)
+
+        self._call("configure", apply)
 
     def read(self) -> ArmReading:
         robot = self._need()
-        s = robot.state
+        s = self._call("reading the state", lambda: robot.state)
+        has_errors = self._call("reading the error state", lambda: robot.has_errors)
+        width = self._call("reading the gripper", lambda: self._gripper.width)
         pose = s.O_T_EE
-        errors = str(s.current_errors) if robot.has_errors else None
         return ArmReading(
             ee_pos=np.asarray(pose.translation, dtype=np.float64).ravel(),
             ee_quat=np.asarray(pose.quaternion, dtype=np.float64).ravel(),
@@ -148,8 +180,9 @@ class FrankyArm:
             joint_contact=np.asarray(s.joint_contact, dtype=np.float64).ravel(),
             joint_collision=np.asarray(s.joint_collision, dtype=np.float64).ravel(),
             cartesian_collision=np.asarray(s.cartesian_collision, dtype=np.float64).ravel(),
-            gripper_width=float(self._gripper.width),
-            errors=errors,
+            gripper_width=float(width),
+            errors=str(s.current_errors) if has_errors else None,
+            q_d=np.asarray(s.q_d, dtype=np.float64).ravel(),
         )
 
     def ee_motion(self, position: np.ndarray, quat_xyzw: np.ndarray) -> Any:
@@ -167,39 +200,67 @@ class FrankyArm:
 
     def move_ee(self, position: np.ndarray, quat_xyzw: np.ndarray) -> None:
         # Asynchronous: the next step's target preempts this one, replanned by franky (Ruckig).
-        self._need().move(self.ee_motion(position, quat_xyzw), asynchronous=True)
-
-    def move_joints(self, q: np.ndarray, wait: bool = False) -> None:
         robot = self._need()
-        robot.move(self.joint_motion(q), asynchronous=True)
-        if wait:
-            robot.join_motion()
+        motion = self.ee_motion(position, quat_xyzw)
+        self._call("a Cartesian motion", robot.move, motion, asynchronous=True)
+
+    def move_joints(self, q: np.ndarray, wait: bool = False, timeout_s: float = 30.0) -> None:
+        robot = self._need()
+        self._call("a joint motion", robot.move, self.joint_motion(q), asynchronous=True)
+        if wait and not self._call("waiting for a motion", robot.join_motion, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: a joint motion did not end in {timeout_s:g} s")
 
     def set_gripper(self, close: bool) -> None:
         if close:
-            # Grasp "anything": width 0 with tolerances spanning the whole stroke.
-            self._gripper.grasp_async(
-                0.0,
-                self.gripper_speed,
-                self.gripper_force,
-                epsilon_inner=0.0,
-                epsilon_outer=self.max_width,
-            )
+            self.grasp(wait=False)
         else:
-            self._gripper.move_async(self.max_width, self.gripper_speed)
+            self.move_gripper(self.max_width, wait=False)
+
+    def move_gripper(self, width: float, *, wait: bool = True, timeout_s: float = 10.0) -> bool:
+        """Open or close the fingers to `width` (m); with `wait`, whether the move succeeded."""
+        if self._gripper is None:
+            raise HardwareError(f"Franka at {self.ip}: not connected (call connect() first)")
+        future = self._call("a gripper move", self._gripper.move_async, float(width), self.gripper_speed)
+        return self._finish(future, "a gripper move", timeout_s) if wait else True
+
+    def grasp(self, width: float = 0.0, *, wait: bool = True, timeout_s: float = 10.0) -> bool:
+        """Grasp with the configured force; with `width` 0 (the default) "anything": tolerances
+        span the whole stroke. With `wait`, whether the hand holds something within them."""
+        if self._gripper is None:
+            raise HardwareError(f"Franka at {self.ip}: not connected (call connect() first)")
+        future = self._call(
+            "a grasp",
+            self._gripper.grasp_async,
+            float(width),
+            self.gripper_speed,
+            self.gripper_force,
+            epsilon_inner=float(width),
+            epsilon_outer=self.max_width,
+        )
+        return self._finish(future, "a grasp", timeout_s) if wait else True
+
+    def _finish(self, future: Any, what: str, timeout_s: float) -> bool:
+        if not self._call(what, future.wait, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: {what} did not end in {timeout_s:g} s")
+        return bool(self._call(what, future.get))
 
     def recover(self) -> None:
         robot = self._need()
-        if robot.has_errors:
-            robot.recover_from_errors()
+        if self._call("reading the error state", lambda: robot.has_errors):
+            self._call("error recovery", robot.recover_from_errors)
 
     def stop(self) -> None:
+        """Stop the running motion now (the arm brakes on its motion generator's limits)."""
         if self._robot is not None:
-            self._robot.stop()
+            self._call("stopping", self._robot.stop)
 
     def close(self) -> None:
-        self.stop()
-        self._robot = self._gripper = None
+        """Stop and drop the connection; a lost connection is not an error here."""
+        try:
+            self.stop()
+        except HardwareError:
+            pass
+        self._robot = self._gripper = None  # franky closes its sockets when the objects go
 
 
 def position_jacobian(q: np.ndarray, eps: float = 1e-6) -> np.ndarray:
@@ -425,7 +486,9 @@ class FrankaScene:
         r = lab.robot
         if dry_run:
             return cls(r, DryRunArm(start_q=np.asarray(r.home_joints)))
-        arm = FrankyArm(r.ip, r.gripper.speed_m_s, r.gripper.force_n, r.gripper.max_width_m)
+        arm = FrankyArm(
+            r.ip, r.gripper.speed_m_s, r.gripper.force_n, r.gripper.max_width_m, realtime=r.realtime
+        )
         rig = CameraRig.from_config(lab.cameras) if lab.cameras.devices else None
         return cls(r, arm, rig)
 
@@ -456,11 +519,35 @@ class FrankaScene:
         return self.observe()
 
     def close(self) -> None:
-        self.arm.stop()
+        """Stop the arm, drop the connection, stop the cameras (safe to call twice)."""
+        try:
+            self.arm.close()
+        finally:
+            if self.rig is not None and self.rig.started:
+                self.rig.stop()
+            self.connected = False
+
+    def reconnect(self, attempts: int = 5, wait_s: float = 1.0) -> dict[str, np.ndarray]:
+        """After a lost connection: connect afresh (up to `attempts` tries, `wait_s` apart),
+        recover, and hold where the arm is now (no homing: the person decides)."""
         self.arm.close()
-        if self.rig is not None and self.rig.started:
-            self.rig.stop()
         self.connected = False
+        for attempt in range(attempts):
+            try:
+                self.connect()
+                break
+            except HardwareError:
+                if attempt == attempts - 1:
+                    raise
+                self.rate.clock.sleep(wait_s)
+        return self.reset(home=False)
+
+    def stop_motion(self) -> None:
+        """Stop the arm now and hold: what a safety stop calls (the running asynchronous motion
+        would otherwise go on to the last target)."""
+        self.arm.stop()
+        r = self._read()
+        self._target = r.ee_pos.copy()
 
     # ----------------------------------------------------------------- reading
     def _read(self) -> ArmReading:
@@ -531,7 +618,7 @@ class FrankaScene:
             if hit.size:
                 return f"the FR3 detected a collision ({name} {int(hit[0]) + 1})"
         j = int(np.argmax(np.abs(r.tau_ext)))
-        if abs(r.tau_ext[j]) > self.config.danger_torque_nm:
+        if self.config.external_torque_estimate and abs(r.tau_ext[j]) > self.config.danger_torque_nm:
             return (
                 f"external torque {abs(r.tau_ext[j]):.1f} N m on joint {j + 1} exceeds "
                 f"danger_torque_nm {self.config.danger_torque_nm:g}"
@@ -554,7 +641,10 @@ class FrankaScene:
         self.rate.sleep()
         r = self._read()
         self._target = r.ee_pos.copy()
-        self.arm.move_ee(self._target, self._quat if self._quat is not None else r.ee_quat)
+        if self.control == "joint_position":
+            self.arm.move_joints(r.q)
+        else:
+            self.arm.move_ee(self._target, self._quat if self._quat is not None else r.ee_quat)
         return self.observe()
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, object]]:

@@ -6,7 +6,7 @@ name: fr3-three-d435
 
 robot:
   ip: 172.16.0.2
-  control: ee_delta            # or joint_position (the seed's real robot used joint positions)
+  control: joint_position      # 7 joint targets + gripper, as the seed's robot and the FR3 kitchen; or ee_delta
   policy_hz: 10                # control and camera-sampling rate of the policy loop
   action_scale_m: 0.01         # metres per action unit, as in simulation
   workspace:                   # fingertip centre, base frame (m)
@@ -26,6 +26,8 @@ robot:
     speed_m_s: 0.05
     force_n: 20.0
   state_joints: false          # true appends the 7 joint angles to the state vector
+  realtime: true               # franky refuses to run without a real-time kernel (PREEMPT_RT)
+  external_torque_estimate: true  # danger() watches tau_ext_hat_filtered
 
 cameras:
   width: 640
