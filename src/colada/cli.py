@@ -18,7 +18,7 @@ from colada.errors import ColadaError
 
 COMMANDS = (
     "demo", "chat", "plan", "record", "pretrain", "learn", "eval", "bench",
-    "library", "suites", "transcribe", "study",
+    "library", "suites", "transcribe", "study", "robot",
 )
 
 

@@ -75,6 +75,9 @@ class SafetyMonitor:
     target_of: Callable[[np.ndarray], np.ndarray] | None = None
     command: Callable[[], np.ndarray] | None = None
     joint_jump: Callable[[np.ndarray], float] | None = None
+    # Called at every violation, before it is raised: a real arm's `stop_motion` (an asynchronous
+    # motion would otherwise go on to the last target while the agent reports the stop).
+    on_stop: Callable[[], None] | None = None
     events: list[SafetyEvent] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -85,9 +88,10 @@ class SafetyMonitor:
         """A monitor on a scene's `tcp()`, `danger()` and (when it has one) `surface_height()`;
         a scene in joint-position control also gives `command_target`, `command_point` and
         `joint_jump`."""
-        joints = getattr(scene, "control", None) == "joint"
+        joints = getattr(scene, "control", None) in ("joint", "joint_position")
         return cls(limits, position=scene.tcp, danger=scene.danger,  # type: ignore[attr-defined]
                    surface=getattr(scene, "surface_height", None),
+                   on_stop=getattr(scene, "stop_motion", None),
                    target_of=scene.command_target if joints else None,  # type: ignore[attr-defined]
                    command=scene.command_point if joints else None,  # type: ignore[attr-defined]
                    joint_jump=scene.joint_jump if joints else None)  # type: ignore[attr-defined]
@@ -101,6 +105,8 @@ class SafetyMonitor:
         event = SafetyEvent(kind, message, self.steps)
         self.events.append(event)
         log.warning("safety stop at step %d (%s): %s", self.steps, kind, message)
+        if self.on_stop is not None:
+            self.on_stop()
         return SafetyViolation(kind, message)
 
     def check_action(self, action: np.ndarray) -> np.ndarray:

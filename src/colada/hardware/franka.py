@@ -210,6 +210,11 @@ class FrankyArm:
         if wait and not self._call("waiting for a motion", robot.join_motion, timeout_s):
             raise HardwareError(f"Franka at {self.ip}: a joint motion did not end in {timeout_s:g} s")
 
+    def wait(self, timeout_s: float = 30.0) -> None:
+        """Wait until the running motion has reached its target."""
+        if not self._call("waiting for a motion", self._need().join_motion, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: a motion did not end in {timeout_s:g} s")
+
     def set_gripper(self, close: bool) -> None:
         if close:
             self.grasp(wait=False)
@@ -251,8 +256,19 @@ class FrankyArm:
 
     def stop(self) -> None:
         """Stop the running motion now (the arm brakes on its motion generator's limits)."""
-        if self._robot is not None:
-            self._call("stopping", self._robot.stop)
+        if self._robot is None:
+            return
+        robot = self._robot
+        self._call("stopping", robot.stop)
+        # The stopped motion ends in franky's "Move command preempted" ControlException, raised
+        # by the next join/move; collect it here, where it is expected.
+        try:
+            robot.join_motion(1.0)
+        except Exception as e:
+            if "preempted" not in str(e).lower():
+                raise HardwareError(
+                    f"Franka at {self.ip}: stopping failed: {e.__class__.__name__}: {e}"
+                ) from None
 
     def close(self) -> None:
         """Stop and drop the connection; a lost connection is not an error here."""
@@ -474,6 +490,7 @@ class FrankaScene:
         self.state_dim = 4 + (7 if config.state_joints else 0)
         self._reading: ArmReading | None = None
         self._target: np.ndarray | None = None
+        self._q_cmd: np.ndarray | None = None  # joint targets last sent (joint_position mode)
         self._quat: np.ndarray | None = None
         self._closed = False
         self.last_sync: SyncReport | None = None
@@ -514,6 +531,7 @@ class FrankaScene:
         self._closed = False
         self._reading = self.arm.read()
         self._target = self._reading.ee_pos.copy()
+        self._q_cmd = self._reading.q.copy()
         self._quat = self._reading.ee_quat.copy()  # keep the hand's orientation, as in simulation
         self.rate.reset()
         return self.observe()
@@ -548,6 +566,7 @@ class FrankaScene:
         self.arm.stop()
         r = self._read()
         self._target = r.ee_pos.copy()
+        self._q_cmd = r.q.copy()
 
     # ----------------------------------------------------------------- reading
     def _read(self) -> ArmReading:
@@ -575,6 +594,27 @@ class FrankaScene:
     def target(self) -> np.ndarray | None:
         """The end-effector target last commanded (None before `reset`)."""
         return None if self._target is None else self._target.copy()
+
+    # ------------------------------------------- joint-position actions, for the safety monitor
+    def command_point(self) -> np.ndarray:
+        """Where the fingertips are being sent: the last end-effector target, or the forward
+        kinematics of the last joint targets."""
+        if self._target is None:
+            raise EnvError("FR3 scene: call reset() first")
+        return self._target.copy()
+
+    def command_target(self, action: np.ndarray) -> np.ndarray:
+        """Where a joint-position `action` would send the fingertips, after the adapter's limits."""
+        a = self._check_action(action)
+        r = self._reading or self._read()
+        q, _ = limit_joint_step(a[:7], r.q, self.config)
+        return forward_kinematics(q)[:3, 3]
+
+    def joint_jump(self, action: np.ndarray) -> float:
+        """The largest change of a joint target (rad) `action` asks for, before the limits."""
+        a = self._check_action(action)
+        ref = self._q_cmd if self._q_cmd is not None else (self._reading or self._read()).q
+        return float(np.abs(a[:7] - ref).max())
 
     def safety_parameters(self) -> dict[str, object]:
         """This arm's limits as keyword values for the agent's safety monitor (`SafetyLimits`):
@@ -642,6 +682,7 @@ class FrankaScene:
         r = self._read()
         self._target = r.ee_pos.copy()
         if self.control == "joint_position":
+            self._q_cmd = r.q.copy()
             self.arm.move_joints(r.q)
         else:
             self.arm.move_ee(self._target, self._quat if self._quat is not None else r.ee_quat)
@@ -668,6 +709,8 @@ class FrankaScene:
             self.arm.move_ee(target, self._quat if self._quat is not None else r.ee_quat)
         else:
             q, limited = limit_joint_step(a[:7], r.q, self.config)
+            self._q_cmd = q
+            self._target = forward_kinematics(q)[:3, 3]
             self.arm.move_joints(q)
         g = self.config.gripper
         if effort > g.close_effort and not self._closed:
