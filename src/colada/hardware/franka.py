@@ -83,6 +83,12 @@ class Arm(Protocol):
     def close(self) -> None: ...
 
 
+# Grippers of lost connections. Destroying a franky `Gripper` whose command is in flight hangs
+# (about 60 s when the connection died: libfranka waits out the reply; for good when it did not),
+# so such a one is parked here instead, never destroyed mid-command.
+_PARKED_GRIPPERS: list[Any] = []
+
+
 def _franky():
     try:
         import franky
@@ -123,6 +129,8 @@ class FrankyArm:
         self.realtime = realtime
         self._robot: Any = None
         self._gripper: Any = None
+        self._lost = False  # a call failed: the connection may be gone
+        self._grip_future: Any = None  # the gripper command in flight, if any
 
     def _call(self, what: str, fn: Any, *args: Any, **kwargs: Any) -> Any:
         try:
@@ -130,6 +138,7 @@ class FrankyArm:
         except HardwareError:
             raise
         except Exception as e:  # franky's exceptions derive from Exception, some are RuntimeError
+            self._lost = True
             raise HardwareError(
                 f"Franka at {self.ip}: {what} failed: {e.__class__.__name__}: {e}"
             ) from None
@@ -221,28 +230,42 @@ class FrankyArm:
         else:
             self.move_gripper(self.max_width, wait=False)
 
-    def move_gripper(self, width: float, *, wait: bool = True, timeout_s: float = 10.0) -> bool:
-        """Open or close the fingers to `width` (m); with `wait`, whether the move succeeded."""
+    def _gripper_idle(self, timeout_s: float = 10.0) -> Any:
+        """The gripper, once its previous command has ended. franky runs one gripper command at
+        a time: a second one issued, or the Gripper destroyed, while one is in flight hangs."""
         if self._gripper is None:
             raise HardwareError(f"Franka at {self.ip}: not connected (call connect() first)")
-        future = self._call("a gripper move", self._gripper.move_async, float(width), self.gripper_speed)
-        return self._finish(future, "a gripper move", timeout_s) if wait else True
+        future, self._grip_future = self._grip_future, None
+        if future is not None and not self._call("a gripper command", future.wait, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: a gripper command did not end in {timeout_s:g} s")
+        return self._gripper
+
+    def move_gripper(self, width: float, *, wait: bool = True, timeout_s: float = 10.0) -> bool:
+        """Open or close the fingers to `width` (m); with `wait`, whether the move succeeded."""
+        gripper = self._gripper_idle(timeout_s)
+        future = self._call("a gripper move", gripper.move_async, float(width), self.gripper_speed)
+        if not wait:
+            self._grip_future = future
+            return True
+        return self._finish(future, "a gripper move", timeout_s)
 
     def grasp(self, width: float = 0.0, *, wait: bool = True, timeout_s: float = 10.0) -> bool:
         """Grasp with the configured force; with `width` 0 (the default) "anything": tolerances
         span the whole stroke. With `wait`, whether the hand holds something within them."""
-        if self._gripper is None:
-            raise HardwareError(f"Franka at {self.ip}: not connected (call connect() first)")
+        gripper = self._gripper_idle(timeout_s)
         future = self._call(
             "a grasp",
-            self._gripper.grasp_async,
+            gripper.grasp_async,
             float(width),
             self.gripper_speed,
             self.gripper_force,
             epsilon_inner=float(width),
             epsilon_outer=self.max_width,
         )
-        return self._finish(future, "a grasp", timeout_s) if wait else True
+        if not wait:
+            self._grip_future = future
+            return True
+        return self._finish(future, "a grasp", timeout_s)
 
     def _finish(self, future: Any, what: str, timeout_s: float) -> bool:
         if not self._call(what, future.wait, timeout_s):
@@ -276,7 +299,15 @@ class FrankyArm:
             self.stop()
         except HardwareError:
             pass
-        self._robot = self._gripper = None  # franky closes its sockets when the objects go
+        if not self._lost and self._gripper is not None:
+            try:
+                self._gripper_idle()
+            except HardwareError:
+                pass
+        if (self._lost or self._grip_future is not None) and self._gripper is not None:
+            _PARKED_GRIPPERS.append(self._gripper)
+        self._robot = self._gripper = self._grip_future = None  # franky closes its sockets
+        self._lost = False
 
 
 def position_jacobian(q: np.ndarray, eps: float = 1e-6) -> np.ndarray:
