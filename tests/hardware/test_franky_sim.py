@@ -106,3 +106,35 @@ def test_the_server_refuses_a_taken_port_and_a_non_loopback_host(server):
         FrankySimServer("127.0.0.1").start()
     with pytest.raises(HardwareError, match="loopback"):
         FrankySimServer("172.16.0.2")
+
+
+def _replay_config(sim_lab, host: str):
+    """The simulated arm at the kitchen's rate (its episodes are 20 Hz), its box in the base
+    frame (the kitchen's workspace, seen from the FR3's base), franky's dynamics factor 0.5."""
+    from colada.hardware.config import RobotConfig
+
+    return RobotConfig.model_validate({
+        **sim_lab.robot.model_dump(), "ip": host, "policy_hz": 20.0, "max_joint_step_rad": 0.1,
+        "relative_dynamics_factor": 0.5,
+        "workspace": {"low": [0.2, -0.4, 0.0], "high": [0.8, 0.4, 0.6]},
+    })
+
+
+def test_a_kitchen_episode_replayed_on_the_simulated_arm_tracks_its_targets(sim_lab):
+    from colada.envs.base import EnvOptions
+    from colada.envs.record import record_demos
+    from colada.hardware.replay import replay_joint_episode
+
+    demos = record_demos("kitchen", "place-bottom-bread", 1, EnvOptions(), seed=0)
+    actions = demos.episodes[0].actions
+    assert actions.shape[1] == 8  # the kitchen's action: 7 joint targets + gripper
+    host = "127.0.0.4"
+    with FrankySimServer(host, start_q=actions[0, :7]):
+        scene = FrankaScene(_replay_config(sim_lab, host), FrankyArm(host, realtime=False))
+        try:
+            report = replay_joint_episode(scene, actions)
+        finally:
+            scene.close()
+    assert report.steps == len(actions) and report.start_error_rad <= 0.01
+    assert report.settled_error_rad <= 0.02, report
+    assert report.stream_error_rad < 0.3  # it lags while streaming, but follows
