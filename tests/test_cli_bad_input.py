@@ -80,6 +80,10 @@ CASES = [
     ("pretrain-data-without-name", ["pretrain", "--library", "{root}/new", "--data", "{root}/reach.hdf5"], "NAME=FILE"),
     ("transcribe-bad-backend", ["transcribe", "{root}/fake.wav", "--backend", "vosk"], "invalid choice"),
     ("study-no-action", ["study"], "required"),
+    ("robot-no-action", ["robot"], "required"),
+    ("robot-steps-not-int", ["robot", "check", "--steps", "many"], "invalid int"),
+    ("robot-lab-missing", ["robot", "check", "--lab", "{root}/no-lab.yaml"], "no such lab configuration file"),
+    ("robot-bad-host", ["robot", "check", "--host", "not a host!"], "neither an IP address nor a host name"),
     ("study-port-not-int", ["study", "serve", "--port", "http"], "invalid int"),
     # destinations that cannot be written
     ("demo-json-is-a-folder", ["demo", "--json", "{root}/out.json"], "is a folder"),

@@ -268,3 +268,43 @@ def test_from_config_builds_the_real_devices_without_touching_them(lab):
         "000000000003",
     ]
     assert isinstance(FrankaScene.from_config(lab, dry_run=True).arm, DryRunArm)
+
+
+def test_six_dof_spacemouse_is_recorded_as_joint_targets_via_ik(lab):
+    from colada.hardware.franka import _matrix_rotvec
+
+    # Dynamics factor 1: the dry-run arm keeps up with each step (at 0.1 it lags, each joint at
+    # its own speed limit, and the limits clip a lagging arm's steps joint by joint).
+    cfg = _robot(lab, control="joint_position", state_joints=True, relative_dynamics_factor=1.0)
+    scene, _, _ = _scene(cfg)
+    scene.reset()
+    T0 = forward_kinematics(scene._reading.q)
+    # Deadman held: push away (+x on the robot) and twist the cap (yaw); then grip, then done.
+    events = [{"t": 0.1 * i, "y": 1.0, "yaw": 0.55, "buttons": [1, 0]} for i in range(10)]
+    events += [{"t": 1.1, "buttons": [1, 1]}, {"t": 1.2, "buttons": [1, 0]}, {"t": 2.0, "buttons": [0, 1]}]
+    teleop = SpaceMouseTeleop(ReplaySpaceMouse(events), lab.spacemouse.mapping(), lab.spacemouse.buttons())
+    ep = record_teleop_demo(scene, teleop, max_steps=50)
+    assert ep.actions.shape == (12, 8)  # 7 joint targets + gripper, the kitchen's action
+    assert ep.actions[-1, 7] == 1.0 and ep.actions[0, 7] == -1.0  # the right button closed it
+    T1 = forward_kinematics(ep.actions[-1, :7].astype(np.float64))
+    moved = T1[:3, 3] - T0[:3, 3]
+    # Deadband 0.1: full deflection stays 1.0 (10 x 1 cm along +x), 0.55 becomes 0.5 (10 x 0.025
+    # rad of yaw); small enough steps that the adapter's joint speed limit does not bend the path.
+    assert moved[0] == pytest.approx(0.10, abs=0.005) and np.abs(moved[1:]).max() < 0.005
+    turn = _matrix_rotvec(T1[:3, :3] @ T0[:3, :3].T)
+    assert turn[2] == pytest.approx(10 * 0.5 * cfg.rotation_scale_rad, abs=0.01) and np.abs(turn[:2]).max() < 0.01
+    assert np.abs(scene.tcp() - T1[:3, 3]).max() < 0.01  # and the arm went there
+
+
+def test_keyboard_rotation_keys_turn_the_twist():
+    from colada.teleop import KeyboardTeleop, RecordedKeys, TwistMapping
+
+    mapping = TwistMapping(deadband=0.0, rot_axes=("+roll", "+pitch", "+yaw"))
+    kb = KeyboardTeleop(RecordedKeys([["l"], ["I"], ["o", "w"]]), mapping, speed=0.5)
+    kb.start()
+    a1, a2, a3 = (kb.action({}) for _ in range(3))
+    np.testing.assert_allclose(a1, [0, 0, 0, 0.5, 0, 0, -1])
+    np.testing.assert_allclose(a2, [0, 0, 0, 0, 1.0, 0, -1])  # capital: full speed
+    np.testing.assert_allclose(a3, [0, 0.5, 0, 0, 0, -0.5, -1])
+    with pytest.raises(Exception, match="rot_axes"):
+        TwistMapping(rot_axes=("+x", "+pitch", "+yaw"))  # x already drives a translation

@@ -102,7 +102,7 @@ def test_reconnects_after_the_server_drops(sim_lab):
 
 
 def test_the_server_refuses_a_taken_port_and_a_non_loopback_host(server):
-    with pytest.raises(HardwareError, match="already listens on 127.0.0.1:1337"):
+    with pytest.raises(HardwareError, match=r"already listens on 127\.0\.0\.1:1337"):
         FrankySimServer("127.0.0.1").start()
     with pytest.raises(HardwareError, match="loopback"):
         FrankySimServer("172.16.0.2")

@@ -17,8 +17,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydantic import ValidationError
 
-from colada.errors import HardwareError, SafetyViolation
+from colada.errors import ConfigError, HardwareError, SafetyViolation
 from colada.hardware.config import LabConfig, RobotConfig
 from colada.hardware.franka import ArmReading, FrankaScene, FrankyArm
 from colada.hardware.kinematics import forward_kinematics
@@ -52,7 +53,12 @@ class CheckReport:
 
 
 def _robot(config: RobotConfig, **changes: object) -> RobotConfig:
-    return RobotConfig.model_validate({**config.model_dump(), **changes})
+    try:
+        return RobotConfig.model_validate({**config.model_dump(), **changes})
+    except ValidationError as e:
+        first = e.errors()[0]
+        where = ".".join(str(p) for p in first["loc"]) or "robot"
+        raise ConfigError(f"robot.{where}: {str(first['msg']).removeprefix('Value error, ')}") from None
 
 
 def settle(
@@ -314,7 +320,8 @@ class RobotCheck:
         monitor = SafetyMonitor.watching(scene, limits)
         q = scene._reading.q.copy()  # type: ignore[union-attr]
         reason, steps = None, 0
-        for steps in range(1, 60):  # shoulder forward: the hand moves along +x
+        for k in range(1, 60):  # shoulder forward: the hand moves along +x
+            steps = k
             q = q + np.array([0.0, 0.015, 0.0, 0.015, 0.0, 0.0, 0.0])
             try:
                 scene.step(monitor.check_action(np.concatenate([q, [-1.0]])))

@@ -107,6 +107,7 @@ class RobotConfig(_Model):
     control: Literal["ee_delta", "joint_position"] = "joint_position"
     policy_hz: float = Field(10.0, ge=1.0, le=100.0)
     action_scale_m: float = Field(0.01, gt=0.0, le=0.05)
+    rotation_scale_rad: float = Field(0.05, gt=0.0, le=0.2)  # hand rotation per unit (6-D teleop)
     workspace: WorkspaceBox
     max_speed_m_s: float = Field(0.15, gt=0.0, le=1.0)
     max_joint_step_rad: float = Field(0.05, gt=0.0, le=0.3)
@@ -237,6 +238,9 @@ class SpaceMouseConfig(_Model):
 
     device: str | None = None  # a pyspacemouse device name; None opens the first one found
     axes: tuple[str, str, str] = ("+y", "-x", "+z")
+    # The cap's rotations, remapped like its translations (tilt away = about the robot's +x...);
+    # null keeps the hand's orientation (3-D teleop).
+    rot_axes: tuple[str, str, str] | None = ("+pitch", "-roll", "+yaw")
     deadband: float = 0.1
     scale: float = 1.0
     deadman_button: int = 0
@@ -249,7 +253,9 @@ class SpaceMouseConfig(_Model):
         return self
 
     def mapping(self) -> TwistMapping:
-        return TwistMapping(axes=self.axes, deadband=self.deadband, scale=self.scale)
+        return TwistMapping(
+            axes=self.axes, deadband=self.deadband, scale=self.scale, rot_axes=self.rot_axes
+        )
 
     def buttons(self) -> SpaceMouseButtons:
         return SpaceMouseButtons(deadman=self.deadman_button, gripper=self.gripper_button)

@@ -438,6 +438,49 @@ def _quat_xyzw(R: np.ndarray) -> np.ndarray:
     return q / np.linalg.norm(q)
 
 
+def _rotvec_matrix(v: np.ndarray) -> np.ndarray:
+    """The rotation matrix of a rotation vector (Rodrigues)."""
+    theta = float(np.linalg.norm(v))
+    if theta < 1e-12:
+        return np.eye(3)
+    k = np.asarray(v, dtype=np.float64) / theta
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+
+
+def _matrix_rotvec(R: np.ndarray) -> np.ndarray:
+    """The rotation vector of a rotation matrix (angles below pi)."""
+    c = np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)
+    theta = float(np.arccos(c))
+    if theta < 1e-9:
+        return np.zeros(3)
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    return w * theta / (2 * np.sin(theta))
+
+
+def pose_ik(
+    q0: np.ndarray, position: np.ndarray, rotation: np.ndarray, iters: int = 30
+) -> np.ndarray:
+    """Joint angles near `q0` putting the fingertips at `position` with orientation `rotation`
+    (damped least squares on the FR3's forward kinematics, joint limits respected)."""
+    q = np.asarray(q0, dtype=np.float64).copy()
+    lo, hi = FR3_Q_MIN + JOINT_MARGIN, FR3_Q_MAX - JOINT_MARGIN
+    for _ in range(iters):
+        T = forward_kinematics(q)
+        err = np.concatenate([position - T[:3, 3], _matrix_rotvec(rotation @ T[:3, :3].T)])
+        if np.linalg.norm(err) < 1e-6:
+            break
+        J = np.zeros((6, 7))
+        for j in range(7):
+            dq = np.zeros(7)
+            dq[j] = 1e-6
+            Tp, Tm = forward_kinematics(q + dq), forward_kinematics(q - dq)
+            J[:3, j] = (Tp[:3, 3] - Tm[:3, 3]) / 2e-6
+            J[3:, j] = _matrix_rotvec(Tp[:3, :3] @ Tm[:3, :3].T) / 2e-6
+        q = np.clip(q + J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(6), err), lo, hi)
+    return q
+
+
 def limit_ee_step(
     target: np.ndarray, measured: np.ndarray, previous: np.ndarray, config: RobotConfig
 ) -> tuple[np.ndarray, list[str]]:
@@ -625,6 +668,27 @@ class FrankaScene:
     def target(self) -> np.ndarray | None:
         """The end-effector target last commanded (None before `reset`)."""
         return None if self._target is None else self._target.copy()
+
+    # --------------------------------------------------- teleoperation devices' deltas
+    ee_rotation = True  # a device's rotation turns the hand (`ee_action` takes 7-D deltas)
+
+    def ee_action(self, delta: np.ndarray) -> np.ndarray:
+        """A device's end-effector delta as this scene's action: [dx, dy, dz, gripper] or, 6-D,
+        [dx, dy, dz, rx, ry, rz, gripper] (rotation vector in units of `rotation_scale_rad`,
+        base frame). In joint_position mode: joint targets from the last ones by inverse
+        kinematics (position and orientation); in ee_delta mode the rotation is dropped."""
+        d = np.asarray(delta, dtype=np.float64).ravel()
+        if d.shape not in ((4,), (7,)) or not np.all(np.isfinite(d)):
+            raise EnvError(f"an end-effector delta must be 4 or 7 finite floats, got shape {d.shape}")
+        if self.control == "ee_delta":
+            return d[[0, 1, 2, -1]]
+        q0 = self._q_cmd if self._q_cmd is not None else (self._reading or self._read()).q
+        T = forward_kinematics(q0)
+        position = T[:3, 3] + np.clip(d[:3], -1.0, 1.0) * self.config.action_scale_m
+        rotation = T[:3, :3]
+        if d.shape == (7,):
+            rotation = _rotvec_matrix(np.clip(d[3:6], -1.0, 1.0) * self.config.rotation_scale_rad) @ rotation
+        return np.concatenate([pose_ik(q0, position, rotation), [float(np.clip(d[-1], -1.0, 1.0))]])
 
     # ------------------------------------------- joint-position actions, for the safety monitor
     def command_point(self) -> np.ndarray:

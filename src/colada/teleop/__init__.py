@@ -6,6 +6,7 @@ mapping, `twist_to_action`, and `record_teleop_demo` turns any of them into an `
 
 from colada.teleop.base import (
     ACTION_DIM,
+    POSE_ACTION_DIM,
     ScriptedTeleop,
     Teleoperator,
     TeleopError,
@@ -26,6 +27,7 @@ from colada.teleop.spacemouse import (
 
 __all__ = [
     "ACTION_DIM",
+    "POSE_ACTION_DIM",
     "KeyboardTeleop",
     "RawTerminal",
     "RecordedKeys",

@@ -22,6 +22,7 @@ import numpy as np
 from colada.errors import ColadaError, ConfigError
 
 ACTION_DIM = 4
+POSE_ACTION_DIM = 7  # with rotation: dx, dy, dz, rx, ry, rz (a rotation vector), gripper
 TWIST_AXES = ("x", "y", "z", "roll", "pitch", "yaw")
 GRIP_CLOSED, GRIP_OPEN = 1.0, -1.0
 
@@ -68,6 +69,9 @@ class TwistMapping:
     axes: tuple[str, str, str] = ("+x", "+y", "+z")
     deadband: float = 0.1
     scale: float = 1.0
+    # Device axes driving the hand's rotation about the action frame's x, y, z; None: the hand
+    # keeps its orientation and actions stay 4-D. With them, actions are 7-D (POSE_ACTION_DIM).
+    rot_axes: tuple[str, str, str] | None = None
 
     def __post_init__(self) -> None:
         if len(self.axes) != 3:
@@ -75,6 +79,14 @@ class TwistMapping:
         used = [_parse_axis(a, "twist mapping")[0] for a in self.axes]
         if len(set(used)) != 3:
             raise ConfigError(f"twist mapping: axes {list(self.axes)} use a device axis twice")
+        if self.rot_axes is not None:
+            if len(self.rot_axes) != 3:
+                raise ConfigError(f"twist mapping: rot_axes must name 3 device axes, got {list(self.rot_axes)}")
+            rot = [_parse_axis(a, "twist mapping") [0] for a in self.rot_axes]
+            if len(set(rot)) != 3 or set(rot) & set(used):
+                raise ConfigError(
+                    f"twist mapping: rot_axes {list(self.rot_axes)} must use 3 device axes not in axes {list(self.axes)}"
+                )
         if not 0.0 <= self.deadband < 1.0:
             raise ConfigError(f"twist mapping: deadband must be in [0, 1), got {self.deadband}")
         if not 0.0 < self.scale <= 10.0:
@@ -93,17 +105,19 @@ def apply_deadband(values: np.ndarray, deadband: float) -> np.ndarray:
 def twist_to_action(
     twist: Sequence[float] | np.ndarray, gripper_closed: bool, mapping: TwistMapping
 ) -> np.ndarray:
-    """The 4-D action for a 6-DoF device twist (x, y, z, roll, pitch, yaw in [-1, 1])."""
+    """The action for a 6-DoF device twist (x, y, z, roll, pitch, yaw in [-1, 1]): 4-D, or 7-D
+    [dx, dy, dz, rx, ry, rz, gripper] when the mapping has `rot_axes`."""
     t = np.asarray(twist, dtype=np.float64).ravel()
     if t.shape != (6,) or not np.all(np.isfinite(t)):
         raise TeleopError(f"a twist must be 6 finite floats, got shape {t.shape}")
     t = apply_deadband(t, mapping.deadband)
-    out = np.empty(ACTION_DIM, dtype=np.float32)
-    for i, spec in enumerate(mapping.axes):
+    specs = (*mapping.axes, *(mapping.rot_axes or ()))
+    out = np.empty(len(specs) + 1, dtype=np.float32)
+    for i, spec in enumerate(specs):
         idx, sign = _parse_axis(spec, "twist mapping")
         out[i] = sign * t[idx] * mapping.scale
-    out[:3] = np.clip(out[:3], -1.0, 1.0)
-    out[3] = GRIP_CLOSED if gripper_closed else GRIP_OPEN
+    out[:-1] = np.clip(out[:-1], -1.0, 1.0)
+    out[-1] = GRIP_CLOSED if gripper_closed else GRIP_OPEN
     return out
 
 

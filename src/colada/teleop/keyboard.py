@@ -6,6 +6,8 @@ Keys (device frame, x right, y away from the operator, z up, as the SpaceMouse's
 
     w / up     +y        s / down   -y        d / right  +x        a / left  -x
     r          +z        f          -z        (capital letters: full speed)
+    j / l      -/+ roll  i / k      +/- pitch  u / o    +/- yaw   (rotation, used when the
+                                                                  mapping has rot_axes)
     g          toggle the gripper             space      clutch: engage / release (deadman)
     enter      demonstration finished         q / esc    abort the demonstration
 """
@@ -36,6 +38,12 @@ _MOTION = {
     "left": (0, -1.0),
     "r": (2, 1.0),
     "f": (2, -1.0),
+    "l": (3, 1.0),
+    "j": (3, -1.0),
+    "i": (4, 1.0),
+    "k": (4, -1.0),
+    "u": (5, 1.0),
+    "o": (5, -1.0),
 }
 GRIPPER_KEY, CLUTCH_KEY = "g", " "
 DONE_KEYS = ("\r", "\n")

@@ -10,7 +10,7 @@ import numpy as np
 from colada.data.episodes import Episode, validate_episodes
 from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError
-from colada.teleop.base import ACTION_DIM, Teleoperator, TeleopError
+from colada.teleop.base import ACTION_DIM, POSE_ACTION_DIM, Teleoperator, TeleopError
 
 
 def record_teleop_demo(
@@ -75,7 +75,9 @@ def record_teleop_demo(
                     obs = hold()
                 continue
             a = np.asarray(a, dtype=np.float32).ravel()
-            if a.shape == (ACTION_DIM,) and native != ACTION_DIM and np.all(np.isfinite(a)):
+            if a.shape == (POSE_ACTION_DIM,) and (native == ACTION_DIM or not getattr(target, "ee_rotation", False)):
+                a = a[[0, 1, 2, -1]]  # a target whose hand keeps its orientation: rotation dropped
+            if a.shape in ((ACTION_DIM,), (POSE_ACTION_DIM,)) and native not in (ACTION_DIM, POSE_ACTION_DIM) and np.all(np.isfinite(a)):
                 a = np.asarray(to_native(a), dtype=np.float32)  # a device's twist, as joint targets
             if a.shape != (native,) or not np.all(np.isfinite(a)):
                 raise TeleopError(

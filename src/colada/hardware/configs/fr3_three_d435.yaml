@@ -45,6 +45,7 @@ cameras:
 spacemouse:
   device: null                 # first SpaceMouse found
   axes: ["+y", "-x", "+z"]     # operator behind the robot: push away = +x, push right = -y
+  rot_axes: ["+pitch", "-roll", "+yaw"]  # tilt and twist the cap the same way (null: no rotation)
   deadband: 0.1
   scale: 1.0
   deadman_button: 0            # hold the left button to move
