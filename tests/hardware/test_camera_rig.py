@@ -121,3 +121,29 @@ def test_realsense_rig_from_config_fails_clearly_without_devices():
         cam.start()
     with pytest.raises(HardwareError, match="before start"):
         cam.poll()
+
+
+def test_replayed_frames_arrive_on_time_then_go_stale(tmp_path):
+    from colada.hardware import ReplayCamera, replay_rig, write_replay_frames
+
+    imgs = np.zeros((5, 48, 64, 3), np.uint8)
+    imgs[..., 0] = (np.arange(5) * 40)[:, None, None]  # red = 40 x frame number
+    for role in ("front", "top", "wrist"):
+        write_replay_frames(tmp_path / role, imgs, fps=20)
+    clock = ManualClock(500.0)
+    rig = replay_rig(tmp_path, _config(), clock)
+    rig.start()
+    images, report = rig.grab()
+    assert report.frame_numbers == {"front": 0, "top": 0, "wrist": 0} and report.skew_ms == 0
+    clock.advance(0.1)
+    images, report = rig.grab()
+    assert report.frame_numbers["front"] == 2 and images["front_rgb"][5, 5, 0] == 80
+    assert report.timestamps_s["front"] == pytest.approx(500.1)  # stamped in the host's time
+    clock.advance(0.5)  # the recording ended 0.3 s ago: a stale camera, not a frozen picture
+    with pytest.raises(HardwareError, match=r"camera 'front' \(front\): newest frame is \d+ ms old"):
+        rig.grab()
+    with pytest.raises(HardwareError, match="no timestamps.csv"):
+        ReplayCamera(tmp_path / "side", clock)
+    (tmp_path / "front" / "timestamps.csv").write_text("number,t_s,file\n0,0.1,a.png\n1,0.0,b.png\n")
+    with pytest.raises(HardwareError, match="backwards"):
+        ReplayCamera(tmp_path / "front", clock)

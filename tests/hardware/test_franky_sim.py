@@ -138,3 +138,43 @@ def test_a_kitchen_episode_replayed_on_the_simulated_arm_tracks_its_targets(sim_
     assert report.steps == len(actions) and report.start_error_rad <= 0.01
     assert report.settled_error_rad <= 0.02, report
     assert report.stream_error_rad < 0.3  # it lags while streaming, but follows
+
+
+def test_cameras_to_policy_to_arm_on_replayed_kitchen_frames(sim_lab, tmp_path):
+    """The whole robot loop: replayed camera frames (the kitchen's three cameras, recorded with
+    the episode) -> a policy -> the simulated arm. The policy is the episode's own actions played
+    open loop: what this checks is the loop's plumbing and timing, not a learned skill."""
+    from colada.envs.base import EnvOptions
+    from colada.envs.record import record_demos
+    from colada.hardware import CamerasConfig, replay_rig, write_replay_frames
+    from colada.hardware.config import CameraDevice
+
+    roles = ("front", "top", "wrist")
+    demos = record_demos("kitchen", "place-bottom-bread", 1, EnvOptions(cameras=roles, image_size=32), seed=0)
+    ep = demos.episodes[0]
+    for role in roles:
+        write_replay_frames(tmp_path / role, ep.obs[f"{role}_rgb"], demos.fps)
+    cams = CamerasConfig(
+        image_size=32, fps=30, devices=[CameraDevice(role=r, serial=f"00000{i}") for i, r in enumerate(roles)]
+    )
+    host = "127.0.0.6"
+    with FrankySimServer(host, start_q=ep.actions[0, :7]):
+        scene = FrankaScene(_replay_config(sim_lab, host), FrankyArm(host, realtime=False),
+                            replay_rig(tmp_path, cams))
+        try:
+            obs = scene.reset(home=False)
+            assert sorted(obs) == ["front_rgb", "state", "top_rgb", "wrist_rgb"]
+            steps = iter(ep.actions)
+            for k in range(len(ep.actions)):
+                obs, _ = scene.step(next(steps))  # policy(obs): the recorded action
+                n = scene.last_sync.frame_numbers["front"]
+                assert abs(n - (k + 1)) <= 2, (k, n)  # frames keep pace with the policy's clock
+                for role in roles:
+                    assert np.array_equal(obs[f"{role}_rgb"], ep.obs[f"{role}_rgb"][scene.last_sync.frame_numbers[role]])
+                assert scene.last_sync.skew_ms <= cams.max_skew_ms
+            scene.arm.wait()
+            r = settle(scene.arm.read)
+            assert np.abs(r.q - ep.actions[-1, :7]).max() < 0.05  # streamed at 20 Hz, it follows
+        finally:
+            scene.close()
+    assert not scene.rig.started

@@ -33,9 +33,12 @@ from colada.hardware.realsense import (
     CameraRig,
     Frame,
     RealSenseCamera,
+    ReplayCamera,
     SyncReport,
     SyntheticCamera,
     list_realsense_serials,
+    replay_rig,
+    write_replay_frames,
 )
 from colada.hardware.spacemouse import PySpaceMouseSource, drain, open_spacemouse_teleop
 
@@ -59,6 +62,7 @@ __all__ = [
     "RateController",
     "RealRobotEnv",
     "RealSenseCamera",
+    "ReplayCamera",
     "RobotConfig",
     "SpaceMouseConfig",
     "SyncReport",
@@ -74,7 +78,9 @@ __all__ = [
     "load_lab_config",
     "open_spacemouse_teleop",
     "parse_lab_config",
+    "replay_rig",
     "to_policy_image",
     "to_rgb",
     "upright",
+    "write_replay_frames",
 ]

@@ -4,7 +4,7 @@
 is older than `max_age_ms` and that they lie within `max_skew_ms` of one another (waiting up to
 one frame period for a lagging camera), and returns the policy's pictures with a `SyncReport`.
 The SDK calls live in `RealSenseCamera` alone; the rig works on any `FrameSource`
-(`SyntheticCamera` is one that needs no device).
+(`SyntheticCamera` and `ReplayCamera`, recorded frames played back, need no device).
 
 Timestamps: RealSense D400 cameras stamp frames in the "global time" domain, which librealsense
 keeps aligned with the host clock, so skew between cameras and age against `time.time()` are
@@ -13,9 +13,12 @@ both meaningful. A camera that reports another domain is refused.
 
 from __future__ import annotations
 
+import itertools
+import os
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Protocol
 
 import numpy as np
@@ -319,3 +322,95 @@ class CameraRig:
             return float("inf")
         ts = [f.timestamp_s for f in self._latest.values()]
         return max(ts) - min(ts)
+
+
+class ReplayCamera:
+    """Recorded frames of one camera played back on `clock`, as a live camera would deliver them.
+
+    `folder` holds `timestamps.csv` (`number,t_s,file` per line: frame number, seconds from the
+    recording's start, a PNG beside it) as `write_replay_frames` writes it. At `start()` the
+    recording's time 0 is mapped to `clock.now()`; `poll()` then hands out each frame once its
+    time has come, stamped in the clock's time, so the rig's age and skew checks apply. After the
+    last frame it delivers nothing (the rig then reports it stale), or starts over with `loop`.
+    """
+
+    def __init__(self, folder: str | os.PathLike[str], clock: Clock, *, loop: bool = False) -> None:
+        self.folder = Path(folder)
+        index = self.folder / "timestamps.csv"
+        if not index.is_file():
+            raise HardwareError(f"{self.folder}: no timestamps.csv (a replay camera folder)")
+        rows = []
+        for i, line in enumerate(index.read_text(encoding="utf-8").splitlines()):
+            if i == 0 and line.startswith("number"):
+                continue
+            parts = line.split(",")
+            if len(parts) != 3:
+                raise HardwareError(f"{index}: line {i + 1}: expected number,t_s,file")
+            try:
+                rows.append((int(parts[0]), float(parts[1]), parts[2].strip()))
+            except ValueError:
+                raise HardwareError(f"{index}: line {i + 1}: number and t_s must be numbers") from None
+        if not rows:
+            raise HardwareError(f"{index}: no frames")
+        if any(b[1] < a[1] for a, b in itertools.pairwise(rows)):
+            raise HardwareError(f"{index}: timestamps go backwards")
+        self.rows = rows
+        self.serial = self.folder.name
+        self.clock = clock
+        self.loop = loop
+        self._i = 0
+        self._offset: float | None = None
+
+    def start(self) -> None:
+        self._i = 0
+        self._offset = self.clock.now() - self.rows[0][1]
+
+    def poll(self) -> Frame | None:
+        if self._offset is None:
+            raise HardwareError(f"replay camera {self.serial}: poll() before start()")
+        if self._i >= len(self.rows):
+            if not self.loop:
+                return None
+            span = self.rows[-1][1] - self.rows[0][1] + (self.rows[1][1] - self.rows[0][1] if len(self.rows) > 1 else 0.0)
+            self._offset += span
+            self._i = 0
+        number, t, name = self.rows[self._i]
+        if self.clock.now() < t + self._offset:
+            return None
+        self._i += 1
+        from PIL import Image
+
+        image = np.asarray(Image.open(self.folder / name).convert("RGB"))
+        return Frame(image, t + self._offset, number, "rgb")
+
+    def stop(self) -> None:
+        self._offset = None
+
+
+def write_replay_frames(
+    folder: str | os.PathLike[str], images: np.ndarray, fps: float
+) -> Path:
+    """Write uint8 [T, H, W, 3] frames as a replay camera folder (PNGs + timestamps.csv) at `fps`."""
+    from PIL import Image
+
+    imgs = np.asarray(images)
+    if imgs.ndim != 4 or imgs.shape[-1] != 3 or imgs.dtype != np.uint8:
+        raise HardwareError(f"frames must be uint8 [T, H, W, 3], got {imgs.dtype} {imgs.shape}")
+    if fps <= 0:
+        raise HardwareError(f"fps must be > 0, got {fps}")
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    lines = ["number,t_s,file"]
+    for n, img in enumerate(imgs):
+        name = f"{n:06d}.png"
+        Image.fromarray(img).save(out / name)
+        lines.append(f"{n},{n / fps:.6f},{name}")
+    (out / "timestamps.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return out
+
+
+def replay_rig(root: str | os.PathLike[str], config: CamerasConfig, clock: Clock | None = None) -> CameraRig:
+    """A rig of `ReplayCamera`s, one per configured role, from `root/<role>/` folders."""
+    clock = clock or WallClock()
+    sources = {d.role: ReplayCamera(Path(root) / d.role, clock) for d in config.devices}
+    return CameraRig(sources, config, clock=clock)
