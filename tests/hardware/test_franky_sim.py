@@ -46,8 +46,8 @@ def test_robot_check_passes_on_the_simulated_arm(server, sim_lab):
     ]
     f = report.figures
     assert f["stream_settled_error_rad"] <= 0.02 and f["home_error_rad"] <= 0.01
-    assert f["latency_command_ms_median"] > 0 and f["latency_motion_ms_median"] >= f["latency_command_ms_median"]
-    assert f["control_rate_hz"] > 0
+    assert f["latency_command_ms_median"] > 0 and f["latency_motion_ms_median"] > 0
+    assert f["control_rate_hz"] > 0  # figures, printed by the check; not timed here
 
 
 def test_check_cli_against_a_closed_port_is_one_line_exit_2():

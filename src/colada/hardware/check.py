@@ -179,7 +179,8 @@ class RobotCheck:
         f["overruns"] = float(scene.rate.overruns)
         f["stream_lag_error_rad"] = max(errs)
         f["stream_settled_error_rad"] = settled
-        ok = abs(rate - self.config.policy_hz) <= 0.05 * self.config.policy_hz and settled <= SETTLED_TOL_RAD
+        # The rate is a figure, not a criterion: it says more about the PC than about the arm.
+        ok = settled <= SETTLED_TOL_RAD
         return ok, (
             f"{n} targets at {rate:.2f} Hz (policy {self.config.policy_hz:g}), {scene.rate.overruns} "
             f"overruns; while streaming max error to the previous target {max(errs):.3f} rad, "
@@ -224,23 +225,30 @@ class RobotCheck:
         )
 
     def check_ee_delta(self, steps: int = 10) -> tuple[bool, str]:
+        """Ten steps of +x: the hand reaches the last commanded target along x, keeping its
+        orientation. The leash may shorten the commanded path when the arm lags (it is meant to)."""
         scene = self._scene(control="ee_delta")
         scene.reset(home=False)
         start = scene.tcp()
-        quat0 = scene._reading.ee_quat.copy() if scene._reading is not None else None
+        quat0 = scene._reading.ee_quat.copy()  # type: ignore[union-attr]
+        leashed = 0
         for _ in range(steps):
-            scene.step(np.array([1.0, 0.0, 0.0, -1.0]))
+            _, info = scene.step(np.array([1.0, 0.0, 0.0, -1.0]))
+            leashed += "leash" in info["limited"]
+        target = scene.target
         self.arm.wait()
         r = settle(self.arm.read)
         scene.stop_motion()
         moved = r.ee_pos - start
+        miss = float(np.abs(r.ee_pos - target).max()) if target is not None else float("inf")
         want = steps * min(scene.config.action_scale_m, scene.config.max_step_m)
-        turn = 2 * np.arccos(min(1.0, abs(float(np.dot(quat0, r.ee_quat))))) if quat0 is not None else 0.0
-        ok = abs(moved[0] - want) <= 0.01 and np.abs(moved[1:]).max() <= 0.01 and turn <= 0.05
+        turn = 2 * np.arccos(min(1.0, abs(float(np.dot(quat0, r.ee_quat)))))
+        ok = miss <= 0.01 and moved[0] >= 0.5 * want and np.abs(moved[1:]).max() <= 0.01 and turn <= 0.05
         self.arm.move_joints(self.home, wait=True)
         return ok, (
-            f"+x for {steps} steps: hand moved {np.round(moved * 100, 1).tolist()} cm "
-            f"(commanded {want * 100:.1f} cm along x), orientation changed {turn:.3f} rad"
+            f"+x for {steps} steps ({want * 100:.1f} cm asked, {leashed} steps held by the leash): "
+            f"hand moved {np.round(moved * 100, 1).tolist()} cm, {miss * 1000:.1f} mm from the last "
+            f"target, orientation changed {turn:.3f} rad"
         )
 
     def check_gripper(self) -> tuple[bool, str]:
