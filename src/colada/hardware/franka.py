@@ -55,6 +55,7 @@ class ArmReading:
     cartesian_collision: np.ndarray = field(default_factory=lambda: np.zeros(6))
     gripper_width: float = 0.08
     errors: str | None = None
+    q_d: np.ndarray | None = None  # the joint command the robot last received (None: unknown)
 
 
 class Arm(Protocol):
@@ -82,6 +83,12 @@ class Arm(Protocol):
     def close(self) -> None: ...
 
 
+# Grippers of lost connections. Destroying a franky `Gripper` whose command is in flight hangs
+# (about 60 s when the connection died: libfranka waits out the reply; for good when it did not),
+# so such a one is parked here instead, never destroyed mid-command.
+_PARKED_GRIPPERS: list[Any] = []
+
+
 def _franky():
     try:
         import franky
@@ -95,7 +102,14 @@ def _franky():
 
 
 class FrankyArm:
-    """An FR3 (or Panda) through franky. Every SDK call of the project is in this class."""
+    """An FR3 (or Panda) through franky. Every SDK call of the project is in this class.
+
+    Every SDK failure (franky's `NetworkException`, `ControlException`, ... and the bare
+    `RuntimeError`s it raises after a lost connection) becomes one `HardwareError` naming the
+    robot and the call; after one, `connect()` again (the scene's `reconnect()`) starts afresh.
+    `realtime=False` lets franky run without a real-time kernel (a simulator, a bench test);
+    a real arm wants True.
+    """
 
     def __init__(
         self,
@@ -103,6 +117,8 @@ class FrankyArm:
         gripper_speed: float = 0.05,
         gripper_force: float = 20.0,
         max_width: float = 0.08,
+        *,
+        realtime: bool = True,
     ) -> None:
         self.ip = ip
         self.gripper_speed, self.gripper_force, self.max_width = (
@@ -110,19 +126,39 @@ class FrankyArm:
             gripper_force,
             max_width,
         )
+        self.realtime = realtime
         self._robot: Any = None
         self._gripper: Any = None
+        self._lost = False  # a call failed: the connection may be gone
+        self._grip_future: Any = None  # the gripper command in flight, if any
+
+    def _call(self, what: str, fn: Any, *args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except HardwareError:
+            raise
+        except Exception as e:  # franky's exceptions derive from Exception, some are RuntimeError
+            self._lost = True
+            raise HardwareError(
+                f"Franka at {self.ip}: {what} failed: {e.__class__.__name__}: {e}"
+            ) from None
 
     def connect(self) -> None:
         franky = _franky()
-        # franky raises its own NetworkException, IncompatibleVersionException, ...
+        mode = franky.RealtimeConfig.Enforce if self.realtime else franky.RealtimeConfig.Ignore
+        # franky raises its own NetworkException, IncompatibleVersionException, RealtimeException
         try:
-            self._robot = franky.Robot(self.ip)
+            self._robot = franky.Robot(self.ip, realtime_config=mode)
             self._gripper = franky.Gripper(self.ip)
         except Exception as e:
+            self._robot = self._gripper = None
             raise HardwareError(
                 f"cannot reach the Franka at {self.ip}: {e.__class__.__name__}: {e}"
             ) from None
+
+    @property
+    def connected(self) -> bool:
+        return self._robot is not None
 
     def _need(self) -> Any:
         if self._robot is None:
@@ -131,14 +167,19 @@ class FrankyArm:
 
     def configure(self, dynamics_factor: float, torques: list[float], forces: list[float]) -> None:
         robot = self._need()
-        robot.relative_dynamics_factor = dynamics_factor
-        robot.set_collision_behavior(torques, forces)
+
+        def apply() -> None:
+            robot.relative_dynamics_factor = dynamics_factor
+            robot.set_collision_behavior(torques, forces)
+
+        self._call("configure", apply)
 
     def read(self) -> ArmReading:
         robot = self._need()
-        s = robot.state
+        s = self._call("reading the state", lambda: robot.state)
+        has_errors = self._call("reading the error state", lambda: robot.has_errors)
+        width = self._call("reading the gripper", lambda: self._gripper.width)
         pose = s.O_T_EE
-        errors = str(s.current_errors) if robot.has_errors else None
         return ArmReading(
             ee_pos=np.asarray(pose.translation, dtype=np.float64).ravel(),
             ee_quat=np.asarray(pose.quaternion, dtype=np.float64).ravel(),
@@ -148,8 +189,9 @@ class FrankyArm:
             joint_contact=np.asarray(s.joint_contact, dtype=np.float64).ravel(),
             joint_collision=np.asarray(s.joint_collision, dtype=np.float64).ravel(),
             cartesian_collision=np.asarray(s.cartesian_collision, dtype=np.float64).ravel(),
-            gripper_width=float(self._gripper.width),
-            errors=errors,
+            gripper_width=float(width),
+            errors=str(s.current_errors) if has_errors else None,
+            q_d=np.asarray(s.q_d, dtype=np.float64).ravel(),
         )
 
     def ee_motion(self, position: np.ndarray, quat_xyzw: np.ndarray) -> Any:
@@ -167,39 +209,105 @@ class FrankyArm:
 
     def move_ee(self, position: np.ndarray, quat_xyzw: np.ndarray) -> None:
         # Asynchronous: the next step's target preempts this one, replanned by franky (Ruckig).
-        self._need().move(self.ee_motion(position, quat_xyzw), asynchronous=True)
-
-    def move_joints(self, q: np.ndarray, wait: bool = False) -> None:
         robot = self._need()
-        robot.move(self.joint_motion(q), asynchronous=True)
-        if wait:
-            robot.join_motion()
+        motion = self.ee_motion(position, quat_xyzw)
+        self._call("a Cartesian motion", robot.move, motion, asynchronous=True)
+
+    def move_joints(self, q: np.ndarray, wait: bool = False, timeout_s: float = 30.0) -> None:
+        robot = self._need()
+        self._call("a joint motion", robot.move, self.joint_motion(q), asynchronous=True)
+        if wait and not self._call("waiting for a motion", robot.join_motion, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: a joint motion did not end in {timeout_s:g} s")
+
+    def wait(self, timeout_s: float = 30.0) -> None:
+        """Wait until the running motion has reached its target."""
+        if not self._call("waiting for a motion", self._need().join_motion, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: a motion did not end in {timeout_s:g} s")
 
     def set_gripper(self, close: bool) -> None:
         if close:
-            # Grasp "anything": width 0 with tolerances spanning the whole stroke.
-            self._gripper.grasp_async(
-                0.0,
-                self.gripper_speed,
-                self.gripper_force,
-                epsilon_inner=0.0,
-                epsilon_outer=self.max_width,
-            )
+            self.grasp(wait=False)
         else:
-            self._gripper.move_async(self.max_width, self.gripper_speed)
+            self.move_gripper(self.max_width, wait=False)
+
+    def _gripper_idle(self, timeout_s: float = 10.0) -> Any:
+        """The gripper, once its previous command has ended. franky runs one gripper command at
+        a time: a second one issued, or the Gripper destroyed, while one is in flight hangs."""
+        if self._gripper is None:
+            raise HardwareError(f"Franka at {self.ip}: not connected (call connect() first)")
+        future, self._grip_future = self._grip_future, None
+        if future is not None and not self._call("a gripper command", future.wait, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: a gripper command did not end in {timeout_s:g} s")
+        return self._gripper
+
+    def move_gripper(self, width: float, *, wait: bool = True, timeout_s: float = 10.0) -> bool:
+        """Open or close the fingers to `width` (m); with `wait`, whether the move succeeded."""
+        gripper = self._gripper_idle(timeout_s)
+        future = self._call("a gripper move", gripper.move_async, float(width), self.gripper_speed)
+        if not wait:
+            self._grip_future = future
+            return True
+        return self._finish(future, "a gripper move", timeout_s)
+
+    def grasp(self, width: float = 0.0, *, wait: bool = True, timeout_s: float = 10.0) -> bool:
+        """Grasp with the configured force; with `width` 0 (the default) "anything": tolerances
+        span the whole stroke. With `wait`, whether the hand holds something within them."""
+        gripper = self._gripper_idle(timeout_s)
+        future = self._call(
+            "a grasp",
+            gripper.grasp_async,
+            float(width),
+            self.gripper_speed,
+            self.gripper_force,
+            epsilon_inner=float(width),
+            epsilon_outer=self.max_width,
+        )
+        if not wait:
+            self._grip_future = future
+            return True
+        return self._finish(future, "a grasp", timeout_s)
+
+    def _finish(self, future: Any, what: str, timeout_s: float) -> bool:
+        if not self._call(what, future.wait, timeout_s):
+            raise HardwareError(f"Franka at {self.ip}: {what} did not end in {timeout_s:g} s")
+        return bool(self._call(what, future.get))
 
     def recover(self) -> None:
         robot = self._need()
-        if robot.has_errors:
-            robot.recover_from_errors()
+        if self._call("reading the error state", lambda: robot.has_errors):
+            self._call("error recovery", robot.recover_from_errors)
 
     def stop(self) -> None:
-        if self._robot is not None:
-            self._robot.stop()
+        """Stop the running motion now (the arm brakes on its motion generator's limits)."""
+        if self._robot is None:
+            return
+        robot = self._robot
+        self._call("stopping", robot.stop)
+        # The stopped motion ends in franky's "Move command preempted" ControlException, raised
+        # by the next join/move; collect it here, where it is expected.
+        try:
+            robot.join_motion(1.0)
+        except Exception as e:
+            if "preempted" not in str(e).lower():
+                raise HardwareError(
+                    f"Franka at {self.ip}: stopping failed: {e.__class__.__name__}: {e}"
+                ) from None
 
     def close(self) -> None:
-        self.stop()
-        self._robot = self._gripper = None
+        """Stop and drop the connection; a lost connection is not an error here."""
+        try:
+            self.stop()
+        except HardwareError:
+            pass
+        if not self._lost and self._gripper is not None:
+            try:
+                self._gripper_idle()
+            except HardwareError:
+                pass
+        if (self._lost or self._grip_future is not None) and self._gripper is not None:
+            _PARKED_GRIPPERS.append(self._gripper)
+        self._robot = self._gripper = self._grip_future = None  # franky closes its sockets
+        self._lost = False
 
 
 def position_jacobian(q: np.ndarray, eps: float = 1e-6) -> np.ndarray:
@@ -330,6 +438,49 @@ def _quat_xyzw(R: np.ndarray) -> np.ndarray:
     return q / np.linalg.norm(q)
 
 
+def _rotvec_matrix(v: np.ndarray) -> np.ndarray:
+    """The rotation matrix of a rotation vector (Rodrigues)."""
+    theta = float(np.linalg.norm(v))
+    if theta < 1e-12:
+        return np.eye(3)
+    k = np.asarray(v, dtype=np.float64) / theta
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+
+
+def _matrix_rotvec(R: np.ndarray) -> np.ndarray:
+    """The rotation vector of a rotation matrix (angles below pi)."""
+    c = np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)
+    theta = float(np.arccos(c))
+    if theta < 1e-9:
+        return np.zeros(3)
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    return w * theta / (2 * np.sin(theta))
+
+
+def pose_ik(
+    q0: np.ndarray, position: np.ndarray, rotation: np.ndarray, iters: int = 30
+) -> np.ndarray:
+    """Joint angles near `q0` putting the fingertips at `position` with orientation `rotation`
+    (damped least squares on the FR3's forward kinematics, joint limits respected)."""
+    q = np.asarray(q0, dtype=np.float64).copy()
+    lo, hi = FR3_Q_MIN + JOINT_MARGIN, FR3_Q_MAX - JOINT_MARGIN
+    for _ in range(iters):
+        T = forward_kinematics(q)
+        err = np.concatenate([position - T[:3, 3], _matrix_rotvec(rotation @ T[:3, :3].T)])
+        if np.linalg.norm(err) < 1e-6:
+            break
+        J = np.zeros((6, 7))
+        for j in range(7):
+            dq = np.zeros(7)
+            dq[j] = 1e-6
+            Tp, Tm = forward_kinematics(q + dq), forward_kinematics(q - dq)
+            J[:3, j] = (Tp[:3, 3] - Tm[:3, 3]) / 2e-6
+            J[3:, j] = _matrix_rotvec(Tp[:3, :3] @ Tm[:3, :3].T) / 2e-6
+        q = np.clip(q + J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(6), err), lo, hi)
+    return q
+
+
 def limit_ee_step(
     target: np.ndarray, measured: np.ndarray, previous: np.ndarray, config: RobotConfig
 ) -> tuple[np.ndarray, list[str]]:
@@ -413,6 +564,7 @@ class FrankaScene:
         self.state_dim = 4 + (7 if config.state_joints else 0)
         self._reading: ArmReading | None = None
         self._target: np.ndarray | None = None
+        self._q_cmd: np.ndarray | None = None  # joint targets last sent (joint_position mode)
         self._quat: np.ndarray | None = None
         self._closed = False
         self.last_sync: SyncReport | None = None
@@ -425,7 +577,9 @@ class FrankaScene:
         r = lab.robot
         if dry_run:
             return cls(r, DryRunArm(start_q=np.asarray(r.home_joints)))
-        arm = FrankyArm(r.ip, r.gripper.speed_m_s, r.gripper.force_n, r.gripper.max_width_m)
+        arm = FrankyArm(
+            r.ip, r.gripper.speed_m_s, r.gripper.force_n, r.gripper.max_width_m, realtime=r.realtime
+        )
         rig = CameraRig.from_config(lab.cameras) if lab.cameras.devices else None
         return cls(r, arm, rig)
 
@@ -451,16 +605,42 @@ class FrankaScene:
         self._closed = False
         self._reading = self.arm.read()
         self._target = self._reading.ee_pos.copy()
+        self._q_cmd = self._reading.q.copy()
         self._quat = self._reading.ee_quat.copy()  # keep the hand's orientation, as in simulation
         self.rate.reset()
         return self.observe()
 
     def close(self) -> None:
-        self.arm.stop()
+        """Stop the arm, drop the connection, stop the cameras (safe to call twice)."""
+        try:
+            self.arm.close()
+        finally:
+            if self.rig is not None and self.rig.started:
+                self.rig.stop()
+            self.connected = False
+
+    def reconnect(self, attempts: int = 5, wait_s: float = 1.0) -> dict[str, np.ndarray]:
+        """After a lost connection: connect afresh (up to `attempts` tries, `wait_s` apart),
+        recover, and hold where the arm is now (no homing: the person decides)."""
         self.arm.close()
-        if self.rig is not None and self.rig.started:
-            self.rig.stop()
         self.connected = False
+        for attempt in range(attempts):
+            try:
+                self.connect()
+                break
+            except HardwareError:
+                if attempt == attempts - 1:
+                    raise
+                self.rate.clock.sleep(wait_s)
+        return self.reset(home=False)
+
+    def stop_motion(self) -> None:
+        """Stop the arm now and hold: what a safety stop calls (the running asynchronous motion
+        would otherwise go on to the last target)."""
+        self.arm.stop()
+        r = self._read()
+        self._target = r.ee_pos.copy()
+        self._q_cmd = r.q.copy()
 
     # ----------------------------------------------------------------- reading
     def _read(self) -> ArmReading:
@@ -488,6 +668,48 @@ class FrankaScene:
     def target(self) -> np.ndarray | None:
         """The end-effector target last commanded (None before `reset`)."""
         return None if self._target is None else self._target.copy()
+
+    # --------------------------------------------------- teleoperation devices' deltas
+    ee_rotation = True  # a device's rotation turns the hand (`ee_action` takes 7-D deltas)
+
+    def ee_action(self, delta: np.ndarray) -> np.ndarray:
+        """A device's end-effector delta as this scene's action: [dx, dy, dz, gripper] or, 6-D,
+        [dx, dy, dz, rx, ry, rz, gripper] (rotation vector in units of `rotation_scale_rad`,
+        base frame). In joint_position mode: joint targets from the last ones by inverse
+        kinematics (position and orientation); in ee_delta mode the rotation is dropped."""
+        d = np.asarray(delta, dtype=np.float64).ravel()
+        if d.shape not in ((4,), (7,)) or not np.all(np.isfinite(d)):
+            raise EnvError(f"an end-effector delta must be 4 or 7 finite floats, got shape {d.shape}")
+        if self.control == "ee_delta":
+            return d[[0, 1, 2, -1]]
+        q0 = self._q_cmd if self._q_cmd is not None else (self._reading or self._read()).q
+        T = forward_kinematics(q0)
+        position = T[:3, 3] + np.clip(d[:3], -1.0, 1.0) * self.config.action_scale_m
+        rotation = T[:3, :3]
+        if d.shape == (7,):
+            rotation = _rotvec_matrix(np.clip(d[3:6], -1.0, 1.0) * self.config.rotation_scale_rad) @ rotation
+        return np.concatenate([pose_ik(q0, position, rotation), [float(np.clip(d[-1], -1.0, 1.0))]])
+
+    # ------------------------------------------- joint-position actions, for the safety monitor
+    def command_point(self) -> np.ndarray:
+        """Where the fingertips are being sent: the last end-effector target, or the forward
+        kinematics of the last joint targets."""
+        if self._target is None:
+            raise EnvError("FR3 scene: call reset() first")
+        return self._target.copy()
+
+    def command_target(self, action: np.ndarray) -> np.ndarray:
+        """Where a joint-position `action` would send the fingertips, after the adapter's limits."""
+        a = self._check_action(action)
+        r = self._reading or self._read()
+        q, _ = limit_joint_step(a[:7], r.q, self.config)
+        return forward_kinematics(q)[:3, 3]
+
+    def joint_jump(self, action: np.ndarray) -> float:
+        """The largest change of a joint target (rad) `action` asks for, before the limits."""
+        a = self._check_action(action)
+        ref = self._q_cmd if self._q_cmd is not None else (self._reading or self._read()).q
+        return float(np.abs(a[:7] - ref).max())
 
     def safety_parameters(self) -> dict[str, object]:
         """This arm's limits as keyword values for the agent's safety monitor (`SafetyLimits`):
@@ -531,7 +753,7 @@ class FrankaScene:
             if hit.size:
                 return f"the FR3 detected a collision ({name} {int(hit[0]) + 1})"
         j = int(np.argmax(np.abs(r.tau_ext)))
-        if abs(r.tau_ext[j]) > self.config.danger_torque_nm:
+        if self.config.external_torque_estimate and abs(r.tau_ext[j]) > self.config.danger_torque_nm:
             return (
                 f"external torque {abs(r.tau_ext[j]):.1f} N m on joint {j + 1} exceeds "
                 f"danger_torque_nm {self.config.danger_torque_nm:g}"
@@ -554,7 +776,11 @@ class FrankaScene:
         self.rate.sleep()
         r = self._read()
         self._target = r.ee_pos.copy()
-        self.arm.move_ee(self._target, self._quat if self._quat is not None else r.ee_quat)
+        if self.control == "joint_position":
+            self._q_cmd = r.q.copy()
+            self.arm.move_joints(r.q)
+        else:
+            self.arm.move_ee(self._target, self._quat if self._quat is not None else r.ee_quat)
         return self.observe()
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, object]]:
@@ -578,6 +804,8 @@ class FrankaScene:
             self.arm.move_ee(target, self._quat if self._quat is not None else r.ee_quat)
         else:
             q, limited = limit_joint_step(a[:7], r.q, self.config)
+            self._q_cmd = q
+            self._target = forward_kinematics(q)[:3, 3]
             self.arm.move_joints(q)
         g = self.config.gripper
         if effort > g.close_effort and not self._closed:
