@@ -65,6 +65,24 @@ def test_experts_never_trip_the_monitor(scene, skill):
     env.close()
 
 
+def test_going_home_from_a_posture_a_policy_left_passes_the_monitor(scene):
+    """The scripted go-home asks for joint targets the arm can execute: from a posture off the
+    IK's (hand tilted, elbow off its rest, as a policy leaves it) its first raw IK solution
+    jumped 0.2-0.35 rad, and the monitor stopped a session's step, and every later one, there."""
+    from colada.agents.agent import go_home
+
+    rng = np.random.default_rng(0)
+    for seed in range(4):
+        scene.reset(seed=seed)
+        q = scene.joint_positions() + rng.normal(0.0, 0.15, 7)
+        scene.data.qpos[scene._arm_qadr] = q
+        scene.data.ctrl[:7] = q
+        scene._settle(50)
+        monitor = SafetyMonitor.watching(scene, kitchen_limits())
+        assert go_home(scene, monitor) is None
+        assert scene.home_action() is None  # it got there
+
+
 def test_joint_targets_that_jump_or_have_the_wrong_shape_are_stopped(scene):
     scene.reset(seed=0)
     monitor = SafetyMonitor.watching(scene, kitchen_limits())

@@ -53,8 +53,10 @@ SUITE = register_suite(
         # 5: straight-line expert drive, the destination relative to the skill's object;
         # 6: the Franka FR3 in joint-position control, contact-honest grasps and tools, and a
         # state with no per-skill entries; 7: object positions relative to the hand, fillings
-        # 12 mm thick, commanded fingertip steps bounded at 1.5 cm, one arm posture per hand pose
-        version=7,
+        # 12 mm thick, commanded fingertip steps bounded at 1.5 cm, one arm posture per hand pose;
+        # 8: experts record the joint targets the arm executes, preconditions' layers up to
+        # 12 mm off centre, action noise horizontal only
+        version=8,
     )
 )
 

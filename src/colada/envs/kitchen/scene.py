@@ -393,7 +393,12 @@ class KitchenScene:
             delta = (np.asarray(point) - self.command_point()) / EE_SCALE
             return np.concatenate([np.clip(delta, -1.0, 1.0), [grip]]).astype(np.float32)
         q = self.solve_ik(self.joint_targets(), np.asarray(point, dtype=np.float64))
-        return np.concatenate([q, [grip]]).astype(np.float32)
+        # The targets the arm will execute (`_clip_targets`), not the IK's raw solution: from a
+        # posture a policy left (the hand tilted, the elbow off its rest), the IK's first solution
+        # asked for 0.2-0.35 rad in one step, which the arm clips to 0.06 anyway and the safety
+        # monitor stopped, so a session's go-home motion stopped at its first step, and every
+        # later step with it.
+        return np.concatenate([self._clip_targets(q), [grip]]).astype(np.float32)
 
     def joint_action(self, action: np.ndarray) -> np.ndarray:
         """`action` (this scene's control mode) as joint targets + gripper, before clipping."""
