@@ -34,7 +34,15 @@ from colada.skills.library import SkillLibrary
 
 DEMO_SUITE = "kitchen"
 PRETRAIN_DEMOS = 50  # per pretrained skill: layouts enough for the honest state to generalize
-LIBRARY_VERSION = 6  # bump when the demo's pretraining recipe changes, to rebuild caches (6: FR3 kitchen v7, seed ranges)
+# Pretraining demonstrations are recorded DART-style: the executed hand is pushed off the
+# expert's course by this much (x 1 cm per step, horizontally; `KitchenSkillEnv`) while the
+# expert's clean action from each state is what is recorded, so the demonstrations show the
+# recoveries a policy needs (a grasp that closed beside the slice opened and retried), which a
+# noise-free expert, who never misses, never shows. At 0.7 every expert still succeeds.
+PRETRAIN_NOISE = 0.7
+# Bump when the demo's pretraining recipe changes, to rebuild caches (6: FR3 kitchen v7, seed
+# ranges; 7: DART noise, kitchen v8).
+LIBRARY_VERSION = 7
 
 Status = Callable[[str], None]
 
@@ -88,8 +96,8 @@ def pretrained_library(
     tasks = [t for t in get_suite(DEMO_SUITE).task_names if t not in DEMO_UNKNOWN]
     if status:
         status(f"first run: pretraining the robot on {len(tasks)} kitchen skills ({', '.join(tasks)})")
-    pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=demos, steps=steps, seed=seed, device=device,
-                   overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos")
+    pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=demos, steps=steps, seed=seed, noise=PRETRAIN_NOISE,
+                   device=device, overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos")
     return path
 
 

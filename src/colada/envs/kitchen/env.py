@@ -29,7 +29,9 @@ class KitchenSkillEnv(SkillEnv):
     `success`, `danger` (a reason or None) and `held`. Reward is 1.0 at success, else 0.0.
     `options.control` picks the action space: "joint" (default: 7 joint targets + gripper) or
     "ee" (end-effector deltas). Action noise of std s moves the commanded fingertip point by
-    s x 1 cm per axis (and the gripper command by s), in either mode.
+    s x 1 cm along x and y, in either mode: horizontally is where grasps and placements go
+    wrong; vertical noise only ran the fingers into the table at a grasp, and gripper noise
+    dropped what the hand carried.
     """
 
     def __init__(self, task: TaskSpec, options: EnvOptions | None = None) -> None:
@@ -86,7 +88,9 @@ class KitchenSkillEnv(SkillEnv):
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
         a = np.asarray(action, dtype=np.float64)
         if self.options.action_noise > 0 and a.shape == self.action_space.shape:
-            a = self.scene.perturb(a, self._noise_rng.normal(0.0, self.options.action_noise, 4))
+            noise = np.zeros(4)
+            noise[:2] = self._noise_rng.normal(0.0, self.options.action_noise, 2)
+            a = self.scene.perturb(a, noise)
         obs, info = self.scene.step(a)
         self._steps += 1
         success = bool(info.get("success", False))
