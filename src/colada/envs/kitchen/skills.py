@@ -160,6 +160,12 @@ def sandwich_success(scene: object, sandwich: str | Sandwich | Sequence[str]) ->
     )
 
 
+# How far off the plate's centre a precondition's layers are laid (m, per axis). A session's
+# later steps start from the robot's own placements, which land up to a centimetre or two off;
+# at +-4 mm no demonstration showed such a stack.
+STACK_JITTER = 0.012
+
+
 def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) -> None:
     """Teleport a freshly reset scene into a random state from which `skill` makes sense.
 
@@ -170,7 +176,7 @@ def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) ->
     s = scene
 
     def put(name: str) -> None:
-        s.place_on_stack(name, rng.uniform(-0.004, 0.004, 2))  # type: ignore[attr-defined]
+        s.place_on_stack(name, rng.uniform(-STACK_JITTER, STACK_JITTER, 2))  # type: ignore[attr-defined]
 
     def butter() -> None:
         s.apply_by_person("spread-butter")  # type: ignore[attr-defined]
