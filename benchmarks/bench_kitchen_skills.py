@@ -36,7 +36,7 @@ from pathlib import Path
 import torch
 
 from colada.agents.agent import go_home, run_step
-from colada.agents.demo import PRETRAIN_DEMOS, kitchen_limits
+from colada.agents.demo import PRETRAIN_DEMOS, PRETRAIN_NOISE, kitchen_limits
 from colada.agents.pretraining import pretrain_suite
 from colada.agents.safety import SafetyMonitor
 from colada.agents.scenarios import DEMO_UNKNOWN, SCENARIOS
@@ -71,12 +71,14 @@ def nearest_sibling(lib: SkillLibrary, description: str, among: list[str]) -> tu
     return list(matcher.skills)[best], float(sims[best])
 
 
-def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int) -> tuple[list[int], int]:
-    """Each step's successes and the whole sandwich's over `layouts` fresh session tables."""
+def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int) -> tuple[list[int], int, list[str]]:
+    """Each step's successes and the whole sandwich's over `layouts` fresh session tables, and
+    the safety stops ("skill at step k: reason"; step 0 is the scripted go-home or tool fetch)."""
     suite = get_suite(SUITE)
     skills = get_sandwich(sandwich).skills
     done = [0] * len(skills)
     whole = 0
+    stops: list[str] = []
     scene = KitchenScene()
     try:
         for table in layout_seeds("session", seed, layouts, task=sandwich):
@@ -84,14 +86,16 @@ def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int) -
             monitor = SafetyMonitor.watching(scene, kitchen_limits())
             ok = []
             for skill in skills:
-                success, _, _ = run_step(scene, lib.policy(skill), skill, monitor, suite.task(skill).max_steps)
+                success, steps, stop = run_step(scene, lib.policy(skill), skill, monitor, suite.task(skill).max_steps)
                 ok.append(success)
+                if stop:
+                    stops.append(f"{skill} at step {steps}: {stop}")
             go_home(scene, monitor)  # the last step's tool goes back, as at the end of a session
             done = [d + o for d, o in zip(done, ok)]
             whole += all(ok) and sandwich_success(scene, sandwich)
     finally:
         scene.close()
-    return done, whole
+    return done, whole, stops
 
 
 def main() -> None:
@@ -99,6 +103,8 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=20, help="evaluation layouts per skill (unseen)")
     ap.add_argument("--seed", type=int, default=0, help="run seed: fixes every layout and the pretraining")
     ap.add_argument("--demos", type=int, default=PRETRAIN_DEMOS, help="demonstrations per pretrained skill")
+    ap.add_argument("--noise", type=float, default=PRETRAIN_NOISE,
+                    help="DART action noise of the pretraining demonstrations (the demo's default)")
     ap.add_argument("--teach", type=int, default=5, help="demonstrations per unknown skill")
     ap.add_argument("--steps", type=int, help="pretraining steps (default: the cpu recipe)")
     ap.add_argument("--learn-steps", type=int, help="steps per learned skill (default: the cpu recipe)")
@@ -122,7 +128,7 @@ def main() -> None:
     else:
         t0 = time.perf_counter()
         lib, result = pretrain_suite(work / "lib", SUITE, tasks=tasks, demos=args.demos, steps=args.steps,
-                                     seed=args.seed, device="cpu", progress=False,
+                                     seed=args.seed, noise=args.noise, device="cpu", progress=False,
                                      demo_cache=args.cache or work / "demos")
         pretrain_s = time.perf_counter() - t0
         print(f"recorded and pretrained {len(tasks)} skills in {pretrain_s:.0f} s ({result.steps} steps, "
@@ -164,13 +170,14 @@ def main() -> None:
     if args.sandwiches <= 0:
         return
     for scenario in SCENARIOS.values():
-        steps, whole = make_sandwiches(lib, scenario.sandwich, args.sandwiches, args.seed)
+        steps, whole, stops = make_sandwiches(lib, scenario.sandwich, args.sandwiches, args.seed)
         skills = get_sandwich(scenario.sandwich).skills
         print(f"\n## The {scenario.sandwich} sandwich, whole sessions of robot steps, {args.sandwiches} layouts\n")
         print("| " + " | ".join(skills) + " | whole sandwich |")
         print("|" + "---|" * (len(skills) + 1))
         n = args.sandwiches
         print("| " + " | ".join(format_rate(k, n) for k in steps) + f" | {format_rate(whole, n)} |")
+        print(f"\n{len(stops)} safety stops" + "".join(f"\n- {s}" for s in stops))
 
 
 if __name__ == "__main__":
