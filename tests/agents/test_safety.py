@@ -67,8 +67,8 @@ def test_experts_never_trip_the_monitor(scene, skill):
 
 def test_going_home_from_a_posture_a_policy_left_passes_the_monitor(scene):
     """The scripted go-home asks for joint targets the arm can execute: from a posture off the
-    IK's (hand tilted, elbow off its rest, as a policy leaves it) its first raw IK solution
-    jumped 0.2-0.35 rad, and the monitor stopped a session's step, and every later one, there."""
+    IK's (hand tilted, elbow off its rest, as a policy may leave it) its first raw IK solution
+    jumped 0.2-0.35 rad, which the monitor would stop, and with it every later step."""
     from colada.agents.agent import go_home
 
     rng = np.random.default_rng(0)

@@ -155,6 +155,10 @@ def test_spreading_shows_in_the_state_cell_by_cell() -> None:
     assert len(seen) >= 3  # cells are buttered a few at a time, as the strokes pass
     assert all(np.all(b >= a) for a, b in itertools.pairwise(seen))  # and stay buttered
     assert env.scene.spread_coverage("bottom-bread") == pytest.approx(seen[-1].mean())
+    # The spread took the spatula's butter: the next skill sees what its demonstrations saw
+    # after a person's spreading, an unloaded spatula.
+    loaded = STATE_LAYOUT.index("butter_loaded")
+    assert obs["state"][loaded] == 0.0 and not env.scene.track.butter_loaded
 
 
 def test_preconditions_vary_the_stack() -> None:

@@ -749,6 +749,13 @@ class KitchenScene:
                     )
                     prev = t.spread.get(top, np.zeros(len(cells), dtype=bool))
                     t.spread[top] = prev | hit
+                if self.spread_coverage(top) >= SPREAD_DONE:
+                    # The spread slice took the spatula's butter. Left loaded, the state's
+                    # `butter_loaded` stayed 1 for the rest of a session, a value no later
+                    # skill's demonstrations have (they start from a person's butter): every
+                    # policy after a robot's spreading asked for a 0.3-0.7 rad joint jump at its
+                    # first action and the safety monitor stopped it.
+                    t.butter_loaded = False
         elif t.held == "knife":
             fs = self.food_stack()
             if fs:
