@@ -172,6 +172,19 @@ def test_preconditions_vary_the_stack() -> None:
     assert len({len(s) for s in stacks}) >= 2  # different stack heights
 
 
+def test_preconditions_butter_like_a_robot_leaving_a_cell_or_two_bare() -> None:
+    from colada.envs.kitchen.scene import SPREAD_DONE
+
+    env = make_env("kitchen", "add-ham")
+    covered = []
+    for seed in range(16):
+        env.reset(seed=seed)
+        covered += [float(cells.mean()) for cells in env.scene.track.spread.values()]
+    env.close()
+    assert covered and min(covered) >= SPREAD_DONE  # still buttered (the stack says so)
+    assert len(set(covered)) >= 2  # not always every cell
+
+
 def test_same_seed_same_episode() -> None:
     runs = []
     for _ in range(2):

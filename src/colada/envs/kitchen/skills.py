@@ -180,6 +180,12 @@ def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) ->
 
     def butter() -> None:
         s.apply_by_person("spread-butter")  # type: ignore[attr-defined]
+        # A robot's strokes stop once SPREAD_DONE is covered and leave a cell or two bare (the
+        # expert's, always the last); a person's butter covering every cell was all that the
+        # placing skills had seen, and add-ham after a robot's spreading went 7/10 -> 0/10
+        # for that one bare cell in the state's spread grid.
+        cells = s.track.spread[s.food_stack()[-1]]  # type: ignore[attr-defined]
+        cells[rng.permutation(cells.size)[: int(rng.integers(0, 3))]] = False
 
     if skill == "place-bottom-bread":
         return
