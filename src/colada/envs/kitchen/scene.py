@@ -927,14 +927,17 @@ class KitchenScene:
             self._mj.mj_forward(self.model, self.data)
             self._settle(20)
 
-    def place_on_stack(self, name: str, jitter: np.ndarray | None = None) -> None:
-        """Put ingredient `name` on top of the stack (a person setting the table) and let it settle."""
+    def place_on_stack(self, name: str, jitter: np.ndarray | None = None, yaw: float = 0.0) -> None:
+        """Put ingredient `name` on top of the stack (a person setting the table), `jitter` (m)
+        off the plate's centre and turned `yaw` (rad) about the vertical, and let it settle."""
         if name in self.food_stack():
             return
         c = self.plate_center()
         xy = c[:2] + (jitter if jitter is not None else 0.0)
         z = self.stack_top() + self._food_half[name] + 0.0005
         self._teleport(name, np.array([xy[0], xy[1], z]))
+        q = self._qadr[name]
+        self.data.qpos[q + 3 : q + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
         self._mj.mj_forward(self.model, self.data)
         self._settle(20)
 

@@ -164,6 +164,10 @@ def sandwich_success(scene: object, sandwich: str | Sandwich | Sequence[str]) ->
 # later steps start from the robot's own placements, which land up to a centimetre or two off;
 # at +-4 mm no demonstration showed such a stack.
 STACK_JITTER = 0.012
+# And how far they are turned about the vertical (rad). The robot's own placements turn a slice
+# 2-6 degrees; with every precondition's layers square, place-top-bread went 7/12 -> 1/12 on
+# stacks turned by 5 degrees (s.d.).
+STACK_YAW = np.deg2rad(8.0)
 
 
 def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) -> None:
@@ -176,7 +180,8 @@ def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) ->
     s = scene
 
     def put(name: str) -> None:
-        s.place_on_stack(name, rng.uniform(-STACK_JITTER, STACK_JITTER, 2))  # type: ignore[attr-defined]
+        s.place_on_stack(name, rng.uniform(-STACK_JITTER, STACK_JITTER, 2),  # type: ignore[attr-defined]
+                         yaw=float(rng.uniform(-STACK_YAW, STACK_YAW)))
 
     def butter() -> None:
         s.apply_by_person("spread-butter")  # type: ignore[attr-defined]
