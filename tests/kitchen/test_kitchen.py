@@ -155,6 +155,10 @@ def test_spreading_shows_in_the_state_cell_by_cell() -> None:
     assert len(seen) >= 3  # cells are buttered a few at a time, as the strokes pass
     assert all(np.all(b >= a) for a, b in itertools.pairwise(seen))  # and stay buttered
     assert env.scene.spread_coverage("bottom-bread") == pytest.approx(seen[-1].mean())
+    # The spread took the spatula's butter: the next skill sees what its demonstrations saw
+    # after a person's spreading, an unloaded spatula.
+    loaded = STATE_LAYOUT.index("butter_loaded")
+    assert obs["state"][loaded] == 0.0 and not env.scene.track.butter_loaded
 
 
 def test_preconditions_vary_the_stack() -> None:
@@ -166,6 +170,19 @@ def test_preconditions_vary_the_stack() -> None:
     env.close()
     assert all(s[0] == "bottom-bread" and "cheese" not in s for s in stacks)
     assert len({len(s) for s in stacks}) >= 2  # different stack heights
+
+
+def test_preconditions_butter_like_a_robot_leaving_a_cell_or_two_bare() -> None:
+    from colada.envs.kitchen.scene import SPREAD_DONE
+
+    env = make_env("kitchen", "add-ham")
+    covered = []
+    for seed in range(16):
+        env.reset(seed=seed)
+        covered += [float(cells.mean()) for cells in env.scene.track.spread.values()]
+    env.close()
+    assert covered and min(covered) >= SPREAD_DONE  # still buttered (the stack says so)
+    assert len(set(covered)) >= 2  # not always every cell
 
 
 def test_same_seed_same_episode() -> None:

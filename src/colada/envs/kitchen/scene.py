@@ -393,7 +393,12 @@ class KitchenScene:
             delta = (np.asarray(point) - self.command_point()) / EE_SCALE
             return np.concatenate([np.clip(delta, -1.0, 1.0), [grip]]).astype(np.float32)
         q = self.solve_ik(self.joint_targets(), np.asarray(point, dtype=np.float64))
-        return np.concatenate([q, [grip]]).astype(np.float32)
+        # The targets the arm will execute (`_clip_targets`), not the IK's raw solution: from a
+        # posture a policy left (the hand tilted, the elbow off its rest), the IK's first solution
+        # asked for 0.2-0.35 rad in one step, which the arm clips to 0.06 anyway and the safety
+        # monitor stopped, so a session's go-home motion stopped at its first step, and every
+        # later step with it.
+        return np.concatenate([self._clip_targets(q), [grip]]).astype(np.float32)
 
     def joint_action(self, action: np.ndarray) -> np.ndarray:
         """`action` (this scene's control mode) as joint targets + gripper, before clipping."""
@@ -744,6 +749,13 @@ class KitchenScene:
                     )
                     prev = t.spread.get(top, np.zeros(len(cells), dtype=bool))
                     t.spread[top] = prev | hit
+                if self.spread_coverage(top) >= SPREAD_DONE:
+                    # The spread slice took the spatula's butter. Left loaded, the state's
+                    # `butter_loaded` stayed 1 for the rest of a session, a value no later
+                    # skill's demonstrations have (they start from a person's butter): every
+                    # policy after a robot's spreading asked for a 0.3-0.7 rad joint jump at its
+                    # first action and the safety monitor stopped it.
+                    t.butter_loaded = False
         elif t.held == "knife":
             fs = self.food_stack()
             if fs:
@@ -915,14 +927,17 @@ class KitchenScene:
             self._mj.mj_forward(self.model, self.data)
             self._settle(20)
 
-    def place_on_stack(self, name: str, jitter: np.ndarray | None = None) -> None:
-        """Put ingredient `name` on top of the stack (a person setting the table) and let it settle."""
+    def place_on_stack(self, name: str, jitter: np.ndarray | None = None, yaw: float = 0.0) -> None:
+        """Put ingredient `name` on top of the stack (a person setting the table), `jitter` (m)
+        off the plate's centre and turned `yaw` (rad) about the vertical, and let it settle."""
         if name in self.food_stack():
             return
         c = self.plate_center()
         xy = c[:2] + (jitter if jitter is not None else 0.0)
         z = self.stack_top() + self._food_half[name] + 0.0005
         self._teleport(name, np.array([xy[0], xy[1], z]))
+        q = self._qadr[name]
+        self.data.qpos[q + 3 : q + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
         self._mj.mj_forward(self.model, self.data)
         self._settle(20)
 

@@ -160,6 +160,16 @@ def sandwich_success(scene: object, sandwich: str | Sandwich | Sequence[str]) ->
     )
 
 
+# How far off the plate's centre a precondition's layers are laid (m, per axis). A session's
+# later steps start from the robot's own placements, which land up to a centimetre or two off;
+# at +-4 mm no demonstration showed such a stack.
+STACK_JITTER = 0.012
+# And how far they are turned about the vertical (rad). The robot's own placements turn a slice
+# 2-6 degrees; with every precondition's layers square, place-top-bread went 7/12 -> 1/12 on
+# stacks turned by 5 degrees (s.d.).
+STACK_YAW = np.deg2rad(8.0)
+
+
 def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) -> None:
     """Teleport a freshly reset scene into a random state from which `skill` makes sense.
 
@@ -170,10 +180,17 @@ def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) ->
     s = scene
 
     def put(name: str) -> None:
-        s.place_on_stack(name, rng.uniform(-0.004, 0.004, 2))  # type: ignore[attr-defined]
+        s.place_on_stack(name, rng.uniform(-STACK_JITTER, STACK_JITTER, 2),  # type: ignore[attr-defined]
+                         yaw=float(rng.uniform(-STACK_YAW, STACK_YAW)))
 
     def butter() -> None:
         s.apply_by_person("spread-butter")  # type: ignore[attr-defined]
+        # A robot's strokes stop once SPREAD_DONE is covered and leave a cell or two bare (the
+        # expert's, always the last); a person's butter covering every cell was all that the
+        # placing skills had seen, and add-ham after a robot's spreading went 7/10 -> 0/10
+        # for that one bare cell in the state's spread grid.
+        cells = s.track.spread[s.food_stack()[-1]]  # type: ignore[attr-defined]
+        cells[rng.permutation(cells.size)[: int(rng.integers(0, 3))]] = False
 
     if skill == "place-bottom-bread":
         return
