@@ -4,12 +4,14 @@ cheap dropout."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 import torch.nn.functional as F
 
 from colada.policies.act import act_config
 from colada.policies.act_lora import ACTLoRA
+from colada.policies.normalize import NormStats
 from colada.policies.lora import BY_HAND_MIN, AdaptedLinear, _FrozenBaseLoRA
 from colada.policies.transformer import Encoder, dropout
 
@@ -123,3 +125,36 @@ def test_dropout_keeps_one_minus_p_unbiased_and_is_seeded():
     assert dropout(x, 0.1, False) is x and dropout(x, 0.0, True) is x
     odd = torch.randn(3, 5, 7)  # an odd element count, any shape
     assert dropout(odd, 0.5, True).shape == odd.shape
+
+
+@pytest.mark.parametrize("cameras", [(), ("front", "wrist")])
+def test_a_runners_frozen_network_acts_as_the_eager_one_and_follows_learning(cameras):
+    torch.manual_seed(0)
+    model = ACTLoRA(act_config("cpu", 6, 3, cameras=cameras, image_size=32, pretrained_backbone=False, **SIZE))
+    model.add_skill("a")
+    model.add_skill("b")
+    with torch.no_grad():
+        for n, p in model.named_parameters():
+            if "lora_B" in n:
+                p.normal_(0, 0.1)
+    stats = NormStats(np.zeros(6, np.float32), np.ones(6, np.float32), np.zeros(3, np.float32), np.ones(3, np.float32))
+    state = torch.randn(1, 6)
+    images = torch.rand(1, len(cameras), 3, 32, 32) if cameras else None
+    runners = {k: model.runner(k, stats, torch.device("cpu")) for k in ("a", "b")}
+
+    def eager(skill: str) -> torch.Tensor:
+        with torch.inference_mode():
+            return model.predict_chunk(skill, state, images)
+
+    for skill in ("a", "b", "a"):
+        with torch.inference_mode():
+            frozen = runners[skill]._predict(state, images)
+        assert torch.allclose(frozen, eager(skill), atol=1e-5), skill
+    with torch.no_grad():  # learning changes the adapter; the next episode must act on it
+        b = model.net.decoder.layers[0].ff.ff2.lora_B["skill_a"]
+        b.add_(torch.randn_like(b))  # random: a constant shift would vanish in the next LayerNorm
+    before = runners["a"]._predict(state, images).clone()
+    runners["a"].reset()
+    with torch.inference_mode():
+        after = runners["a"]._predict(state, images)
+    assert not torch.allclose(before, after) and torch.allclose(after, eager("a"), atol=1e-5)

@@ -10,6 +10,7 @@ stay bitwise identical.
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
@@ -158,12 +159,29 @@ class ACTRunner:
         cfg = model.config
         self._ensembler = TemporalEnsembler(cfg.chunk_size, cfg.ensemble_m) if cfg.execution == "ensemble" else None
         self._queue = ChunkQueue(cfg.action_steps) if cfg.execution == "chunk" else None
+        self._frozen: torch.jit.ScriptModule | None = None
 
     def reset(self) -> None:
         if self._ensembler is not None:
             self._ensembler.reset()
         if self._queue is not None:
             self._queue.reset()
+        self._frozen = None  # looked up again at the first step: the weights may have changed
+
+    def _predict(self, state: torch.Tensor, images: torch.Tensor | None) -> torch.Tensor:
+        """The normalized chunk: on the CPU through this skill's network traced and frozen
+        (merged adapter and decoder prefix as constants), elsewhere eagerly.
+
+        At the cpu preset a control step is mostly Python: eager 1.5 ms, frozen 0.5 ms on one
+        core (benchmarks/bench_act.py). torch.jit.trace is deprecated in favour of torch.compile
+        and torch.export, but here compiling took 141 s and gained nothing; the frozen graph is
+        checked against the eager network in tests/policies/test_fast_paths.py.
+        """
+        if self.device.type != "cpu":
+            return self.model.predict_chunk(self.skill, state, images)
+        if self._frozen is None:
+            self._frozen = _frozen_network(self.model, self.skill, state, images)
+        return self._frozen(state) if images is None else self._frozen(state, images)
 
     def _chunk(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         cfg = self.model.config
@@ -175,7 +193,7 @@ class ACTRunner:
         if cfg.cameras:
             images = images_to_tensor(obs, cfg.cameras, cfg.image_size, self.device, where=self._where)
         with torch.inference_mode():
-            chunk = self.model.predict_chunk(self.skill, s, images)[0].float().cpu().numpy()
+            chunk = self._predict(s, images)[0].float().cpu().numpy()
         return self.stats.unnormalize_action(chunk)
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
@@ -185,6 +203,50 @@ class ACTRunner:
         if self._queue.needs_chunk:
             self._queue.push(self._chunk(obs))
         return self._queue.pop()
+
+
+FROZEN_KEPT = 4  # frozen networks kept per model (the most recently made)
+
+
+class _Predict(torch.nn.Module):
+    """A model's chunk prediction as a module, for tracing (the skill is set before)."""
+
+    def __init__(self, model: _ACTFamily) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, state: torch.Tensor, images: torch.Tensor | None = None) -> torch.Tensor:
+        features = self.model.image_features(images) if images is not None else None
+        return self.model.net(state, features)[0]
+
+
+def _weights_stamp(model: torch.nn.Module) -> tuple[int, ...]:
+    """Changes whenever any weight is changed in place or replaced."""
+    return tuple(v for p in model.parameters() for v in (p._version, p.data_ptr()))
+
+
+def _frozen_network(
+    model: _ACTFamily, skill: str | None, state: torch.Tensor, images: torch.Tensor | None
+) -> torch.jit.ScriptModule:
+    """`skill`'s chunk prediction traced and frozen, kept on the model per skill and input shape
+    until a weight changes (tracing costs ~0.4 s; runners come and go every episode)."""
+    stamp = _weights_stamp(model)
+    key = (skill, tuple(state.shape), None if images is None else tuple(images.shape))
+    cache = model.__dict__.setdefault("_frozen_networks", {})
+    hit = cache.get(key)
+    if hit is not None and hit[0] == stamp:
+        return hit[1]
+    model.eval()
+    model.set_skill(skill)
+    args = (state,) if images is None else (state, images)
+    with torch.no_grad(), warnings.catch_warnings():
+        warnings.simplefilter("ignore", torch.jit.TracerWarning)
+        warnings.simplefilter("ignore", FutureWarning)  # jit's deprecation: see ACTRunner._predict
+        frozen = torch.jit.freeze(torch.jit.trace(_Predict(model), args, check_trace=False).eval())
+    cache[key] = (stamp, frozen)
+    while len(cache) > FROZEN_KEPT:  # each holds a copy of the weights
+        del cache[next(iter(cache))]
+    return frozen
 
 
 def images_to_tensor(
