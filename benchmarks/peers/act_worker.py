@@ -90,14 +90,24 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
     model = ACTLoRA(cfg) if learn or a.row.startswith("chunk") else ACTFull(cfg)
     model.add_skill("skill")
     x = inputs(a, 1 if a.row.startswith("chunk") else a.batch)
-    if a.row.startswith("chunk"):
+    if a.row.startswith("chunk"):  # what a control step runs: the skill's runner
+        import numpy as np
+
+        from colada.policies.normalize import NormStats
+
         model.eval()
         images = x["images"] if cams else None
         state = x["state"]
+        S, A = a.state_dim, a.action_dim
+        stats = NormStats(np.zeros(S, np.float32), np.ones(S, np.float32), np.zeros(A, np.float32), np.ones(A, np.float32))
+        runner = model.runner("skill", stats, torch.device("cpu"))
+        predict_chunk = getattr(runner, "predict_chunk", None)  # a checkout older than it: the model's
 
         def predict() -> Any:
             with torch.inference_mode():
-                return model.predict_chunk("skill", state, images)
+                if predict_chunk is None:
+                    return model.predict_chunk("skill", state, images)
+                return predict_chunk(state, images)
 
         return predict, model, 0
     groups = model.trainable_parameters("learn" if learn else "pretrain", "skill")

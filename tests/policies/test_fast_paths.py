@@ -148,13 +148,13 @@ def test_a_runners_frozen_network_acts_as_the_eager_one_and_follows_learning(cam
 
     for skill in ("a", "b", "a"):
         with torch.inference_mode():
-            frozen = runners[skill]._predict(state, images)
+            frozen = runners[skill].predict_chunk(state, images)
         assert torch.allclose(frozen, eager(skill), atol=1e-5), skill
     with torch.no_grad():  # learning changes the adapter; the next episode must act on it
         b = model.net.decoder.layers[0].ff.ff2.lora_B["skill_a"]
         b.add_(torch.randn_like(b))  # random: a constant shift would vanish in the next LayerNorm
-    before = runners["a"]._predict(state, images).clone()
+    before = runners["a"].predict_chunk(state, images).clone()
     runners["a"].reset()
     with torch.inference_mode():
-        after = runners["a"]._predict(state, images)
+        after = runners["a"].predict_chunk(state, images)
     assert not torch.allclose(before, after) and torch.allclose(after, eager("a"), atol=1e-5)

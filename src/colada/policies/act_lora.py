@@ -168,8 +168,9 @@ class ACTRunner:
             self._queue.reset()
         self._frozen = None  # looked up again at the first step: the weights may have changed
 
-    def _predict(self, state: torch.Tensor, images: torch.Tensor | None) -> torch.Tensor:
-        """The normalized chunk: on the CPU through this skill's network traced and frozen
+    def predict_chunk(self, state: torch.Tensor, images: torch.Tensor | None) -> torch.Tensor:
+        """The normalized chunk [1, K, A] for a normalized state [1, S] (and images [1, N, 3, H, W]
+        in [0, 1]), as `act` computes it: on the CPU through this skill's network traced and frozen
         (merged adapter and decoder prefix as constants), elsewhere eagerly.
 
         At the cpu preset a control step is mostly Python: eager 1.5 ms, frozen 0.5 ms on one
@@ -193,7 +194,7 @@ class ACTRunner:
         if cfg.cameras:
             images = images_to_tensor(obs, cfg.cameras, cfg.image_size, self.device, where=self._where)
         with torch.inference_mode():
-            chunk = self._predict(s, images)[0].float().cpu().numpy()
+            chunk = self.predict_chunk(s, images)[0].float().cpu().numpy()
         return self.stats.unnormalize_action(chunk)
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
@@ -241,7 +242,7 @@ def _frozen_network(
     args = (state,) if images is None else (state, images)
     with torch.no_grad(), warnings.catch_warnings():
         warnings.simplefilter("ignore", torch.jit.TracerWarning)
-        warnings.simplefilter("ignore", FutureWarning)  # jit's deprecation: see ACTRunner._predict
+        warnings.simplefilter("ignore", FutureWarning)  # jit's deprecation: see ACTRunner.predict_chunk
         frozen = torch.jit.freeze(torch.jit.trace(_Predict(model), args, check_trace=False).eval())
     cache[key] = (stamp, frozen)
     while len(cache) > FROZEN_KEPT:  # each holds a copy of the weights
