@@ -136,7 +136,10 @@ def test_round_trip_in_a_fresh_process(pretrained):
         print(json.dumps([p.act(o).tolist() for o in obs]))
     """)
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
-    assert np.array_equal(np.asarray(json.loads(out), dtype=np.float32), expected)
+    # The same actions to float32 rounding: a fresh process's frozen network (ACTRunner) may pick
+    # other MKL kernel paths (they depend on buffer alignment), so not bitwise.
+    got = np.asarray(json.loads(out), dtype=np.float32)
+    assert np.abs(got - expected).max() <= 1e-5, np.abs(got - expected).max()
 
 
 def test_manifest_records_files_and_skills(pretrained):
