@@ -11,8 +11,8 @@ import torch.nn.functional as F
 
 from colada.policies.act import act_config
 from colada.policies.act_lora import ACTLoRA
-from colada.policies.normalize import NormStats
 from colada.policies.lora import BY_HAND_MIN, AdaptedLinear, _FrozenBaseLoRA
+from colada.policies.normalize import NormStats
 from colada.policies.transformer import Encoder, dropout
 
 SIZE = dict(d_model=32, n_heads=4, ff_dim=64, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
@@ -73,16 +73,22 @@ def test_learning_a_skill_trains_only_the_adapter_with_its_true_gradient(size):
         assert (got - p.grad).abs().max() <= 1e-5 * p.grad.abs().max()
 
 
-@pytest.mark.parametrize("pre_norm", [False, True])
-def test_cached_decoder_prefix_gives_the_uncached_chunk(pre_norm):
+def two_skill_model(**overrides) -> ACTLoRA:
+    """A small ACT-LoRA with skills "a" and "b" whose adapters differ from the base (B != 0)."""
     torch.manual_seed(0)
-    model = ACTLoRA(act_config("cpu", 6, 3, pre_norm=pre_norm, **SIZE))
+    model = ACTLoRA(act_config("cpu", 6, 3, **SIZE, **overrides))
     model.add_skill("a")
     model.add_skill("b")
     with torch.no_grad():
         for n, p in model.named_parameters():
             if "lora_B" in n:
                 p.normal_(0, 0.1)
+    return model
+
+
+@pytest.mark.parametrize("pre_norm", [False, True])
+def test_cached_decoder_prefix_gives_the_uncached_chunk(pre_norm):
+    model = two_skill_model(pre_norm=pre_norm)
     model.eval()
     state = torch.randn(3, 6)
 
@@ -129,14 +135,7 @@ def test_dropout_keeps_one_minus_p_unbiased_and_is_seeded():
 
 @pytest.mark.parametrize("cameras", [(), ("front", "wrist")])
 def test_a_runners_frozen_network_acts_as_the_eager_one_and_follows_learning(cameras):
-    torch.manual_seed(0)
-    model = ACTLoRA(act_config("cpu", 6, 3, cameras=cameras, image_size=32, pretrained_backbone=False, **SIZE))
-    model.add_skill("a")
-    model.add_skill("b")
-    with torch.no_grad():
-        for n, p in model.named_parameters():
-            if "lora_B" in n:
-                p.normal_(0, 0.1)
+    model = two_skill_model(cameras=cameras, image_size=32, pretrained_backbone=False)
     stats = NormStats(np.zeros(6, np.float32), np.ones(6, np.float32), np.zeros(3, np.float32), np.ones(3, np.float32))
     state = torch.randn(1, 6)
     images = torch.rand(1, len(cameras), 3, 32, 32) if cameras else None

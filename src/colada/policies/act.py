@@ -28,6 +28,7 @@ from torch import nn
 
 from colada.errors import ConfigError
 from colada.policies.backbone import FEATURE_CHANNELS, ResNetBackbone
+from colada.policies.lora import stamp
 from colada.policies.transformer import Decoder, Encoder, sinusoid_1d, sinusoid_2d
 
 
@@ -224,12 +225,12 @@ class ACT(nn.Module):
         layer = self.decoder.layers[0]
         if self._prefix_reads is None:
             self._prefix_reads = [m for m in layer.modules() if isinstance(m, (nn.Linear, nn.LayerNorm))]
-        key = [self.queries.data_ptr(), self.queries._version]
+        key = list(stamp(self.queries))
         for m in self._prefix_reads:  # the modules' own tensors and the active adapter's
             active = getattr(m, "active", None)
             tensors = [m.weight, m.bias] if active is None else [m.weight, m.bias, m.lora_A[active], m.lora_B[active]]
             key.append(active)
-            key += [v for t in tensors if t is not None for v in (t.data_ptr(), t._version)]
+            key += stamp(*tensors)
         if self._prefix is None or self._prefix[0] != key:
             self._prefix = (key, layer.prefix(self.queries))
         return self._prefix[1]

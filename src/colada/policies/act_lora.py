@@ -21,7 +21,7 @@ from colada.errors import ConfigError, ShapeMismatchError
 from colada.policies.act import ACT, ACTConfig
 from colada.policies.base import Batch, SkillModel, register_policy
 from colada.policies.execution import ChunkQueue, TemporalEnsembler
-from colada.policies.lora import AdapterSkills, base_tensors, load_base_tensors, param_groups
+from colada.policies.lora import AdapterSkills, base_tensors, load_base_tensors, param_groups, stamp
 from colada.policies.normalize import NormStats
 
 
@@ -221,21 +221,16 @@ class _Predict(torch.nn.Module):
         return self.model.net(state, features)[0]
 
 
-def _weights_stamp(model: torch.nn.Module) -> tuple[int, ...]:
-    """Changes whenever any weight is changed in place or replaced."""
-    return tuple(v for p in model.parameters() for v in (p._version, p.data_ptr()))
-
-
 def _frozen_network(
     model: _ACTFamily, skill: str | None, state: torch.Tensor, images: torch.Tensor | None
 ) -> torch.jit.ScriptModule:
     """`skill`'s chunk prediction traced and frozen, kept on the model per skill and input shape
     until a weight changes (tracing costs ~0.4 s; runners come and go every episode)."""
-    stamp = _weights_stamp(model)
+    current = stamp(*model.parameters())
     key = (skill, tuple(state.shape), None if images is None else tuple(images.shape))
     cache = model.__dict__.setdefault("_frozen_networks", {})
     hit = cache.get(key)
-    if hit is not None and hit[0] == stamp:
+    if hit is not None and hit[0] == current:
         return hit[1]
     model.eval()
     model.set_skill(skill)
@@ -244,7 +239,7 @@ def _frozen_network(
         warnings.simplefilter("ignore", torch.jit.TracerWarning)
         warnings.simplefilter("ignore", FutureWarning)  # jit's deprecation: see ACTRunner.predict_chunk
         frozen = torch.jit.freeze(torch.jit.trace(_Predict(model), args, check_trace=False).eval())
-    cache[key] = (stamp, frozen)
+    cache[key] = (current, frozen)
     while len(cache) > FROZEN_KEPT:  # each holds a copy of the weights
         del cache[next(iter(cache))]
     return frozen

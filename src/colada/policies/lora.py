@@ -32,10 +32,15 @@ from torch import nn
 from colada.errors import ConfigError
 from colada.policies.base import check_state_dict
 
-
 # Weights from this size on learn through _FrozenBaseLoRA: at d_model 256 it made an adapter step
 # 1.23x faster than autograd's merged path, at the cpu preset's 64 it was 0.88x (same run, one core).
 BY_HAND_MIN = 256 * 256
+
+
+def stamp(*tensors: torch.Tensor | None) -> tuple[int, ...]:
+    """Changes when any of `tensors` is changed in place (`_version`) or replaced (`data_ptr`):
+    the key of every cache of derived weights (merged adapters, decoder prefix, frozen networks)."""
+    return tuple(v for t in tensors if t is not None for v in (t._version, t.data_ptr()))
 
 
 class AdaptedLinear(nn.Linear):
@@ -76,7 +81,7 @@ class AdaptedLinear(nn.Linear):
         # The tensors are held, so checking costs no lookups: a control step reads ~30 layers.
         # In-place changes (optimizer steps, load_state_dict) bump _version; add/remove_adapter
         # (the only places an adapter's tensors are replaced) clear the cache.
-        if m is not None and m[0] == name and m[1] is self.weight and m[4] == self._stamp(*m[1:4]):
+        if m is not None and m[0] == name and m[1] is self.weight and m[4] == stamp(*m[1:4]):
             return m[5]
         w = self.weight
         if name is None:
@@ -85,12 +90,8 @@ class AdaptedLinear(nn.Linear):
         else:
             a, b = self.lora_A[name], self.lora_B[name]
             merged = torch.addmm(w.detach(), b.detach(), a.detach(), alpha=self.lora_scale[name])
-        self._merged = (name, w, a, b, self._stamp(w, a, b), merged.t().contiguous())
+        self._merged = (name, w, a, b, stamp(w, a, b), merged.t().contiguous())
         return self._merged[5]
-
-    @staticmethod
-    def _stamp(*tensors: torch.Tensor | None) -> tuple[int, ...]:
-        return tuple(v for t in tensors if t is not None for v in (t._version, t.data_ptr()))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         if not torch.is_grad_enabled():  # acting: one addmm on a 2-D view (F.linear on 3-D costs 2x)
