@@ -15,7 +15,10 @@ rollouts from the evaluation range and the sandwiches' tables from the session r
 (envs/seeds.py), all fixed by `--seed`. Every success rate prints with n and its 95% Wilson
 interval.
 
-    python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0]
+`--vision` runs all of it with the robot of `colada demo --vision`: front, top and wrist cameras
+and its own joints and gripper, no object poses, and a CNN trained with the base.
+
+    python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0] [--vision]
         [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d50-v6]   # skip pretraining
         [--steps N --learn-steps N]                                          # N small: a smoke run
 
@@ -36,7 +39,13 @@ from pathlib import Path
 import torch
 
 from colada.agents.agent import go_home, run_step
-from colada.agents.demo import PRETRAIN_DEMOS, PRETRAIN_NOISE, kitchen_limits
+from colada.agents.demo import (
+    PRETRAIN_DEMOS,
+    PRETRAIN_NOISE,
+    VISION_BACKBONE,
+    kitchen_limits,
+    observation,
+)
 from colada.agents.pretraining import pretrain_suite
 from colada.agents.safety import SafetyMonitor
 from colada.agents.scenarios import DEMO_UNKNOWN, SCENARIOS
@@ -52,9 +61,10 @@ from colada.skills.matching import SkillMatcher
 SUITE = "kitchen"
 
 
-def successes(factory: PolicyFactory, skill: str, episodes: int, seed: int) -> tuple[int, int]:
+def successes(factory: PolicyFactory, skill: str, episodes: int, seed: int,
+              options: EnvOptions | None = None) -> tuple[int, int]:
     """(successes, n) of `factory(skill)` over `episodes` evaluation layouts of `skill`."""
-    r = evaluate(factory, SUITE, [skill], episodes, EnvOptions(), seed=seed)["skills"][skill]
+    r = evaluate(factory, SUITE, [skill], episodes, options or EnvOptions(), seed=seed)["skills"][skill]
     return sum(r["successes"]), r["n"]
 
 
@@ -71,7 +81,8 @@ def nearest_sibling(lib: SkillLibrary, description: str, among: list[str]) -> tu
     return list(matcher.skills)[best], float(sims[best])
 
 
-def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int) -> tuple[list[int], int, list[str]]:
+def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int,
+                    options: EnvOptions | None = None) -> tuple[list[int], int, list[str]]:
     """Each step's successes and the whole sandwich's over `layouts` fresh session tables, and
     the safety stops ("skill at step k: reason"; step 0 is the scripted go-home or tool fetch)."""
     suite = get_suite(SUITE)
@@ -79,7 +90,8 @@ def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int) -
     done = [0] * len(skills)
     whole = 0
     stops: list[str] = []
-    scene = KitchenScene()
+    seen = options or EnvOptions()
+    scene = KitchenScene(cameras=seen.cameras, image_size=seen.image_size, object_state=seen.object_state)
     try:
         for table in layout_seeds("session", seed, layouts, task=sandwich):
             scene.reset(seed=table)
@@ -112,6 +124,8 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     ap.add_argument("--library", type=Path, help="an already pretrained kitchen library to measure instead")
     ap.add_argument("--cache", type=Path, help="demonstration cache (default: a fresh temporary folder)")
+    ap.add_argument("--vision", action="store_true",
+                    help="cameras and proprioception only, a CNN trained with the base (colada demo --vision)")
     ap.add_argument("--unknown", nargs="+", default=list(DEMO_UNKNOWN),
                     help="skills left out of pretraining and learned from --teach demonstrations "
                          "(default: the demo scenarios' unknown skills)")
@@ -120,6 +134,7 @@ def main() -> None:
         torch.set_num_threads(args.threads)
     work = Path(tempfile.mkdtemp(prefix="colada-bench-kitchen-"))
     tasks = [t for t in get_suite(SUITE).task_names if t not in args.unknown]
+    seen = observation(args.vision)
     if args.library:  # measure a library already pretrained (on a copy: the unknown skills are learned into it)
         shutil.copytree(args.library, work / "lib")
         lib = SkillLibrary.open(work / "lib", device="cpu")
@@ -129,6 +144,9 @@ def main() -> None:
         t0 = time.perf_counter()
         lib, result = pretrain_suite(work / "lib", SUITE, tasks=tasks, demos=args.demos, steps=args.steps,
                                      seed=args.seed, noise=args.noise, device="cpu", progress=False,
+                                     cameras=seen.cameras, image_size=seen.image_size if args.vision else None,
+                                     object_state=seen.object_state,
+                                     backbone=VISION_BACKBONE if args.vision else None,
                                      demo_cache=args.cache or work / "demos")
         pretrain_s = time.perf_counter() - t0
         print(f"recorded and pretrained {len(tasks)} skills in {pretrain_s:.0f} s ({result.steps} steps, "
@@ -136,7 +154,7 @@ def main() -> None:
     suite = get_suite(SUITE)
     rows: list[tuple[str, str, tuple[int, int], str]] = []
     for skill in tasks:
-        k, n = successes(own_policy(lib), skill, args.episodes, args.seed)
+        k, n = successes(own_policy(lib), skill, args.episodes, args.seed, seen)
         rows.append((skill, f"pretrained ({args.demos} demos)", (k, n), ""))
         print(f"{skill}: {format_rate(k, n)}", flush=True)
     learn = replace(lib.recipe("learn"), steps=args.learn_steps) if args.learn_steps else None
@@ -144,25 +162,27 @@ def main() -> None:
         description = suite.task(skill).description
         # Before the demos, on the very layouts the learned skill is measured on.
         sibling, similarity = nearest_sibling(lib, description, tasks)  # a pretrained skill
-        base = successes(lambda _task, s=sibling, d=description: lib.base_policy(s, d), skill, args.episodes, args.seed)
-        near = successes(lambda _task, s=sibling: lib.policy(s), skill, args.episodes, args.seed)
+        base = successes(lambda _task, s=sibling, d=description: lib.base_policy(s, d), skill, args.episodes,
+                         args.seed, seen)
+        near = successes(lambda _task, s=sibling: lib.policy(s), skill, args.episodes, args.seed, seen)
         rows.append((skill, "before its demos: the base, no adapter", base, f"stats of {sibling}"))
         rows.append((skill, f"before its demos: {sibling}'s adapter", near, f"nearest sibling, similarity {similarity:.2f}"))
         print(f"{skill} before its demos: base {format_rate(*base)}, {sibling} {format_rate(*near)}", flush=True)
         demos, take = [], 0
         while len(demos) < args.teach:
-            demo = scripted_demonstration(SUITE, skill, 50_000 + 1_000 * args.seed + take)
+            demo = scripted_demonstration(SUITE, skill, 50_000 + 1_000 * args.seed + take, options=seen)
             take += 1
             if demo is not None:
                 demos.append(demo)
         t1 = time.perf_counter()
         learned = lib.learn(skill, description, demos, train=learn, progress=False)
         learn_s = time.perf_counter() - t1
-        k, n = successes(own_policy(lib), skill, args.episodes, args.seed)
+        k, n = successes(own_policy(lib), skill, args.episodes, args.seed, seen)
         rows.append((skill, f"learned ({args.teach} demos)", (k, n), f"{learn_s:.0f} s, {learned.steps} steps"))
         print(f"{skill}: {format_rate(k, n)} (learned in {learn_s:.0f} s)", flush=True)
-    print(f"\n## Kitchen skills, {args.episodes} unseen layouts each (seed {args.seed}), "
-          f"{torch.get_num_threads()} torch threads\n")
+    seeing = "front, top and wrist cameras + proprioception" if args.vision else "state"
+    print(f"\n## Kitchen skills, {args.episodes} unseen layouts each (seed {args.seed}), observing {seeing}, "
+          f"{torch.get_num_threads()} torch threads, backbone {lib.model.backbone_weights}\n")
     print("| skill | how | success [95% Wilson] (k/n) | note |")
     print("|---|---|---|---|")
     for skill, how, (k, n), note in rows:
@@ -170,7 +190,7 @@ def main() -> None:
     if args.sandwiches <= 0:
         return
     for scenario in SCENARIOS.values():
-        steps, whole, stops = make_sandwiches(lib, scenario.sandwich, args.sandwiches, args.seed)
+        steps, whole, stops = make_sandwiches(lib, scenario.sandwich, args.sandwiches, args.seed, seen)
         skills = get_sandwich(scenario.sandwich).skills
         print(f"\n## The {scenario.sandwich} sandwich, whole sessions of robot steps, {args.sandwiches} layouts\n")
         print("| " + " | ".join(skills) + " | whole sandwich |")

@@ -382,7 +382,13 @@ def test_image_observations() -> None:
         assert env.observation_space[f"{cam}_rgb"].contains(img)
     obs, *_ = env.step(env.expert_action())
     assert set(obs) == {"state", "front_rgb", "wrist_rgb"}
+    assert env.scene.observe()["state"].shape == (PROPRIO_DIM,)  # a session's scene says the same
     env.close()
+    scene = KitchenScene(object_state=False)
+    full = KitchenScene()
+    assert np.array_equal(scene.observe()["state"], full.observe()["state"][:PROPRIO_DIM])
+    scene.close()
+    full.close()
 
 
 def test_end_effector_control_mode_runs_the_same_experts() -> None:

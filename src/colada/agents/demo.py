@@ -26,7 +26,7 @@ from colada.agents.session import SessionClock, SessionRecord
 from colada.agents.user import SimulatedUser, User, UserTiming
 from colada.dialog import DialogManager, load_domain, make_planner
 from colada.dialog.utterance import Utterance
-from colada.envs import get_suite
+from colada.envs import EnvOptions, get_suite
 from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError, LibraryError
 from colada.io import write_json_atomic
@@ -43,6 +43,11 @@ PRETRAIN_NOISE = 0.7
 # Bump when the demo's pretraining recipe changes, to rebuild caches (6: FR3 kitchen v7, seed
 # ranges; 7: DART noise, kitchen v8).
 LIBRARY_VERSION = 7
+# `colada demo --vision`: the robot sees the kitchen only through its three cameras (64 px) and
+# its own joints; a small CNN learns to see with the base in pretraining (policies/backbone.py).
+VISION_IMAGE_SIZE = 64
+VISION_BACKBONE = "conv"
+VISION_VERSION = 1  # bump when the vision library's recipe changes
 
 Status = Callable[[str], None]
 
@@ -62,6 +67,7 @@ class DemoOptions:
     device: str = "auto"
     video: Path | None = None
     cache: Path | None = None
+    vision: bool = False  # images and proprioception only (VISION_*), no object poses
     timing: UserTiming = field(default_factory=UserTiming)
 
     def __post_init__(self) -> None:
@@ -79,11 +85,23 @@ def kitchen_limits() -> SafetyLimits:
     return SafetyLimits(workspace_lo=(lo[0], lo[1], TABLE_Z + 0.001), workspace_hi=tuple(hi))
 
 
+def observation(vision: bool) -> EnvOptions:
+    """What the demo's robot observes: the kitchen's state (joints, gripper, object poses), or
+    with `vision` its three cameras and its own joints and gripper only."""
+    if not vision:
+        return EnvOptions()
+    from colada.envs.kitchen import CAMERAS
+
+    return EnvOptions(cameras=CAMERAS, image_size=VISION_IMAGE_SIZE, object_state=False)
+
+
 def pretrained_library(
-    cache: Path, *, steps: int | None, demos: int, seed: int, device: str, status: Status | None
+    cache: Path, *, steps: int | None, demos: int, seed: int, device: str, status: Status | None,
+    vision: bool = False,
 ) -> Path:
     """The demo's pretrained library, built on first use."""
-    name = f"{DEMO_SUITE}-act-lora-cpu-d{demos}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
+    kind = f"vision{VISION_VERSION}-" if vision else ""
+    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
     name += f"-seed{seed}" if seed else ""
     path = cache / "libraries" / name
     if (path / "manifest.json").exists():
@@ -96,7 +114,10 @@ def pretrained_library(
     tasks = [t for t in get_suite(DEMO_SUITE).task_names if t not in DEMO_UNKNOWN]
     if status:
         status(f"first run: pretraining the robot on {len(tasks)} kitchen skills ({', '.join(tasks)})")
+    seen = observation(vision)
     pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=demos, steps=steps, seed=seed, noise=PRETRAIN_NOISE,
+                   cameras=seen.cameras, image_size=seen.image_size if vision else None,
+                   object_state=seen.object_state, backbone=VISION_BACKBONE if vision else None,
                    device=device, overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos")
     return path
 
@@ -120,8 +141,9 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
     scenario: Scenario = get_scenario(options.scenario)
     cache = options.cache or cache_dir()
     base = pretrained_library(cache, steps=options.pretrain_steps, demos=options.pretrain_demos, seed=options.pretrain_seed,
-                              device=options.device, status=status)
-    memory = _memory(cache, options.agent, scenario.name if make_user is None else "chat")
+                              device=options.device, status=status, vision=options.vision)
+    who = scenario.name if make_user is None else "chat"
+    memory = _memory(cache, options.agent, who + ("-vision" if options.vision else ""))
     if options.fresh and memory.exists():
         shutil.rmtree(memory)
     state_file = memory / "sessions.json"
@@ -136,20 +158,28 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
     library = SkillLibrary.open(lib_dir, device=options.device)
 
     clock = SessionClock()
-    scene = KitchenScene()
+    seen = observation(options.vision)
+    scene = KitchenScene(cameras=seen.cameras, image_size=seen.image_size, object_state=seen.object_state)
     scene.reset(seed=layout_seed("session", options.seed, sessions["sessions"]))
     domain = load_domain(scenario.domain)
     dialog = DialogManager(domain, make_planner(options.planner, domain), skills=library.descriptions(), clock=clock)
     if make_user is None:
         user: User = SimulatedUser(scenario, clock, suite=DEMO_SUITE, do_step=scene.apply_by_person,
-                                   timing=options.timing, seed=options.seed + sessions["sessions"])
+                                   timing=options.timing, seed=options.seed + sessions["sessions"], observe=seen)
     else:
         user = make_user(scenario, clock, scene)
     frames: list[np.ndarray] = []
 
     def grab() -> None:  # one frame per control step the robot executes
-        if len(frames) < 20_000:
+        if len(frames) >= 20_000:
+            return
+        if not seen.cameras:
             frames.append(scene.render("front", 256))
+            return
+        # What the robot saw: its cameras side by side, each as large as the front view's 256 px.
+        scale = max(1, 256 // seen.image_size)
+        views = [scene.render(cam, seen.image_size).repeat(scale, 0).repeat(scale, 1) for cam in seen.cameras]
+        frames.append(np.concatenate(views, axis=1))
 
     suite = get_suite(DEMO_SUITE)
     learn = replace(library.recipe("learn"), steps=options.learn_steps) if options.learn_steps else None

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from colada.data.episodes import Episode, read_episodes
@@ -56,6 +57,8 @@ def pretrain_suite(
     preset: str = "cpu",
     cameras: tuple[str, ...] = (),
     image_size: int | None = None,
+    object_state: bool = True,
+    backbone: str | None = None,
     steps: int | None = None,
     seed: int = 0,
     noise: float = 0.0,
@@ -65,7 +68,11 @@ def pretrain_suite(
     status: Status | None = None,
     demo_cache: Path | None = None,
 ) -> tuple[SkillLibrary, TrainResult]:
-    """A new library pretrained on a suite's tasks (all, or those outside `fold`)."""
+    """A new library pretrained on a suite's tasks (all, or those outside `fold`).
+
+    `object_state=False` leaves the suite's object poses out of the state (proprioception
+    only; with `cameras`, the policy sees the objects only in its images). `backbone` names an
+    image backbone (`policies.backbone.BACKBONES`); "conv" trains with the base."""
     if demos < 1:
         raise ConfigError(f"--demos must be >= 1, got {demos}")
     spec_suite = get_suite(suite)
@@ -75,6 +82,7 @@ def pretrain_suite(
     size = image_size or (96 if preset == "cpu" else 128)
     # Image size only shapes recordings with cameras; keep state-only recordings on one cache key.
     options = EnvOptions(cameras=tuple(cameras), image_size=size) if cameras else EnvOptions()
+    options = replace(options, object_state=object_state)
     skills = {}
     for task in names:
         if status:
@@ -82,10 +90,17 @@ def pretrain_suite(
         skills[task] = (spec_suite.task(task).description, demonstrations(
             suite, task, demos, options, seed=seed, noise=noise, demo_cache=demo_cache))
     first = next(iter(skills.values()))[1][0]
+    overrides: dict[str, object] = {"image_size": size} if cameras else {}
+    if cameras and backbone:
+        overrides.update(backbone=backbone, train_backbone=backbone == "conv")
+        if backbone == "conv":
+            overrides["image_shift"] = 4  # a CNN trained from scratch on few layouts needs it
     spec = policy_spec(kind, preset, first.obs["state"].shape[1], first.actions.shape[1], cameras=tuple(cameras),
-                       **({"image_size": size} if cameras else {}))
+                       **overrides)
     lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
     if status:
         status(f"pretraining {kind} on {len(names)} skills")
-    result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress)
+    source = {"suite": suite, "tasks": names, "demos": demos, "noise": noise, "object_state": object_state}
+    result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress,
+                          source=source)
     return lib, result

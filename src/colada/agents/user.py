@@ -60,8 +60,10 @@ class SimulatedUser:
         demo_noise: float = 0.1,
         seed: int = 0,
         willing_to_teach: bool = True,
+        observe: EnvOptions | None = None,
     ) -> None:
         self.scenario = scenario
+        self.observe = observe or EnvOptions()  # what a recorded demonstration holds
         self.clock = clock
         self.suite = suite
         self._apply = do_step
@@ -94,7 +96,8 @@ class SimulatedUser:
         """One teleoperated demonstration of `skill` from a fresh start of the step."""
         if not self.can_demonstrate(skill):
             return None
-        demo = scripted_demonstration(self.suite, skill, 50_000 + 1_000 * self.seed + index, self.demo_noise)
+        demo = scripted_demonstration(self.suite, skill, 50_000 + 1_000 * self.seed + index, self.demo_noise,
+                                      self.observe)
         if demo is None:
             return None
         self.demo_steps += len(demo)
@@ -107,13 +110,16 @@ class SimulatedUser:
         return True
 
 
-def scripted_demonstration(suite: str, skill: str, seed: int, noise: float = 0.1) -> Episode | None:
+def scripted_demonstration(
+    suite: str, skill: str, seed: int, noise: float = 0.1, options: EnvOptions | None = None
+) -> Episode | None:
     """A simulated teleoperator's take: the scripted expert with action noise, from a fresh
-    start of the step; None when the suite has no such skill or no take succeeded."""
+    start of the step, observed as `options` say (default: state only); None when the suite
+    has no such skill or no take succeeded."""
     if skill not in get_suite(suite).task_names:
         return None
     try:
-        return record_demos(suite, skill, 1, EnvOptions(), seed=seed, noise=noise).episodes[0]
+        return record_demos(suite, skill, 1, options or EnvOptions(), seed=seed, noise=noise).episodes[0]
     except ColadaError:
         return None
 

@@ -23,7 +23,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--pretrain-demos", type=int, help="demonstrations per skill for pretraining (default: the demo's, 50)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="write the session record here")
-    p.add_argument("--video", type=Path, help="save the robot's execution as a video (MP4 or GIF)")
+    p.add_argument("--video", type=Path, help="save the robot's execution as a video (MP4 or GIF); with --vision, "
+                   "what its three cameras saw")
+    p.add_argument("--vision", action="store_true",
+                   help="the robot sees through its front, top and wrist cameras and its own joints only (no object "
+                        "poses); the first run pretrains its own library with a CNN that learns to see")
     p.add_argument("--cache", type=Path, help="cache folder (default: $COLADA_CACHE or ~/.cache/colada)")
     p.add_argument("--quiet", action="store_true", help="print only the summary")
     # torch's default (every core): a cpu-recipe training step (batch 128) takes 42 ms on two
@@ -47,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     apply_threads(args)
     options = DemoOptions(agent=args.agent, scenario=args.scenario, planner=args.llm, fresh=args.fresh,
                           seed=args.seed, demos=args.demos, learn_steps=args.learn_steps,
-                          pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS, device=args.device, video=args.video, cache=args.cache)
+                          pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS, device=args.device, video=args.video, cache=args.cache,
+                          vision=args.vision)
 
     def say(u) -> None:
         if args.quiet or u.kind == "listening":

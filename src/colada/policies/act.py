@@ -27,8 +27,14 @@ import torch.nn.functional as F
 from torch import nn
 
 from colada.errors import ConfigError
-from colada.policies.backbone import FEATURE_CHANNELS, ResNetBackbone
-from colada.policies.lora import stamp
+from colada.policies.backbone import (
+    ConvBackbone,
+    ResNetBackbone,
+    SpatialSoftmax,
+    check_backbone,
+    make_backbone,
+)
+from colada.policies.lora import AdaptedLinear, stamp
 from colada.policies.transformer import Decoder, Encoder, sinusoid_1d, sinusoid_2d
 
 
@@ -51,8 +57,11 @@ class ACTConfig:
     dropout: float = 0.1
     kl_weight: float = 10.0
     pre_norm: bool = False
+    backbone: str = "resnet18"  # an image backbone of policies.backbone.BACKBONES
+    keypoints: int = 32  # spatial-softmax keypoints per camera (the conv backbone's tokens)
+    image_shift: int = 0  # pixels of random shift augmentation while the backbone trains
     pretrained_backbone: bool = True
-    train_backbone: bool = False
+    train_backbone: bool = False  # in pretraining; ACT-LoRA's learning never changes the base
     lora_rank: int = 8
     lora_alpha: float = 16.0
     execution: str = "ensemble"  # "ensemble" (temporal ensembling) or "chunk" (n_action_steps)
@@ -75,6 +84,9 @@ class ACTConfig:
             raise ConfigError(f"lora_rank must be >= 1, got {self.lora_rank}")
         if len(set(self.cameras)) != len(self.cameras):
             raise ConfigError(f"cameras must be distinct, got {self.cameras}")
+        check_backbone(self.backbone)
+        if self.keypoints < 1:
+            raise ConfigError(f"keypoints must be >= 1, got {self.keypoints}")
 
     @property
     def action_steps(self) -> int:
@@ -116,7 +128,7 @@ def act_config(preset: str, state_dim: int, action_dim: int, **overrides: Any) -
 
 class ACT(nn.Module):
     """The ACT network. Inputs are normalized; images are [B, N, 3, H, W] in [0, 1] or cached
-    backbone features [B, N, 512, h, w]."""
+    backbone features [B, N, C, h, w]."""
 
     def __init__(self, cfg: ACTConfig) -> None:
         super().__init__()
@@ -134,14 +146,22 @@ class ACT(nn.Module):
         self.latent_out_proj = nn.Linear(cfg.latent_dim, d)
         self.state_proj = nn.Linear(cfg.state_dim, d)
         self.token_pos = nn.Parameter(torch.zeros(1, 2, d))  # learned positions of [z, state]
-        self.backbone: ResNetBackbone | None = None
+        self.backbone: ResNetBackbone | ConvBackbone | None = None
+        self.keypoints: SpatialSoftmax | None = None
         if cfg.cameras:
-            self.backbone = ResNetBackbone(pretrained=cfg.pretrained_backbone)
+            self.backbone = make_backbone(cfg.backbone, cfg.pretrained_backbone)
             self.backbone.requires_grad_(cfg.train_backbone)
-            self.image_proj = nn.Conv2d(FEATURE_CHANNELS, d, kernel_size=1)
             self.camera_embed = nn.Parameter(torch.zeros(1, len(cfg.cameras), 1, d))
-            fs = ResNetBackbone.feature_size(cfg.image_size)
-            self.register_buffer("image_pos", sinusoid_2d(fs, fs, d)[None, None], persistent=False)
+            if cfg.backbone == "resnet18":
+                # ACT's image tokens: every cell of every camera's feature map.
+                self.image_proj = nn.Conv2d(self.backbone.channels, d, kernel_size=1)
+                fs = self.backbone.feature_size(cfg.image_size)
+                self.register_buffer("image_pos", sinusoid_2d(fs, fs, d)[None, None], persistent=False)
+            else:
+                # One token per camera: its keypoints, projected through a layer each skill's
+                # adapter can change (which keypoints matter is the skill's to learn).
+                self.keypoints = SpatialSoftmax(self.backbone.channels, cfg.keypoints)
+                self.image_proj = AdaptedLinear(2 * cfg.keypoints, d)
         self.encoder = Encoder(cfg.n_encoder_layers, **enc)
         self.decoder = Decoder(cfg.n_decoder_layers, **enc)
         self.queries = nn.Parameter(torch.zeros(1, cfg.chunk_size, d))
@@ -164,7 +184,7 @@ class ACT(nn.Module):
 
     # -- images ---------------------------------------------------------------------------
     def image_features(self, images: torch.Tensor) -> torch.Tensor:
-        """[B, N, 3, H, W] in [0, 1] -> backbone features [B, N, 512, h, w]."""
+        """[B, N, 3, H, W] in [0, 1] -> backbone features [B, N, C, h, w]."""
         assert self.backbone is not None
         B, N = images.shape[:2]
         feats = self.backbone(images.flatten(0, 1))
@@ -172,6 +192,9 @@ class ACT(nn.Module):
 
     def _image_tokens(self, features: torch.Tensor) -> torch.Tensor:
         B, N, _, h, w = features.shape
+        if self.keypoints is not None:
+            kp = self.keypoints(features.flatten(0, 1)).view(B, N, -1)  # [B, N, 2K]
+            return (self.image_proj(kp)[:, :, None] + self.camera_embed).flatten(1, 2)
         tok = self.image_proj(features.flatten(0, 1)).flatten(2).transpose(1, 2)  # [B*N, h*w, d]
         tok = tok.view(B, N, h * w, -1) + self.image_pos[:, :, : h * w] + self.camera_embed
         return tok.flatten(1, 2)

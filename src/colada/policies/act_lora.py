@@ -19,6 +19,7 @@ import torch.nn.functional as F
 
 from colada.errors import ConfigError, ShapeMismatchError
 from colada.policies.act import ACT, ACTConfig
+from colada.policies.backbone import random_shift
 from colada.policies.base import Batch, SkillModel, register_policy
 from colada.policies.execution import ChunkQueue, TemporalEnsembler
 from colada.policies.lora import AdapterSkills, base_tensors, load_base_tensors, param_groups, stamp
@@ -38,11 +39,6 @@ class _ACTFamily(SkillModel):
         self.skills: list[str] = []
         self._active: str | None = None
 
-    # -- properties -----------------------------------------------------------------------
-    @property
-    def backbone_weights(self) -> str:
-        return self.net.backbone.weights_source if self.net.backbone is not None else "none"
-
     # -- training -------------------------------------------------------------------------
     def compute_loss(self, batch: Batch) -> tuple[torch.Tensor, dict[str, float]]:
         self.set_skill(batch["skill"])
@@ -53,6 +49,8 @@ class _ACTFamily(SkillModel):
                 with torch.no_grad():
                     features = self.image_features(images)
             else:
+                if self.config.image_shift:
+                    images = random_shift(images.flatten(0, 1), self.config.image_shift).view(images.shape)
                 features = self.image_features(images)
         return self.net.loss(batch["state"], features, batch["actions"], batch["is_pad"])
 

@@ -58,8 +58,23 @@ class SkillModel(nn.Module, abc.ABC):
 
     @property
     def backbone_frozen(self) -> bool:
-        """True when image features can be computed once and cached for training."""
-        return not self.config.train_backbone
+        """True when no backbone weight trains now (after `trainable_parameters(mode)`: a
+        backbone trained in pretraining stays frozen while an adapter learns), so image features
+        can be computed once and cached."""
+        backbone = getattr(getattr(self, "net", None), "backbone", None)
+        if backbone is None:
+            return True
+        return not any(p.requires_grad for p in backbone.parameters())
+
+    @property
+    def backbone_weights(self) -> str:
+        """Where the image backbone's weights come from: "none" (no cameras), "imagenet",
+        "random" (frozen at initialization) or "<init>, trained in pretraining"."""
+        backbone = getattr(getattr(self, "net", None), "backbone", None)
+        if backbone is None:
+            return "none"
+        source = str(backbone.weights_source)
+        return f"{source}, trained in pretraining" if self.config.train_backbone else source
 
     skills: list[str]
 

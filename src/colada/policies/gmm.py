@@ -40,7 +40,14 @@ from torch.distributions import Categorical, Independent, MixtureSameFamily, Nor
 
 from colada.errors import ConfigError, ShapeMismatchError
 from colada.policies.act_lora import images_to_tensor
-from colada.policies.backbone import FEATURE_CHANNELS, ResNetBackbone
+from colada.policies.backbone import (
+    ConvBackbone,
+    ResNetBackbone,
+    SpatialSoftmax,
+    check_backbone,
+    make_backbone,
+    random_shift,
+)
 from colada.policies.base import Batch, SkillModel, register_policy
 from colada.policies.lora import AdapterSkills
 from colada.policies.normalize import NormStats
@@ -70,10 +77,12 @@ class GMMConfig:
     head_hidden: int = 256
     head_layers: int = 2
     keypoints: int = 32  # spatial-softmax keypoints per camera
+    image_shift: int = 0  # pixels of random shift augmentation while the backbone trains
     mean_scale: float = 3.0
     dropout: float = 0.1
+    backbone: str = "resnet18"  # an image backbone of policies.backbone.BACKBONES
     pretrained_backbone: bool = True
-    train_backbone: bool = False
+    train_backbone: bool = False  # in pretraining; learning a skill never changes the base
     lora_rank: int = 8
     lora_alpha: float = 16.0
     execution: str = "sample"  # "sample" (the seed) or "mode" (deterministic)
@@ -103,6 +112,7 @@ class GMMConfig:
             raise ConfigError(f"execution must be 'sample' or 'mode', got '{self.execution}'")
         if len(set(self.cameras)) != len(self.cameras):
             raise ConfigError(f"cameras must be distinct, got {self.cameras}")
+        check_backbone(self.backbone)
 
     def to_json(self) -> dict[str, Any]:
         d = asdict(self)
@@ -141,10 +151,10 @@ def gmm_spec(
 ) -> Any:
     """A library `PolicySpec` for GMM-LoRA (what `skills.build.policy_spec("gmm-lora", ...)` returns)."""
     # skills imports policies, never the reverse at import time: the spec class is fetched lazily.
-    from colada.skills.library import PolicySpec
+    from colada.skills.library import PolicySpec, recipe_name
 
     cfg = gmm_config(preset, state_dim, action_dim, cameras=tuple(cameras), **overrides)
-    return PolicySpec(kind="gmm-lora", config=cfg, recipe="cpu" if preset == "cpu" else "default")
+    return PolicySpec(kind="gmm-lora", config=cfg, recipe=recipe_name(preset, cfg))
 
 
 # -- the frozen sentence encoder ------------------------------------------------------------
@@ -155,28 +165,9 @@ def sentence_embedding(text: str) -> torch.Tensor:
 
 
 # -- the network ----------------------------------------------------------------------------
-class SpatialSoftmax(nn.Module):
-    """[B, C, h, w] -> [B, 2K]: expected (x, y) of K learned keypoint heat maps."""
-
-    def __init__(self, channels: int, keypoints: int) -> None:
-        super().__init__()
-        self.conv = nn.Conv2d(channels, keypoints, kernel_size=1)
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        _, _, h, w = x.shape
-        attn = F.softmax(self.conv(x).flatten(2), dim=-1)  # [B, K, h*w]
-        ys, xs = torch.meshgrid(
-            torch.linspace(-1, 1, h, device=x.device),
-            torch.linspace(-1, 1, w, device=x.device),
-            indexing="ij",
-        )
-        grid = torch.stack([xs.flatten(), ys.flatten()], dim=-1).to(attn.dtype)  # [h*w, 2]
-        return (attn @ grid).flatten(1)
-
-
 class GMMNet(nn.Module):
     """The transformer-GMM network. State is normalized [B, H, S]; language [B, 384]; features
-    are frozen-backbone maps [B, H, N, 512, h, w]."""
+    are frozen-backbone maps [B, H, N, C, h, w]."""
 
     def __init__(self, cfg: GMMConfig) -> None:
         super().__init__()
@@ -185,12 +176,13 @@ class GMMNet(nn.Module):
         self.language_proj = nn.Linear(LANGUAGE_DIM, d)
         self.state_proj = nn.Linear(cfg.state_dim, d)
         self.state_film = nn.Linear(LANGUAGE_DIM, 2 * d)
-        self.backbone: ResNetBackbone | None = None
+        self.backbone: ResNetBackbone | ConvBackbone | None = None
         if cfg.cameras:
-            self.backbone = ResNetBackbone(pretrained=cfg.pretrained_backbone)
+            self.backbone = make_backbone(cfg.backbone, cfg.pretrained_backbone)
             self.backbone.requires_grad_(cfg.train_backbone)
-            self.image_film = nn.Linear(LANGUAGE_DIM, 2 * FEATURE_CHANNELS)
-            self.keypoints = SpatialSoftmax(FEATURE_CHANNELS, cfg.keypoints)
+            channels = self.backbone.channels
+            self.image_film = nn.Linear(LANGUAGE_DIM, 2 * channels)
+            self.keypoints = SpatialSoftmax(channels, cfg.keypoints)
             self.image_proj = nn.Linear(2 * cfg.keypoints, d)
         n_tokens = 2 + len(cfg.cameras)
         self.token_type = nn.Parameter(torch.zeros(1, 1, n_tokens, d))
@@ -216,7 +208,7 @@ class GMMNet(nn.Module):
             nn.init.zeros_(film.bias)
 
     def image_features(self, images: torch.Tensor) -> torch.Tensor:
-        """[B, N, 3, H, W] in [0, 1] -> backbone features [B, N, 512, h, w]."""
+        """[B, N, 3, H, W] in [0, 1] -> backbone features [B, N, C, h, w]."""
         assert self.backbone is not None
         B, N = images.shape[:2]
         feats = self.backbone(images.flatten(0, 1))
@@ -235,7 +227,7 @@ class GMMNet(nn.Module):
             if features is None:
                 raise ConfigError("this GMM model uses cameras but got no image features")
             N = features.shape[2]
-            g, b = self.image_film(language).chunk(2, dim=-1)  # [B, 512]
+            g, b = self.image_film(language).chunk(2, dim=-1)  # [B, C]
             f = features * (1 + g[:, None, None, :, None, None]) + b[:, None, None, :, None, None]
             kp = self.keypoints(f.flatten(0, 2)).view(B, H, N, -1)
             tokens += list(self.image_proj(kp).unbind(2))
@@ -317,6 +309,8 @@ class GMMLoRA(AdapterSkills, SkillModel):
             if images.dim() == 5:
                 images = images[:, None]
             B, H = images.shape[:2]
+            if not self.backbone_frozen and self.config.image_shift:
+                images = random_shift(images.flatten(0, 2), self.config.image_shift).view(images.shape)
             with torch.set_grad_enabled(not self.backbone_frozen):
                 features = self.image_features(images.flatten(0, 1)).unflatten(0, (B, H))
         elif features is not None and features.dim() == 5:
@@ -363,7 +357,7 @@ class GMMLoRA(AdapterSkills, SkillModel):
         features: torch.Tensor | None,
         language: torch.Tensor | None = None,
     ) -> MixtureSameFamily:
-        """Normalized state history [B, H, S] (+ features [B, H, N, 512, h, w]) -> chunk
+        """Normalized state history [B, H, S] (+ features [B, H, N, C, h, w]) -> chunk
         distribution; `skill` None runs the base alone on the `language` embedding."""
         if self.training:
             self.eval()

@@ -56,6 +56,14 @@ DEFAULT_RECIPES: dict[str, dict[str, TrainConfig]] = {
         "pretrain": TrainConfig(steps=6000, batch_size=128, lr=1e-3, warmup_steps=100),
         "learn": TrainConfig(steps=2000, batch_size=128, lr=1e-3),
     },
+    # The cpu preset seeing through a backbone trained from scratch with the base: each image
+    # costs a CNN forward and backward, so batch 64 (0.4 s a step on two cores at 64 px and three
+    # cameras against 0.8 s at 128), and the backbone learns at the base's rate (ACT's 1e-5 is
+    # for fine-tuning ImageNet weights). Learning a skill reads cached features.
+    "cpu-vision": {
+        "pretrain": TrainConfig(steps=4000, batch_size=64, lr=1e-3, lr_backbone=1e-3, warmup_steps=100),
+        "learn": TrainConfig(steps=2000, batch_size=128, lr=1e-3),
+    },
     "default": {
         "pretrain": TrainConfig(steps=20000, batch_size=8, lr=1e-4, warmup_steps=500),
         "learn": TrainConfig(steps=5000, batch_size=8, lr=1e-3),
@@ -141,7 +149,8 @@ class SkillLibrary:
             "schema_version": SCHEMA_VERSION,
             "colada_version": __version__,
             "policy": spec.to_json(),
-            "base": {"file": BASE_FILE, "sha256": ""},
+            # Where the image backbone's weights come from ("none" without cameras).
+            "base": {"file": BASE_FILE, "sha256": "", "backbone": model.backbone_weights},
             "skills": [],
             "created": _now(),
             "updated": _now(),
@@ -276,8 +285,12 @@ class SkillLibrary:
         *,
         train: TrainConfig | None = None,
         progress: bool | Progress = True,
+        source: Mapping[str, Any] | None = None,
     ) -> TrainResult:
-        """Train the base and one adapter per skill together, each batch from one skill."""
+        """Train the base and one adapter per skill together, each batch from one skill.
+
+        The manifest's `base.pretraining` records the recipe's seed and steps plus `source`
+        (JSON: e.g. the suite, demonstrations and noise the episodes came from)."""
         if self.names:
             raise LibraryError(f"{self.root}: already has skills; pretrain builds a new library (use learn to add one)")
         if not skills:
@@ -293,8 +306,8 @@ class SkillLibrary:
             for name, (description, _) in skills.items():
                 self.model.add_skill(name, description)
             self.model.to(self.device)
-            cache_features(self.model, datasets.values(), self.device)
             groups = self.model.trainable_parameters("pretrain")
+            cache_features(self.model, datasets.values(), self.device)
             result = Trainer(cfg, self.device, progress=progress, description="pretraining").fit(
                 self.model, groups, SkillSampler(datasets, cfg.batch_size)
             )
@@ -302,6 +315,7 @@ class SkillLibrary:
             self._reload()
             raise
         self.model.eval()
+        self._manifest["base"]["pretraining"] = {"seed": cfg.seed, "steps": cfg.steps, **dict(source or {})}
         for name, (description, episodes) in skills.items():
             self._add_entry(name, description, episodes, stats[name], result, cfg, pretrained=True)
         self._commit(base=True, skills=list(skills))
@@ -332,8 +346,8 @@ class SkillLibrary:
         try:
             self.model.add_skill(name, description)
             self.model.to(self.device)
-            cache_features(self.model, [dataset], self.device)
             groups = self.model.trainable_parameters("learn", name)
+            cache_features(self.model, [dataset], self.device)
             result = Trainer(cfg, self.device, progress=progress, description=f"learning {name}").fit(
                 self.model, groups, SkillSampler({name: dataset}, cfg.batch_size)
             )
@@ -425,7 +439,14 @@ def act_spec(kind: str, preset: str, state_dim: int, action_dim: int, **override
     from colada.policies.act import act_config
 
     cfg = act_config(preset, state_dim, action_dim, **overrides)
-    return PolicySpec(kind=kind, config=cfg, recipe="cpu" if preset == "cpu" else "default")
+    return PolicySpec(kind=kind, config=cfg, recipe=recipe_name(preset, cfg))
+
+
+def recipe_name(preset: str, config: Any) -> str:
+    """The `DEFAULT_RECIPES` entry of a model built from `preset` with `config`."""
+    if preset != "cpu":
+        return "default"
+    return "cpu-vision" if config.cameras and config.train_backbone else "cpu"
 
 
 _OPEN: dict[tuple[str, str], tuple[float, SkillLibrary]] = {}

@@ -21,7 +21,8 @@ def cache_features(
     """Fill `dataset.features` for datasets with images; returns the number of frames encoded.
 
     Features are stored in float16 (half the memory; the rounding is far below the noise of
-    demonstrations). Does nothing when the model trains its backbone.
+    demonstrations). Does nothing while the model trains its backbone: call it after
+    `model.trainable_parameters(mode)`, which decides that.
     """
     if not model.cameras or not model.backbone_frozen:
         return 0

@@ -40,7 +40,7 @@ class KitchenSkillEnv(SkillEnv):
         check_skill(task.name)
         check_cameras(self.options.cameras, CAMERAS, "suite 'kitchen'")
         self.scene = KitchenScene(cameras=self.options.cameras, image_size=self.options.image_size,
-                                  control=self.options.control or "joint")
+                                  control=self.options.control or "joint", object_state=self.options.object_state)
         self._rng = np.random.default_rng(self.options.seed)
         self._noise_rng = np.random.default_rng(self.options.seed + 1)
         self._steps = 0
@@ -61,11 +61,6 @@ class KitchenSkillEnv(SkillEnv):
                 (ACTION_DIM,), np.float32,
             )
 
-    def _obs(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        if not self.options.object_state:
-            obs["state"] = obs["state"][:PROPRIO_DIM].copy()
-        return obs
-
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict]:
@@ -79,7 +74,7 @@ class KitchenSkillEnv(SkillEnv):
         run_scripted(self.scene, self.scene.prepare_action, self.task.name)  # a tool skill's fetch
         self.scene.start_skill(self.task.name)
         self._steps = 0
-        return self._obs(self.scene.observe()), {
+        return self.scene.observe(), {
             "success": False,
             "danger": self.scene.danger(),
             "held": None,
@@ -95,7 +90,7 @@ class KitchenSkillEnv(SkillEnv):
         self._steps += 1
         success = bool(info.get("success", False))
         truncated = not success and self._steps >= self.task.max_steps
-        return self._obs(obs), float(success), success, truncated, info
+        return obs, float(success), success, truncated, info
 
     def ee_action(self, delta: np.ndarray) -> np.ndarray:
         """A teleoperation device's end-effector delta as an action of this env's control mode."""

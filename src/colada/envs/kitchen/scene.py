@@ -234,7 +234,8 @@ class KitchenScene:
     """
 
     def __init__(
-        self, cameras: tuple[str, ...] = (), image_size: int = 128, control: str = "joint"
+        self, cameras: tuple[str, ...] = (), image_size: int = 128, control: str = "joint",
+        object_state: bool = True,
     ) -> None:
         import mujoco
 
@@ -252,6 +253,7 @@ class KitchenScene:
         self._ik_data = mujoco.MjData(self.model)  # scratch for kinematics of commanded joints
         self.cameras = tuple(cameras)
         self.image_size = int(image_size)
+        self.object_state = bool(object_state)  # False: observe() gives proprioception only
         self._renderers: dict[int, object] = {}
         m = self.model
         self._arm_qadr = np.array([m.jnt_qposadr[m.joint(f"fr3_joint{i}").id] for i in range(1, 8)])
@@ -629,8 +631,10 @@ class KitchenScene:
     def observe(
         self, cameras: tuple[str, ...] | None = None, image_size: int | None = None
     ) -> dict[str, np.ndarray]:
-        """`{"state": float32 [S]}` plus `"<cam>_rgb"` for the scene's (or the given) cameras."""
-        obs = {"state": self.state()}
+        """`{"state": float32 [S]}` plus `"<cam>_rgb"` for the scene's (or the given) cameras;
+        the state is `state()`, or its first `PROPRIO_DIM` entries when `object_state` is off."""
+        state = self.state()
+        obs = {"state": state if self.object_state else state[:PROPRIO_DIM].copy()}
         for cam in self.cameras if cameras is None else cameras:
             obs[f"{cam}_rgb"] = self.render(cam, image_size)
         return obs
