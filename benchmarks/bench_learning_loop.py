@@ -23,9 +23,10 @@ from pathlib import Path
 
 import torch
 
-from colada.agents.pretraining import demonstrations, pretrain_suite
+from colada.agents.pretraining import pretrain_suite
 from colada.bench.metrics import format_rate
 from colada.envs import EnvOptions, get_suite
+from colada.envs.record import demonstrations
 from colada.envs.rollout import evaluate
 from colada.skills.library import open_policy
 

@@ -58,8 +58,6 @@ KNOWN: dict[tuple[str, str], str] = {
     ("policies/gmm.py", "colada.skills.library"): "issue 21 item 2",
     # issue 21 item 1: normalization lives with the model; NormStats moves to data/ if needed.
     ("data/dataset.py", "colada.policies.normalize"): "issue 21 item 1",
-    # issue 21 item 4: demonstration recording moves to envs/record.py.
-    ("bench/protocol.py", "colada.agents.pretraining"): "issue 21 item 4",
 }
 # Import circles are allowed only inside these folders (the FR3 and dialog issues rework them).
 CIRCLES_ALLOWED = ("colada.envs.kitchen", "colada.dialog")

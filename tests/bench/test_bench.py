@@ -17,7 +17,7 @@ from colada.bench.metrics import (
     policy_metrics,
     wilson_interval,
 )
-from colada.bench.protocol import suite_folds
+from colada.bench.cells import suite_folds
 from colada.cli import main
 from colada.data.episodes import read_episodes
 from colada.envs.seeds import purpose_of

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from colada.agents.agent import STRATEGIES, Agent, AgentConfig
-from colada.agents.pretraining import cache_dir, pretrain_suite
+from colada.agents.pretraining import pretrain_suite
 from colada.agents.safety import SafetyLimits
 from colada.agents.scenarios import DEFAULT_SCENARIO, DEMO_UNKNOWN, Scenario, get_scenario
 from colada.agents.session import SessionClock, SessionRecord
@@ -27,6 +27,7 @@ from colada.agents.user import SimulatedUser, User, UserTiming
 from colada.dialog import DialogManager, load_domain, make_planner
 from colada.dialog.utterance import Utterance
 from colada.envs import get_suite
+from colada.envs.record import cache_dir
 from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError, LibraryError
 from colada.io import write_json_atomic

@@ -1,28 +1,21 @@
 """Building a library from a suite: record (or reuse cached) expert demonstrations of the tasks
-outside a fold, then pretrain. Used by `colada pretrain --suite`, `colada demo` and the benchmark.
+outside a fold (`envs.record.demonstrations`, which the benchmark uses too), then pretrain.
+Used by `colada pretrain --suite` and `colada demo`.
 """
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from colada.data.episodes import Episode, read_episodes
 from colada.envs import EnvOptions, get_suite
-from colada.envs.record import cached_demos
+from colada.envs.record import demonstrations
 from colada.errors import ConfigError
 from colada.skills.build import policy_spec, train_config
 from colada.skills.library import SkillLibrary
 from colada.train.trainer import Progress, TrainResult
 
 Status = Callable[[str], None]
-
-
-def cache_dir() -> Path:
-    """Where COLADA keeps recorded demonstrations and the demo's library ($COLADA_CACHE)."""
-    root = os.environ.get("COLADA_CACHE") or os.path.join(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"), "colada")
-    return Path(root)
 
 
 def suite_tasks(suite: str, fold: int | None = None, tasks: Sequence[str] | None = None) -> list[str]:
@@ -34,15 +27,6 @@ def suite_tasks(suite: str, fold: int | None = None, tasks: Sequence[str] | None
         return list(tasks)
     held_out = set(spec.fold(fold)) if fold is not None else set()
     return [t for t in spec.task_names if t not in held_out]
-
-
-def demonstrations(
-    suite: str, task: str, n: int, options: EnvOptions, *, seed: int = 0, noise: float = 0.0,
-    demo_cache: Path | None = None,
-) -> list[Episode]:
-    """`n` successful expert episodes of a task, recorded once and cached on disk."""
-    path = cached_demos(demo_cache or cache_dir() / "demos", suite, task, n, options, seed, noise=noise)
-    return read_episodes(path, cameras=options.cameras, load_images=bool(options.cameras)).episodes
 
 
 def pretrain_suite(

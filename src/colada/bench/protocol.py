@@ -19,297 +19,44 @@ measured on a layout it was taught from; each cell's result lists the seeds it e
 
 A cell saves its pretrained library and each finished regime, so an interrupted cell resumes
 at the first unfinished stage; the cell's result is one JSON file (see runner.py).
+
+This module runs one cell; the presets are in presets.py and the planning of cells in cells.py.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from colada.errors import ConfigError
-from colada.train.trainer import TrainConfig
+import torch
 
-POLICIES = ("act-lora", "act", "gmm-lora")
+from colada.bench.cells import Cell
+from colada.bench.presets import BenchPreset, PolicyRecipe
+from colada.envs import EnvOptions, get_suite
+from colada.envs.record import demonstrations
+from colada.envs.rollout import evaluate
+from colada.io import write_json_atomic
+from colada.skills.build import policy_spec
+from colada.skills.library import SkillLibrary
+
 Status = Callable[[str], None]
 
 
-@dataclass(frozen=True)
-class PolicyRecipe:
-    """How the benchmark builds and trains one policy family."""
-
-    model_preset: str
-    pretrain: TrainConfig
-    learn: TrainConfig
-    overrides: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class BenchPreset:
-    """Every knob of one benchmark run. `quick` and `paper` are in PRESETS."""
-
-    name: str
-    pretrain_demos: int
-    regimes: tuple[int, ...]
-    rollouts: int
-    recipes: dict[str, PolicyRecipe]
-    folds: tuple[int, ...] | None = None  # None: all folds of the suite
-    max_pretrain_tasks: int | None = None  # None: every task outside the fold
-    max_heldout_tasks: int | None = None  # None: every task of the fold
-    cameras: tuple[str, ...] = ()
-    image_size: int = 128
-    max_steps: int | None = None  # None: each task's own step limit
-    device: str = "auto"
-    eval_workers: int = 1
-    seed: int = 0
-
-    def __post_init__(self) -> None:
-        if self.pretrain_demos < 1 or self.rollouts < 1:
-            raise ConfigError(f"preset '{self.name}': pretrain_demos and rollouts must be >= 1")
-        if not self.regimes or min(self.regimes) < 1:
-            raise ConfigError(
-                f"preset '{self.name}': regimes must be positive demonstration counts, got {self.regimes}"
-            )
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "pretrain_demos": self.pretrain_demos,
-            "regimes": list(self.regimes),
-            "rollouts": self.rollouts,
-            "folds": None if self.folds is None else list(self.folds),
-            "max_pretrain_tasks": self.max_pretrain_tasks,
-            "max_heldout_tasks": self.max_heldout_tasks,
-            "cameras": list(self.cameras),
-            "image_size": self.image_size,
-            "max_steps": self.max_steps,
-            "device": self.device,
-            "eval_workers": self.eval_workers,
-            "seed": self.seed,
-            "recipes": {
-                k: {
-                    "model_preset": r.model_preset,
-                    "overrides": dict(r.overrides),
-                    "pretrain": _train_json(r.pretrain),
-                    "learn": _train_json(r.learn),
-                }
-                for k, r in self.recipes.items()
-            },
-        }
-
-
-def _train_json(cfg: TrainConfig) -> dict[str, Any]:
-    from dataclasses import asdict
-
-    return asdict(cfg)
-
-
-# The quick ACT: the cpu preset's sizes (2/2/2 layers, chunk 10), pinned here so quick tables stay
-# comparable if the preset changes. A training step costs ~45 ms on
-# one loaded core instead of ~190 ms, which is what lets three policies fit in 20 minutes.
-_QUICK_ACT = dict(n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2, chunk_size=10)
-_QUICK_GMM = dict(n_layers=2)
-_TINY_ACT = dict(
-    d_model=32,
-    n_heads=2,
-    ff_dim=64,
-    n_vae_layers=1,
-    n_encoder_layers=1,
-    n_decoder_layers=1,
-    chunk_size=5,
-    dropout=0.0,
-)
-_TINY_GMM = dict(
-    d_model=32,
-    n_heads=2,
-    ff_dim=64,
-    n_layers=1,
-    head_hidden=64,
-    history=3,
-    chunk_size=5,
-    dropout=0.0,
-)
-
-
-def _recipes(
-    pre: TrainConfig,
-    learn_lora: TrainConfig,
-    learn_full: TrainConfig,
-    model: dict[str, str],
-    act_kw: dict[str, Any],
-    gmm_kw: dict[str, Any],
-) -> dict[str, PolicyRecipe]:
-    # Full fine-tuning of `act` uses the pretraining learning rate: the adapters' 1e-3 would
-    # wreck a whole network; the adapters start at zero and need the larger step.
-    return {
-        "act-lora": PolicyRecipe(model["act"], pre, learn_lora, act_kw),
-        "act": PolicyRecipe(model["act"], pre, learn_full, act_kw),
-        "gmm-lora": PolicyRecipe(model["gmm"], pre, learn_lora, gmm_kw),
-    }
-
-
-PRESETS: dict[str, BenchPreset] = {
-    # 2-core CPU, state observations, <= 20 minutes on mw-rlb15: fold 1 only, its 3 tasks learned
-    # from 5 and 20 demonstrations, 3 pretrained tasks (those of the other folds with the
-    # shortest step limits), 20 demonstrations each, 5 rollouts per skill.
-    "quick": BenchPreset(
-        name="quick",
-        pretrain_demos=20,
-        regimes=(5, 20),
-        rollouts=5,
-        folds=(1,),
-        max_pretrain_tasks=3,
-        device="cpu",
-        recipes=_recipes(
-            TrainConfig(steps=1200, batch_size=32, lr=3e-4, warmup_steps=50),
-            TrainConfig(steps=400, batch_size=32, lr=1e-3),
-            TrainConfig(steps=400, batch_size=32, lr=3e-4),
-            {"act": "cpu", "gmm": "cpu"},
-            _QUICK_ACT,
-            _QUICK_GMM,
-        ),
-    ),
-    # The full protocol, for a GPU: every fold, all other tasks pretrained from 50 demonstrations,
-    # regimes 5 and 50, 20 rollouts, two 128 px cameras, the seed's model sizes.
-    "paper": BenchPreset(
-        name="paper",
-        pretrain_demos=50,
-        regimes=(5, 50),
-        rollouts=20,
-        cameras=("corner", "gripperPOV"),
-        image_size=128,
-        device="auto",
-        eval_workers=4,
-        recipes=_recipes(
-            TrainConfig(steps=20000, batch_size=8, lr=1e-4, warmup_steps=500),
-            TrainConfig(steps=5000, batch_size=8, lr=1e-3),
-            TrainConfig(steps=5000, batch_size=8, lr=1e-4),
-            {"act": "rlbench", "gmm": "rlbench"},
-            {},
-            {},
-        ),
-    ),
-    # A smoke test of the whole pipeline in seconds (tests use it); its numbers mean nothing.
-    "tiny": BenchPreset(
-        name="tiny",
-        pretrain_demos=2,
-        regimes=(1, 2),
-        rollouts=1,
-        folds=(1,),
-        max_pretrain_tasks=1,
-        max_heldout_tasks=2,
-        max_steps=15,
-        device="cpu",
-        recipes=_recipes(
-            TrainConfig(steps=6, batch_size=4, lr=1e-3),
-            TrainConfig(steps=4, batch_size=4, lr=1e-3),
-            TrainConfig(steps=4, batch_size=4, lr=1e-3),
-            {"act": "cpu", "gmm": "cpu"},
-            _TINY_ACT,
-            _TINY_GMM,
-        ),
-    ),
-}
-# Model sizes for suites whose scenes are LIBERO-like rather than RLBench-like.
-_LIBERO_LIKE = ("mw-goal10", "kitchen")
-
-
-def get_preset(name: str, suite: str) -> BenchPreset:
-    """The named preset, adapted to the suite: the paper's LIBERO model sizes for LIBERO-like
-    suites, and for `paper` a scene camera plus a wrist camera that the suite has."""
-    from colada.envs import get_suite
-
-    if name not in PRESETS:
-        raise ConfigError(f"unknown benchmark preset '{name}' (known: {', '.join(PRESETS)})")
-    preset = PRESETS[name]
-    if name == "paper" and suite in _LIBERO_LIKE:
-        recipes = {k: replace(r, model_preset="libero") for k, r in preset.recipes.items()}
-        preset = replace(preset, recipes=recipes)
-    if preset.cameras:
-        available = get_suite(suite).cameras
-        if not set(preset.cameras) <= set(available):
-            scene = next(
-                (c for c in ("corner", "agentview", "front") if c in available), available[0]
-            )
-            wrist = next(
-                (c for c in ("gripperPOV", "eye_in_hand", "wrist") if c in available), available[-1]
-            )
-            preset = replace(preset, cameras=tuple(dict.fromkeys((scene, wrist))))
-    return preset
-
-
-# -- folds ----------------------------------------------------------------------------------
-def suite_folds(suite: str) -> list[tuple[str, ...]]:
-    """The suite's folds; a suite without folds (cw10) gets 5 folds of every 5th task."""
-    from colada.envs import get_suite
-
-    spec = get_suite(suite)
-    if spec.folds:
-        return [tuple(f) for f in spec.folds]
-    names = spec.task_names
-    parts = min(5, len(names))
-    return [tuple(names[k::parts]) for k in range(parts)]
-
-
-@dataclass(frozen=True)
-class Cell:
-    """One (policy, fold) unit of work and the tasks it trains on."""
-
-    suite: str
-    policy: str
-    fold: int
-    pretrain_tasks: tuple[str, ...]
-    held_out: tuple[str, ...]
-
-    @property
-    def name(self) -> str:
-        return f"{self.policy}_fold{self.fold}"
-
-
-def plan_cells(suite: str, preset: BenchPreset, policies: Sequence[str]) -> list[Cell]:
-    """Every cell of a run, fold-major."""
-    from colada.envs import get_suite
-
-    for p in policies:
-        if p not in preset.recipes:
-            raise ConfigError(
-                f"unknown policy '{p}' for the benchmark (known: {', '.join(preset.recipes)})"
-            )
-    spec = get_suite(suite)
-    folds = suite_folds(suite)
-    chosen = preset.folds or tuple(range(1, len(folds) + 1))
-    cells = []
-    for k in chosen:
-        if not 1 <= k <= len(folds):
-            raise ConfigError(
-                f"suite '{suite}' has folds 1..{len(folds)}, preset '{preset.name}' asks for {k}"
-            )
-        held = folds[k - 1][: preset.max_heldout_tasks]
-        others = [t for t in spec.task_names if t not in folds[k - 1]]
-        if preset.max_pretrain_tasks is not None:
-            # The shortest episodes first (stable in suite order): the cheapest to roll out.
-            others = sorted(others, key=lambda t: spec.task(t).max_steps)[
-                : preset.max_pretrain_tasks
-            ]
-            others = [t for t in spec.task_names if t in others]
-        if not others:
-            raise ConfigError(f"suite '{suite}' fold {k} leaves no task to pretrain on")
-        cells += [Cell(suite, p, k, tuple(others), tuple(held)) for p in policies]
-    return cells
-
-
-# -- one cell -------------------------------------------------------------------------------
 class LibraryPolicies:
     """A picklable policy factory over a library folder: `factory(task)` -> that skill's runner.
 
     The library opens once per process (in rollout workers too); the open library is not pickled.
     """
 
-    def __init__(self, path: str | Path, device: str = "cpu", library: Any = None) -> None:
+    def __init__(
+        self, path: str | Path, device: str = "cpu", library: SkillLibrary | None = None
+    ) -> None:
         self.path = str(path)
         self.device = device
         self._library = library
@@ -319,15 +66,11 @@ class LibraryPolicies:
 
     def __call__(self, task: str) -> Any:
         if self._library is None:
-            from colada.skills.library import SkillLibrary
-
             self._library = SkillLibrary.open(self.path, device=self.device)
         return self._library.policy(task)
 
 
-def _env_options(preset: BenchPreset) -> Any:
-    from colada.envs import EnvOptions
-
+def _env_options(preset: BenchPreset) -> EnvOptions:
     return EnvOptions(cameras=tuple(preset.cameras), image_size=preset.image_size, seed=preset.seed)
 
 
@@ -335,8 +78,6 @@ def cell_demos(
     cell: Cell, preset: BenchPreset, demo_cache: Path
 ) -> tuple[dict[str, list], dict[str, list]]:
     """(pretraining demos per task, held-out demos per task), recorded once into `demo_cache`."""
-    from colada.agents.pretraining import demonstrations
-
     opts = _env_options(preset)
     pre = {
         t: demonstrations(
@@ -362,8 +103,6 @@ def _evaluate(
     seeds: dict[str, list[int]],
 ) -> dict[str, float]:
     """Success per task; the layout seeds each task was evaluated on go into `seeds`."""
-    from colada.envs.rollout import evaluate
-
     factory = LibraryPolicies(
         path, str(library.device), library if preset.eval_workers == 1 else None
     )
@@ -394,8 +133,6 @@ def run_cell(
     `work` holds the cell's libraries and finished stages, so a rerun resumes where it stopped.
     `threads` > 0 sets torch's thread count (cells running side by side must not oversubscribe).
     """
-    import torch
-
     previous = torch.get_num_threads()
     if threads > 0:
         torch.set_num_threads(threads)
@@ -408,14 +145,6 @@ def run_cell(
 def _run_cell(
     cell: Cell, preset: BenchPreset, work: Path, demo_cache: Path, status: Status | None
 ) -> dict[str, Any]:
-    import json
-
-    import torch
-
-    from colada.io import write_json_atomic
-    from colada.skills.build import policy_spec
-    from colada.skills.library import SkillLibrary
-
     say = status or (lambda _msg: None)
     recipe = preset.recipes[cell.policy]
     work.mkdir(parents=True, exist_ok=True)
@@ -508,8 +237,6 @@ def _run_regime(
     say: Status,
 ) -> dict[str, Any]:
     """Learn the held-out tasks in order from `r` demos each on a copy of the pretrained library."""
-    from colada.skills.library import SkillLibrary
-
     if path.exists():  # an interrupted earlier attempt: start the regime over from the copy
         shutil.rmtree(path)
     shutil.copytree(pre_path, path)
@@ -531,7 +258,9 @@ def _run_regime(
         learn_s += time.perf_counter() - t0
         losses[task] = result.final_loss
         t0 = time.perf_counter()
-        steps.append(_evaluate(lib, path, cell, cell.held_out[: t + 1], preset, seeds))  # row t of c_{k,t}
+        steps.append(
+            _evaluate(lib, path, cell, cell.held_out[: t + 1], preset, seeds)
+        )  # row t of c_{k,t}
         eval_s += time.perf_counter() - t0
     say(f"{cell.name}: evaluating the pretrained skills after learning from {r} demos")
     t0 = time.perf_counter()
@@ -547,7 +276,5 @@ def _run_regime(
 
 
 def _descriptions(suite: str) -> dict[str, str]:
-    from colada.envs import get_suite
-
     spec = get_suite(suite)
     return {t: spec.task(t).description for t in spec.task_names}

@@ -24,15 +24,10 @@ from pathlib import Path
 from typing import Any
 
 from colada.bench import metrics, plots, tables
-from colada.bench.protocol import (
-    POLICIES,
-    BenchPreset,
-    Cell,
-    cell_demos,
-    get_preset,
-    plan_cells,
-    run_cell,
-)
+from colada.bench.cells import Cell, plan_cells
+from colada.bench.presets import POLICIES, BenchPreset, get_preset
+from colada.bench.protocol import cell_demos, run_cell
+from colada.envs import get_suite
 from colada.errors import ColadaError, ConfigError
 from colada.io import write_bytes_atomic, write_json_atomic
 
@@ -118,8 +113,6 @@ def run_bench(
         else:
             _run_processes(pending, cfg, root, n, threads, say)
     cell_results = [json.loads((root / "cells" / f"{c.name}.json").read_text()) for c in cells]
-    from colada.envs import get_suite
-
     res = metrics.results(suite, cfg.to_json(), cell_results, get_suite(suite).task_names)
     res["run"] = {
         "workers": n,

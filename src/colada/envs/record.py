@@ -184,3 +184,27 @@ def cached_demos(
             pass
     demos = record_demos(suite, task, n, options, seed=seed, noise=noise, progress=progress)
     return write_episodes(path, demos)
+
+
+def cache_dir() -> Path:
+    """Where COLADA keeps recorded demonstrations and the demo's library ($COLADA_CACHE)."""
+    root = os.environ.get("COLADA_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"), "colada"
+    )
+    return Path(root)
+
+
+def demonstrations(
+    suite: str,
+    task: str,
+    n: int,
+    options: EnvOptions,
+    *,
+    seed: int = 0,
+    noise: float = 0.0,
+    demo_cache: Path | None = None,
+) -> list[Episode]:
+    """`n` successful expert episodes of a task, recorded once and cached on disk (in
+    `demo_cache`, default `cache_dir() / "demos"`)."""
+    path = cached_demos(demo_cache or cache_dir() / "demos", suite, task, n, options, seed, noise=noise)
+    return read_episodes(path, cameras=options.cameras, load_images=bool(options.cameras)).episodes
