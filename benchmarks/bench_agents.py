@@ -16,7 +16,6 @@ the 95% Wilson interval over all sessions.
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -25,16 +24,13 @@ from colada.agents.demo import DemoOptions, run_demo
 from colada.agents.scenarios import DEFAULT_SCENARIO
 from colada.bench.metrics import format_rate
 from colada.envs.seeds import layout_seed
+from colada.stats import mean_se
 
 AGENTS = ("colada", "inverse-semantics", "inarticulate")
 
 
-def mean_se(xs: list[float]) -> str:
-    if not xs:
-        return "n/a"
-    m = statistics.fmean(xs)
-    se = statistics.stdev(xs) / len(xs) ** 0.5 if len(xs) > 1 else 0.0
-    return f"{m:.2f} ± {se:.2f}"
+def _mean_se(xs: list[float]) -> str:
+    return mean_se(xs).fmt()
 
 
 def main() -> None:
@@ -69,9 +65,9 @@ def main() -> None:
     print("| agent | phase | task success | task success, 95% Wilson | " + " | ".join(skills) + " |")
     print("|---|---|---|---|" + "---|" * len(skills))
     for (agent, phase), recs in rows.items():
-        per = [mean_se([float(r["steps"][i]["success"]) for r in recs]) for i in range(len(skills))]
+        per = [_mean_se([float(r["steps"][i]["success"]) for r in recs]) for i in range(len(skills))]
         won = sum(bool(r["task_success"]) for r in recs)
-        print(f"| {agent} | {phase} | {mean_se([float(r['task_success']) for r in recs])} | "
+        print(f"| {agent} | {phase} | {_mean_se([float(r['task_success']) for r in recs])} | "
               f"{format_rate(won, len(recs))} | " + " | ".join(per) + " |")
     for agent in AGENTS:
         recs = rows[(agent, 1)] + rows[(agent, 2)]
@@ -82,15 +78,15 @@ def main() -> None:
     print("| agent | phase | interruptions | total time | task time | wall-clock s |")
     print("|---|---|---|---|---|---|")
     for (agent, phase), recs in rows.items():
-        print(f"| {agent} | {phase} | {mean_se([r['interruptions'] for r in recs])} | "
-              f"{mean_se([r['total_time_s'] for r in recs])} | {mean_se([r['task_time_s'] for r in recs])} | "
-              f"{mean_se(wall[(agent, phase)])} |")
+        print(f"| {agent} | {phase} | {_mean_se([r['interruptions'] for r in recs])} | "
+              f"{_mean_se([r['total_time_s'] for r in recs])} | {_mean_se([r['task_time_s'] for r in recs])} | "
+              f"{_mean_se(wall[(agent, phase)])} |")
 
     print("\n## Table 6: share of the session the person is free (task time / total time, %)\n")
     print("| agent | phase one | phase two |")
     print("|---|---|---|")
     for agent in AGENTS:
-        cells = [mean_se([100 * r["task_time_s"] / r["total_time_s"] for r in rows[(agent, p)]]) for p in (1, 2)]
+        cells = [_mean_se([100 * r["task_time_s"] / r["total_time_s"] for r in rows[(agent, p)]]) for p in (1, 2)]
         print(f"| {agent} | {cells[0]} | {cells[1]} |")
     print(f"\ncache: {cache}")
 

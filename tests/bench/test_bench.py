@@ -9,15 +9,14 @@ import numpy as np
 import pytest
 
 from colada.bench import PRESETS, get_preset, plan_cells, run_bench
+from colada.bench.cells import suite_folds
 from colada.bench.metrics import (
     fold_metrics,
     format_rate,
     libero_metrics,
-    mean_se,
     policy_metrics,
     wilson_interval,
 )
-from colada.bench.cells import suite_folds
 from colada.cli import main
 from colada.data.episodes import read_episodes
 from colada.envs.seeds import purpose_of
@@ -35,14 +34,6 @@ def test_libero_metrics_by_hand():
     # AUC_a = (0.8+0.4+0.2)/3, AUC_b = (0.6+0.5)/2, AUC_c = 1.0
     assert m["auc"] == pytest.approx(((0.8 + 0.4 + 0.2) / 3 + 0.55 + 1.0) / 3)
     assert libero_metrics([{"a": 1.0}], ["a"])["nbt"] is None
-
-
-def test_mean_se():
-    assert mean_se([0.5]) == {"mean": 0.5, "se": None, "n": 1}
-    stat = mean_se([0.2, 0.4, 0.9])
-    assert stat["mean"] == pytest.approx(0.5) and stat["se"] == pytest.approx(
-        np.std([0.2, 0.4, 0.9], ddof=1) / np.sqrt(3)
-    )
 
 
 def _cell(policy, fold, after, finals, steps):

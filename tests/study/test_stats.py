@@ -9,15 +9,7 @@ import pytest
 from scipy import stats
 
 from colada.errors import StudyError
-from colada.study.stats import mean_se, paired_test, rank_biserial
-
-
-def test_mean_se() -> None:
-    m = mean_se([2.0, 4.0, 6.0, 8.0])
-    assert m.mean == 5.0
-    assert m.se == pytest.approx(np.std([2, 4, 6, 8], ddof=1) / 2)
-    assert m.fmt() == "5.00 ± 1.29"
-    assert mean_se([3.0]).se == 0.0 and mean_se([]).n == 0
+from colada.study.stats import paired_test, rank_biserial
 
 
 def test_normal_differences_use_paired_t_with_dz() -> None:

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from colada.errors import ConfigError
+from colada.stats import mean_se
 
 Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
 
@@ -59,15 +60,6 @@ def format_rate(successes: int, n: int) -> str:
     """"0.85 [0.64, 0.95] (17/20)": a success rate with its 95% Wilson interval and n."""
     lo, hi = wilson_interval(successes, n)
     return f"{successes / n:.2f} [{lo:.2f}, {hi:.2f}] ({successes}/{n})"
-
-
-def mean_se(values: Sequence[float]) -> dict[str, Any]:
-    """{"mean", "se", "n"}; se is None for fewer than two values."""
-    v = [float(x) for x in values]
-    if not v:
-        return {"mean": None, "se": None, "n": 0}
-    se = float(np.std(v, ddof=1) / math.sqrt(len(v))) if len(v) > 1 else None
-    return {"mean": float(np.mean(v)), "se": se, "n": len(v)}
 
 
 def libero_metrics(c: Sequence[dict[str, float]], tasks: Sequence[str]) -> dict[str, float | None]:
@@ -127,7 +119,7 @@ def pooled_rate(
 def before_learning(cells: Sequence[dict[str, Any]], rollouts: int | None) -> dict[str, Any]:
     """Success of the pretrained skills right after pretraining: mean and se over folds, and
     with `rollouts` the Wilson interval over all their episodes."""
-    stat = mean_se([fold_metrics(c)["pretrained_before"] for c in cells])
+    stat = mean_se([fold_metrics(c)["pretrained_before"] for c in cells]).to_json()
     if rollouts:
         k = sum(round(c["after_pretrain"][t] * rollouts) for c in cells for t in c["pretrain_tasks"])
         n = rollouts * sum(len(c["pretrain_tasks"]) for c in cells)
@@ -151,7 +143,7 @@ def policy_metrics(
     }
 
     def over(key: str, r: str) -> dict[str, Any]:
-        stat = mean_se([f[r][key] for f in folds if r in f and f[r][key] is not None])
+        stat = mean_se([f[r][key] for f in folds if r in f and f[r][key] is not None]).to_json()
         if rollouts and key in groups:
             pooled = pooled_rate(cells, r, groups[key], rollouts)
             stat.update(episodes=pooled["episodes"], ci95=pooled["ci95"])
@@ -159,7 +151,7 @@ def policy_metrics(
 
     def one_skill(values: list[float]) -> dict[str, Any]:
         # One skill's rates in several cells: its episodes pool into one Wilson interval.
-        stat = mean_se(values)
+        stat = mean_se(values).to_json()
         if rollouts and values:
             k, n = sum(round(v * rollouts) for v in values), rollouts * len(values)
             stat.update(episodes=n, ci95=list(wilson_interval(k, n)))
@@ -197,7 +189,7 @@ def policy_metrics(
         "pretrained_by_regime": {r: over("pretrained", r) for r in regimes},
         "finetuned": {r: over("finetuned", r) for r in regimes},
         "overall": {r: over("overall", r) for r in regimes},
-        "forgetting": mean_se(forgetting_per_fold),
+        "forgetting": mean_se(forgetting_per_fold).to_json(),
         "forgetting_by_regime": {r: over("forgetting", r) for r in regimes},
         "libero": {r: {m: over(m, r) for m in ("fwt", "nbt", "auc")} for r in regimes},
         "per_skill": per_skill,

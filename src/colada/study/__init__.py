@@ -12,10 +12,11 @@ scoring and statistics need only scipy.
 
 from __future__ import annotations
 
+from colada.stats import MeanSE, mean_se
 from colada.study.analysis import StudyAnalysis, analyze, open_for_analysis, write_analysis
 from colada.study.client import AgentLink
 from colada.study.questionnaires import score
-from colada.study.stats import MeanSE, PairedTest, mean_se, paired_test
+from colada.study.stats import PairedTest, paired_test
 from colada.study.store import AGENTS, PHASES, EventStore, ReplayError
 
 __all__ = [

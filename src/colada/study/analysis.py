@@ -17,8 +17,9 @@ from typing import Any
 
 from colada.errors import StudyError
 from colada.io import write_bytes_atomic, write_json_atomic
+from colada.stats import MeanSE, mean_se
 from colada.study.metrics import session_metrics
-from colada.study.stats import MeanSE, PairedTest, mean_se, paired_test
+from colada.study.stats import PairedTest, paired_test
 from colada.study.store import AGENTS, PHASES, EventStore
 
 AGENT_NAMES = {
@@ -147,7 +148,9 @@ def analyze(store: EventStore, alpha: float = 0.05) -> StudyAnalysis:
 def _cell(m: MeanSE, latex: bool) -> str:
     if m.n == 0:
         return "N/A"
-    return f"${m.mean:.2f} \\pm {m.se:.2f}$" if latex else m.fmt()
+    if not latex:
+        return m.fmt()
+    return f"${m.mean:.2f} \\pm {m.se:.2f}$" if math.isfinite(m.se) else f"${m.mean:.2f}$ (n = 1)"
 
 
 def _num(x: float, digits: int = 3) -> str:

@@ -19,27 +19,6 @@ from colada.errors import StudyError
 
 
 @dataclass(frozen=True)
-class MeanSE:
-    """Mean and standard error of the mean (sd with ddof=1 over sqrt(n))."""
-
-    mean: float
-    se: float
-    n: int
-
-    def fmt(self, digits: int = 2) -> str:
-        return f"{self.mean:.{digits}f} ± {self.se:.{digits}f}"
-
-
-def mean_se(values: Sequence[float]) -> MeanSE:
-    """Mean ± SE; SE is 0 for a single value, NaN for none."""
-    x = np.asarray(values, dtype=float)
-    if x.size == 0:
-        return MeanSE(math.nan, math.nan, 0)
-    se = float(x.std(ddof=1) / math.sqrt(x.size)) if x.size > 1 else 0.0
-    return MeanSE(float(x.mean()), se, int(x.size))
-
-
-@dataclass(frozen=True)
 class PairedTest:
     """One paired comparison of condition a against condition b."""
 
