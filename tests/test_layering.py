@@ -6,7 +6,7 @@ through them, what those know (skills knows train, train knows data, so skills m
 `agents` knows every part above it, `cli.py` and `commands/` know everything. `hardware` names
 only vendor SDKs, but it sits behind the envs/teleop protocols and its robot check drives the
 agents' safety monitor: for it the table's row order is the rule (only parts above it).
-`colada/__init__.py`, `errors.py`, `io.py` and `stats.py` are shared by every part and import no part.
+`colada/__init__.py`, `errors.py`, `io.py`, `protocols.py` and `stats.py` are shared by every part and import no part.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ KNOWS: dict[str, set[str]] = {
     "hardware": set(ORDER[: ORDER.index("hardware")]),
     "commands": set(ORDER[: ORDER.index("commands")]),
 }
-SHARED = {"colada", "colada.errors", "colada.io", "colada.stats"}
+SHARED = {"colada", "colada.errors", "colada.io", "colada.protocols", "colada.stats"}
 
 # Imports that break the arrows today, each with the issue item that removes it. The test fails
 # when one of them is gone, so this list always says what remains.

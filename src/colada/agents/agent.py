@@ -27,8 +27,8 @@ from colada.data.episodes import Episode
 from colada.dialog import DialogManager, PlanStep
 from colada.dialog import help as helpers
 from colada.dialog.utterance import Utterance
-from colada.envs.rollout import Policy
 from colada.errors import ConfigError, DialogError, SafetyViolation
+from colada.protocols import Policy
 from colada.skills.library import SkillLibrary, slugify
 from colada.train.trainer import TrainConfig
 

@@ -16,9 +16,8 @@ from colada.agents.scenarios import Scenario
 from colada.agents.session import SessionClock
 from colada.data.episodes import Episode
 from colada.dialog.utterance import Utterance
-from colada.envs import EnvOptions, get_suite
-from colada.envs.record import record_demos
-from colada.errors import ColadaError
+from colada.envs import get_suite
+from colada.envs.record import scripted_demonstration
 
 # What the robot's last turn asked for (a hint a simulated person needs; a real one hears it).
 REQUEST, CONFIRM, CLARIFY, TEACH, DEMO_DONE, STEP_DONE = "request", "confirm", "clarify", "teach", "demo-done", "step-done"
@@ -105,17 +104,6 @@ class SimulatedUser:
         self._apply(skill)
         self.clock.advance(self.timing.do_step_s)
         return True
-
-
-def scripted_demonstration(suite: str, skill: str, seed: int, noise: float = 0.1) -> Episode | None:
-    """A simulated teleoperator's take: the scripted expert with action noise, from a fresh
-    start of the step; None when the suite has no such skill or no take succeeded."""
-    if skill not in get_suite(suite).task_names:
-        return None
-    try:
-        return record_demos(suite, skill, 1, EnvOptions(), seed=seed, noise=noise).episodes[0]
-    except ColadaError:
-        return None
 
 
 class TerminalUser:

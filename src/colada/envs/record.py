@@ -21,11 +21,23 @@ import numpy as np
 from colada.data.episodes import Episode, EpisodeFile, read_episodes, write_episodes
 from colada.envs.base import EnvOptions, get_suite, make_env
 from colada.envs.seeds import SCHEME_VERSION, layout_seed
-from colada.errors import ConfigError, EnvError, EpisodeError
+from colada.errors import ColadaError, ConfigError, EnvError, EpisodeError
 
 
 class TooFewDemosError(EnvError):
     """The expert did not succeed often enough within the allowed attempts."""
+
+
+def scripted_demonstration(suite: str, skill: str, seed: int, noise: float = 0.1) -> Episode | None:
+    """A simulated teleoperator's take: `record_demos` of one episode (the scripted expert with
+    its noise semantics) from a fresh start of the step; None when the suite has no such skill or
+    no take succeeded."""
+    if skill not in get_suite(suite).task_names:
+        return None
+    try:
+        return record_demos(suite, skill, 1, EnvOptions(), seed=seed, noise=noise).episodes[0]
+    except ColadaError:
+        return None
 
 
 def record_demos(
@@ -43,8 +55,10 @@ def record_demos(
 ) -> EpisodeFile:
     """Record `n` successful expert episodes of `task`.
 
-    `noise` is the std of Gaussian noise added to executed actions (the stored actions are the
-    expert's clean ones). `max_attempts` defaults to 2n + 10. `progress(kept, n)` is called
+    `noise` is the std of Gaussian noise added to executed actions, the stored actions being the
+    expert's clean ones (DART-style: the demonstrations show recoveries from perturbed states).
+    The suite's env applies it (`EnvOptions.action_noise`): Meta-World to all four action
+    components, the kitchen to the commanded hand's horizontal position. `max_attempts` defaults to 2n + 10. `progress(kept, n)` is called
     after each kept episode. Raises `TooFewDemosError` if fewer than `n` succeed.
     """
     if n < 1:

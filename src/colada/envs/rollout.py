@@ -1,8 +1,8 @@
 """Rolling out policies in any registered suite, and evaluating skills over many episodes.
 
-A policy is any object with `reset()` and `act(obs) -> np.ndarray` (float32 [A]); `obs` is the
-environment's observation dict. A policy that needs the simulator itself (the scripted expert)
-also has `bind(env)`, which the rollout calls before `reset()`.
+A policy is a `colada.protocols.Policy`: `reset()` and `act(obs) -> np.ndarray` (float32 [A]),
+`obs` the environment's observation dict. A policy that needs the simulator itself (the scripted
+expert) also has `bind(env)`, which the rollout calls before `reset()`.
 
 Success is counted the way Meta-World counts it: an episode succeeds if `info["success"]` is
 true at any step, and it ends there. Episode `i` of a task starts from
@@ -20,25 +20,14 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol, runtime_checkable
+from typing import Any
 
 import numpy as np
 
 from colada.envs.base import EnvOptions, SkillEnv, check_cameras, get_suite, make_env
 from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError, EnvError
-
-
-@runtime_checkable
-class Policy(Protocol):
-    """What the rollout engine drives."""
-
-    def reset(self) -> None: ...
-
-    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray: ...
-
-
-PolicyFactory = Callable[[str], Policy]
+from colada.protocols import Policy, PolicyFactory
 
 
 class ExpertPolicy:

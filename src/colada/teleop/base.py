@@ -138,8 +138,12 @@ class ScriptedTeleop:
     `expert_action(skill)`). Gaussian noise of std `noise` (seeded) is added to the expert's
     action, which is then clipped to [-1, 1]; a source with `perturb(action, noise)` (the
     kitchen, whose actions are joint targets) applies the noise to the commanded hand itself.
-    It never releases a deadman; the recorder stops it at success or at its step limit. `time_cost_s` estimates what the last demonstration would
-    have cost a person driving at `control_hz` with `setup_s` of preparation.
+    A teleoperator's action is both executed and recorded, so this noise is in the recording; the
+    simulated users' and the benchmark's demonstrations come from `envs.record.record_demos`
+    instead, which executes noise and records the clean expert action (DART).
+    It never releases a deadman; the recorder stops it at success or at its step limit.
+    `time_cost_s` estimates what the last demonstration would have cost a person driving at
+    `control_hz` with `setup_s` of preparation.
     """
 
     def __init__(
