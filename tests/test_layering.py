@@ -226,3 +226,16 @@ def test_no_import_circles_between_modules() -> None:
 
     graph = {m: {t for _l, t in IMPORTS[m] if kept(t)} for m in MODULES if kept(m)}
     assert not _cycles(graph), f"modules that import each other: {_cycles(graph)}"
+
+
+def test_commands_share_only_their_argument_helpers() -> None:
+    # A command that needs another's logic needs it moved into a part; argument helpers shared
+    # by several commands live in commands/_common.py.
+    bad = [
+        f"{_where(m)}:{line} imports {t}"
+        for m, imports in IMPORTS.items()
+        if m.startswith("colada.commands.")
+        for line, t in imports
+        if t.startswith("colada.commands.") and t not in (m, "colada.commands._common")
+    ]
+    assert not bad, "commands importing commands:\n" + "\n".join(bad)

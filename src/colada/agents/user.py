@@ -18,6 +18,12 @@ from colada.data.episodes import Episode
 from colada.dialog.utterance import Utterance
 from colada.envs import get_suite
 from colada.envs.record import scripted_demonstration
+from colada.teleop.base import Teleoperator
+from colada.teleop.record import record_teleop_take
+
+# Run seeds of the takes: a simulated user's `SIMULATED_TAKE_SEED + 1000 * seed + index`, a
+# person's at a terminal `TERMINAL_TAKE_SEED + index` (each a recording-range layout seed's input).
+SIMULATED_TAKE_SEED, TERMINAL_TAKE_SEED = 50_000, 60_000
 
 # What the robot's last turn asked for (a hint a simulated person needs; a real one hears it).
 REQUEST, CONFIRM, CLARIFY, TEACH, DEMO_DONE, STEP_DONE = "request", "confirm", "clarify", "teach", "demo-done", "step-done"
@@ -93,7 +99,8 @@ class SimulatedUser:
         """One teleoperated demonstration of `skill` from a fresh start of the step."""
         if not self.can_demonstrate(skill):
             return None
-        demo = scripted_demonstration(self.suite, skill, 50_000 + 1_000 * self.seed + index, self.demo_noise)
+        seed = SIMULATED_TAKE_SEED + 1_000 * self.seed + index
+        demo = scripted_demonstration(self.suite, skill, seed, self.demo_noise)
         if demo is None:
             return None
         self.demo_steps += len(demo)
@@ -104,6 +111,25 @@ class SimulatedUser:
         self._apply(skill)
         self.clock.advance(self.timing.do_step_s)
         return True
+
+
+def terminal_demonstrations(
+    suite: str,
+    make_teleop: Callable[[], Teleoperator] | None = None,
+    *,
+    tick: Callable[[], object] | None = None,
+) -> Callable[[str, int, int], Episode | None]:
+    """A `TerminalUser`'s source of takes, `take(skill, index, total)`: the person drives a fresh
+    `make_teleop()` (the keyboard) in the skill's environment, paced by `tick`; without one the
+    scripted expert stands in (`scripted_demonstration`)."""
+
+    def take(skill: str, index: int, total: int) -> Episode | None:
+        seed = TERMINAL_TAKE_SEED + index
+        if make_teleop is None:
+            return scripted_demonstration(suite, skill, seed)
+        return record_teleop_take(suite, skill, make_teleop(), seed=seed, tick=tick)
+
+    return take
 
 
 class TerminalUser:

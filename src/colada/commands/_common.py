@@ -67,3 +67,71 @@ def require_text(text: str | None, option: str) -> str:
     if text is None or not text.strip():
         raise ConfigError(f"{option}: empty text, expected words (e.g. {option} \"make a sandwich\")")
     return text.strip()
+
+
+def add_llm_options(parser: argparse.ArgumentParser) -> None:
+    """--llm and the OpenAI-compatible server's URL, model, key and failure policy."""
+    parser.add_argument(
+        "--llm", default="rules", choices=("rules", "openai"), help="planner backend"
+    )
+    parser.add_argument("--llm-url", help="OpenAI-compatible API root (default: $OPENAI_BASE_URL)")
+    parser.add_argument("--llm-model", help="model name (default: $OPENAI_MODEL)")
+    parser.add_argument("--llm-key", help="API key (default: $OPENAI_API_KEY)")
+    parser.add_argument("--llm-timeout", type=float, default=30.0, help="seconds per request")
+    parser.add_argument(
+        "--llm-retries", type=int, default=3, help="retries on 429, 5xx, timeouts, bad tool calls"
+    )
+    parser.add_argument(
+        "--llm-fallback",
+        default="rules",
+        choices=("rules", "error"),
+        help="when the server fails: use the rules planner, or stop with an error",
+    )
+
+
+def add_skill_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--domain", default="kitchen", help="kitchen, machine_shop, or a domain .yaml file"
+    )
+    parser.add_argument(
+        "--library", type=Path, help="a skill library folder: match against its skills"
+    )
+    parser.add_argument(
+        "--skills",
+        type=Path,
+        help="JSON file {name: description} of the robot's skills (default: all the domain's skills)",
+    )
+    parser.add_argument(
+        "--without",
+        action="append",
+        default=[],
+        metavar="SKILL",
+        help="leave a skill out of the robot's skills (repeatable)",
+    )
+
+
+def dialog_parts_from(args: argparse.Namespace):
+    """(domain, planner, robot's skills) from the options of `add_skill_options` and
+    `add_llm_options` (`colada plan`, `colada chat --dialog-only`)."""
+    from colada.agents.planning import dialog_parts
+
+    config = None
+    if args.llm == "openai":
+        from colada.dialog.llm import LLMConfig
+
+        config = LLMConfig.from_env(
+            args.llm_url,
+            args.llm_model,
+            args.llm_key,
+            timeout_s=args.llm_timeout,
+            max_retries=args.llm_retries,
+            fallback=args.llm_fallback,
+        )
+    return dialog_parts(
+        args.domain,
+        args.llm,
+        config,
+        library=args.library,
+        skills_file=args.skills,
+        without=args.without,
+    )

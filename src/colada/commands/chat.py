@@ -12,8 +12,14 @@ import json
 import sys
 from pathlib import Path
 
-from colada.commands._common import add_device, apply_threads, check_destination
-from colada.commands.plan import add_llm_options, add_skill_options, build_dialog_parts
+from colada.commands._common import (
+    add_device,
+    add_llm_options,
+    add_skill_options,
+    apply_threads,
+    check_destination,
+    dialog_parts_from,
+)
 
 
 def add_parser(subparsers) -> None:
@@ -64,7 +70,7 @@ def _listen(channel) -> str:
 def _dialog_only(args: argparse.Namespace, channel) -> int:
     from colada.dialog import DialogManager
 
-    domain, planner, skills = build_dialog_parts(args)
+    domain, planner, skills = dialog_parts_from(args)
     dm = DialogManager(domain, planner, skills)
     for u in dm.start():
         if u.kind != "listening":
@@ -105,22 +111,16 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _agent_chat(args: argparse.Namespace, channel) -> int:
-    from colada.agents.demo import PRETRAIN_DEMOS, DemoOptions, run_demo
-    from colada.agents.user import TerminalUser, scripted_demonstration
+    from colada.agents.demo import DEMO_SUITE, PRETRAIN_DEMOS, DemoOptions, run_demo
+    from colada.agents.user import TerminalUser, terminal_demonstrations
 
-    def teleop(skill: str, i: int, n: int):
-        if args.teleop == "keyboard":
-            from colada.envs import EnvOptions, make_env
-            from colada.hardware.rate import RateController
-            from colada.teleop import KeyboardTeleop, record_teleop_demo
+    if args.teleop == "keyboard":
+        from colada.hardware.rate import RateController
+        from colada.teleop import KeyboardTeleop
 
-            env = make_env("kitchen", skill, EnvOptions())
-            try:
-                return record_teleop_demo(env, KeyboardTeleop(), env.task.max_steps, seed=60_000 + i,
-                                          tick=RateController(10).sleep)
-            finally:
-                env.close()
-        return scripted_demonstration("kitchen", skill, 60_000 + i)
+        teleop = terminal_demonstrations(DEMO_SUITE, KeyboardTeleop, tick=RateController(10).sleep)
+    else:
+        teleop = terminal_demonstrations(DEMO_SUITE)
 
     def make_user(scenario, clock, scene):
         return TerminalUser(do_step=scene.apply_by_person, teleop=teleop, read=lambda _prompt: _listen(channel))

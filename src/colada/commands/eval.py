@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from functools import partial
 from pathlib import Path
 
 from colada.commands._common import check_destination
@@ -30,31 +29,16 @@ def run(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    from colada.bench.metrics import wilson_interval
-    from colada.envs import EnvOptions, get_suite
-    from colada.envs.rollout import evaluate
-    from colada.errors import UnknownSkillError
+    from colada.bench.evaluation import evaluate_library
     from colada.io import write_json_atomic
-    from colada.skills.library import SkillLibrary, open_policy
 
     check_destination(args.json, "--json")
     check_destination(args.video, "--video", "folder")
-    lib = SkillLibrary.open(args.library, device="cpu")
-    suite = get_suite(args.suite)
-    skills = args.skills or [s for s in lib.names if s in suite.task_names]
-    for s in skills:
-        if s not in lib:
-            raise UnknownSkillError(f"{args.library}: no skill '{s}' (known: {', '.join(lib.names)})")
-    if not skills:
-        raise UnknownSkillError(f"{args.library}: none of its skills is a task of suite '{args.suite}'")
-    options = EnvOptions(cameras=lib.cameras, image_size=getattr(lib.spec.config, "image_size", 128))
-    result = evaluate(
-        partial(open_policy, str(Path(args.library).resolve())), args.suite, skills, args.episodes, options,
-        workers=args.workers, seed=args.seed, max_steps=args.max_steps, video_dir=args.video,
-        video_episodes=args.video_episodes if args.video else None,
+    result = evaluate_library(
+        args.library, args.suite, args.skills, args.episodes, workers=args.workers, seed=args.seed,
+        max_steps=args.max_steps, video_dir=args.video,
+        video_episodes=args.video_episodes if args.video else None, record=not args.no_record,
     )
-    for r in result["skills"].values():
-        r["ci95"] = list(wilson_interval(sum(r["successes"]), r["n"]))
     table = Table(title=f"{args.library} on {args.suite}: {args.episodes} unseen layouts per skill")
     for col in ("skill", "success", "95% CI (Wilson)", "± s.e.", "n", "mean steps"):
         table.add_column(col)
@@ -66,10 +50,6 @@ def run(args: argparse.Namespace) -> int:
     console = Console()
     console.print(table)
     console.print(f"mean success {result['mean_success_rate']:.2f}")
-    if not args.no_record:
-        for name, r in result["skills"].items():
-            lib.set_metrics(name, {"success_rate": r["success_rate"], "stderr": r["stderr"], "n": r["n"],
-                                   "ci95": r["ci95"], "suite": args.suite})
     if args.json:
         write_json_atomic(args.json, result)
         console.print(f"results -> {args.json}")

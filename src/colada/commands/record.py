@@ -110,26 +110,18 @@ def _teleoperator(args: argparse.Namespace):
 
 
 def _record_teleop(args: argparse.Namespace, spec, options) -> int:
-    from colada.data.episodes import EpisodeFile
     from colada.data.formats import write_episode_file
-    from colada.envs.base import make_env
     from colada.hardware.rate import RateController
-    from colada.teleop.record import record_teleop_episodes
+    from colada.teleop.record import record_teleop_file
 
     task = spec.task(args.task)
     teleop = _teleoperator(args)
-    env = make_env(args.suite, args.task, options)
-    try:
-        print(f"teleoperate '{task.description}': {args.episodes} successful takes (space: clutch, g: gripper)")
-        episodes = record_teleop_episodes(
-            env, teleop, args.episodes, task.max_steps, seed=args.seed, tick=RateController(args.hz).sleep,
-            max_attempts=args.max_attempts,
-            on_take=lambda kept, ok: print(f"take {'kept' if ok else 'failed, again'} ({kept}/{args.episodes})"),
-        )
-    finally:
-        env.close()
-    data = EpisodeFile(episodes, suite=args.suite, task=args.task, skill=args.task, description=task.description,
-                       fps=args.hz, extra={"teleop": args.teleop})
+    print(f"teleoperate '{task.description}': {args.episodes} successful takes (space: clutch, g: gripper)")
+    data = record_teleop_file(
+        args.suite, args.task, teleop, args.episodes, options, seed=args.seed, hz=args.hz,
+        tick=RateController(args.hz).sleep, max_attempts=args.max_attempts, source=args.teleop,
+        on_take=lambda kept, ok: print(f"take {'kept' if ok else 'failed, again'} ({kept}/{args.episodes})"),
+    )
     path = write_episode_file(args.out, data, args.format, overwrite=True)
-    print(f"wrote {len(episodes)} teleoperated episodes to {path}")
+    print(f"wrote {len(data.episodes)} teleoperated episodes to {path}")
     return 0

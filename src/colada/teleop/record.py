@@ -7,7 +7,8 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 
-from colada.data.episodes import Episode, validate_episodes
+from colada.data.episodes import Episode, EpisodeFile, validate_episodes
+from colada.envs import EnvOptions, get_suite, make_env
 from colada.envs.seeds import layout_seed
 from colada.errors import ConfigError
 from colada.teleop.base import ACTION_DIM, POSE_ACTION_DIM, Teleoperator, TeleopError
@@ -157,3 +158,53 @@ def record_teleop_episodes(
     if len(kept) < n:
         raise TeleopError(f"only {len(kept)} of {n} teleoperated takes succeeded in {limit} attempts")
     return kept
+
+
+def record_teleop_take(
+    suite: str,
+    task: str,
+    teleop: Teleoperator,
+    *,
+    seed: int = 0,
+    options: EnvOptions | None = None,
+    tick: Callable[[], object] | None = None,
+) -> Episode:
+    """One teleoperated take of `task` in a fresh environment, from the recording layout
+    `layout_seed("record", seed, 0, task=task)` (the layout a scripted take of that seed gets)."""
+    env = make_env(suite, task, options or EnvOptions())
+    try:
+        return record_teleop_demo(
+            env, teleop, env.task.max_steps, seed=layout_seed("record", seed, 0, task=task), tick=tick
+        )
+    finally:
+        env.close()
+
+
+def record_teleop_file(
+    suite: str,
+    task: str,
+    teleop: Teleoperator,
+    n: int,
+    options: EnvOptions,
+    *,
+    seed: int = 0,
+    hz: float = 10.0,
+    tick: Callable[[], object] | None = None,
+    max_attempts: int | None = None,
+    on_take: Callable[[int, bool], None] | None = None,
+    source: str = "",
+) -> EpisodeFile:
+    """`n` successful teleoperated episodes of `task` as an episode file (`fps` the control rate
+    `hz`, `source` the device's name in its `teleop` attribute); see `record_teleop_episodes`."""
+    spec = get_suite(suite).task(task)
+    env = make_env(suite, task, options)
+    try:
+        episodes = record_teleop_episodes(
+            env, teleop, n, spec.max_steps, seed=seed, tick=tick, max_attempts=max_attempts, on_take=on_take
+        )
+    finally:
+        env.close()
+    return EpisodeFile(
+        episodes, suite=suite, task=task, skill=task, description=spec.description, fps=hz,
+        extra={"teleop": source},
+    )
