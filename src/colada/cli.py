@@ -35,14 +35,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"colada {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"colada.commands.{name}")
-        except ModuleNotFoundError as e:
-            if e.name == f"colada.commands.{name}":
-                continue  # that capability is not part of this build yet
-            raise
-        module.add_parser(sub)
+    for name in COMMANDS:  # a command module that is missing or renamed fails here, loudly
+        importlib.import_module(f"colada.commands.{name}").add_parser(sub)
     return parser
 
 

@@ -99,7 +99,6 @@ class SkillEnv(gym.Env, abc.ABC):
 
 
 _SUITES: dict[str, SuiteSpec] = {}
-_LOADERS: list[Callable[[], None]] = []
 
 
 def register_suite(spec: SuiteSpec) -> SuiteSpec:
@@ -119,12 +118,9 @@ def _ensure_loaded() -> None:
         return
     import importlib
 
-    for module in ("colada.envs.metaworld_suites", "colada.envs.kitchen"):
-        try:
-            importlib.import_module(module)
-        except ModuleNotFoundError as e:  # a suite whose module is not present in this build
-            if e.name != module:
-                raise
+    for module in ("colada.envs.metaworld_suites", "colada.envs.kitchen"):  # in listing order
+        importlib.import_module(module)  # a missing or renamed suite module fails here, loudly
+
     _loaded = True
 
 
