@@ -343,17 +343,22 @@ class EventStore:
     def _insert_event(
         self,
         con: sqlite3.Connection,
-        *,
-        stream: str,
         seq: int,
         nonce: str,
-        source: str,
-        pid: str,
         type: str,
         data: dict[str, Any],
-        client_t: float | None,
+        *,
         session: dict[str, Any] | None,
+        pid: str | None = None,
+        client_t: float | None = None,
     ) -> tuple[int, float]:
+        """One event: on participant `pid`'s stream (their page; in `session` if one runs), or
+        without `pid` on the running agent's stream of `session`. Returns (id, server time)."""
+        if pid is not None:
+            stream, source = f"p:{pid}", "participant"
+        else:
+            assert session is not None
+            stream, source, pid = f"a:{session['sid']}", "agent", session["pid"]
         now = self.clock()
         try:
             cur = con.execute(
@@ -383,39 +388,6 @@ class EventStore:
             raise ReplayError(f"{stream}: seq {seq} was already accepted", "seq") from e
         return int(cur.lastrowid or 0), now
 
-    def _participant_event(
-        self,
-        con: sqlite3.Connection,
-        pid: str,
-        seq: int,
-        nonce: str,
-        type: str,
-        data: dict[str, Any],
-        client_t: float | None,
-        session: dict[str, Any] | None,
-    ) -> tuple[int, float]:
-        """An event on the participant's stream (their page), in `session` if one runs."""
-        return self._insert_event(
-            con, stream=f"p:{pid}", seq=seq, nonce=nonce, source="participant", pid=pid,
-            type=type, data=data, client_t=client_t, session=session,
-        )
-
-    def _agent_event(
-        self,
-        con: sqlite3.Connection,
-        session: dict[str, Any],
-        seq: int,
-        nonce: str,
-        type: str,
-        data: dict[str, Any],
-        client_t: float | None = None,
-    ) -> tuple[int, float]:
-        """An event on a running agent's stream (one per session)."""
-        return self._insert_event(
-            con, stream=f"a:{session['sid']}", seq=seq, nonce=nonce, source="agent",
-            pid=session["pid"], type=type, data=data, client_t=client_t, session=session,
-        )
-
     def last_seq(self, stream: str) -> int:
         row = (
             self._con()
@@ -436,8 +408,8 @@ class EventStore:
         """Append one event from the participant's page; returns {id, server_t, sid}."""
         with self._write() as con:
             session = self.active_session(pid)
-            eid, now = self._participant_event(
-                con, pid, seq, nonce, type, data, client_t, session
+            eid, now = self._insert_event(
+                con, seq, nonce, type, data, session=session, pid=pid, client_t=client_t
             )
             if type == "interruption_shown":
                 con.execute(
@@ -474,7 +446,9 @@ class EventStore:
             elif session["ended_t"] is not None:
                 raise ConflictError(f"session {sid} has already ended")
             stored = {k: v for k, v in data.items() if k != "record"}
-            eid, now = self._agent_event(con, session, seq, nonce, type, stored, client_t)
+            eid, now = self._insert_event(
+                con, seq, nonce, type, stored, session=session, client_t=client_t
+            )
             if type == "start":
                 con.execute("UPDATE sessions SET started_t = ? WHERE sid = ?", (now, sid))
             elif type == "task_start":
@@ -505,9 +479,9 @@ class EventStore:
             session = self.session(sid)
             if session["started_t"] is None or session["ended_t"] is not None:
                 raise ConflictError(f"session {sid} is not running")
-            eid, now = self._agent_event(
-                con, session, seq, nonce, "interruption",
-                {"iid": iid, "kind": kind, "text": text, "skill": skill},
+            eid, now = self._insert_event(
+                con, seq, nonce, "interruption",
+                {"iid": iid, "kind": kind, "text": text, "skill": skill}, session=session,
             )
             con.execute(
                 "INSERT INTO interruptions (iid, sid, pid, kind, text, skill, created_t)"
@@ -527,8 +501,8 @@ class EventStore:
                 raise NotFoundError(f"interruption {iid!r} is not in session {sid}")
             if row["resolved_t"] is not None:
                 raise ConflictError(f"interruption {iid} is already resolved")
-            eid, now = self._agent_event(
-                con, session, seq, nonce, "interruption_resolved", {"iid": iid}
+            eid, now = self._insert_event(
+                con, seq, nonce, "interruption_resolved", {"iid": iid}, session=session
             )
             con.execute("UPDATE interruptions SET resolved_t = ? WHERE iid = ?", (now, iid))
         return {"id": eid, "server_t": now}
@@ -550,9 +524,9 @@ class EventStore:
                 raise ConflictError(f"interruption {iid}: its session has ended")
             if row["resolved_t"] is not None:
                 raise ConflictError(f"interruption {iid}: the robot no longer needs this help")
-            eid, now = self._participant_event(
-                con, pid, seq, nonce, "interruption_answer", {"iid": iid, "text": text},
-                client_t, session,
+            eid, now = self._insert_event(
+                con, seq, nonce, "interruption_answer", {"iid": iid, "text": text},
+                session=session, pid=pid, client_t=client_t,
             )
             con.execute(
                 "UPDATE interruptions SET answered_t = ?, answer = ? WHERE iid = ?",
@@ -600,9 +574,9 @@ class EventStore:
             phase = int(session["phase"])
         scope = sid if sid is not None else f"phase{phase}"
         with self._write() as con:
-            eid, now = self._participant_event(
-                con, pid, seq, nonce, "questionnaire", {"instrument": instrument, "scope": scope},
-                client_t, session,
+            eid, now = self._insert_event(
+                con, seq, nonce, "questionnaire", {"instrument": instrument, "scope": scope},
+                session=session, pid=pid, client_t=client_t,
             )
             try:
                 con.execute(
