@@ -15,15 +15,10 @@ from colada.errors import StudyError
 from colada.study.analysis import analyze, write_analysis
 from colada.study.app import create_app
 from colada.study.metrics import session_metrics
+from colada.study.participant import ParticipantModel
+from colada.study.records import fixture_record, records_from_folder, validate_record
 from colada.study.server import serve_in_thread
-from colada.study.simulate import (
-    ParticipantModel,
-    SimClock,
-    fixture_record,
-    records_from_folder,
-    simulate_study,
-    validate_record,
-)
+from colada.study.simulate import SimClock, simulate_study
 from colada.study.store import AGENTS, EventStore
 
 N = 6

@@ -100,7 +100,8 @@ def _analyze(args: argparse.Namespace) -> int:
 
 def _simulate(args: argparse.Namespace) -> int:
     from colada.study.analysis import analyze, write_analysis
-    from colada.study.simulate import records_from_folder, simulate_into
+    from colada.study.records import records_from_folder
+    from colada.study.simulate import simulate_into
 
     check_destination(args.db, "--db")
     out = _out(args.db, args.out)

@@ -10,12 +10,13 @@ the participant (focus/blur, emails at a typing speed, answers after a latency, 
 questionnaires) as real HTTP requests against a running app whose store reads a `SimClock`,
 so two hours of study replay in seconds. Records come from any callable
 `(agent, phase, participant_index) -> record` (e.g. the real agents' `run_session`), from JSON
-files (`records_from_folder`), or from `fixture_record`, the seed's qualitative pattern.
+files (`records_from_folder`), or from `fixture_record`, the seed's qualitative pattern (those
+and the record checks are in records.py; the participant's behaviour and answers in
+participant.py).
 """
 
 from __future__ import annotations
 
-import json
 import random
 import secrets
 import threading
@@ -29,17 +30,15 @@ import httpx
 from colada.errors import StudyError
 from colada.study.client import AgentLink
 from colada.study.metrics import merge_intervals, subtract_intervals
-from colada.study.questionnaires import (
-    DESCRIPTORS,
-    GODSPEED,
-    NEGATIVE_DESCRIPTORS,
-    TLX_KEYS,
-    TLX_PAIRS,
+from colada.study.participant import (
+    DEFAULT_PARTICIPANT,
+    ParticipantModel,
+    opinion,
+    questionnaire_answers,
+    ranking_answers,
 )
-from colada.study.store import INTERRUPTION_KINDS, PHASES, EventStore
-
-SessionRecords = Callable[[str, int, int], dict[str, Any]]
-_RECORD_KEYS = ("agent", "total_time_s", "task_time_s", "task_success", "interruption_events")
+from colada.study.records import SessionRecords, fixture_records, validate_record
+from colada.study.store import PHASES, EventStore
 
 
 class SimClock:
@@ -56,218 +55,6 @@ class SimClock:
     def set(self, t: float) -> None:
         with self._lock:
             self._t = max(self._t, t)  # time never runs backwards
-
-
-@dataclass(frozen=True)
-class ParticipantModel:
-    """How a simulated participant behaves on the distraction task."""
-
-    typing_wpm: float = 35.0
-    words_per_email: int = 60
-    answer_latency_s: float = 8.0
-    walk_back_s: float = 10.0
-    break_every_s: float = 1500.0  # mean time on task between breaks
-    break_s: float = 60.0
-    noise: float = 0.6  # spread of questionnaire answers
-
-    def __post_init__(self) -> None:
-        if self.typing_wpm <= 0 or self.words_per_email <= 0:
-            raise StudyError("ParticipantModel: typing_wpm and words_per_email must be > 0")
-        if (
-            min(self.answer_latency_s, self.walk_back_s, self.break_s, self.noise) < 0
-            or self.break_every_s <= 0
-        ):
-            raise StudyError("ParticipantModel: latencies, break lengths and noise must be >= 0")
-
-
-def validate_record(record: dict[str, Any], where: str = "session record") -> None:
-    """Check the fields the simulator needs; raises StudyError naming the field."""
-    for key in _RECORD_KEYS:
-        if key not in record:
-            raise StudyError(f"{where}: missing field {key!r}")
-    total, task = record["total_time_s"], record["task_time_s"]
-    if not (
-        isinstance(total, int | float) and isinstance(task, int | float) and 0 <= task <= total
-    ):
-        raise StudyError(
-            f"{where}: expected 0 <= task_time_s <= total_time_s, got {task!r}, {total!r}"
-        )
-    for i, ev in enumerate(record["interruption_events"]):
-        kind, a, b = ev.get("kind"), ev.get("t_start"), ev.get("t_end")
-        if kind not in INTERRUPTION_KINDS:
-            raise StudyError(
-                f"{where}: interruption_events[{i}].kind is {kind!r}, expected one of {INTERRUPTION_KINDS}"
-            )
-        if not (isinstance(a, int | float) and isinstance(b, int | float) and 0 <= a < b <= total):
-            raise StudyError(
-                f"{where}: interruption_events[{i}] needs 0 <= t_start < t_end <= total_time_s"
-            )
-
-
-def fixture_record(agent: str, phase: int, index: int = 0, seed: int = 0) -> dict[str, Any]:
-    """A session record with the seed's qualitative pattern, jittered per participant.
-
-    COLADA: phase one asks for a demonstration and one step done by the person (2
-    interruptions, long total time); phase two runs alone. Inverse semantics asks the person
-    to do the unknown step in both phases. Inarticulate never asks and fails that step.
-    """
-    rng = random.Random(f"fixture:{seed}:{agent}:{phase}:{index}")
-
-    def j(x: float, spread: float = 0.08) -> float:
-        return round(x * (1 + rng.uniform(-spread, spread)), 1)
-
-    dialog = j(50.0, 0.2)
-    steps = [
-        ("pick up bread", "robot"),
-        ("spread butter", "robot"),
-        ("place lettuce", None),
-        ("place bread on top", "robot"),
-    ]
-    if agent == "colada" and phase == 1:
-        demo, do_step, task = j(850.0), j(290.0), j(1035.0)
-        t1 = dialog + j(250.0)
-        t2 = t1 + demo + j(200.0)
-        events = [
-            {
-                "t_start": t1,
-                "t_end": t1 + demo,
-                "kind": "demonstrate",
-                "skill": "place lettuce",
-                "text": "I don't know how to place the lettuce. Could you teleoperate me to show me how?",
-            },
-            {
-                "t_start": t2,
-                "t_end": t2 + do_step,
-                "kind": "do-step",
-                "skill": "place lettuce",
-                "text": "Could you place the lettuce for me this time while I learn?",
-            },
-        ]
-        outcome, success = "human", True
-    elif agent == "colada":
-        events, task, outcome, success = [], j(1035.0), "robot", True
-    elif agent == "inverse-semantics":
-        help_s, task = j(140.0 if phase == 1 else 85.0, 0.15), j(750.0)
-        t1 = dialog + j(300.0)
-        events = [
-            {
-                "t_start": t1,
-                "t_end": t1 + help_s,
-                "kind": "do-step",
-                "skill": "place lettuce",
-                "text": "I can't place the lettuce. Could you do that step for me?",
-            }
-        ]
-        outcome, success = "human", True
-    else:
-        events, task, outcome, success = (
-            [],
-            j(410.0 if phase == 1 else 377.0, 0.12),
-            "failed",
-            False,
-        )
-    help_total = sum(e["t_end"] - e["t_start"] for e in events)
-    total = round(dialog + task + help_total, 1)
-    return {
-        "agent": agent,
-        "domain": "kitchen",
-        "plan": [s for s, _ in steps],
-        "unknown_skills": ["place lettuce"] if not (agent == "colada" and phase == 2) else [],
-        "learned_skills": ["place lettuce"] if agent == "colada" and phase == 1 else [],
-        "interruptions": len(events),
-        "total_time_s": total,
-        "task_time_s": task,
-        "task_success": success,
-        "steps": [
-            {"skill": s, "outcome": o or outcome, "success": (o or outcome) != "failed"}
-            for s, o in steps
-        ],
-        "transcript": [
-            {"speaker": "robot", "text": "What would you like me to make?", "t": 0.0},
-            {"speaker": "user", "text": "A lettuce sandwich, please.", "t": round(dialog / 2, 1)},
-        ],
-        "interruption_events": events,
-    }
-
-
-def fixture_records(seed: int = 0) -> SessionRecords:
-    """`fixture_record` as a `SessionRecords` callable."""
-    return lambda agent, phase, index: fixture_record(agent, phase, index, seed)
-
-
-def records_from_folder(folder: str | Path) -> SessionRecords:
-    """Records from `<folder>/<agent>_phase<N>.json`: one record, or a list used per participant."""
-    folder = Path(folder)
-    cache: dict[tuple[str, int], list[dict[str, Any]]] = {}
-
-    def get(agent: str, phase: int, index: int) -> dict[str, Any]:
-        if (agent, phase) not in cache:
-            path = folder / f"{agent}_phase{phase}.json"
-            if not path.is_file():
-                raise StudyError(f"{path}: missing session record for {agent}, phase {phase}")
-            try:
-                data = json.loads(path.read_text())
-            except json.JSONDecodeError as e:
-                raise StudyError(f"{path}: not JSON ({e.msg} at line {e.lineno})") from e
-            cache[(agent, phase)] = data if isinstance(data, list) else [data]
-        options = cache[(agent, phase)]
-        return options[index % len(options)]
-
-    return get
-
-
-# -- the participant's mind --------------------------------------------------------------------
-def opinion(record: dict[str, Any]) -> float:
-    """How well a session went for the participant, in about -1..+1.
-
-    Success matters most; being asked (knowing the robot knows what it cannot do) helps; time
-    spent helping costs.
-    """
-    total = float(record["total_time_s"]) or 1.0
-    burden = sum(e["t_end"] - e["t_start"] for e in record["interruption_events"]) / total
-    asked = 1.0 if record["interruption_events"] or record.get("learned_skills") else 0.0
-    return (0.7 if record["task_success"] else -0.8) + 0.25 * asked - 0.5 * burden
-
-
-def questionnaire_answers(
-    u: float, burden: float, rng: random.Random, noise: float
-) -> dict[str, dict[str, Any]]:
-    """NASA-TLX, SUS and Godspeed responses of a participant whose opinion is `u`."""
-
-    def likert(mean: float) -> int:
-        return int(min(5, max(1, round(mean + rng.gauss(0, noise)))))
-
-    def rating(mean: float) -> float:
-        return float(min(100, max(0, 5 * round((mean + rng.gauss(0, 12 * noise)) / 5))))
-
-    tlx: dict[str, Any] = {
-        "mental": rating(45 - 15 * u + 30 * burden),
-        "physical": rating(20 + 60 * burden),
-        "temporal": rating(40 + 20 * burden),
-        "performance": rating(35 - 20 * u),
-        "effort": rating(40 - 10 * u + 40 * burden),
-        "frustration": rating(30 - 25 * u),
-    }
-    # Pairwise choices from a noisy ordering of the ratings: a consistent tournament.
-    order = {k: tlx[k] + rng.gauss(0, 10) for k in TLX_KEYS}
-    tlx["pairs"] = {f"{a}|{b}": (a if order[a] >= order[b] else b) for a, b in TLX_PAIRS}
-    sus = {f"q{i}": likert(3 + 1.6 * u if i % 2 else 3 - 1.6 * u) for i in range(1, 11)}
-    godspeed = {
-        f"{name}_{i + 1}": likert(3 + 1.2 * u + (0.3 if name == "likeability" else 0.0))
-        for name, items in GODSPEED
-        for i in range(len(items))
-    }
-    return {"nasa_tlx": tlx, "sus": sus, "godspeed": godspeed}
-
-
-def ranking_answers(opinions: dict[str, float], rng: random.Random) -> dict[str, dict[str, int]]:
-    """Rank the agents on each descriptor by noisy opinion (best first; reversed for negatives)."""
-    out = {}
-    for d in DESCRIPTORS:
-        noisy = {a: u + rng.gauss(0, 0.25) for a, u in opinions.items()}
-        best_first = sorted(noisy, key=noisy.get, reverse=d not in NEGATIVE_DESCRIPTORS)  # type: ignore[arg-type]
-        out[d] = {a: r + 1 for r, a in enumerate(best_first)}
-    return out
 
 
 # -- the timeline ------------------------------------------------------------------------------
@@ -407,7 +194,7 @@ def simulate_study(
     clock: SimClock,
     n_participants: int = 8,
     records: SessionRecords | None = None,
-    model: ParticipantModel | Callable[[int], ParticipantModel] = ParticipantModel(),
+    model: ParticipantModel | Callable[[int], ParticipantModel] = DEFAULT_PARTICIPANT,
     seed: int = 0,
     gap_s: float = 180.0,
 ) -> SimulatedStudyResult:
