@@ -222,9 +222,9 @@ def test_franky_motions_are_built_as_the_sdk_expects(lab):
     franky = pytest.importorskip("franky")
     arm = FrankyArm(lab.robot.ip)
     T = forward_kinematics(FR3_READY)
-    from colada.hardware.franka import _quat_xyzw
+    from colada.hardware.kinematics import quat_xyzw
 
-    m = arm.ee_motion(T[:3, 3], _quat_xyzw(T[:3, :3]))
+    m = arm.ee_motion(T[:3, 3], quat_xyzw(T[:3, :3]))
     assert (
         isinstance(m, franky.CartesianMotion) and m.reference_type == franky.ReferenceType.Absolute
     )
@@ -271,7 +271,7 @@ def test_from_config_builds_the_real_devices_without_touching_them(lab):
 
 
 def test_six_dof_spacemouse_is_recorded_as_joint_targets_via_ik(lab):
-    from colada.hardware.franka import _matrix_rotvec
+    from colada.hardware.kinematics import matrix_rotvec
 
     # Dynamics factor 1: the dry-run arm keeps up with each step (at 0.1 it lags, each joint at
     # its own speed limit, and the limits clip a lagging arm's steps joint by joint).
@@ -291,7 +291,7 @@ def test_six_dof_spacemouse_is_recorded_as_joint_targets_via_ik(lab):
     # Deadband 0.1: full deflection stays 1.0 (10 x 1 cm along +x), 0.55 becomes 0.5 (10 x 0.025
     # rad of yaw); small enough steps that the adapter's joint speed limit does not bend the path.
     assert moved[0] == pytest.approx(0.10, abs=0.005) and np.abs(moved[1:]).max() < 0.005
-    turn = _matrix_rotvec(T1[:3, :3] @ T0[:3, :3].T)
+    turn = matrix_rotvec(T1[:3, :3] @ T0[:3, :3].T)
     assert turn[2] == pytest.approx(10 * 0.5 * cfg.rotation_scale_rad, abs=0.01) and np.abs(turn[:2]).max() < 0.01
     assert np.abs(scene.tcp() - T1[:3, 3]).max() < 0.01  # and the arm went there
 

@@ -5,6 +5,7 @@ are loaded when a device is opened, and a missing package or device is a `Hardwa
 See docs/hardware.md for the setup and for what has not been run on real hardware.
 """
 
+from colada.hardware.arm import Arm, ArmReading
 from colada.hardware.config import (
     CameraDevice,
     CamerasConfig,
@@ -16,17 +17,10 @@ from colada.hardware.config import (
     load_lab_config,
     parse_lab_config,
 )
+from colada.hardware.dry_run import DryRunArm
 from colada.hardware.frames import center_square, to_policy_image, to_rgb, upright
-from colada.hardware.franka import (
-    Arm,
-    ArmReading,
-    DryRunArm,
-    FrankaScene,
-    FrankyArm,
-    RealRobotEnv,
-    limit_ee_step,
-    limit_joint_step,
-)
+from colada.hardware.franka import FrankaScene, RealRobotEnv, limit_ee_step, limit_joint_step
+from colada.hardware.franky_arm import FrankyArm
 from colada.hardware.kinematics import FR3_Q_MAX, FR3_Q_MIN, FR3_READY, forward_kinematics
 from colada.hardware.rate import ManualClock, MonotonicClock, RateController
 from colada.hardware.realsense import (

@@ -20,8 +20,10 @@ import numpy as np
 from pydantic import ValidationError
 
 from colada.errors import ConfigError, HardwareError, SafetyViolation
+from colada.hardware.arm import ArmReading
 from colada.hardware.config import LabConfig, RobotConfig
-from colada.hardware.franka import ArmReading, FrankaScene, FrankyArm
+from colada.hardware.franka import FrankaScene
+from colada.hardware.franky_arm import FrankyArm
 from colada.hardware.kinematics import forward_kinematics
 
 HOME_TOL_RAD = 0.01

@@ -60,3 +60,74 @@ def within_joint_limits(q: np.ndarray, margin: float = 0.0) -> bool:
     """Whether every joint is inside the FR3's limits shrunk by `margin` rad."""
     q = np.asarray(q, dtype=np.float64)
     return bool(np.all(q >= FR3_Q_MIN + margin) and np.all(q <= FR3_Q_MAX - margin))
+
+
+JOINT_MARGIN = 0.02  # rad kept clear of the FR3's joint limits
+
+
+def position_jacobian(q: np.ndarray, eps: float = 1e-6) -> np.ndarray:
+    """d(fingertip position)/dq, 3x7, by central differences of the forward kinematics."""
+    J = np.zeros((3, 7))
+    for j in range(7):
+        dq = np.zeros(7)
+        dq[j] = eps
+        J[:, j] = (forward_kinematics(q + dq)[:3, 3] - forward_kinematics(q - dq)[:3, 3]) / (
+            2 * eps
+        )
+    return J
+
+
+def quat_xyzw(R: np.ndarray) -> np.ndarray:
+    """A rotation matrix as a unit quaternion (x, y, z, w)."""
+    w = np.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2
+    x = np.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2
+    y = np.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2
+    z = np.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2
+    x = np.copysign(x, R[2, 1] - R[1, 2])
+    y = np.copysign(y, R[0, 2] - R[2, 0])
+    z = np.copysign(z, R[1, 0] - R[0, 1])
+    q = np.array([x, y, z, w])
+    return q / np.linalg.norm(q)
+
+
+def rotvec_matrix(v: np.ndarray) -> np.ndarray:
+    """The rotation matrix of a rotation vector (Rodrigues)."""
+    theta = float(np.linalg.norm(v))
+    if theta < 1e-12:
+        return np.eye(3)
+    k = np.asarray(v, dtype=np.float64) / theta
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+
+
+def matrix_rotvec(R: np.ndarray) -> np.ndarray:
+    """The rotation vector of a rotation matrix (angles below pi)."""
+    c = np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)
+    theta = float(np.arccos(c))
+    if theta < 1e-9:
+        return np.zeros(3)
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    return w * theta / (2 * np.sin(theta))
+
+
+def pose_ik(
+    q0: np.ndarray, position: np.ndarray, rotation: np.ndarray, iters: int = 30
+) -> np.ndarray:
+    """Joint angles near `q0` putting the fingertips at `position` with orientation `rotation`
+    (damped least squares on the FR3's forward kinematics, joint limits respected)."""
+    q = np.asarray(q0, dtype=np.float64).copy()
+    lo, hi = FR3_Q_MIN + JOINT_MARGIN, FR3_Q_MAX - JOINT_MARGIN
+    for _ in range(iters):
+        T = forward_kinematics(q)
+        err = np.concatenate([position - T[:3, 3], matrix_rotvec(rotation @ T[:3, :3].T)])
+        if np.linalg.norm(err) < 1e-6:
+            break
+        J = np.zeros((6, 7))
+        for j in range(7):
+            dq = np.zeros(7)
+            dq[j] = 1e-6
+            Tp, Tm = forward_kinematics(q + dq), forward_kinematics(q - dq)
+            J[:3, j] = (Tp[:3, 3] - Tm[:3, 3]) / 2e-6
+            J[3:, j] = matrix_rotvec(Tp[:3, :3] @ Tm[:3, :3].T) / 2e-6
+        q = np.clip(q + J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(6), err), lo, hi)
+    return q
