@@ -49,10 +49,10 @@ from colada.agents.demo import (
 from colada.agents.pretraining import pretrain_suite
 from colada.agents.safety import SafetyMonitor
 from colada.agents.scenarios import DEMO_UNKNOWN, SCENARIOS
-from colada.agents.user import scripted_demonstration
 from colada.bench.metrics import format_rate
 from colada.envs import EnvOptions, get_suite
 from colada.envs.kitchen import KitchenScene, get_sandwich, sandwich_success
+from colada.envs.record import scripted_demonstration
 from colada.envs.rollout import PolicyFactory, evaluate
 from colada.envs.seeds import layout_seeds
 from colada.skills.library import SkillLibrary, open_policy

@@ -21,11 +21,25 @@ import numpy as np
 from colada.data.episodes import Episode, EpisodeFile, read_episodes, write_episodes
 from colada.envs.base import EnvOptions, get_suite, make_env
 from colada.envs.seeds import SCHEME_VERSION, layout_seed
-from colada.errors import ConfigError, EnvError, EpisodeError
+from colada.errors import ColadaError, ConfigError, EnvError, EpisodeError
 
 
 class TooFewDemosError(EnvError):
     """The expert did not succeed often enough within the allowed attempts."""
+
+
+def scripted_demonstration(
+    suite: str, skill: str, seed: int, noise: float = 0.1, options: EnvOptions | None = None
+) -> Episode | None:
+    """A simulated teleoperator's take: `record_demos` of one episode (the scripted expert with
+    its noise semantics) from a fresh start of the step, observed as `options` say (default:
+    state only); None when the suite has no such skill or no take succeeded."""
+    if skill not in get_suite(suite).task_names:
+        return None
+    try:
+        return record_demos(suite, skill, 1, options or EnvOptions(), seed=seed, noise=noise).episodes[0]
+    except ColadaError:
+        return None
 
 
 def record_demos(
@@ -43,8 +57,10 @@ def record_demos(
 ) -> EpisodeFile:
     """Record `n` successful expert episodes of `task`.
 
-    `noise` is the std of Gaussian noise added to executed actions (the stored actions are the
-    expert's clean ones). `max_attempts` defaults to 2n + 10. `progress(kept, n)` is called
+    `noise` is the std of Gaussian noise added to executed actions, the stored actions being the
+    expert's clean ones (DART-style: the demonstrations show recoveries from perturbed states).
+    The suite's env applies it (`EnvOptions.action_noise`): Meta-World to all four action
+    components, the kitchen to the commanded hand's horizontal position. `max_attempts` defaults to 2n + 10. `progress(kept, n)` is called
     after each kept episode. Raises `TooFewDemosError` if fewer than `n` succeed.
     """
     if n < 1:
@@ -184,3 +200,27 @@ def cached_demos(
             pass
     demos = record_demos(suite, task, n, options, seed=seed, noise=noise, progress=progress)
     return write_episodes(path, demos)
+
+
+def cache_dir() -> Path:
+    """Where COLADA keeps recorded demonstrations and the demo's library ($COLADA_CACHE)."""
+    root = os.environ.get("COLADA_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"), "colada"
+    )
+    return Path(root)
+
+
+def demonstrations(
+    suite: str,
+    task: str,
+    n: int,
+    options: EnvOptions,
+    *,
+    seed: int = 0,
+    noise: float = 0.0,
+    demo_cache: Path | None = None,
+) -> list[Episode]:
+    """`n` successful expert episodes of a task, recorded once and cached on disk (in
+    `demo_cache`, default `cache_dir() / "demos"`)."""
+    path = cached_demos(demo_cache or cache_dir() / "demos", suite, task, n, options, seed, noise=noise)
+    return read_episodes(path, cameras=options.cameras, load_images=bool(options.cameras)).episodes

@@ -343,17 +343,22 @@ class EventStore:
     def _insert_event(
         self,
         con: sqlite3.Connection,
-        *,
-        stream: str,
         seq: int,
         nonce: str,
-        source: str,
-        pid: str,
         type: str,
         data: dict[str, Any],
-        client_t: float | None,
+        *,
         session: dict[str, Any] | None,
+        pid: str | None = None,
+        client_t: float | None = None,
     ) -> tuple[int, float]:
+        """One event: on participant `pid`'s stream (their page; in `session` if one runs), or
+        without `pid` on the running agent's stream of `session`. Returns (id, server time)."""
+        if pid is not None:
+            stream, source = f"p:{pid}", "participant"
+        else:
+            assert session is not None
+            stream, source, pid = f"a:{session['sid']}", "agent", session["pid"]
         now = self.clock()
         try:
             cur = con.execute(
@@ -404,16 +409,7 @@ class EventStore:
         with self._write() as con:
             session = self.active_session(pid)
             eid, now = self._insert_event(
-                con,
-                stream=f"p:{pid}",
-                seq=seq,
-                nonce=nonce,
-                source="participant",
-                pid=pid,
-                type=type,
-                data=data,
-                client_t=client_t,
-                session=session,
+                con, seq, nonce, type, data, session=session, pid=pid, client_t=client_t
             )
             if type == "interruption_shown":
                 con.execute(
@@ -451,16 +447,7 @@ class EventStore:
                 raise ConflictError(f"session {sid} has already ended")
             stored = {k: v for k, v in data.items() if k != "record"}
             eid, now = self._insert_event(
-                con,
-                stream=f"a:{sid}",
-                seq=seq,
-                nonce=nonce,
-                source="agent",
-                pid=session["pid"],
-                type=type,
-                data=stored,
-                client_t=client_t,
-                session=session,
+                con, seq, nonce, type, stored, session=session, client_t=client_t
             )
             if type == "start":
                 con.execute("UPDATE sessions SET started_t = ? WHERE sid = ?", (now, sid))
@@ -493,16 +480,8 @@ class EventStore:
             if session["started_t"] is None or session["ended_t"] is not None:
                 raise ConflictError(f"session {sid} is not running")
             eid, now = self._insert_event(
-                con,
-                stream=f"a:{sid}",
-                seq=seq,
-                nonce=nonce,
-                source="agent",
-                pid=session["pid"],
-                type="interruption",
-                data={"iid": iid, "kind": kind, "text": text, "skill": skill},
-                client_t=None,
-                session=session,
+                con, seq, nonce, "interruption",
+                {"iid": iid, "kind": kind, "text": text, "skill": skill}, session=session,
             )
             con.execute(
                 "INSERT INTO interruptions (iid, sid, pid, kind, text, skill, created_t)"
@@ -523,16 +502,7 @@ class EventStore:
             if row["resolved_t"] is not None:
                 raise ConflictError(f"interruption {iid} is already resolved")
             eid, now = self._insert_event(
-                con,
-                stream=f"a:{sid}",
-                seq=seq,
-                nonce=nonce,
-                source="agent",
-                pid=session["pid"],
-                type="interruption_resolved",
-                data={"iid": iid},
-                client_t=None,
-                session=session,
+                con, seq, nonce, "interruption_resolved", {"iid": iid}, session=session
             )
             con.execute("UPDATE interruptions SET resolved_t = ? WHERE iid = ?", (now, iid))
         return {"id": eid, "server_t": now}
@@ -555,16 +525,8 @@ class EventStore:
             if row["resolved_t"] is not None:
                 raise ConflictError(f"interruption {iid}: the robot no longer needs this help")
             eid, now = self._insert_event(
-                con,
-                stream=f"p:{pid}",
-                seq=seq,
-                nonce=nonce,
-                source="participant",
-                pid=pid,
-                type="interruption_answer",
-                data={"iid": iid, "text": text},
-                client_t=client_t,
-                session=session,
+                con, seq, nonce, "interruption_answer", {"iid": iid, "text": text},
+                session=session, pid=pid, client_t=client_t,
             )
             con.execute(
                 "UPDATE interruptions SET answered_t = ?, answer = ? WHERE iid = ?",
@@ -613,16 +575,8 @@ class EventStore:
         scope = sid if sid is not None else f"phase{phase}"
         with self._write() as con:
             eid, now = self._insert_event(
-                con,
-                stream=f"p:{pid}",
-                seq=seq,
-                nonce=nonce,
-                source="participant",
-                pid=pid,
-                type="questionnaire",
-                data={"instrument": instrument, "scope": scope},
-                client_t=client_t,
-                session=session,
+                con, seq, nonce, "questionnaire", {"instrument": instrument, "scope": scope},
+                session=session, pid=pid, client_t=client_t,
             )
             try:
                 con.execute(
