@@ -90,3 +90,37 @@ def test_colada_makes_the_whole_sandwich_with_the_demo_recipe(tmp_path):
     assert record["task_success"], record["steps"]
     again = run_demo(DemoOptions(agent="colada", cache=tmp_path, device="cpu")).to_json()
     assert again["interruptions"] == 0 and again["task_success"], again["steps"]
+
+
+def test_the_shipped_libraries_stand_in_for_the_first_pretraining(tmp_path):
+    from colada.agents.demo import SHIPPED_LIBRARIES, pretrained_library
+    from colada.envs.kitchen import CAMERAS, PROPRIO_DIM, STATE_DIM
+    from colada.skills import SkillLibrary
+
+    said: list[str] = []
+    for vision in (False, True):
+        path = pretrained_library(tmp_path, steps=None, demos=50, seed=0, device="cpu", status=said.append,
+                                  vision=vision)
+        assert (SHIPPED_LIBRARIES / path.name).is_dir() and "ships with COLADA" in said[-1]
+        lib = SkillLibrary.open(path, device="cpu")  # every file checked against its sha256
+        assert lib.names == ["place-bottom-bread", "add-ham", "add-cheese", "add-lettuce", "cut-sandwich",
+                             "place-top-bread"]
+        assert lib.state_dim == (PROPRIO_DIM if vision else STATE_DIM)
+        assert lib.cameras == (CAMERAS if vision else ())
+    manifest = json.loads((path / "manifest.json").read_text())
+    assert manifest["base"]["backbone"] == "random, trained in pretraining"
+    assert manifest["base"]["pretraining"]["object_state"] is False
+
+
+def test_a_session_of_the_robot_that_sees(tmp_path):
+    """`colada demo --vision`: the shipped vision library, a skill learned from camera demos
+    (features cached), and a video of what the three cameras saw."""
+    import imageio.v2 as imageio
+
+    video = tmp_path / "seen.gif"
+    record = run_demo(DemoOptions(agent="colada", cache=tmp_path, device="cpu", vision=True, scenario="veggie",
+                                  demos=2, learn_steps=10, video=video)).to_json()
+    assert record["learned_skills"] == ["add-tomato"]
+    assert step(record, "add-tomato")["outcome"] == "robot"
+    frame = imageio.mimread(video, memtest=False)[0]
+    assert frame.shape[:2] == (256, 3 * 256)  # front, top and wrist side by side

@@ -161,3 +161,29 @@ def test_the_policy_reads_what_only_its_camera_shows(seeing_library) -> None:
     policy.reset()
     high = float(policy.act(bright)[0])
     assert high - low > spread
+
+
+def test_pretrain_cli_builds_a_library_that_sees_and_says_how(tmp_path) -> None:
+    from colada.cli import main
+    from colada.envs.kitchen import PROPRIO_DIM
+
+    lib = tmp_path / "lib"
+    argv = ["pretrain", "--library", str(lib), "--suite", "kitchen", "--tasks", "add-ham", "--demos", "1",
+            "--cameras", "wrist", "--image-size", "32", "--no-object-state", "--backbone", "conv",
+            "--steps", "3", "--device", "cpu"]
+    import os
+
+    os.environ["COLADA_CACHE"] = str(tmp_path / "cache")
+    try:
+        assert main(argv) == 0
+    finally:
+        del os.environ["COLADA_CACHE"]
+    opened = SkillLibrary.open(lib, device="cpu")
+    assert opened.state_dim == PROPRIO_DIM and opened.cameras == ("wrist",)
+    cfg = opened.model.config
+    assert (cfg.backbone, cfg.train_backbone, cfg.image_size, cfg.image_shift) == ("conv", True, 32, 4)
+    base = json.loads((lib / "manifest.json").read_text())["base"]
+    assert base["backbone"] == "random, trained in pretraining"
+    made = base["pretraining"]
+    assert made["tasks"] == ["add-ham"] and made["object_state"] is False and made["steps"] == 3
+    assert made["command"].startswith("colada ") and "--no-object-state" in made["command"]

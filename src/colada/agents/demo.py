@@ -49,6 +49,11 @@ LIBRARY_VERSION = 7
 VISION_IMAGE_SIZE = 64
 VISION_BACKBONE = "conv"
 VISION_VERSION = 1  # bump when the vision library's recipe changes
+# The default libraries (default --pretrain-steps, --pretrain-demos and seed) ship inside the
+# package, so a first `colada demo` need not pretrain (state: 5.5 min on two cores; vision: 22
+# min). Each was built by `pretrained_library` itself; its manifest's `base.pretraining` (vision)
+# and its skills' `train` entries say how. A name no shipped folder has is built on first use.
+SHIPPED_LIBRARIES = Path(__file__).parent / "libraries"
 
 Status = Callable[[str], None]
 
@@ -100,11 +105,17 @@ def pretrained_library(
     cache: Path, *, steps: int | None, demos: int, seed: int, device: str, status: Status | None,
     vision: bool = False,
 ) -> Path:
-    """The demo's pretrained library, built on first use."""
+    """The demo's pretrained library: in the cache, else copied from the shipped ones, else built."""
     kind = f"vision{VISION_VERSION}-" if vision else ""
     name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
     name += f"-seed{seed}" if seed else ""
     path = cache / "libraries" / name
+    shipped = SHIPPED_LIBRARIES / name
+    if not (path / "manifest.json").exists() and (shipped / "manifest.json").exists():
+        shutil.rmtree(path, ignore_errors=True)
+        shutil.copytree(shipped, path)
+        if status:
+            status(f"using the pretrained library that ships with COLADA ({name})")
     if (path / "manifest.json").exists():
         try:
             SkillLibrary.open(path, device="cpu")
@@ -119,7 +130,8 @@ def pretrained_library(
     pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=demos, steps=steps, seed=seed, noise=PRETRAIN_NOISE,
                    cameras=seen.cameras, image_size=seen.image_size if vision else None,
                    object_state=seen.object_state, backbone=VISION_BACKBONE if vision else None,
-                   device=device, overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos")
+                   device=device, overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos",
+                   command="colada demo" + (" --vision" if vision else "") + " (its first run)")
     return path
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 from colada.envs import EnvOptions, get_suite
 from colada.envs.record import demonstrations
 from colada.errors import ConfigError
-from colada.skills.build import policy_spec, train_config
+from colada.skills.build import image_overrides, policy_spec, train_config
 from colada.skills.library import SkillLibrary
 from colada.train.trainer import Progress, TrainResult
 
@@ -51,12 +51,15 @@ def pretrain_suite(
     progress: bool | Progress = True,
     status: Status | None = None,
     demo_cache: Path | None = None,
+    command: str | None = None,
 ) -> tuple[SkillLibrary, TrainResult]:
     """A new library pretrained on a suite's tasks (all, or those outside `fold`).
 
-    `object_state=False` leaves the suite's object poses out of the state (proprioception
-    only; with `cameras`, the policy sees the objects only in its images). `backbone` names an
-    image backbone (`policies.backbone.BACKBONES`); "conv" trains with the base."""
+    `object_state=False` leaves the suite's object poses out of the state (proprioception only;
+    with `cameras`, the policy sees the objects only in its images). `backbone` names an image
+    backbone (`policies.backbone.BACKBONES`); "conv" trains with the base. The manifest's
+    `base.pretraining` records where the episodes came from, the seed, and `command` (the
+    command line that built the library, when a command did)."""
     if demos < 1:
         raise ConfigError(f"--demos must be >= 1, got {demos}")
     spec_suite = get_suite(suite)
@@ -74,17 +77,13 @@ def pretrain_suite(
         skills[task] = (spec_suite.task(task).description, demonstrations(
             suite, task, demos, options, seed=seed, noise=noise, demo_cache=demo_cache))
     first = next(iter(skills.values()))[1][0]
-    overrides: dict[str, object] = {"image_size": size} if cameras else {}
-    if cameras and backbone:
-        overrides.update(backbone=backbone, train_backbone=backbone == "conv")
-        if backbone == "conv":
-            overrides["image_shift"] = 4  # a CNN trained from scratch on few layouts needs it
     spec = policy_spec(kind, preset, first.obs["state"].shape[1], first.actions.shape[1], cameras=tuple(cameras),
-                       **overrides)
+                       **image_overrides(tuple(cameras), size, backbone))
     lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
     if status:
         status(f"pretraining {kind} on {len(names)} skills")
-    source = {"suite": suite, "tasks": names, "demos": demos, "noise": noise, "object_state": object_state}
+    source = {"suite": suite, "tasks": names, "demos": demos, "noise": noise, "object_state": object_state,
+              **({"command": command} if command else {})}
     result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress,
                           source=source)
     return lib, result

@@ -23,6 +23,20 @@ def policy_spec(kind: str, preset: str, state_dim: int, action_dim: int, cameras
     raise ConfigError(f"unknown policy type '{kind}' (known: act-lora, act, gmm-lora)")
 
 
+def image_overrides(cameras: tuple[str, ...], image_size: int | None, backbone: str | None) -> dict[str, Any]:
+    """Model-config fields for a policy reading `cameras`: the image size, and for the `conv`
+    backbone training it with the base under a 4-pixel random shift (a CNN trained from scratch
+    on a few dozen layouts per skill otherwise keys on exact pixel positions)."""
+    if not cameras:
+        return {}
+    out: dict[str, Any] = {"image_size": image_size} if image_size else {}
+    if backbone:
+        out["backbone"] = backbone
+    if backbone == "conv":
+        out.update(train_backbone=True, image_shift=4)
+    return out
+
+
 def train_config(base: TrainConfig, steps: int | None = None, seed: int | None = None) -> TrainConfig:
     from dataclasses import replace
 
@@ -41,18 +55,22 @@ def pretrain_from_files(
     kind: str = "act-lora",
     preset: str = "cpu",
     cameras: tuple[str, ...] = (),
+    image_size: int | None = None,
+    backbone: str | None = None,
     steps: int | None = None,
     seed: int = 0,
     device: str = "auto",
     overwrite: bool = False,
     progress: bool | Progress = True,
 ) -> tuple[SkillLibrary, TrainResult]:
-    """A new library pretrained on one skill per episode file (skill name -> file)."""
+    """A new library pretrained on one skill per episode file (skill name -> file); `backbone`
+    "conv" trains a small CNN with the base (`policies.backbone`)."""
     if not files:
         raise ConfigError("pretraining needs at least one --data NAME=FILE")
     loaded = {name: load_episode_file(path, cameras) for name, path in files.items()}
     first = next(iter(loaded.values()))
-    spec = policy_spec(kind, preset, first.state_dim, first.action_dim, cameras=cameras)
+    spec = policy_spec(kind, preset, first.state_dim, first.action_dim, cameras=cameras,
+                       **image_overrides(cameras, image_size, backbone))
     lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
     skills = {name: (f.description or name.replace("-", " "), f.episodes) for name, f in loaded.items()}
     result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress)
