@@ -189,10 +189,8 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
         if not seen.cameras:
             frames.append(scene.render("front", 256))
             return
-        # What the robot saw: its cameras side by side, each as large as the front view's 256 px.
-        scale = max(1, 256 // seen.image_size)
-        views = [scene.render(cam, seen.image_size).repeat(scale, 0).repeat(scale, 1) for cam in seen.cameras]
-        frames.append(np.concatenate(views, axis=1))
+        # What the robot saw: its cameras side by side at their own size (enlarged when written).
+        frames.append(np.concatenate([scene.render(cam, seen.image_size) for cam in seen.cameras], axis=1))
 
     suite = get_suite(DEMO_SUITE)
     learn = replace(library.recipe("learn"), steps=options.learn_steps) if options.learn_steps else None
@@ -212,7 +210,8 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
         if options.video and frames:
             from colada.envs.video import write_video
 
-            record.learning["video"] = str(write_video(options.video, frames, fps=10))
+            scale = max(1, 256 // seen.image_size) if seen.cameras else 1  # as large as the front view
+            record.learning["video"] = str(write_video(options.video, frames, fps=10, scale=scale))
         scene.close()
     sessions["sessions"] += 1
     write_json_atomic(state_file, sessions)

@@ -40,6 +40,8 @@ class BenchPreset:
     max_heldout_tasks: int | None = None  # None: every task of the fold
     cameras: tuple[str, ...] = ()
     image_size: int = 128
+    object_state: bool = True  # False: proprioception only (with cameras: the policy sees only)
+    backbone: str | None = None  # None: the model preset's image backbone
     max_steps: int | None = None  # None: each task's own step limit
     device: str = "auto"
     eval_workers: int = 1
@@ -64,6 +66,8 @@ class BenchPreset:
             "max_heldout_tasks": self.max_heldout_tasks,
             "cameras": list(self.cameras),
             "image_size": self.image_size,
+            "object_state": self.object_state,
+            "backbone": self.backbone,
             "max_steps": self.max_steps,
             "device": self.device,
             "eval_workers": self.eval_workers,
@@ -144,6 +148,30 @@ PRESETS: dict[str, BenchPreset] = {
             TrainConfig(steps=1200, batch_size=32, lr=3e-4, warmup_steps=50),
             TrainConfig(steps=400, batch_size=32, lr=1e-3),
             TrainConfig(steps=400, batch_size=32, lr=3e-4),
+            {"act": "cpu", "gmm": "cpu"},
+            _QUICK_ACT,
+            _QUICK_GMM,
+        ),
+    ),
+    # `quick` seeing: the same cells with the corner and gripper cameras at 64 px and the hand's
+    # own position and gripper only (no object or goal poses), the policy's CNN trained with the
+    # base (policies/backbone.py `conv`); learning a skill reads its cached features.
+    "quick-vision": BenchPreset(
+        name="quick-vision",
+        pretrain_demos=20,
+        regimes=(5, 20),
+        rollouts=5,
+        folds=(1,),
+        max_pretrain_tasks=3,
+        cameras=("corner", "gripperPOV"),
+        image_size=64,
+        object_state=False,
+        backbone="conv",
+        device="cpu",
+        recipes=_recipes(
+            TrainConfig(steps=2000, batch_size=32, lr=1e-3, lr_backbone=1e-3, warmup_steps=50),
+            TrainConfig(steps=400, batch_size=32, lr=1e-3),
+            TrainConfig(steps=400, batch_size=32, lr=3e-4, lr_backbone=3e-4),
             {"act": "cpu", "gmm": "cpu"},
             _QUICK_ACT,
             _QUICK_GMM,

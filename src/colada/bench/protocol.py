@@ -42,7 +42,7 @@ from colada.envs import EnvOptions, get_suite
 from colada.envs.record import demonstrations
 from colada.envs.rollout import evaluate
 from colada.io import write_json_atomic
-from colada.skills.build import policy_spec
+from colada.skills.build import image_overrides, policy_spec
 from colada.skills.library import SkillLibrary
 
 Status = Callable[[str], None]
@@ -71,7 +71,8 @@ class LibraryPolicies:
 
 
 def _env_options(preset: BenchPreset) -> EnvOptions:
-    return EnvOptions(cameras=tuple(preset.cameras), image_size=preset.image_size, seed=preset.seed)
+    return EnvOptions(cameras=tuple(preset.cameras), image_size=preset.image_size, seed=preset.seed,
+                      object_state=preset.object_state)
 
 
 def cell_demos(
@@ -160,14 +161,14 @@ def _run_cell(
         lib = SkillLibrary.open(pre_path, device=preset.device)
     else:
         first = next(iter(pre_demos.values()))[0]
-        size = {"image_size": preset.image_size} if preset.cameras else {}
+        images = image_overrides(tuple(preset.cameras), preset.image_size, preset.backbone)
         spec = policy_spec(
             cell.policy,
             recipe.model_preset,
             int(first.obs["state"].shape[1]),
             int(first.actions.shape[1]),
             cameras=tuple(preset.cameras),
-            **{**recipe.overrides, **size},
+            **{**recipe.overrides, **images},
         )
         lib = SkillLibrary.create(pre_path, spec, device=preset.device, overwrite=True)
         say(f"{cell.name}: pretraining on {len(cell.pretrain_tasks)} tasks")

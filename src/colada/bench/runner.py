@@ -191,7 +191,7 @@ def _readme(res: dict[str, Any], policies: Sequence[str]) -> str:
         "",
         f"- folds: {cfg['folds'] or 'all'}; pretraining demonstrations per task: {cfg['pretrain_demos']}{limit}",
         f"- regimes (demonstrations per new skill): {cfg['regimes']}; rollouts per skill: {cfg['rollouts']}",
-        f"- observations: {'cameras ' + ', '.join(cfg['cameras']) if cfg['cameras'] else 'state only'}",
+        f"- observations: {_observations(cfg)}",
         f"- cells run in {run['workers']} process(es), {run['threads_per_cell']} torch thread(s) each; "
         f"{run['resumed_cells']} cell(s) reused from an earlier invocation",
         "",
@@ -201,3 +201,11 @@ def _readme(res: dict[str, Any], policies: Sequence[str]) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _observations(cfg: dict) -> str:
+    state = "state" if cfg.get("object_state", True) else "proprioception only (no object or goal poses)"
+    if not cfg["cameras"]:
+        return state + " only" if state == "state" else state
+    backbone = f", {cfg['backbone']} backbone" if cfg.get("backbone") else ""
+    return f"cameras {', '.join(cfg['cameras'])} at {cfg['image_size']} px{backbone} + {state}"

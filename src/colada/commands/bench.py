@@ -8,14 +8,16 @@ from colada.commands._common import check_destination
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
+    from colada.bench.presets import PRESETS
+
     p = sub.add_parser("bench", help="run (or resume) the continual-learning benchmark on a suite")
     p.add_argument("--suite", required=True, help="mw-rlb15, mw-goal10, cw10 or kitchen")
     p.add_argument(
         "--preset",
         default="quick",
-        choices=["quick", "paper", "tiny"],
-        help="quick: 2-core CPU, state only, <= 20 min; paper: the full protocol with images (GPU); "
-        "tiny: a seconds-long smoke test",
+        choices=sorted(PRESETS),
+        help="quick: 2-core CPU, state only, <= 20 min; quick-vision: quick seeing through two cameras; "
+        "paper: the full protocol with images (GPU); tiny: a seconds-long smoke test",
     )
     p.add_argument(
         "--policies",

@@ -27,12 +27,15 @@ def video_suffix() -> str:
     return ".mp4" if has_ffmpeg() else ".gif"
 
 
-def write_video(path: str | os.PathLike[str], frames: Sequence[np.ndarray], fps: float) -> Path:
-    """Write uint8 [H, W, 3] frames atomically. The suffix of `path` picks the format
-    (.mp4 or .gif); MP4 needs imageio-ffmpeg. Returns the path written."""
+def write_video(path: str | os.PathLike[str], frames: Sequence[np.ndarray], fps: float, scale: int = 1) -> Path:
+    """Write uint8 [H, W, 3] frames atomically, each enlarged `scale` times (nearest pixel: a
+    policy's 64 px pictures stay small in memory and as sharp as it saw them). The suffix of
+    `path` picks the format (.mp4 or .gif); MP4 needs imageio-ffmpeg. Returns the path written."""
     import imageio.v2 as imageio
 
     path = Path(path)
+    if scale < 1:
+        raise ConfigError(f"{path}: scale must be >= 1, got {scale}")
     if len(frames) == 0:
         raise ConfigError(f"{path}: no frames to write")
     suffix = path.suffix.lower()
@@ -56,7 +59,10 @@ def write_video(path: str | os.PathLike[str], frames: Sequence[np.ndarray], fps:
             writer = imageio.get_writer(tmp, mode="I", duration=1000.0 / fps, loop=0)
         with writer:
             for frame in frames:
-                writer.append_data(np.asarray(frame, dtype=np.uint8))
+                frame = np.asarray(frame, dtype=np.uint8)
+                if scale > 1:
+                    frame = frame.repeat(scale, axis=0).repeat(scale, axis=1)
+                writer.append_data(frame)
         with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
         os.chmod(tmp, 0o644)  # mkstemp makes it private; a video is for sharing
