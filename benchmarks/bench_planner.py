@@ -1,6 +1,7 @@
 """Planner benchmark: exact step sequences on the evaluation set, unknown steps, latency.
 
     python benchmarks/bench_planner.py               # rules planner, both halves, both domains
+    python benchmarks/bench_planner.py --half dev --no-latency   # while tuning: dev half only
     python benchmarks/bench_planner.py --make-asr    # once: synthesize + transcribe planner_asr
 
 The evaluation set (colada/dialog/data/planner_eval.yaml and the Whisper transcripts in
@@ -68,12 +69,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--make-asr", action="store_true", help="regenerate planner_asr.yaml")
     parser.add_argument("--show-heldout-failures", action="store_true",
                         help="also list held-out failures (for the final report, never for tuning)")  # fmt: skip
+    parser.add_argument("--half", choices=("dev", "heldout", "both"), default="both",
+                        help="which half to score (tune with --half dev: held-out figures unseen)")  # fmt: skip
+    parser.add_argument("--no-latency", action="store_true", help="skip the latency runs")
     args = parser.parse_args(argv)
     if args.make_asr:
         make_asr()
         return 0
     cases = load_eval_set()
-    for half in ("dev", "heldout"):
+    for half in ("dev", "heldout") if args.half == "both" else (args.half,):
         for domain in ("kitchen", "machine_shop"):
             subset = [c for c in cases if c["split"] == half and c["domain"] == domain]
             accuracy, results = evaluate(subset, RulesPlanner)
@@ -112,14 +116,16 @@ def main(argv: list[str] | None = None) -> int:
                               f"\n      got      {list(r.got)}"
                               f"\n      answered {list(r.answered)} (asked {r.asked}, yes {r.yes})")  # fmt: skip
     # The multi-turn dialogs (corrections, additions, removals) the planners' tests use.
-    for name, subset in (
-        ("dialogs", load_cases()),
-        ("dialogs, held-out", load_cases(heldout=True)),
-    ):
+    dialogs = [("dialogs", load_cases())] if args.half != "heldout" else []
+    if args.half != "dev":
+        dialogs.append(("dialogs, held-out", load_cases(heldout=True)))
+    for name, subset in dialogs:
         accuracy, results = evaluate(subset, RulesPlanner)
         print(
             f"multi-turn {name}: exact {sum(r.ok for r in results)}/{len(results)} ({accuracy:.1%})"
         )
+    if args.no_latency:
+        return 0
     kitchen = load_domain("kitchen")
     planner = RulesPlanner(kitchen)
     grounder = PlanGrounder(kitchen, kitchen.descriptions())
