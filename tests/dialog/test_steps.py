@@ -169,12 +169,33 @@ def test_remarks_are_no_steps(domain, text, expected):
     assert labels(domain, text) == expected
 
 
-def test_an_adverb_the_domain_has_no_use_for_is_asked_about():
+def test_a_word_that_only_describes_a_known_thing_keeps_it_known():
+    # Utterances written for this rule, not taken from the evaluation set: an adjective or
+    # adverb on a thing the domain names is no reason to flag the step or ask about it.
     assert near(KITCHEN, "Okay so basically bread, then ham, then bread.") == [
-        ("?add basically bread", "place-bottom-bread"),
+        ("place-bottom-bread", None),
         ("add-ham", None),
         ("place-top-bread", None),
     ]
+    assert labels(KITCHEN, "Bread on the plate, then some ripe tomato, then layer on some "
+                  "thinly sliced ham, then more bread.") == [
+        "place-bottom-bread", "add-tomato", "add-ham", "place-top-bread",
+    ]  # fmt: skip
+    # ...but a noun ("peanut butter"), a verb ("toast") or a change ("less") is more than that
+    assert labels(KITCHEN, "bread, peanut butter, bread") == [
+        "place-bottom-bread", "?add peanut butter", "place-top-bread",
+    ]  # fmt: skip
+    assert labels(KITCHEN, "toast the bread") == ["?toast the bread"]
+    assert labels(KITCHEN, "bread, less cheese, bread")[1] == "?add less cheese"
+
+
+def test_an_ingredient_named_with_a_participle_is_never_dropped():
+    # The tagger reads "grated carrot" alone as a verb with its object; it is a thing in a
+    # list of steps, so it is an unknown step, not a remark.
+    for text in ("bread, grated carrot, bread", "bread, smoked salmon, bread",
+                 "bread, sliced cucumber, bread"):  # fmt: skip
+        got = labels(KITCHEN, text)
+        assert len(got) == 3 and got[1].startswith("?add "), (text, got)
 
 
 def test_typos_are_corrected_only_towards_domain_words():

@@ -57,6 +57,7 @@ def clear_cache() -> None:
     temporal_parts.cache_clear()
     root_pos.cache_clear()
     word_tags.cache_clear()
+    descriptive_words.cache_clear()
     is_remark.cache_clear()
 
 
@@ -84,7 +85,19 @@ def root_pos(text: str) -> str:
     or AUX for a remark ("careful with it", "that would be great"), ADV for "quickly"."""
     doc = _parse(text)
     roots = [t for t in doc if t.dep_ == "ROOT"]
-    return roots[0].pos_ if roots else ""
+    if not roots:
+        return ""
+    root = roots[0]
+    if (
+        root.i == 0
+        and root.tag_ in ("VBD", "VBN")
+        and any(c.dep_ == "dobj" and c.pos_ in ("NOUN", "PROPN") for c in root.children)
+        and not starts_with_action(text)
+    ):
+        # "grated carrot", "smoked salmon": the tagger makes the participle the verb and the
+        # thing its object, but with no article after it this is an ingredient, not an order.
+        return "NOUN"
+    return root.pos_
 
 
 # Who a remark is addressed to or about: the person or the robot, never a thing to act on.
@@ -124,6 +137,27 @@ def word_tags(text: str) -> tuple[tuple[str, str, str], ...]:
     """(word, part of speech, dependency) per word: "add the under slice" -> ..., ("under",
     "ADJ", "amod"), ...: "under" only describes the slice."""
     return tuple((t.lower_, t.pos_, t.dep_) for t in _parse(text))
+
+
+@lru_cache(maxsize=8192)
+def descriptive_words(text: str) -> tuple[tuple[str, int], ...]:
+    """(word, character offset of the thing it describes) for adjectives and adverbs that only
+    describe a noun: "put some ripe tomato" -> ("ripe", offset of "tomato"); "thinly sliced
+    ham" -> ("thinly", offset of "ham"), through the participle. A comparative ("more", "less",
+    "bigger") asks for a change and is left out."""
+    out = []
+    for tok in _parse(text):
+        if not (
+            (tok.pos_ == "ADJ" and tok.dep_ == "amod" and tok.tag_ not in ("JJR", "JJS"))
+            or (tok.pos_ == "ADV" and tok.dep_ == "advmod")
+        ):
+            continue
+        head = tok.head
+        while head.dep_ in ("amod", "advmod") and head.head is not head:
+            head = head.head
+        if head is not tok and head.pos_ in ("NOUN", "PROPN"):
+            out.append((tok.lower_, head.idx))
+    return tuple(out)
 
 
 @dataclass(frozen=True)

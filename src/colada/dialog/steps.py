@@ -622,6 +622,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if first in domain.verbs:
                     verb = first
                 spans, leftover = analyse(domain, piece)
+                if spans and leftover:
+                    leftover = _undescribed(piece, spans, leftover)
                 items.append(
                     _Item(
                         piece,
@@ -641,6 +643,22 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 )
                 before_previous = False
     return items
+
+
+def _undescribed(item: str, spans: Sequence[_Span], leftover: Sequence[str]) -> list[str]:
+    """The leftover words that are more than a description of a thing a span names.
+
+    "put some ripe tomato" is the tomato and "thinly sliced ham" the ham: the robot takes
+    what there is, so an adjective the domain has no use for does not make a known step
+    unknown (nor a question). A noun ("peanut butter", "wheat bread") or a verb ("toast the
+    bread") still does.
+    """
+    described = {
+        word
+        for word, head in clauses.descriptive_words(item)
+        if any(sp.start <= head < sp.end for sp in spans)
+    }
+    return [w for w in leftover if w not in described]
 
 
 def _group_member(domain: Domain, group: str, item: str, counts: dict[str, int]) -> str:
