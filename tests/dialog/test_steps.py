@@ -156,6 +156,8 @@ def test_real_words_are_not_heard_as_domain_words_they_do_not_sound_like():
          ["place-bottom-bread", "add-ham", "place-top-bread"]),
         (KITCHEN, "Let's do this: bread, ham, bread.",
          ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "bread, ham, bread, and that's it, thank you robot",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
         (SHOP, "Cut the plate, keep it clean, then deburr.", ["cut-metal", "deburr-edges"]),
         (SHOP, "Cut the steel and bend it. Sounds good?", ["cut-metal", "bend-sheet"]),
         # ...but an instruction on a thing is, known or not, and so is a change asked for
@@ -187,6 +189,23 @@ def test_a_word_that_only_describes_a_known_thing_keeps_it_known():
     ]  # fmt: skip
     assert labels(KITCHEN, "toast the bread") == ["?toast the bread"]
     assert labels(KITCHEN, "bread, less cheese, bread")[1] == "?add less cheese"
+
+
+def test_the_bread_a_skill_acts_on_goes_down_first_when_its_words_name_it():
+    # "butter the bread" is one span of spread-butter; the bread it names is placed first,
+    # as for "butter a slice of bread", unless a bread is already there.
+    for text in ("butter the bread, add ham, top bread",
+                 "butter the bottom slice, add ham, put the top slice on"):  # fmt: skip
+        assert labels(KITCHEN, text) == [
+            "place-bottom-bread", "spread-butter", "add-ham", "place-top-bread",
+        ], text  # fmt: skip
+    assert labels(KITCHEN, "bread, butter the bread, ham, bread") == [
+        "place-bottom-bread", "spread-butter", "add-ham", "place-top-bread",
+    ]  # fmt: skip
+    prior, _ = parse_steps(KITCHEN, "bread, ham, bread")
+    steps, _ = parse_steps(KITCHEN, "butter the bread", prior)
+    assert [s.domain_skill for s in steps] == ["spread-butter"]
+    assert labels(KITCHEN, "butter it, add ham") == ["spread-butter", "add-ham"]
 
 
 def test_an_ingredient_named_with_a_participle_is_never_dropped():

@@ -71,7 +71,9 @@ LEAD_STRIP = re.compile(
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
 )
-_TRAIL_STRIP = re.compile(r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now))+$")
+_TRAIL_STRIP = re.compile(
+    r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend))+$"
+)  # "thank you robot": who is spoken to is no part of the step
 # Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
 _FILLERS = re.compile(
     r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
@@ -693,6 +695,34 @@ def _objects_first(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
     return out
 
 
+def _object_placed(
+    domain: Domain, steps: list[StepIntent], counts: dict[str, int]
+) -> list[StepIntent]:
+    """ "butter the bread" before any bread: the bread the skill's own words name goes down
+    first. A skill's terms may swallow the thing it acts on ("butter the bread" is one span),
+    and without this the plan would butter a bread it never placed."""
+    out: list[StepIntent] = []
+    for step in steps:
+        skill = domain.skills[step.domain_skill] if step.domain_skill else None
+        for group in skill.acts_on if skill else ():
+            spans = _find_spans(domain, step.detail)
+            if (
+                counts.get(group, 0) == 0
+                and all(sp.target != "group:" + group for sp in spans)  # _objects_first's
+                and _names_group(domain, group, step.detail)
+            ):
+                member = _group_member(domain, group, step.detail, counts)
+                counts[group] = counts.get(group, 0) + 1
+                out.append(StepIntent(domain.skills[member].description, member, {}, step.detail))
+        out.append(step)
+    return out
+
+
+def _names_group(domain: Domain, group: str, text: str) -> bool:
+    """True when one of the group's terms occurs in `text`, inside another skill's span or not."""
+    return any(_term_re(term).search(text) for term in domain.groups[group].terms)
+
+
 def _unknown_text(domain: Domain, item: _Item) -> str:
     """The person's words for a step no domain skill covers, with the list's verb if it lacked one."""
     words_ = item.text.split()
@@ -754,12 +784,14 @@ def _stack_key(domain: Domain, step: StepIntent, rank: int, previous: float) -> 
 
 
 def parse_steps(
-    domain: Domain, text: str, prior: Sequence[StepIntent] = ()
+    domain: Domain, text: str, prior: Sequence[StepIntent] = (), place_objects: bool = True
 ) -> tuple[list[StepIntent], list[str]]:
     """Steps named in `text`, in the order they happen, and the pieces that were ignored.
 
     `prior` is the plan the steps will join (it decides whether a bread is the bottom or the top).
-    Items under a negation ("no tomato") are left out.
+    Items under a negation ("no tomato") are left out. `place_objects`: a thing a skill acts on
+    that its words name and the plan lacks goes down first ("butter the bread": the bread);
+    off for reading one step's own text (`recognize_step`).
     """
     counts: dict[str, int] = {}
     for step in prior:
@@ -851,7 +883,11 @@ def parse_steps(
                 step = StepIntent(domain.skills[skill].description, skill, {}, item.text)
                 # "ham on a slice of bread": the place goes down before what goes on it.
                 (located if i in where else new).append(step)
-            new = _objects_first(domain, located + new) + closing
+            if place_objects:
+                new = _object_placed(domain, located + new, counts)
+            else:
+                new = located + new
+            new = _objects_first(domain, new) + closing
         elif item.leftover or item.spans:
             step_like = _in_domain(domain, item, item.sentence in stepped | dictated)
             near = _near_target(domain, item) if step_like else None
@@ -940,7 +976,7 @@ def _targets(domain: Domain, phrase: str) -> set[str]:
 
 def recognize_step(domain: Domain, text: str) -> str | None:
     """The domain skill a single step text names, or None ("spread butter on the bread" -> spread-butter)."""
-    steps, _ = parse_steps(domain, text)
+    steps, _ = parse_steps(domain, text, place_objects=False)
     known = {s.domain_skill for s in steps}
     if len(known) == 1 and None not in known:
         return steps[0].domain_skill
