@@ -7,7 +7,13 @@ import pytest
 from colada.dialog import load_domain
 from colada.dialog.evaluation import answer_questions, load_eval_set, split_of
 from colada.dialog.grounding import PlanStep
-from colada.dialog.steps import correct_typos, parse_steps, recognize_step, step_from_text
+from colada.dialog.steps import (
+    correct_typos,
+    hear_again,
+    parse_steps,
+    recognize_step,
+    step_from_text,
+)
 
 KITCHEN = load_domain("kitchen")
 SHOP = load_domain("machine_shop")
@@ -121,6 +127,9 @@ def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
         ("?add nantamado", "add-tomato"),
         ("?add nant cheese", "add-cheese"),
         ("?add nant red", "place-top-bread"),
+        # "then cut it", run together: a dictated list runs on, so it is heard, not dropped,
+        # though nothing in it says it is the cut
+        ("?add nantat", None),
     ]
     # an adjective the domain has no use for: the slice is still the other bread
     assert near(KITCHEN, "Put bread on the plate. Add tomato and the under slice.")[-1] == (
@@ -129,6 +138,39 @@ def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
     )
     # the OpenAI-compatible planner's steps are read the same way
     assert step_from_text(KITCHEN, "add bred").near_skill == "place-bottom-bread"
+
+
+def test_speech_recognition_slips_are_heard_again():
+    # Whisper tiny.en's slips on synthesized speech, from transcripts made for this change
+    # (not the evaluation set's): "lettuce" run apart, "then" as "than", a list's first
+    # "bread" as "spread" (the prompt's "spread butter" primes it).
+    assert hear_again(KITCHEN, "bread than lettuce. then ham.") == "bread then lettuce. then ham."
+    assert hear_again(KITCHEN, "more ham than cheese") == "more ham than cheese"
+    assert near(KITCHEN, "Red. Cheese. Let us. Red.") == [
+        ("?add red", "place-bottom-bread"),
+        ("add-cheese", None),
+        ("?add letus", "add-lettuce"),
+        ("?add red", "place-top-bread"),
+    ]
+    assert near(KITCHEN, "Spread tomato, lettuce, cheese, bread, and slice it.") == [
+        ("?spread", "place-bottom-bread"),
+        ("add-tomato", None),
+        ("add-lettuce", None),
+        ("add-cheese", None),
+        ("place-top-bread", None),
+        ("cut-sandwich", None),
+    ]
+    assert near(KITCHEN, "Spread lettuce. Tomato. Spread.") == [
+        ("?spread", "place-bottom-bread"),
+        ("add-lettuce", None),
+        ("add-tomato", None),
+        ("?spread", "place-top-bread"),
+    ]
+    # typed words that only look like these stay as they are
+    for text in ("let us add ham, then bread", "spread some jam, then ham",
+                 "spread the cheese on the bread", "bread, spread butter, ham, bread"):  # fmt: skip
+        assert hear_again(KITCHEN, text) == text
+    assert labels(KITCHEN, "bread, ham, spread it with butter")[-1] == "spread-butter"
 
 
 def test_real_words_are_not_heard_as_domain_words_they_do_not_sound_like():

@@ -58,6 +58,8 @@ def clear_cache() -> None:
     root_pos.cache_clear()
     word_tags.cache_clear()
     descriptive_words.cache_clear()
+    compares.cache_clear()
+    verb_at.cache_clear()
     is_remark.cache_clear()
 
 
@@ -137,6 +139,19 @@ def word_tags(text: str) -> tuple[tuple[str, str, str], ...]:
     """(word, part of speech, dependency) per word: "add the under slice" -> ..., ("under",
     "ADJ", "amod"), ...: "under" only describes the slice."""
     return tuple((t.lower_, t.pos_, t.dep_) for t in _parse(text))
+
+
+@lru_cache(maxsize=8192)
+def compares(text: str) -> bool:
+    """True when the text holds a comparative ("more cheese than ham", "better than"): its
+    "than" is a comparison, not a misheard "then"."""
+    return any(t.tag_ in ("JJR", "RBR") for t in _parse(text))
+
+
+@lru_cache(maxsize=8192)
+def verb_at(text: str, offset: int) -> bool:
+    """True when the word starting at character `offset` is a verb or an auxiliary."""
+    return any(t.idx == offset and t.pos_ in ("VERB", "AUX") for t in _parse(text))
 
 
 @lru_cache(maxsize=8192)

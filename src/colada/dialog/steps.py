@@ -393,6 +393,84 @@ def _hidden_word(domain: Domain, word: str) -> str | None:
     return min(hits) if len(set(hits.values())) == 1 else None
 
 
+def _rime(word: str) -> str:
+    """The letters from the first vowel on ("bread" -> "ead")."""
+    m = re.search(r"[aeiouy]", word)
+    return word[m.start() :] if m else word
+
+
+def _rhyme(domain: Domain, word: str) -> str | None:
+    """The domain word `word` rhymes with: the same letters from the first vowel on, and its
+    key is that word's with the first sound replaced or one more put before it ("spread" /
+    "bread": SPRT / BRT). Whisper hears a list's first "bread" as "spread" when the prompt's
+    own words ("spread butter") prime it."""
+    naming = _naming_words(domain)
+    key = jellyfish.metaphone(word)
+    hits = {
+        n: t
+        for n, (t, k) in naming.items()
+        if len(k) >= 3
+        and k != key
+        and key.endswith(k[1:])
+        and len(key) <= len(k) + 1
+        and _rime(n) == _rime(word)
+    }
+    return min(hits) if len(set(hits.values())) == 1 else None
+
+
+_OBJECTLESS: dict[int, tuple[Domain, frozenset[str]]] = {}
+
+
+def _objectless_verbs(domain: Domain) -> frozenset[str]:
+    """Domain verbs that name a skill only with their object ("spread" needs butter), and
+    rhyme with a domain word: alone, or before another skill's thing ("Spread tomato,
+    lettuce, ..."), they may be that word misheard."""
+    cached = _OBJECTLESS.get(id(domain))
+    if cached is not None and cached[0] is domain:
+        return cached[1]
+    naming = _naming_words(domain)
+    verbs = frozenset(v for v in domain.verbs if v not in naming and _rhyme(domain, v))
+    _OBJECTLESS[id(domain)] = (domain, verbs)
+    return verbs
+
+
+def hear_again(domain: Domain, text: str) -> str:
+    """Undo speech recognition's usual slips before the text is cut into steps.
+
+    - "than" with no comparative is "then" ("bread than lettuce");
+    - two words that together sound as one domain word does, and that no verb follows, are
+      that word run apart ("let us" for "lettuce"; "let us add ham" stays): joined, so the
+      step is asked about as the word they sound like;
+    - a verb that names a skill only with its object ("spread" needs butter) and rhymes with a
+      domain word, followed straight by another skill's thing with no article ("spread
+      tomato"), is its own item ("spread, tomato"), asked about as the word it rhymes with.
+    Typed text rarely holds any of these: "spread the cheese" or "spread some jam" stay.
+    """
+    if re.search(r"\bthan\b", text) and not clauses.compares(text):
+        text = re.sub(r"\bthan\b", "then", text)
+    naming = _naming_words(domain)
+    english = _english_words()
+    keys = {k: n for n, (_, k) in naming.items() if len(k) >= 3}
+    for m in list(re.finditer(r"(?<![a-z'])([a-z]+) ([a-z]+)(?![a-z'])", text))[::-1]:
+        a, b = m.group(1), m.group(2)
+        joined = a + b
+        if a in naming or b in naming or joined in english or _find_spans(domain, m.group(0)):
+            continue
+        if jellyfish.metaphone(joined) not in keys:
+            continue
+        after = re.match(r"\s*([a-z]+)", text[m.end() :])
+        if after and clauses.verb_at(text, m.end() + after.start(1)):
+            continue
+        sep = "," if after else ""
+        text = text[: m.start()] + joined + sep + text[m.end() :]
+    for verb in _objectless_verbs(domain):
+        for m in list(re.finditer(rf"(?<![a-z']){verb} (?=[a-z])", text))[::-1]:
+            spans = _find_spans(domain, text[m.start() :])
+            if spans and spans[0].start == len(verb) + 1 and spans[0].target != "group:" + verb:
+                text = text[: m.start() + len(verb)] + "," + text[m.start() + len(verb) :]
+    return text
+
+
 def _replace_word(text: str, word: str, by: str) -> str:
     return " ".join(re.sub(rf"(?<![a-z0-9']){re.escape(word)}(?![a-z0-9'])", by, text).split())
 
@@ -424,6 +502,8 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
     for w in rest:
         pos, dep = tags.get(w, ("", ""))
         heard = _sounds_like(domain, w, loose=pos not in ("VERB", "AUX", "NOUN", "PROPN"))
+        if heard is None and item.text.split() == [w] and w in _objectless_verbs(domain):
+            heard = _rhyme(domain, w)  # "Spread." alone: a misheard "Bread."
         if heard is None and (dep, pos) in (("amod", "ADJ"), ("advmod", "ADV")):
             heard = ""
         if heard is None:
@@ -798,18 +878,26 @@ def parse_steps(
         g = _group_of(domain, step.domain_skill)
         if g:
             counts[g] = counts.get(g, 0) + 1
-    items = _split(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+    items = _split(
+        domain, hear_again(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+    )
     # A short noun phrase is a step in a list of steps ("ham, mustard and cheese"), and in a
     # sentence of its own between such sentences ("Bread. Avocado. Tomato."), not elsewhere.
     stepped = {it.sentence for it in items if it.spans or it.action or (it.verb and it.leftover)}
     per_sentence: dict[int, int] = {}
     for it in items:
         per_sentence[it.sentence] = per_sentence.get(it.sentence, 0) + 1
-    dictated = {
-        si
-        for si, n in per_sentence.items()
-        if n == 1 and any(per_sentence.get(j) == 1 and j in stepped for j in (si - 1, si + 1))
-    }
+    dictated: set[int] = set()
+    while True:  # a dictated list runs on through its items ("Red. Cheese. Let us. Red.")
+        more = {
+            si
+            for si, n in per_sentence.items()
+            if n == 1
+            and any(per_sentence.get(j) == 1 and j in stepped | dictated for j in (si - 1, si + 1))
+        }
+        if more <= dictated:
+            break
+        dictated |= more
     # (step, rank, relation) for every step, in spoken order.
     found: list[tuple[StepIntent, int, tuple[str, str]]] = []
     ignored: list[str] = []
