@@ -250,6 +250,27 @@ def test_the_bread_a_skill_acts_on_goes_down_first_when_its_words_name_it():
     assert labels(KITCHEN, "butter it, add ham") == ["spread-butter", "add-ham"]
 
 
+def test_new_ways_to_say_a_known_step():
+    # Utterances written for this change: a verb the domain lacks on a thing it names is asked
+    # about as that thing's skill ("slap some cheese on it": maybe add cheese, maybe not, as
+    # "melt the cheese" is not); a measure ("a handful of") and "the lid" are the domain's.
+    assert near(KITCHEN, "Put the bread down. Slap some cheese on it. Lid on.") == [
+        ("place-bottom-bread", None),
+        ("?slap some cheese on it", "add-cheese"),
+        ("place-top-bread", None),
+    ]
+    assert near(KITCHEN, "melt the cheese") == [("?melt the cheese", "add-cheese")]
+    assert labels(KITCHEN, "Start with a slice of bread, add some sliced tomatoes and a "
+                  "handful of lettuce, then top it off.") == [
+        "place-bottom-bread", "add-tomato", "add-lettuce", "place-top-bread",
+    ]  # fmt: skip
+    assert labels(KITCHEN, "I'll have ham and cheese on bread please") == [
+        "place-bottom-bread", "add-ham", "add-cheese",
+    ]  # fmt: skip
+    # a remark whose words sound like a skill's is still a remark ("good" / "cut": KT)
+    assert labels(SHOP, "Cut the steel and bend it. Sounds good?") == ["cut-metal", "bend-sheet"]
+
+
 def test_an_ingredient_named_with_a_participle_is_never_dropped():
     # The tagger reads "grated carrot" alone as a verb with its object; it is a thing in a
     # list of steps, so it is an unknown step, not a remark.

@@ -66,6 +66,7 @@ LEAD_STRIP = re.compile(
     r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
     r"please|can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
+    r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
     r"make sure (?:to|you)|i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
@@ -482,10 +483,10 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
     ("nant cheese") or hides a domain word ("nantamado"); one that sounds like a domain word is
     that word ("bred": bread, as speech recognition mishears it; "red", one sound off, only
     when it is neither a verb nor a noun: "paint the part" is not "bend", "olives" are not
-    "halves"); an adjective or adverb the domain has no use for is dropped ("the under slice",
-    "basically bread"). When what
-    is left names exactly one skill or group, the dialog asks whether it is meant instead of
-    taking the step as unknown.
+    "halves"); an adjective or adverb the domain has no use for is dropped ("the under slice"),
+    and so is a leading verb the domain lacks ("slap some cheese on it"). When what is left
+    names exactly one skill or group, the dialog asks whether it is meant instead of taking
+    the step as unknown.
     """
     if item.negated or not item.leftover:
         return None
@@ -505,6 +506,17 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
         if heard is None and item.text.split() == [w] and w in _objectless_verbs(domain):
             heard = _rhyme(domain, w)  # "Spread." alone: a misheard "Bread."
         if heard is None and (dep, pos) in (("amod", "ADJ"), ("advmod", "ADV")):
+            heard = ""
+        if (
+            heard is None
+            and item.action
+            and list(dict.fromkeys(item.leftover)) == [w]
+            and text.startswith(w)
+            and (pos, dep) == ("VERB", "ROOT")
+        ):
+            # The one word left is a verb the domain lacks, on a thing it names ("slap some
+            # cheese on it", "chuck a slice of bread down"): maybe another way to say that
+            # thing's skill, maybe not ("melt the cheese"); asked.
             heard = ""
         if heard is None:
             return None

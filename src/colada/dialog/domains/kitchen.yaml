@@ -33,7 +33,9 @@ vocabulary:
             by, start, begin, finish, go, goes, after, before, are, be,
             add, put, place, lay, set, stack, apply, use, get, take, grab, include, throw, pop,
             drop, cover, close, out, 'off', pile, lay, onto, topped, cap, lid, stick, toss, very,
-            whole, thing, at, goes, together, layered, slather, between, two]
+            whole, thing, at, goes, together, layered, slather, between, two,
+            # measures: "a handful of lettuce" is lettuce
+            handful, pinch, dash, dollop, spoonful, scoop, heap, sprinkling, splash]
 # A sandwich is built bottom up: whatever order the words come in, the bottom bread goes
 # first, fillings next, then the top bread, then the cut ("ham first" means first filling).
 stack_order:
@@ -85,5 +87,6 @@ skills:
   place-top-bread:
     description: put the top slice of bread on the sandwich
     terms: ['top (?:slice|piece)s?(?: of (?:bread|toast))?', 'top bread', 'bread on top',
-            'close (?:it|the sandwich)(?: up)?', 'top of the bun', 'top (?:it|the sandwich) off']
+            'close (?:it|the sandwich)(?: up)?', 'top of the bun', 'top (?:it|the sandwich) off',
+            '(?:the )?lid(?: on)?']
 tasks: {}
