@@ -455,9 +455,9 @@ def hear_again(domain: Domain, text: str) -> str:
     for m in list(re.finditer(r"(?<![a-z'])([a-z]+) ([a-z]+)(?![a-z'])", text))[::-1]:
         a, b = m.group(1), m.group(2)
         joined = a + b
-        if a in naming or b in naming or joined in english or _find_spans(domain, m.group(0)):
+        if jellyfish.metaphone(joined) not in keys or a in naming or b in naming:
             continue
-        if jellyfish.metaphone(joined) not in keys:
+        if joined in english or _find_spans(domain, m.group(0)):
             continue
         after = re.match(r"\s*([a-z]+)", text[m.end() :])
         if after and clauses.verb_at(text, m.end() + after.start(1)):
