@@ -146,6 +146,7 @@ def test_speech_recognition_slips_are_heard_again():
     # "bread" as "spread" (the prompt's "spread butter" primes it).
     assert hear_again(KITCHEN, "bread than lettuce. then ham.") == "bread then lettuce. then ham."
     assert hear_again(KITCHEN, "more ham than cheese") == "more ham than cheese"
+    assert hear_again(KITCHEN, "bread let us tomato bread") == "bread letus, tomato bread"
     assert near(KITCHEN, "Red. Cheese. Let us. Red.") == [
         ("?add red", "place-bottom-bread"),
         ("add-cheese", None),

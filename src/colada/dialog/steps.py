@@ -21,6 +21,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
+from itertools import pairwise
 
 import jellyfish
 
@@ -452,18 +453,23 @@ def hear_again(domain: Domain, text: str) -> str:
     naming = _naming_words(domain)
     english = _english_words()
     keys = {k: n for n, (_, k) in naming.items() if len(k) >= 3}
-    for m in list(re.finditer(r"(?<![a-z'])([a-z]+) ([a-z]+)(?![a-z'])", text))[::-1]:
-        a, b = m.group(1), m.group(2)
+    tokens = list(re.finditer(r"[a-z']+", text))
+    joined_at = len(text) + 1  # start of the last pair joined: pairs never overlap
+    for m1, m2 in list(pairwise(tokens))[::-1]:
+        a, b = m1.group(0), m2.group(0)
         joined = a + b
+        if m2.end() > joined_at or text[m1.end() : m2.start()] != " ":
+            continue
         if jellyfish.metaphone(joined) not in keys or a in naming or b in naming:
             continue
-        if joined in english or _find_spans(domain, m.group(0)):
+        if joined in english or _find_spans(domain, text[m1.start() : m2.end()]):
             continue
-        after = re.match(r"\s*([a-z]+)", text[m.end() :])
-        if after and clauses.verb_at(text, m.end() + after.start(1)):
+        after = re.match(r" ([a-z]+)", text[m2.end() :])
+        if after and clauses.verb_at(text, m2.end() + 1):
             continue
         sep = "," if after else ""
-        text = text[: m.start()] + joined + sep + text[m.end() :]
+        text = text[: m1.start()] + joined + sep + text[m2.end() :]
+        joined_at = m1.start()
     for verb in _objectless_verbs(domain):
         for m in list(re.finditer(rf"(?<![a-z']){verb} (?=[a-z])", text))[::-1]:
             spans = _find_spans(domain, text[m.start() :])
