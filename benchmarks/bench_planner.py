@@ -14,7 +14,9 @@ step), and the precision of unknown-step flags, first strictly (a step the robot
 those questions (evaluation.answer_questions: the flags left are the steps the robot will ask
 to be taught). Latency is per utterance after the models
 have loaded, with nothing cached for the utterance: the planner alone (parse, clauses, steps),
-and planner plus matching (embedding the steps).
+and planner plus matching (embedding the steps); each utterance runs cold three times, and
+both the first run and the best of three are printed (on a machine shared with other jobs
+the first run's tail is mostly their load).
 """
 
 from __future__ import annotations
@@ -132,25 +134,34 @@ def main(argv: list[str] | None = None) -> int:
     texts = [c["text"] for c in cases if c["domain"] == "kitchen"]
     for text in texts:  # warm-up: models loaded, step embeddings cached once
         grounder.ground(planner.interpret(text, []).steps)
-    plan_ms, full_ms = [], []
+    # Each utterance is planned cold three times: the first run is what a person meets; the
+    # best of three is the same work with less of the other jobs on a shared machine in it.
+    first: dict[str, list[float]] = {"plan": [], "plan+match": []}
+    best: dict[str, list[float]] = {"plan": [], "plan+match": []}
     for text in texts:
-        # Cold caches: every utterance parsed anew and its person's-words steps embedded anew;
-        # the skills' descriptions stay embedded, as after a session's first plan. The
-        # embedder's cache has no public reset.
-        clauses.clear_cache()
-        Embedder.shared()._cache.clear()
-        Embedder.shared().encode(list(kitchen.descriptions().values()))
-        t = time.perf_counter()
-        steps = planner.interpret(text, []).steps
-        plan_ms.append(1000 * (time.perf_counter() - t))
-        grounder.ground(steps)
-        full_ms.append(1000 * (time.perf_counter() - t))
-    for name, xs in (("plan", plan_ms), ("plan+match", full_ms)):
-        xs = sorted(xs)
-        print(
-            f"{name:>10}: median {statistics.median(xs):.2f} ms, p95 {xs[int(0.95 * len(xs))]:.2f} ms, "
-            f"max {xs[-1]:.2f} ms over {len(xs)} utterances"
-        )
+        runs = []
+        for _ in range(3):
+            # Cold caches: every utterance parsed anew and its person's-words steps embedded
+            # anew; the skills' descriptions stay embedded, as after a session's first plan.
+            # The embedder's cache has no public reset.
+            clauses.clear_cache()
+            Embedder.shared()._cache.clear()
+            Embedder.shared().encode(list(kitchen.descriptions().values()))
+            t = time.perf_counter()
+            steps = planner.interpret(text, []).steps
+            plan = 1000 * (time.perf_counter() - t)
+            grounder.ground(steps)
+            runs.append((plan, 1000 * (time.perf_counter() - t)))
+        for k, name in enumerate(("plan", "plan+match")):
+            first[name].append(runs[0][k])
+            best[name].append(min(r[k] for r in runs))
+    for label, table in (("first run", first), ("best of 3", best)):
+        for name, xs in table.items():
+            xs = sorted(xs)
+            print(
+                f"{name:>10} ({label}): median {statistics.median(xs):.2f} ms, "
+                f"p95 {xs[int(0.95 * len(xs))]:.2f} ms, max {xs[-1]:.2f} ms over {len(xs)} utterances"
+            )
     return 0
 
 
