@@ -234,9 +234,9 @@ def test_a_word_that_only_describes_a_known_thing_keeps_it_known():
     assert labels(KITCHEN, "bread, less cheese, bread")[1] == "?add less cheese"
 
 
-def test_the_bread_a_skill_acts_on_goes_down_first_when_its_words_name_it():
-    # "butter the bread" is one span of spread-butter; the bread it names is placed first,
-    # as for "butter a slice of bread", unless a bread is already there.
+def test_the_bread_a_skill_acts_on_goes_down_first_when_its_words_name_it_so():
+    # "butter the bread" is one span of spread-butter; the bread it names as its object is
+    # placed first, as for "butter a slice of bread", unless a bread is already there.
     for text in ("butter the bread, add ham, top bread",
                  "butter the bottom slice, add ham, put the top slice on"):  # fmt: skip
         assert labels(KITCHEN, text) == [
@@ -249,6 +249,8 @@ def test_the_bread_a_skill_acts_on_goes_down_first_when_its_words_name_it():
     steps, _ = parse_steps(KITCHEN, "butter the bread", prior)
     assert [s.domain_skill for s in steps] == ["spread-butter"]
     assert labels(KITCHEN, "butter it, add ham") == ["spread-butter", "add-ham"]
+    # a bread named as the place is left as said, as in the skill's own description
+    assert labels(KITCHEN, "Spread butter on the bread.") == ["spread-butter"]
 
 
 def test_new_ways_to_say_a_known_step():

@@ -796,9 +796,11 @@ def _objects_first(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
 def _object_placed(
     domain: Domain, steps: list[StepIntent], counts: dict[str, int]
 ) -> list[StepIntent]:
-    """ "butter the bread" before any bread: the bread the skill's own words name goes down
-    first. A skill's terms may swallow the thing it acts on ("butter the bread" is one span),
-    and without this the plan would butter a bread it never placed."""
+    """ "butter the bread" before any bread: the bread the skill's own words name as what it
+    acts on goes down first. A skill's terms may swallow that thing ("butter the bread" is one
+    span), and without this the plan would butter a bread it never placed. A bread named as
+    the place ("spread butter on the bread", the skill's own description) is left as said: the
+    person says where the step happens, as the description does, not that a bread is wanted."""
     out: list[StepIntent] = []
     for step in steps:
         skill = domain.skills[step.domain_skill] if step.domain_skill else None
@@ -807,7 +809,7 @@ def _object_placed(
             if (
                 counts.get(group, 0) == 0
                 and all(sp.target != "group:" + group for sp in spans)  # _objects_first's
-                and _names_group(domain, group, step.detail)
+                and _names_as_object(domain, group, step.detail)
             ):
                 member = _group_member(domain, group, step.detail, counts)
                 counts[group] = counts.get(group, 0) + 1
@@ -816,9 +818,14 @@ def _object_placed(
     return out
 
 
-def _names_group(domain: Domain, group: str, text: str) -> bool:
-    """True when one of the group's terms occurs in `text`, inside another skill's span or not."""
-    return any(_term_re(term).search(text) for term in domain.groups[group].terms)
+def _names_as_object(domain: Domain, group: str, text: str) -> bool:
+    """True when one of the group's terms occurs in `text` (inside another skill's span or
+    not) other than as a place ("butter the bread", not "butter on the bread")."""
+    return any(
+        not _WHERE.search(text[: m.start()])
+        for term in domain.groups[group].terms
+        for m in _term_re(term).finditer(text)
+    )
 
 
 def _unknown_text(domain: Domain, item: _Item) -> str:

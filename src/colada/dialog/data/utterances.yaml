@@ -153,7 +153,7 @@ cases:
   # --- written after the rules, scored before they were changed for them: the first 12 were
   # 7/12 right on first contact, the next 15 were 13/15 (see the issue note) ----------------
   - {id: k-h01, domain: kitchen, turns: ["Grab a slice of bread, put it on the plate, add two slices of ham, then lettuce, then finish it off with another slice."], expect: [place-bottom-bread, add-ham, add-lettuce, place-top-bread]}
-  - {id: k-h02, domain: kitchen, turns: ["I'd like butter on the bread, then cheese and tomato, and close it with the top slice"], expect: [place-bottom-bread, spread-butter, add-cheese, add-tomato, place-top-bread]}
+  - {id: k-h02, domain: kitchen, turns: ["I'd like butter on the bread, then cheese and tomato, and close it with the top slice"], expect: [spread-butter, add-cheese, add-tomato, place-top-bread]}
   - {id: k-h03, domain: kitchen, turns: ["bread, avocado, tomato, bread"], expect: [place-bottom-bread, "?add avocado", add-tomato, place-top-bread]}
   - {id: k-h04, domain: kitchen, turns: ["Put down the bottom bread then some cheese then ham then the top bread", "switch the cheese and the ham"], expect: [place-bottom-bread, add-ham, add-cheese, place-top-bread]}
   - {id: k-h05, domain: kitchen, turns: ["bread, ham, bread", "can you also put some tomato in"], expect: [place-bottom-bread, add-ham, add-tomato, place-top-bread]}
