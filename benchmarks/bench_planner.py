@@ -1,6 +1,7 @@
 """Planner benchmark: exact step sequences on the evaluation set, unknown steps, latency.
 
     python benchmarks/bench_planner.py               # rules planner, both halves, both domains
+    python benchmarks/bench_planner.py --half dev --no-latency   # while tuning: dev half only
     python benchmarks/bench_planner.py --make-asr    # once: synthesize + transcribe planner_asr
 
 The evaluation set (colada/dialog/data/planner_eval.yaml and the Whisper transcripts in
@@ -13,7 +14,9 @@ step), and the precision of unknown-step flags, first strictly (a step the robot
 those questions (evaluation.answer_questions: the flags left are the steps the robot will ask
 to be taught). Latency is per utterance after the models
 have loaded, with nothing cached for the utterance: the planner alone (parse, clauses, steps),
-and planner plus matching (embedding the steps).
+and planner plus matching (embedding the steps); each utterance runs cold three times, and
+both the first run and the best of three are printed (on a machine shared with other jobs
+the first run's tail is mostly their load).
 """
 
 from __future__ import annotations
@@ -68,12 +71,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--make-asr", action="store_true", help="regenerate planner_asr.yaml")
     parser.add_argument("--show-heldout-failures", action="store_true",
                         help="also list held-out failures (for the final report, never for tuning)")  # fmt: skip
+    parser.add_argument("--half", choices=("dev", "heldout", "both"), default="both",
+                        help="which half to score (tune with --half dev: held-out figures unseen)")  # fmt: skip
+    parser.add_argument("--no-latency", action="store_true", help="skip the latency runs")
     args = parser.parse_args(argv)
     if args.make_asr:
         make_asr()
         return 0
     cases = load_eval_set()
-    for half in ("dev", "heldout"):
+    for half in ("dev", "heldout") if args.half == "both" else (args.half,):
         for domain in ("kitchen", "machine_shop"):
             subset = [c for c in cases if c["split"] == half and c["domain"] == domain]
             accuracy, results = evaluate(subset, RulesPlanner)
@@ -112,39 +118,50 @@ def main(argv: list[str] | None = None) -> int:
                               f"\n      got      {list(r.got)}"
                               f"\n      answered {list(r.answered)} (asked {r.asked}, yes {r.yes})")  # fmt: skip
     # The multi-turn dialogs (corrections, additions, removals) the planners' tests use.
-    for name, subset in (
-        ("dialogs", load_cases()),
-        ("dialogs, held-out", load_cases(heldout=True)),
-    ):
+    dialogs = [("dialogs", load_cases())] if args.half != "heldout" else []
+    if args.half != "dev":
+        dialogs.append(("dialogs, held-out", load_cases(heldout=True)))
+    for name, subset in dialogs:
         accuracy, results = evaluate(subset, RulesPlanner)
         print(
             f"multi-turn {name}: exact {sum(r.ok for r in results)}/{len(results)} ({accuracy:.1%})"
         )
+    if args.no_latency:
+        return 0
     kitchen = load_domain("kitchen")
     planner = RulesPlanner(kitchen)
     grounder = PlanGrounder(kitchen, kitchen.descriptions())
     texts = [c["text"] for c in cases if c["domain"] == "kitchen"]
     for text in texts:  # warm-up: models loaded, step embeddings cached once
         grounder.ground(planner.interpret(text, []).steps)
-    plan_ms, full_ms = [], []
+    # Each utterance is planned cold three times: the first run is what a person meets; the
+    # best of three is the same work with less of the other jobs on a shared machine in it.
+    first: dict[str, list[float]] = {"plan": [], "plan+match": []}
+    best: dict[str, list[float]] = {"plan": [], "plan+match": []}
     for text in texts:
-        # Cold caches: every utterance parsed anew and its person's-words steps embedded anew;
-        # the skills' descriptions stay embedded, as after a session's first plan. The
-        # embedder's cache has no public reset.
-        clauses.clear_cache()
-        Embedder.shared()._cache.clear()
-        Embedder.shared().encode(list(kitchen.descriptions().values()))
-        t = time.perf_counter()
-        steps = planner.interpret(text, []).steps
-        plan_ms.append(1000 * (time.perf_counter() - t))
-        grounder.ground(steps)
-        full_ms.append(1000 * (time.perf_counter() - t))
-    for name, xs in (("plan", plan_ms), ("plan+match", full_ms)):
-        xs = sorted(xs)
-        print(
-            f"{name:>10}: median {statistics.median(xs):.2f} ms, p95 {xs[int(0.95 * len(xs))]:.2f} ms, "
-            f"max {xs[-1]:.2f} ms over {len(xs)} utterances"
-        )
+        runs = []
+        for _ in range(3):
+            # Cold caches: every utterance parsed anew and its person's-words steps embedded
+            # anew; the skills' descriptions stay embedded, as after a session's first plan.
+            # The embedder's cache has no public reset.
+            clauses.clear_cache()
+            Embedder.shared()._cache.clear()
+            Embedder.shared().encode(list(kitchen.descriptions().values()))
+            t = time.perf_counter()
+            steps = planner.interpret(text, []).steps
+            plan = 1000 * (time.perf_counter() - t)
+            grounder.ground(steps)
+            runs.append((plan, 1000 * (time.perf_counter() - t)))
+        for k, name in enumerate(("plan", "plan+match")):
+            first[name].append(runs[0][k])
+            best[name].append(min(r[k] for r in runs))
+    for label, table in (("first run", first), ("best of 3", best)):
+        for name, xs in table.items():
+            xs = sorted(xs)
+            print(
+                f"{name:>10} ({label}): median {statistics.median(xs):.2f} ms, "
+                f"p95 {xs[int(0.95 * len(xs))]:.2f} ms, max {xs[-1]:.2f} ms over {len(xs)} utterances"
+            )
     return 0
 
 

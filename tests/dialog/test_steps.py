@@ -7,7 +7,13 @@ import pytest
 from colada.dialog import load_domain
 from colada.dialog.evaluation import answer_questions, load_eval_set, split_of
 from colada.dialog.grounding import PlanStep
-from colada.dialog.steps import correct_typos, parse_steps, recognize_step, step_from_text
+from colada.dialog.steps import (
+    correct_typos,
+    hear_again,
+    parse_steps,
+    recognize_step,
+    step_from_text,
+)
 
 KITCHEN = load_domain("kitchen")
 SHOP = load_domain("machine_shop")
@@ -121,6 +127,9 @@ def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
         ("?add nantamado", "add-tomato"),
         ("?add nant cheese", "add-cheese"),
         ("?add nant red", "place-top-bread"),
+        # "then cut it", run together: a dictated list runs on, so it is heard, not dropped,
+        # though nothing in it says it is the cut
+        ("?add nantat", None),
     ]
     # an adjective the domain has no use for: the slice is still the other bread
     assert near(KITCHEN, "Put bread on the plate. Add tomato and the under slice.")[-1] == (
@@ -129,6 +138,40 @@ def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
     )
     # the OpenAI-compatible planner's steps are read the same way
     assert step_from_text(KITCHEN, "add bred").near_skill == "place-bottom-bread"
+
+
+def test_speech_recognition_slips_are_heard_again():
+    # Whisper tiny.en's slips on synthesized speech, from transcripts made for this change
+    # (not the evaluation set's): "lettuce" run apart, "then" as "than", a list's first
+    # "bread" as "spread" (the prompt's "spread butter" primes it).
+    assert hear_again(KITCHEN, "bread than lettuce. then ham.") == "bread then lettuce. then ham."
+    assert hear_again(KITCHEN, "more ham than cheese") == "more ham than cheese"
+    assert hear_again(KITCHEN, "bread let us tomato bread") == "bread letus, tomato bread"
+    assert near(KITCHEN, "Red. Cheese. Let us. Red.") == [
+        ("?add red", "place-bottom-bread"),
+        ("add-cheese", None),
+        ("?add letus", "add-lettuce"),
+        ("?add red", "place-top-bread"),
+    ]
+    assert near(KITCHEN, "Spread tomato, lettuce, cheese, bread, and slice it.") == [
+        ("?spread", "place-bottom-bread"),
+        ("add-tomato", None),
+        ("add-lettuce", None),
+        ("add-cheese", None),
+        ("place-top-bread", None),
+        ("cut-sandwich", None),
+    ]
+    assert near(KITCHEN, "Spread lettuce. Tomato. Spread.") == [
+        ("?spread", "place-bottom-bread"),
+        ("add-lettuce", None),
+        ("add-tomato", None),
+        ("?spread", "place-top-bread"),
+    ]
+    # typed words that only look like these stay as they are
+    for text in ("let us add ham, then bread", "spread some jam, then ham",
+                 "spread the cheese on the bread", "bread, spread butter, ham, bread"):  # fmt: skip
+        assert hear_again(KITCHEN, text) == text
+    assert labels(KITCHEN, "bread, ham, spread it with butter")[-1] == "spread-butter"
 
 
 def test_real_words_are_not_heard_as_domain_words_they_do_not_sound_like():
@@ -156,6 +199,8 @@ def test_real_words_are_not_heard_as_domain_words_they_do_not_sound_like():
          ["place-bottom-bread", "add-ham", "place-top-bread"]),
         (KITCHEN, "Let's do this: bread, ham, bread.",
          ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "bread, ham, bread, and that's it, thank you robot",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
         (SHOP, "Cut the plate, keep it clean, then deburr.", ["cut-metal", "deburr-edges"]),
         (SHOP, "Cut the steel and bend it. Sounds good?", ["cut-metal", "bend-sheet"]),
         # ...but an instruction on a thing is, known or not, and so is a change asked for
@@ -169,12 +214,73 @@ def test_remarks_are_no_steps(domain, text, expected):
     assert labels(domain, text) == expected
 
 
-def test_an_adverb_the_domain_has_no_use_for_is_asked_about():
+def test_a_word_that_only_describes_a_known_thing_keeps_it_known():
+    # Utterances written for this rule, not taken from the evaluation set: an adjective or
+    # adverb on a thing the domain names is no reason to flag the step or ask about it.
     assert near(KITCHEN, "Okay so basically bread, then ham, then bread.") == [
-        ("?add basically bread", "place-bottom-bread"),
+        ("place-bottom-bread", None),
         ("add-ham", None),
         ("place-top-bread", None),
     ]
+    assert labels(KITCHEN, "Bread on the plate, then some ripe tomato, then layer on some "
+                  "thinly sliced ham, then more bread.") == [
+        "place-bottom-bread", "add-tomato", "add-ham", "place-top-bread",
+    ]  # fmt: skip
+    # ...but a noun ("peanut butter"), a verb ("toast") or a change ("less") is more than that
+    assert labels(KITCHEN, "bread, peanut butter, bread") == [
+        "place-bottom-bread", "?add peanut butter", "place-top-bread",
+    ]  # fmt: skip
+    assert labels(KITCHEN, "toast the bread") == ["?toast the bread"]
+    assert labels(KITCHEN, "bread, less cheese, bread")[1] == "?add less cheese"
+
+
+def test_the_bread_a_skill_acts_on_goes_down_first_when_its_words_name_it_so():
+    # "butter the bread" is one span of spread-butter; the bread it names as its object is
+    # placed first, as for "butter a slice of bread", unless a bread is already there.
+    for text in ("butter the bread, add ham, top bread",
+                 "butter the bottom slice, add ham, put the top slice on"):  # fmt: skip
+        assert labels(KITCHEN, text) == [
+            "place-bottom-bread", "spread-butter", "add-ham", "place-top-bread",
+        ], text  # fmt: skip
+    assert labels(KITCHEN, "bread, butter the bread, ham, bread") == [
+        "place-bottom-bread", "spread-butter", "add-ham", "place-top-bread",
+    ]  # fmt: skip
+    prior, _ = parse_steps(KITCHEN, "bread, ham, bread")
+    steps, _ = parse_steps(KITCHEN, "butter the bread", prior)
+    assert [s.domain_skill for s in steps] == ["spread-butter"]
+    assert labels(KITCHEN, "butter it, add ham") == ["spread-butter", "add-ham"]
+    # a bread named as the place is left as said, as in the skill's own description
+    assert labels(KITCHEN, "Spread butter on the bread.") == ["spread-butter"]
+
+
+def test_new_ways_to_say_a_known_step():
+    # Utterances written for this change: a verb the domain lacks on a thing it names is asked
+    # about as that thing's skill ("slap some cheese on it": maybe add cheese, maybe not, as
+    # "melt the cheese" is not); a measure ("a handful of") and "the lid" are the domain's.
+    assert near(KITCHEN, "Put the bread down. Slap some cheese on it. Lid on.") == [
+        ("place-bottom-bread", None),
+        ("?slap some cheese on it", "add-cheese"),
+        ("place-top-bread", None),
+    ]
+    assert near(KITCHEN, "melt the cheese") == [("?melt the cheese", "add-cheese")]
+    assert labels(KITCHEN, "Start with a slice of bread, add some sliced tomatoes and a "
+                  "handful of lettuce, then top it off.") == [
+        "place-bottom-bread", "add-tomato", "add-lettuce", "place-top-bread",
+    ]  # fmt: skip
+    assert labels(KITCHEN, "I'll have ham and cheese on bread please") == [
+        "place-bottom-bread", "add-ham", "add-cheese",
+    ]  # fmt: skip
+    # a remark whose words sound like a skill's is still a remark ("good" / "cut": KT)
+    assert labels(SHOP, "Cut the steel and bend it. Sounds good?") == ["cut-metal", "bend-sheet"]
+
+
+def test_an_ingredient_named_with_a_participle_is_never_dropped():
+    # The tagger reads "grated carrot" alone as a verb with its object; it is a thing in a
+    # list of steps, so it is an unknown step, not a remark.
+    for text in ("bread, grated carrot, bread", "bread, smoked salmon, bread",
+                 "bread, sliced cucumber, bread"):  # fmt: skip
+        got = labels(KITCHEN, text)
+        assert len(got) == 3 and got[1].startswith("?add "), (text, got)
 
 
 def test_typos_are_corrected_only_towards_domain_words():

@@ -21,6 +21,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
+from itertools import pairwise
 
 import jellyfish
 
@@ -66,12 +67,15 @@ LEAD_STRIP = re.compile(
     r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
     r"please|can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
+    r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
     r"make sure (?:to|you)|i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
 )
-_TRAIL_STRIP = re.compile(r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now))+$")
+_TRAIL_STRIP = re.compile(
+    r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend))+$"
+)  # "thank you robot": who is spoken to is no part of the step
 # Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
 _FILLERS = re.compile(
     r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
@@ -391,6 +395,89 @@ def _hidden_word(domain: Domain, word: str) -> str | None:
     return min(hits) if len(set(hits.values())) == 1 else None
 
 
+def _rime(word: str) -> str:
+    """The letters from the first vowel on ("bread" -> "ead")."""
+    m = re.search(r"[aeiouy]", word)
+    return word[m.start() :] if m else word
+
+
+def _rhyme(domain: Domain, word: str) -> str | None:
+    """The domain word `word` rhymes with: the same letters from the first vowel on, and its
+    key is that word's with the first sound replaced or one more put before it ("spread" /
+    "bread": SPRT / BRT). Whisper hears a list's first "bread" as "spread" when the prompt's
+    own words ("spread butter") prime it."""
+    naming = _naming_words(domain)
+    key = jellyfish.metaphone(word)
+    hits = {
+        n: t
+        for n, (t, k) in naming.items()
+        if len(k) >= 3
+        and k != key
+        and key.endswith(k[1:])
+        and len(key) <= len(k) + 1
+        and _rime(n) == _rime(word)
+    }
+    return min(hits) if len(set(hits.values())) == 1 else None
+
+
+_OBJECTLESS: dict[int, tuple[Domain, frozenset[str]]] = {}
+
+
+def _objectless_verbs(domain: Domain) -> frozenset[str]:
+    """Domain verbs that name a skill only with their object ("spread" needs butter), and
+    rhyme with a domain word: alone, or before another skill's thing ("Spread tomato,
+    lettuce, ..."), they may be that word misheard."""
+    cached = _OBJECTLESS.get(id(domain))
+    if cached is not None and cached[0] is domain:
+        return cached[1]
+    naming = _naming_words(domain)
+    verbs = frozenset(v for v in domain.verbs if v not in naming and _rhyme(domain, v))
+    _OBJECTLESS[id(domain)] = (domain, verbs)
+    return verbs
+
+
+def hear_again(domain: Domain, text: str) -> str:
+    """Undo speech recognition's usual slips before the text is cut into steps.
+
+    - "than" with no comparative is "then" ("bread than lettuce");
+    - two words that together sound as one domain word does, and that no verb follows, are
+      that word run apart ("let us" for "lettuce"; "let us add ham" stays): joined, so the
+      step is asked about as the word they sound like;
+    - a verb that names a skill only with its object ("spread" needs butter) and rhymes with a
+      domain word, followed straight by another skill's thing with no article ("spread
+      tomato"), is its own item ("spread, tomato"), asked about as the word it rhymes with.
+    Typed text rarely holds any of these: "spread the cheese" or "spread some jam" stay.
+    """
+    if re.search(r"\bthan\b", text) and not clauses.compares(text):
+        text = re.sub(r"\bthan\b", "then", text)
+    naming = _naming_words(domain)
+    english = _english_words()
+    keys = {k: n for n, (_, k) in naming.items() if len(k) >= 3}
+    tokens = list(re.finditer(r"[a-z']+", text))
+    joined_at = len(text) + 1  # start of the last pair joined: pairs never overlap
+    for m1, m2 in list(pairwise(tokens))[::-1]:
+        a, b = m1.group(0), m2.group(0)
+        joined = a + b
+        if m2.end() > joined_at or text[m1.end() : m2.start()] != " ":
+            continue
+        if jellyfish.metaphone(joined) not in keys or a in naming or b in naming:
+            continue
+        if joined in english or _find_spans(domain, text[m1.start() : m2.end()]):
+            continue
+        after = re.match(r" ([a-z]+)", text[m2.end() :])
+        if after and clauses.verb_at(text, m2.end() + 1):
+            continue
+        sep = "," if after else ""
+        text = text[: m1.start()] + joined + sep + text[m2.end() :]
+        joined_at = m1.start()
+    for verb in _objectless_verbs(domain):
+        for m in list(re.finditer(rf"(?<![a-z']){verb} (?=[a-z])", text))[::-1]:
+            spans = _find_spans(domain, text[m.start() :])
+            if spans and spans[0].start == len(verb) + 1 and spans[0].target != "group:" + verb:
+                text = text[: m.start() + len(verb)] + "," + text[m.start() + len(verb) :]
+    return text
+
+
 def _replace_word(text: str, word: str, by: str) -> str:
     return " ".join(re.sub(rf"(?<![a-z0-9']){re.escape(word)}(?![a-z0-9'])", by, text).split())
 
@@ -402,10 +489,10 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
     ("nant cheese") or hides a domain word ("nantamado"); one that sounds like a domain word is
     that word ("bred": bread, as speech recognition mishears it; "red", one sound off, only
     when it is neither a verb nor a noun: "paint the part" is not "bend", "olives" are not
-    "halves"); an adjective or adverb the domain has no use for is dropped ("the under slice",
-    "basically bread"). When what
-    is left names exactly one skill or group, the dialog asks whether it is meant instead of
-    taking the step as unknown.
+    "halves"); an adjective or adverb the domain has no use for is dropped ("the under slice"),
+    and so is a leading verb the domain lacks ("slap some cheese on it"). When what is left
+    names exactly one skill or group, the dialog asks whether it is meant instead of taking
+    the step as unknown.
     """
     if item.negated or not item.leftover:
         return None
@@ -422,7 +509,20 @@ def _near_target(domain: Domain, item: _Item) -> str | None:
     for w in rest:
         pos, dep = tags.get(w, ("", ""))
         heard = _sounds_like(domain, w, loose=pos not in ("VERB", "AUX", "NOUN", "PROPN"))
+        if heard is None and item.text.split() == [w] and w in _objectless_verbs(domain):
+            heard = _rhyme(domain, w)  # "Spread." alone: a misheard "Bread."
         if heard is None and (dep, pos) in (("amod", "ADJ"), ("advmod", "ADV")):
+            heard = ""
+        if (
+            heard is None
+            and item.action
+            and list(dict.fromkeys(item.leftover)) == [w]
+            and text.startswith(w)
+            and (pos, dep) == ("VERB", "ROOT")
+        ):
+            # The one word left is a verb the domain lacks, on a thing it names ("slap some
+            # cheese on it", "chuck a slice of bread down"): maybe another way to say that
+            # thing's skill, maybe not ("melt the cheese"); asked.
             heard = ""
         if heard is None:
             return None
@@ -622,6 +722,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if first in domain.verbs:
                     verb = first
                 spans, leftover = analyse(domain, piece)
+                if spans and leftover:
+                    leftover = _undescribed(piece, spans, leftover)
                 items.append(
                     _Item(
                         piece,
@@ -641,6 +743,22 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 )
                 before_previous = False
     return items
+
+
+def _undescribed(item: str, spans: Sequence[_Span], leftover: Sequence[str]) -> list[str]:
+    """The leftover words that are more than a description of a thing a span names.
+
+    "put some ripe tomato" is the tomato and "thinly sliced ham" the ham: the robot takes
+    what there is, so an adjective the domain has no use for does not make a known step
+    unknown (nor a question). A noun ("peanut butter", "wheat bread") or a verb ("toast the
+    bread") still does.
+    """
+    described = {
+        word
+        for word, head in clauses.descriptive_words(item)
+        if any(sp.start <= head < sp.end for sp in spans)
+    }
+    return [w for w in leftover if w not in described]
 
 
 def _group_member(domain: Domain, group: str, item: str, counts: dict[str, int]) -> str:
@@ -673,6 +791,41 @@ def _objects_first(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
                 out.insert(j, out.pop(i))
                 break
     return out
+
+
+def _object_placed(
+    domain: Domain, steps: list[StepIntent], counts: dict[str, int]
+) -> list[StepIntent]:
+    """ "butter the bread" before any bread: the bread the skill's own words name as what it
+    acts on goes down first. A skill's terms may swallow that thing ("butter the bread" is one
+    span), and without this the plan would butter a bread it never placed. A bread named as
+    the place ("spread butter on the bread", the skill's own description) is left as said: the
+    person says where the step happens, as the description does, not that a bread is wanted."""
+    out: list[StepIntent] = []
+    for step in steps:
+        skill = domain.skills[step.domain_skill] if step.domain_skill else None
+        for group in skill.acts_on if skill else ():
+            spans = _find_spans(domain, step.detail)
+            if (
+                counts.get(group, 0) == 0
+                and all(sp.target != "group:" + group for sp in spans)  # _objects_first's
+                and _names_as_object(domain, group, step.detail)
+            ):
+                member = _group_member(domain, group, step.detail, counts)
+                counts[group] = counts.get(group, 0) + 1
+                out.append(StepIntent(domain.skills[member].description, member, {}, step.detail))
+        out.append(step)
+    return out
+
+
+def _names_as_object(domain: Domain, group: str, text: str) -> bool:
+    """True when one of the group's terms occurs in `text` (inside another skill's span or
+    not) other than as a place ("butter the bread", not "butter on the bread")."""
+    return any(
+        not _WHERE.search(text[: m.start()])
+        for term in domain.groups[group].terms
+        for m in _term_re(term).finditer(text)
+    )
 
 
 def _unknown_text(domain: Domain, item: _Item) -> str:
@@ -736,30 +889,40 @@ def _stack_key(domain: Domain, step: StepIntent, rank: int, previous: float) -> 
 
 
 def parse_steps(
-    domain: Domain, text: str, prior: Sequence[StepIntent] = ()
+    domain: Domain, text: str, prior: Sequence[StepIntent] = (), place_objects: bool = True
 ) -> tuple[list[StepIntent], list[str]]:
     """Steps named in `text`, in the order they happen, and the pieces that were ignored.
 
     `prior` is the plan the steps will join (it decides whether a bread is the bottom or the top).
-    Items under a negation ("no tomato") are left out.
+    Items under a negation ("no tomato") are left out. `place_objects`: a thing a skill acts on
+    that its words name and the plan lacks goes down first ("butter the bread": the bread);
+    off for reading one step's own text (`recognize_step`).
     """
     counts: dict[str, int] = {}
     for step in prior:
         g = _group_of(domain, step.domain_skill)
         if g:
             counts[g] = counts.get(g, 0) + 1
-    items = _split(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+    items = _split(
+        domain, hear_again(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+    )
     # A short noun phrase is a step in a list of steps ("ham, mustard and cheese"), and in a
     # sentence of its own between such sentences ("Bread. Avocado. Tomato."), not elsewhere.
     stepped = {it.sentence for it in items if it.spans or it.action or (it.verb and it.leftover)}
     per_sentence: dict[int, int] = {}
     for it in items:
         per_sentence[it.sentence] = per_sentence.get(it.sentence, 0) + 1
-    dictated = {
-        si
-        for si, n in per_sentence.items()
-        if n == 1 and any(per_sentence.get(j) == 1 and j in stepped for j in (si - 1, si + 1))
-    }
+    dictated: set[int] = set()
+    while True:  # a dictated list runs on through its items ("Red. Cheese. Let us. Red.")
+        more = {
+            si
+            for si, n in per_sentence.items()
+            if n == 1
+            and any(per_sentence.get(j) == 1 and j in stepped | dictated for j in (si - 1, si + 1))
+        }
+        if more <= dictated:
+            break
+        dictated |= more
     # (step, rank, relation) for every step, in spoken order.
     found: list[tuple[StepIntent, int, tuple[str, str]]] = []
     ignored: list[str] = []
@@ -833,7 +996,11 @@ def parse_steps(
                 step = StepIntent(domain.skills[skill].description, skill, {}, item.text)
                 # "ham on a slice of bread": the place goes down before what goes on it.
                 (located if i in where else new).append(step)
-            new = _objects_first(domain, located + new) + closing
+            if place_objects:
+                new = _object_placed(domain, located + new, counts)
+            else:
+                new = located + new
+            new = _objects_first(domain, new) + closing
         elif item.leftover or item.spans:
             step_like = _in_domain(domain, item, item.sentence in stepped | dictated)
             near = _near_target(domain, item) if step_like else None
@@ -922,7 +1089,7 @@ def _targets(domain: Domain, phrase: str) -> set[str]:
 
 def recognize_step(domain: Domain, text: str) -> str | None:
     """The domain skill a single step text names, or None ("spread butter on the bread" -> spread-butter)."""
-    steps, _ = parse_steps(domain, text)
+    steps, _ = parse_steps(domain, text, place_objects=False)
     known = {s.domain_skill for s in steps}
     if len(known) == 1 and None not in known:
         return steps[0].domain_skill
