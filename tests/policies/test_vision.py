@@ -187,3 +187,8 @@ def test_pretrain_cli_builds_a_library_that_sees_and_says_how(tmp_path) -> None:
     made = base["pretraining"]
     assert made["tasks"] == ["add-ham"] and made["object_state"] is False and made["steps"] == 3
     assert made["command"].startswith("colada ") and "--no-object-state" in made["command"]
+    # `colada eval` observes the way the base was trained: proprioception and the wrist camera.
+    out = tmp_path / "eval.json"
+    assert main(["eval", "--library", str(lib), "--suite", "kitchen", "--episodes", "1", "--max-steps", "3",
+                 "--json", str(out), "--no-record"]) == 0
+    assert json.loads(out.read_text())["skills"]["add-ham"]["n"] == 1

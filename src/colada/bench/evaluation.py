@@ -38,7 +38,9 @@ def evaluate_library(
     if not names:
         raise UnknownSkillError(f"{library}: none of its skills is a task of suite '{suite}'")
     options = EnvOptions(
-        cameras=lib.cameras, image_size=getattr(lib.spec.config, "image_size", 128)
+        cameras=lib.cameras,
+        image_size=getattr(lib.spec.config, "image_size", 128),
+        object_state=lib.pretraining.get("object_state", True),  # as the base was trained
     )
     result = evaluate(
         partial(open_policy, str(Path(library).resolve())),

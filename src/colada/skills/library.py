@@ -224,6 +224,12 @@ class SkillLibrary:
         return int(self.spec.config.action_dim)
 
     @property
+    def pretraining(self) -> dict[str, Any]:
+        """How the base was pretrained (the manifest's `base.pretraining`: seed, steps, and where
+        the episodes came from, e.g. `object_state`); empty for libraries made before it."""
+        return dict(self._manifest["base"].get("pretraining", {}))
+
+    @property
     def cameras(self) -> tuple[str, ...]:
         return tuple(self.spec.config.cameras)
 
