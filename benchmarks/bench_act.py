@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from colada.policies.act import act_config
+from colada.policies.act import ACTConfig
 from colada.policies.act_lora import ACTLoRA
 from colada.policies.normalize import NormStats
 
@@ -213,7 +213,7 @@ def presets(names: list[str]) -> None:
     for name in names:
         kw = {k: v for k, v in PRESETS[name].items() if k != "train_backbone"}
         for cams in ((), ("front", "wrist")):
-            cfg = act_config("cpu", S, A, cameras=cams, pretrained_backbone=False, **kw)
+            cfg = ACTConfig.from_preset("cpu", S, A, cameras=cams, pretrained_backbone=False, **kw)
             model = ACTLoRA(cfg)
             model.add_skill("a")
             model.add_skill("b")

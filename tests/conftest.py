@@ -22,9 +22,9 @@ TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_vae_layers=1, n_encoder_layers=1
 
 
 def tiny_spec(kind: str = "act-lora", state_dim: int = 6, action_dim: int = 3, cameras: tuple[str, ...] = (), **kw):
-    from colada.skills import act_spec
+    from colada.skills import policy_spec
 
-    return act_spec(kind, "cpu", state_dim, action_dim, cameras=cameras, **{**TINY, **kw})
+    return policy_spec(kind, "cpu", state_dim, action_dim, cameras=cameras, **{**TINY, **kw})
 
 
 def make_episodes(offset: float, n: int = 3, T: int = 24, state_dim: int = 6, action_dim: int = 3,

@@ -25,7 +25,7 @@ ROOT = "{root}"  # replaced by the case folder
 def root(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A folder with one of each thing a user might point a command at."""
     from colada.data.episodes import Episode, EpisodeFile, write_episodes
-    from colada.skills import SkillLibrary, act_spec
+    from colada.skills import SkillLibrary, policy_spec
     from colada.train import TrainConfig
 
     root = tmp_path_factory.mktemp("corpus")
@@ -40,7 +40,7 @@ def root(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
     write_episodes(root / "reach.hdf5", EpisodeFile(episodes(0.0), skill="reach", task="reach", description="reach"))
     write_episodes(root / "wide.hdf5", EpisodeFile(episodes(0.0, state_dim=9), skill="wide", task="wide"))
-    spec = act_spec("act-lora", "cpu", 6, 3, d_model=32, n_heads=2, ff_dim=64, n_vae_layers=1,
+    spec = policy_spec("act-lora", "cpu", 6, 3, d_model=32, n_heads=2, ff_dim=64, n_vae_layers=1,
                     n_encoder_layers=1, n_decoder_layers=2, chunk_size=5)
     lib = SkillLibrary.create(root / "lib", spec, device="cpu")
     lib.pretrain({"reach": ("reach the goal", episodes(0.0))}, train=TrainConfig(steps=2, batch_size=4), progress=False)

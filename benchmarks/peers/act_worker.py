@@ -64,8 +64,13 @@ def inputs(a: argparse.Namespace, batch: int) -> dict[str, torch.Tensor]:
 
 
 def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Module, int]:
-    from colada.policies.act import act_config
+    from colada.policies.act import ACTConfig
     from colada.policies.act_lora import ACTFull, ACTLoRA
+
+    try:
+        from_preset = ACTConfig.from_preset
+    except AttributeError:  # a checkout older than ACTConfig.from_preset (bench_act --before)
+        from colada.policies.act import act_config as from_preset
     try:
         from colada.train.trainer import make_optimizer, train_step
     except ImportError:  # a checkout older than train_step (bench_act --before): Trainer.fit's loop body then
@@ -80,7 +85,7 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
             return loss.detach()
 
     cams = tuple(f"cam{i}" for i in range(a.cameras)) if a.row.endswith("cams") else ()
-    cfg = act_config(
+    cfg = from_preset(
         "cpu", a.state_dim, a.action_dim, cameras=cams, image_size=a.image_size, chunk_size=a.chunk,
         d_model=a.d_model, n_heads=a.heads, ff_dim=a.ff, n_encoder_layers=a.encoder_layers,
         n_decoder_layers=a.decoder_layers, n_vae_layers=a.vae_layers, dropout=a.dropout,

@@ -8,11 +8,13 @@ import torch
 
 from colada.data.dataset import SkillDataset, SkillSampler
 from colada.errors import ConfigError
-from colada.policies.act import ACT, PRESETS, ACTConfig, act_config
+from colada.policies.act import ACT, PRESETS, ACTConfig
 from colada.policies.act_lora import ACTLoRA
 from colada.policies.execution import ChunkQueue, TemporalEnsembler
 from colada.policies.normalize import NormStats
 from colada.train import TrainConfig, Trainer, cache_features
+
+act_config = ACTConfig.from_preset
 
 TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
             chunk_size=4, image_size=32, dropout=0.0)

@@ -9,7 +9,7 @@ import pytest
 import torch
 import torch.nn.functional as F
 
-from colada.policies.act import act_config
+from colada.policies.act import ACTConfig
 from colada.policies.act_lora import ACTLoRA
 from colada.policies.lora import BY_HAND_MIN, AdaptedLinear, _FrozenBaseLoRA
 from colada.policies.normalize import NormStats
@@ -76,7 +76,7 @@ def test_learning_a_skill_trains_only_the_adapter_with_its_true_gradient(size):
 def two_skill_model(**overrides) -> ACTLoRA:
     """A small ACT-LoRA with skills "a" and "b" whose adapters differ from the base (B != 0)."""
     torch.manual_seed(0)
-    model = ACTLoRA(act_config("cpu", 6, 3, **SIZE, **overrides))
+    model = ACTLoRA(ACTConfig.from_preset("cpu", 6, 3, **SIZE, **overrides))
     model.add_skill("a")
     model.add_skill("b")
     with torch.no_grad():

@@ -8,10 +8,12 @@ import torch
 from safetensors.torch import load_file
 
 from colada.errors import ConfigError, ShapeMismatchError
-from colada.policies.gmm import LANGUAGE_KEY, GMMConfig, GMMLoRA, gmm_config, sentence_embedding
+from colada.policies.gmm import LANGUAGE_KEY, GMMConfig, GMMLoRA, sentence_embedding
 from colada.skills import SkillLibrary
 from colada.skills.build import policy_spec
 from colada.train import TrainConfig
+
+gmm_config = GMMConfig.from_preset
 
 TINY = dict(
     d_model=32,

@@ -8,7 +8,7 @@ import torch
 
 from colada.data.dataset import SkillDataset, SkillSampler
 from colada.errors import ConfigError
-from colada.policies.act import act_config
+from colada.policies.act import ACTConfig
 from colada.policies.act_lora import ACTLoRA
 from colada.policies.normalize import NormStats
 from colada.train import TrainConfig, Trainer
@@ -34,7 +34,7 @@ def _setup(episodes):
     torch.manual_seed(0)
     eps = episodes(0.2, n=2, T=16)
     stats = NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
-    model = ACTLoRA(act_config("cpu", 6, 3, **TINY))
+    model = ACTLoRA(ACTConfig.from_preset("cpu", 6, 3, **TINY))
     model.add_skill("s")
     return model, SkillSampler({"s": SkillDataset("s", eps, stats, 4)}, 8)
 

@@ -9,6 +9,7 @@ from colada.commands._common import check_destination
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     from colada.bench.presets import PRESETS
+    from colada.policies.base import policy_kinds
 
     p = sub.add_parser("bench", help="run (or resume) the continual-learning benchmark on a suite")
     p.add_argument("--suite", required=True, help="mw-rlb15, mw-goal10, cw10 or kitchen")
@@ -23,7 +24,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--policies",
         nargs="+",
         default=["act-lora", "act", "gmm-lora"],
-        choices=["act-lora", "act", "gmm-lora"],
+        choices=policy_kinds(),
     )
     p.add_argument("--out", help="output folder (default: bench-<suite>-<preset>); rerun to resume")
     p.add_argument(

@@ -16,6 +16,8 @@ def _pair(text: str) -> tuple[str, str]:
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
+    from colada.policies.base import policy_kinds
+
     p = sub.add_parser("pretrain", help="pretrain a base policy and one adapter per skill")
     p.add_argument("--library", required=True, help="library folder to create")
     src = p.add_mutually_exclusive_group(required=True)
@@ -23,7 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     src.add_argument("--suite", help="record (or reuse cached) expert demonstrations of a suite's tasks")
     p.add_argument("--fold", type=int, help="with --suite: leave this fold's tasks out (1-based)")
     p.add_argument("--demos", type=int, default=50, help="with --suite: demonstrations per task")
-    p.add_argument("--policy", default="act-lora", choices=["act-lora", "act", "gmm-lora"])
+    p.add_argument("--policy", default="act-lora", choices=policy_kinds())
     p.add_argument("--preset", default="cpu", help="model size: cpu, libero or rlbench")
     p.add_argument("--cameras", nargs="*", default=[], help="cameras the policy reads (default: state only)")
     p.add_argument("--tasks", nargs="+", help="with --suite: pretrain on these tasks only")

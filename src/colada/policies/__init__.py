@@ -1,6 +1,6 @@
 """Policies: ACT (CVAE), ACT-LoRA adapters, the GMM-LoRA baseline, normalization."""
 
-from colada.policies.act import PRESETS, ACTConfig, act_config
+from colada.policies.act import PRESETS, ACTConfig
 from colada.policies.base import SkillModel, policy_class, policy_kinds, register_policy
 from colada.policies.normalize import NormStats
 
@@ -9,7 +9,6 @@ __all__ = [
     "ACTConfig",
     "NormStats",
     "SkillModel",
-    "act_config",
     "policy_class",
     "policy_kinds",
     "register_policy",

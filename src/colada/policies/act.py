@@ -19,7 +19,7 @@ Presets:
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import torch
@@ -98,6 +98,13 @@ class ACTConfig:
         return d
 
     @classmethod
+    def from_preset(cls, preset: str, state_dim: int, action_dim: int, **overrides: Any) -> ACTConfig:
+        """The config of a named size (`PRESETS`), with field overrides."""
+        if preset not in PRESETS:
+            raise ConfigError(f"unknown ACT preset '{preset}' (known: {', '.join(PRESETS)})")
+        return cls(state_dim=state_dim, action_dim=action_dim, **{**PRESETS[preset], **overrides})
+
+    @classmethod
     def from_json(cls, obj: dict[str, Any]) -> ACTConfig:
         known = {f.name for f in fields(cls)}
         unknown = set(obj) - known
@@ -116,14 +123,6 @@ PRESETS: dict[str, dict[str, Any]] = {
     "rlbench": dict(d_model=384, n_heads=6, ff_dim=2048, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=6,
                     chunk_size=100, image_size=128, train_backbone=True),
 }
-
-
-def act_config(preset: str, state_dim: int, action_dim: int, **overrides: Any) -> ACTConfig:
-    """An `ACTConfig` from a named preset, with field overrides."""
-    if preset not in PRESETS:
-        raise ConfigError(f"unknown ACT preset '{preset}' (known: {', '.join(PRESETS)})")
-    cfg = ACTConfig(state_dim=state_dim, action_dim=action_dim, **PRESETS[preset])
-    return replace(cfg, **overrides) if overrides else cfg
 
 
 class ACT(nn.Module):

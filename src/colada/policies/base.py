@@ -139,7 +139,6 @@ class SkillModel(nn.Module, abc.ABC):
 
 
 _REGISTRY: dict[str, type[SkillModel]] = {}
-_BUILDERS: dict[str, Callable[[dict[str, Any]], SkillModel]] = {}
 
 
 def register_policy(kind: str) -> Callable[[type[SkillModel]], type[SkillModel]]:
@@ -166,14 +165,12 @@ def policy_kinds() -> list[str]:
 
 
 def _import_builtin() -> None:
+    # The built-in families register on import; both modules import this one, so they are
+    # imported here, late (a renamed module fails loudly).
     import importlib
 
     for module in ("colada.policies.act_lora", "colada.policies.gmm"):
-        try:
-            importlib.import_module(module)
-        except ModuleNotFoundError as e:
-            if e.name != module:
-                raise
+        importlib.import_module(module)
 
 
 def iter_named_floats(state: dict[str, torch.Tensor]) -> Iterator[tuple[str, torch.Tensor]]:

@@ -29,7 +29,7 @@ Normalized actions are z-scores, not LIBERO's [-1, 1]; the tanh means are scaled
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -120,6 +120,13 @@ class GMMConfig:
         return d
 
     @classmethod
+    def from_preset(cls, preset: str, state_dim: int, action_dim: int, **overrides: Any) -> GMMConfig:
+        """The config of a named size (`PRESETS`), with field overrides."""
+        if preset not in PRESETS:
+            raise ConfigError(f"unknown GMM preset '{preset}' (known: {', '.join(PRESETS)})")
+        return cls(state_dim=state_dim, action_dim=action_dim, **{**PRESETS[preset], **overrides})
+
+    @classmethod
     def from_json(cls, obj: dict[str, Any]) -> GMMConfig:
         unknown = set(obj) - {f.name for f in fields(cls)}
         if unknown:
@@ -136,25 +143,6 @@ PRESETS: dict[str, dict[str, Any]] = {
         d_model=384, n_heads=8, ff_dim=2048, n_layers=10, head_hidden=1024, image_size=128
     ),
 }
-
-
-def gmm_config(preset: str, state_dim: int, action_dim: int, **overrides: Any) -> GMMConfig:
-    """A `GMMConfig` from a named preset, with field overrides."""
-    if preset not in PRESETS:
-        raise ConfigError(f"unknown GMM preset '{preset}' (known: {', '.join(PRESETS)})")
-    cfg = GMMConfig(state_dim=state_dim, action_dim=action_dim, **PRESETS[preset])
-    return replace(cfg, **overrides) if overrides else cfg
-
-
-def gmm_spec(
-    preset: str, state_dim: int, action_dim: int, cameras: tuple[str, ...] = (), **overrides: Any
-) -> Any:
-    """A library `PolicySpec` for GMM-LoRA (what `skills.build.policy_spec("gmm-lora", ...)` returns)."""
-    # skills imports policies, never the reverse at import time: the spec class is fetched lazily.
-    from colada.skills.library import PolicySpec, recipe_name
-
-    cfg = gmm_config(preset, state_dim, action_dim, cameras=tuple(cameras), **overrides)
-    return PolicySpec(kind="gmm-lora", config=cfg, recipe=recipe_name(preset, cfg))
 
 
 # -- the frozen sentence encoder ------------------------------------------------------------

@@ -8,19 +8,8 @@ from typing import Any
 
 from colada.data.formats import load_episode_file
 from colada.errors import ConfigError
-from colada.skills.library import PolicySpec, SkillLibrary, act_spec
+from colada.skills.library import SkillLibrary, policy_spec
 from colada.train.trainer import Progress, TrainConfig, TrainResult
-
-
-def policy_spec(kind: str, preset: str, state_dim: int, action_dim: int, cameras: tuple[str, ...] = (), **overrides: Any) -> PolicySpec:
-    """The spec of a policy family at a preset size."""
-    if kind in ("act-lora", "act"):
-        return act_spec(kind, preset, state_dim, action_dim, cameras=cameras, **overrides)
-    if kind == "gmm-lora":
-        from colada.policies.gmm import gmm_spec
-
-        return gmm_spec(preset, state_dim, action_dim, cameras=cameras, **overrides)
-    raise ConfigError(f"unknown policy type '{kind}' (known: act-lora, act, gmm-lora)")
 
 
 def image_overrides(cameras: tuple[str, ...], image_size: int | None, backbone: str | None) -> dict[str, Any]:

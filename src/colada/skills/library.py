@@ -4,7 +4,7 @@
     base.safetensors                the shared weights
     skills/<slug>/adapter.safetensors, stats.json
 
-    lib = SkillLibrary.create(path, PolicySpec("act-lora", act_config("cpu", S, A)))
+    lib = SkillLibrary.create(path, policy_spec("act-lora", "cpu", S, A))
     lib.pretrain({name: (description, episodes), ...})
     lib.learn(name, description, episodes)      # a new adapter only; the base is frozen
     policy = lib.policy(name); policy.reset(); action = policy.act(obs)
@@ -440,12 +440,14 @@ def episodes_state_action(episodes: Sequence[Episode]) -> tuple[int, int, list[s
     return int(ep.obs["state"].shape[1]), int(ep.actions.shape[1]), ep.cameras
 
 
-def act_spec(kind: str, preset: str, state_dim: int, action_dim: int, **overrides: Any) -> PolicySpec:
-    """A `PolicySpec` for the ACT families from a preset name."""
-    from colada.policies.act import act_config
-
-    cfg = act_config(preset, state_dim, action_dim, **overrides)
-    return PolicySpec(kind=kind, config=cfg, recipe=recipe_name(preset, cfg))
+def policy_spec(
+    kind: str, preset: str, state_dim: int, action_dim: int, cameras: tuple[str, ...] = (), **overrides: Any
+) -> PolicySpec:
+    """The spec of a registered policy family ("act-lora", "act", "gmm-lora", ...) at a preset
+    size: its config class builds the config (`from_preset`), `recipe_name` picks the recipe."""
+    config = policy_class(kind).config_class.from_preset(preset, state_dim, action_dim, cameras=tuple(cameras),
+                                                         **overrides)
+    return PolicySpec(kind=kind, config=config, recipe=recipe_name(preset, config))
 
 
 def recipe_name(preset: str, config: Any) -> str:
