@@ -230,19 +230,19 @@ def presets(names: list[str]) -> None:
                 runners[mode] = {k: model.runner(k, stats, torch.device("cpu")) for k in ("a", "b")}
                 runner = runners[mode]["a"]
                 runner.reset()
-                act_ms[mode] = timed(lambda r=runner: r.act(obs), 100, mean=True)
+                act_ms[mode] = timed(lambda r=runner, o=obs: r.act(o), 100, mean=True)
             images = torch.zeros(1, len(cams), 3, cfg.image_size, cfg.image_size) if cams else None
 
-            def chunk() -> None:
+            def chunk(model=model, images=images) -> None:
                 with torch.inference_mode():
                     model.predict_chunk("a", torch.zeros(1, S), images)
 
             counts = model.parameter_counts()
-            set_skill = timed(lambda: (model.set_skill("a"), model.set_skill("b")), 200) / 2
+            set_skill = timed(lambda m=model: (m.set_skill("a"), m.set_skill("b")), 200) / 2
             ens = runners["ensemble"]
             turn = iter(("b", "a") * 20)
 
-            def switch() -> None:  # the other skill's first control step
+            def switch(ens=ens, turn=turn, obs=obs) -> None:  # the other skill's first control step
                 r = ens[next(turn)]
                 r.reset()
                 r.act(obs)
