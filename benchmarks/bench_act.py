@@ -49,10 +49,20 @@ LEROBOT_VERSION = "0.4.4"
 # installed without its dependencies so that its environment keeps this project's torch
 # (lerobot 0.4.4 asks for torch < 2.11, which this machine's pip cannot fetch).
 LEROBOT_DEPS = [
-    "datasets>=4.0.0,<5.0.0", "diffusers>=0.27.2,<0.36.0", "huggingface-hub>=0.34.2,<0.36.0", "draccus==0.10.0",
-    "einops>=0.8.0,<0.9.0", "packaging>=24.2,<26.0", "termcolor>=2.4.0,<4.0.0", "deepdiff>=7.0.1,<9.0.0",
-    "jsonlines>=4.0.0,<5.0.0", "accelerate>=1.10.0,<2.0.0", "setuptools>=71.0.0,<81.0.0",
-    "imageio[ffmpeg]>=2.34.0,<3.0.0", "pyserial>=3.5,<4.0", "av>=15.0.0,<16.0.0",
+    "datasets>=4.0.0,<5.0.0",
+    "diffusers>=0.27.2,<0.36.0",
+    "huggingface-hub>=0.34.2,<0.36.0",
+    "draccus==0.10.0",
+    "einops>=0.8.0,<0.9.0",
+    "packaging>=24.2,<26.0",
+    "termcolor>=2.4.0,<4.0.0",
+    "deepdiff>=7.0.1,<9.0.0",
+    "jsonlines>=4.0.0,<5.0.0",
+    "accelerate>=1.10.0,<2.0.0",
+    "setuptools>=71.0.0,<81.0.0",
+    "imageio[ffmpeg]>=2.34.0,<3.0.0",
+    "pyserial>=3.5,<4.0",
+    "av>=15.0.0,<16.0.0",
 ]
 SIDE_BY_SIDE = ("train-state", "train-cams", "chunk-state", "chunk-cams")
 BURST = {"train": 4, "chunk": 40, "learn": 4}  # calls per timed burst
@@ -64,11 +74,17 @@ def peer_python(root: Path) -> Path:
     probe = [str(py), "-c", "import lerobot.policies.act.modeling_act"]
     if py.exists() and subprocess.run(probe, capture_output=True).returncode == 0:
         return py
-    print(f"making LeRobot {LEROBOT_VERSION}'s environment in {py.parent.parent} (once; a few minutes)", flush=True)
+    print(
+        f"making LeRobot {LEROBOT_VERSION}'s environment in {py.parent.parent} (once; a few minutes)",
+        flush=True,
+    )
     subprocess.run([sys.executable, "-m", "venv", str(py.parent.parent)], check=True)
     pip = [str(py), "-m", "pip", "install", "-q"]
     tv = __import__("torchvision").__version__
-    subprocess.run([*pip, f"torch=={torch.__version__.split('+')[0]}", f"torchvision=={tv.split('+')[0]}"], check=True)
+    subprocess.run(
+        [*pip, f"torch=={torch.__version__.split('+')[0]}", f"torchvision=={tv.split('+')[0]}"],
+        check=True,
+    )
     subprocess.run([*pip, *LEROBOT_DEPS], check=True)
     subprocess.run([*pip, "--no-deps", f"lerobot=={LEROBOT_VERSION}"], check=True)
     subprocess.run(probe, check=True)
@@ -79,14 +95,33 @@ class Worker:
     """One side's worker process: built and warmed up once, then timed in bursts. `src`: import
     colada from this source folder instead (an older checkout, for before/after figures)."""
 
-    def __init__(self, python: Path | str, side: str, row: str, threads: int, extra: list[str],
-                 src: str | None = None) -> None:
+    def __init__(
+        self,
+        python: Path | str,
+        side: str,
+        row: str,
+        threads: int,
+        extra: list[str],
+        src: str | None = None,
+    ) -> None:
         env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads)}
         if src is not None:
             env["PYTHONPATH"] = src
-        cmd = [str(python), str(WORKER), "--side", side, "--row", row, "--threads", str(threads), *extra]
+        cmd = [
+            str(python),
+            str(WORKER),
+            "--side",
+            side,
+            "--row",
+            row,
+            "--threads",
+            str(threads),
+            *extra,
+        ]
         self.name = f"{side} {row}"
-        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
+        self.proc = subprocess.Popen(
+            cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env
+        )
         self.info = self.ask("info")
 
     def ask(self, line: str) -> dict:
@@ -109,7 +144,9 @@ class Worker:
             self.proc.wait(timeout=30)
 
 
-def alternate(a: Worker, b: Worker, n: int, rounds: int) -> tuple[list[float], list[float], list[float]]:
+def alternate(
+    a: Worker, b: Worker, n: int, rounds: int
+) -> tuple[list[float], list[float], list[float]]:
     """All of a's and b's per-call ms, and b's median over a's per round; rounds alternate order."""
     ms_a: list[float] = []
     ms_b: list[float] = []
@@ -136,24 +173,56 @@ def side_by_side(args: argparse.Namespace, extra: list[str]) -> None:
         peer = Worker(py, "lerobot", row, args.threads, extra)
         try:
             if row == args.rows[0]:
-                print(f"this project: torch {ours.info['torch']}, {ours.info['threads']} threads; "
-                      f"LeRobot {LEROBOT_VERSION}: torch {peer.info['torch']}, {peer.info['threads']} threads\n")
+                print(
+                    f"this project: torch {ours.info['torch']}, {ours.info['threads']} threads; "
+                    f"LeRobot {LEROBOT_VERSION}: torch {peer.info['torch']}, {peer.info['threads']} threads\n"
+                )
             ms_o, ms_p, ratios = alternate(ours, peer, BURST[row.split("-")[0]], args.rounds)
         finally:
             ours.close()
             peer.close()
-        table.append((row, statistics.median(ms_p), statistics.median(ms_o), ratios,
-                      peer.info["trainable"], ours.info["trainable"]))
-    print("| row | LeRobot ms | ours ms | LeRobot / ours (per-round range) | trained parameters LeRobot / ours |")
+        table.append(
+            (
+                row,
+                statistics.median(ms_p),
+                statistics.median(ms_o),
+                ratios,
+                peer.info["trainable"],
+                ours.info["trainable"],
+            )
+        )
+    print(
+        "| row | LeRobot ms | ours ms | LeRobot / ours (per-round range) | trained parameters LeRobot / ours |"
+    )
     print("|---|---|---|---|---|")
     for row, mp, mo, ratios, tp, to in table:
         trained = f"{tp:,} / {to:,}" if tp else "inference"
-        print(f"| {row} | {mp:.1f} | {mo:.1f} | {statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) | {trained} |")
+        print(
+            f"| {row} | {mp:.1f} | {mo:.1f} | {statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) | {trained} |"
+        )
 
 
 # The cpu preset as SkillLibrary.learn trains it (batch 32, no dropout), in the worker's flags.
-CPU_PRESET = ["--d-model", "64", "--heads", "4", "--ff", "256", "--encoder-layers", "2", "--decoder-layers", "2",
-              "--vae-layers", "2", "--chunk", "10", "--dropout", "0", "--batch", "32"]
+CPU_PRESET = [
+    "--d-model",
+    "64",
+    "--heads",
+    "4",
+    "--ff",
+    "256",
+    "--encoder-layers",
+    "2",
+    "--decoder-layers",
+    "2",
+    "--vae-layers",
+    "2",
+    "--chunk",
+    "10",
+    "--dropout",
+    "0",
+    "--batch",
+    "32",
+]
 
 
 def before_after(args: argparse.Namespace, extra: list[str]) -> None:
@@ -168,15 +237,25 @@ def before_after(args: argparse.Namespace, extra: list[str]) -> None:
         finally:
             old.close()
             new.close()
-        print(f"| {row} | {statistics.median(ms_o):.1f} | {statistics.median(ms_n):.1f} | "
-              f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) |", flush=True)
+        print(
+            f"| {row} | {statistics.median(ms_o):.1f} | {statistics.median(ms_n):.1f} | "
+            f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) |",
+            flush=True,
+        )
 
 
 def adapter_vs_full(args: argparse.Namespace, extra: list[str]) -> None:
-    print("\n## Adapter-only learning step vs full training step (this project, same size, same run)\n")
-    print("| size | inputs | full step ms | adapter step ms | full / adapter (per-round range) | trained parameters full / adapter |")
+    print(
+        "\n## Adapter-only learning step vs full training step (this project, same size, same run)\n"
+    )
+    print(
+        "| size | inputs | full step ms | adapter step ms | full / adapter (per-round range) | trained parameters full / adapter |"
+    )
     print("|---|---|---|---|---|---|")
-    for size, flags in (("side-by-side size, batch 8", extra), ("cpu preset, batch 32", CPU_PRESET)):
+    for size, flags in (
+        ("side-by-side size, batch 8", extra),
+        ("cpu preset, batch 32", CPU_PRESET),
+    ):
         for kind in ("state", "cams"):
             full = Worker(sys.executable, "colada", f"train-{kind}", args.threads, flags)
             learn = Worker(sys.executable, "colada", f"learn-{kind}", args.threads, flags)
@@ -185,9 +264,12 @@ def adapter_vs_full(args: argparse.Namespace, extra: list[str]) -> None:
             finally:
                 full.close()
                 learn.close()
-            print(f"| {size} | {kind} | {statistics.median(ms_f):.1f} | {statistics.median(ms_l):.1f} | "
-                  f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) | "
-                  f"{full.info['trainable']:,} / {learn.info['trainable']:,} |", flush=True)
+            print(
+                f"| {size} | {kind} | {statistics.median(ms_f):.1f} | {statistics.median(ms_l):.1f} | "
+                f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}) | "
+                f"{full.info['trainable']:,} / {learn.info['trainable']:,} |",
+                flush=True,
+            )
 
 
 def timed(fn, n: int, mean: bool = False) -> float:
@@ -205,9 +287,15 @@ def presets(names: list[str]) -> None:
     from colada.policies.act import PRESETS
 
     print("\n## This project's presets: control step, chunk, adapter share, skill switch\n")
-    print("act() is the mean over 100 control steps (in chunk mode most steps pop a queued action); a switch")
-    print("is set_skill to the other skill plus that skill's first act(), which merges its adapter.\n")
-    print("| preset | cams | act() ms ensemble | act() ms chunk | chunk ms | adapter share | set_skill ms | switch + first act() ms |")
+    print(
+        "act() is the mean over 100 control steps (in chunk mode most steps pop a queued action); a switch"
+    )
+    print(
+        "is set_skill to the other skill plus that skill's first act(), which merges its adapter.\n"
+    )
+    print(
+        "| preset | cams | act() ms ensemble | act() ms chunk | chunk ms | adapter share | set_skill ms | switch + first act() ms |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     S, A = 91, 8
     for name in names:
@@ -218,15 +306,21 @@ def presets(names: list[str]) -> None:
             model.add_skill("a")
             model.add_skill("b")
             model.eval()
-            stats = NormStats(np.zeros(S, np.float32), np.ones(S, np.float32), np.zeros(A, np.float32),
-                              np.ones(A, np.float32))
+            stats = NormStats(
+                np.zeros(S, np.float32),
+                np.ones(S, np.float32),
+                np.zeros(A, np.float32),
+                np.ones(A, np.float32),
+            )
             obs = {"state": np.zeros(S, np.float32)}
             for cam in cams:
                 obs[f"{cam}_rgb"] = np.zeros((cfg.image_size, cfg.image_size, 3), np.uint8)
             act_ms = {}
             runners = {}
             for mode in ("ensemble", "chunk"):
-                object.__setattr__(model, "config", type(cfg)(**{**cfg.to_json(), "execution": mode}))
+                object.__setattr__(
+                    model, "config", type(cfg)(**{**cfg.to_json(), "execution": mode})
+                )
                 runners[mode] = {k: model.runner(k, stats, torch.device("cpu")) for k in ("a", "b")}
                 runner = runners[mode]["a"]
                 runner.reset()
@@ -247,26 +341,43 @@ def presets(names: list[str]) -> None:
                 r.reset()
                 r.act(obs)
 
-            print(f"| {name} | {len(cams)} | {act_ms['ensemble']:.2f} | {act_ms['chunk']:.2f} | {timed(chunk, 20):.2f} | "
-                  f"{counts['adapter'] / counts['base']:.2%} | {set_skill:.3f} | {timed(switch, 20):.2f} |", flush=True)
+            print(
+                f"| {name} | {len(cams)} | {act_ms['ensemble']:.2f} | {act_ms['chunk']:.2f} | {timed(chunk, 20):.2f} | "
+                f"{counts['adapter'] / counts['base']:.2%} | {set_skill:.3f} | {timed(switch, 20):.2f} |",
+                flush=True,
+            )
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--threads", type=int, default=2, help="torch threads on every side")
     ap.add_argument("--rounds", type=int, default=4, help="alternations per row (A-B, B-A, ...)")
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--peer", choices=("lerobot", "none"), default="lerobot")
-    ap.add_argument("--rows", nargs="+", choices=SIDE_BY_SIDE, default=list(SIDE_BY_SIDE), help="side-by-side rows")
+    ap.add_argument(
+        "--rows",
+        nargs="+",
+        choices=SIDE_BY_SIDE,
+        default=list(SIDE_BY_SIDE),
+        help="side-by-side rows",
+    )
     ap.add_argument("--no-adapter", action="store_true", help="skip the adapter-vs-full table")
-    ap.add_argument("--before", help="also time this project's code from this src folder (an older checkout)")
-    ap.add_argument("--peer-root", default="~/.cache/colada/peers", help="where LeRobot's environment lives")
+    ap.add_argument(
+        "--before", help="also time this project's code from this src folder (an older checkout)"
+    )
+    ap.add_argument(
+        "--peer-root", default="~/.cache/colada/peers", help="where LeRobot's environment lives"
+    )
     ap.add_argument("--presets", nargs="*", default=["cpu", "libero"])
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     extra = ["--batch", str(args.batch)]
-    print(f"bench_act: torch {torch.__version__}, {args.threads} threads, batch {args.batch}, "
-          f"{os.cpu_count()} CPUs, load {os.getloadavg()[0]:.2f}")
+    print(
+        f"bench_act: torch {torch.__version__}, {args.threads} threads, batch {args.batch}, "
+        f"{os.cpu_count()} CPUs, load {os.getloadavg()[0]:.2f}"
+    )
     if args.peer == "lerobot":
         side_by_side(args, extra)
     if args.before:

@@ -61,10 +61,13 @@ from colada.skills.matching import SkillMatcher
 SUITE = "kitchen"
 
 
-def successes(factory: PolicyFactory, skill: str, episodes: int, seed: int,
-              options: EnvOptions | None = None) -> tuple[int, int]:
+def successes(
+    factory: PolicyFactory, skill: str, episodes: int, seed: int, options: EnvOptions | None = None
+) -> tuple[int, int]:
     """(successes, n) of `factory(skill)` over `episodes` evaluation layouts of `skill`."""
-    r = evaluate(factory, SUITE, [skill], episodes, options or EnvOptions(), seed=seed)["skills"][skill]
+    r = evaluate(factory, SUITE, [skill], episodes, options or EnvOptions(), seed=seed)["skills"][
+        skill
+    ]
     return sum(r["successes"]), r["n"]
 
 
@@ -75,14 +78,17 @@ def own_policy(lib: SkillLibrary) -> PolicyFactory:
 def nearest_sibling(lib: SkillLibrary, description: str, among: list[str]) -> tuple[str, float]:
     """Of the library skills `among`, the one whose description the skill matcher finds closest
     to `description`, and its similarity."""
-    matcher = SkillMatcher({k: v for k, v in lib.descriptions().items() if k in among}, threshold=-1.0)
+    matcher = SkillMatcher(
+        {k: v for k, v in lib.descriptions().items() if k in among}, threshold=-1.0
+    )
     sims = matcher.similarities([description])[0]
     best = int(sims.argmax())
     return list(matcher.skills)[best], float(sims[best])
 
 
-def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int,
-                    options: EnvOptions | None = None) -> tuple[list[int], int, list[str]]:
+def make_sandwiches(
+    lib: SkillLibrary, sandwich: str, layouts: int, seed: int, options: EnvOptions | None = None
+) -> tuple[list[int], int, list[str]]:
     """Each step's successes and the whole sandwich's over `layouts` fresh session tables, and
     the safety stops ("skill at step k: reason"; step 0 is the scripted go-home or tool fetch)."""
     suite = get_suite(SUITE)
@@ -91,14 +97,18 @@ def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int,
     whole = 0
     stops: list[str] = []
     seen = options or EnvOptions()
-    scene = KitchenScene(cameras=seen.cameras, image_size=seen.image_size, object_state=seen.object_state)
+    scene = KitchenScene(
+        cameras=seen.cameras, image_size=seen.image_size, object_state=seen.object_state
+    )
     try:
         for table in layout_seeds("session", seed, layouts, task=sandwich):
             scene.reset(seed=table)
             monitor = SafetyMonitor.watching(scene, kitchen_limits())
             ok = []
             for skill in skills:
-                success, steps, stop = run_step(scene, lib.policy(skill), skill, monitor, suite.task(skill).max_steps)
+                success, steps, stop = run_step(
+                    scene, lib.policy(skill), skill, monitor, suite.task(skill).max_steps
+                )
                 ok.append(success)
                 if stop:
                     stops.append(f"{skill} at step {steps}: {stop}")
@@ -111,46 +121,88 @@ def make_sandwiches(lib: SkillLibrary, sandwich: str, layouts: int, seed: int,
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--episodes", type=int, default=20, help="evaluation layouts per skill (unseen)")
-    ap.add_argument("--seed", type=int, default=0, help="run seed: fixes every layout and the pretraining")
-    ap.add_argument("--demos", type=int, default=PRETRAIN_DEMOS, help="demonstrations per pretrained skill")
-    ap.add_argument("--noise", type=float, default=PRETRAIN_NOISE,
-                    help="DART action noise of the pretraining demonstrations (the demo's default)")
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "--episodes", type=int, default=20, help="evaluation layouts per skill (unseen)"
+    )
+    ap.add_argument(
+        "--seed", type=int, default=0, help="run seed: fixes every layout and the pretraining"
+    )
+    ap.add_argument(
+        "--demos", type=int, default=PRETRAIN_DEMOS, help="demonstrations per pretrained skill"
+    )
+    ap.add_argument(
+        "--noise",
+        type=float,
+        default=PRETRAIN_NOISE,
+        help="DART action noise of the pretraining demonstrations (the demo's default)",
+    )
     ap.add_argument("--teach", type=int, default=5, help="demonstrations per unknown skill")
     ap.add_argument("--steps", type=int, help="pretraining steps (default: the cpu recipe)")
-    ap.add_argument("--learn-steps", type=int, help="steps per learned skill (default: the cpu recipe)")
-    ap.add_argument("--sandwiches", type=int, default=10, help="table layouts per scenario's sandwich (0: none)")
+    ap.add_argument(
+        "--learn-steps", type=int, help="steps per learned skill (default: the cpu recipe)"
+    )
+    ap.add_argument(
+        "--sandwiches", type=int, default=10, help="table layouts per scenario's sandwich (0: none)"
+    )
     ap.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
-    ap.add_argument("--library", type=Path, help="an already pretrained kitchen library to measure instead")
-    ap.add_argument("--cache", type=Path, help="demonstration cache (default: a fresh temporary folder)")
-    ap.add_argument("--vision", action="store_true",
-                    help="cameras and proprioception only, a CNN trained with the base (colada demo --vision)")
-    ap.add_argument("--unknown", nargs="+", default=list(DEMO_UNKNOWN),
-                    help="skills left out of pretraining and learned from --teach demonstrations "
-                         "(default: the demo scenarios' unknown skills)")
+    ap.add_argument(
+        "--library", type=Path, help="an already pretrained kitchen library to measure instead"
+    )
+    ap.add_argument(
+        "--cache", type=Path, help="demonstration cache (default: a fresh temporary folder)"
+    )
+    ap.add_argument(
+        "--vision",
+        action="store_true",
+        help="cameras and proprioception only, a CNN trained with the base (colada demo --vision)",
+    )
+    ap.add_argument(
+        "--unknown",
+        nargs="+",
+        default=list(DEMO_UNKNOWN),
+        help="skills left out of pretraining and learned from --teach demonstrations "
+        "(default: the demo scenarios' unknown skills)",
+    )
     args = ap.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
     work = Path(tempfile.mkdtemp(prefix="colada-bench-kitchen-"))
     tasks = [t for t in get_suite(SUITE).task_names if t not in args.unknown]
     seen = observation(args.vision)
-    if args.library:  # measure a library already pretrained (on a copy: the unknown skills are learned into it)
+    if (
+        args.library
+    ):  # measure a library already pretrained (on a copy: the unknown skills are learned into it)
         shutil.copytree(args.library, work / "lib")
         lib = SkillLibrary.open(work / "lib", device="cpu")
         tasks = [t for t in tasks if t in lib.names]
         print(f"using {args.library}: {', '.join(tasks)}", flush=True)
     else:
         t0 = time.perf_counter()
-        lib, result = pretrain_suite(work / "lib", SUITE, tasks=tasks, demos=args.demos, steps=args.steps,
-                                     seed=args.seed, noise=args.noise, device="cpu", progress=False,
-                                     cameras=seen.cameras, image_size=seen.image_size if args.vision else None,
-                                     object_state=seen.object_state,
-                                     backbone=VISION_BACKBONE if args.vision else None,
-                                     demo_cache=args.cache or work / "demos")
+        lib, result = pretrain_suite(
+            work / "lib",
+            SUITE,
+            tasks=tasks,
+            demos=args.demos,
+            steps=args.steps,
+            seed=args.seed,
+            noise=args.noise,
+            device="cpu",
+            progress=False,
+            cameras=seen.cameras,
+            image_size=seen.image_size if args.vision else None,
+            object_state=seen.object_state,
+            backbone=VISION_BACKBONE if args.vision else None,
+            demo_cache=args.cache or work / "demos",
+        )
         pretrain_s = time.perf_counter() - t0
-        print(f"recorded and pretrained {len(tasks)} skills in {pretrain_s:.0f} s ({result.steps} steps, "
-              f"{result.seconds:.0f} s training, final loss {result.final_loss:.3f})", flush=True)
+        print(
+            f"recorded and pretrained {len(tasks)} skills in {pretrain_s:.0f} s ({result.steps} steps, "
+            f"{result.seconds:.0f} s training, final loss {result.final_loss:.3f})",
+            flush=True,
+        )
     suite = get_suite(SUITE)
     rows: list[tuple[str, str, tuple[int, int], str]] = []
     for skill in tasks:
@@ -162,15 +214,34 @@ def main() -> None:
         description = suite.task(skill).description
         # Before the demos, on the very layouts the learned skill is measured on.
         sibling, similarity = nearest_sibling(lib, description, tasks)  # a pretrained skill
-        base = successes(lambda _task, s=sibling, d=description: lib.base_policy(s, d), skill, args.episodes,
-                         args.seed, seen)
-        near = successes(lambda _task, s=sibling: lib.policy(s), skill, args.episodes, args.seed, seen)
+        base = successes(
+            lambda _task, s=sibling, d=description: lib.base_policy(s, d),
+            skill,
+            args.episodes,
+            args.seed,
+            seen,
+        )
+        near = successes(
+            lambda _task, s=sibling: lib.policy(s), skill, args.episodes, args.seed, seen
+        )
         rows.append((skill, "before its demos: the base, no adapter", base, f"stats of {sibling}"))
-        rows.append((skill, f"before its demos: {sibling}'s adapter", near, f"nearest sibling, similarity {similarity:.2f}"))
-        print(f"{skill} before its demos: base {format_rate(*base)}, {sibling} {format_rate(*near)}", flush=True)
+        rows.append(
+            (
+                skill,
+                f"before its demos: {sibling}'s adapter",
+                near,
+                f"nearest sibling, similarity {similarity:.2f}",
+            )
+        )
+        print(
+            f"{skill} before its demos: base {format_rate(*base)}, {sibling} {format_rate(*near)}",
+            flush=True,
+        )
         demos, take = [], 0
         while len(demos) < args.teach:
-            demo = scripted_demonstration(SUITE, skill, 50_000 + 1_000 * args.seed + take, options=seen)
+            demo = scripted_demonstration(
+                SUITE, skill, 50_000 + 1_000 * args.seed + take, options=seen
+            )
             take += 1
             if demo is not None:
                 demos.append(demo)
@@ -178,11 +249,20 @@ def main() -> None:
         learned = lib.learn(skill, description, demos, train=learn, progress=False)
         learn_s = time.perf_counter() - t1
         k, n = successes(own_policy(lib), skill, args.episodes, args.seed, seen)
-        rows.append((skill, f"learned ({args.teach} demos)", (k, n), f"{learn_s:.0f} s, {learned.steps} steps"))
+        rows.append(
+            (
+                skill,
+                f"learned ({args.teach} demos)",
+                (k, n),
+                f"{learn_s:.0f} s, {learned.steps} steps",
+            )
+        )
         print(f"{skill}: {format_rate(k, n)} (learned in {learn_s:.0f} s)", flush=True)
     seeing = "front, top and wrist cameras + proprioception" if args.vision else "state"
-    print(f"\n## Kitchen skills, {args.episodes} unseen layouts each (seed {args.seed}), observing {seeing}, "
-          f"{torch.get_num_threads()} torch threads, backbone {lib.model.backbone_weights}\n")
+    print(
+        f"\n## Kitchen skills, {args.episodes} unseen layouts each (seed {args.seed}), observing {seeing}, "
+        f"{torch.get_num_threads()} torch threads, backbone {lib.model.backbone_weights}\n"
+    )
     print("| skill | how | success [95% Wilson] (k/n) | note |")
     print("|---|---|---|---|")
     for skill, how, (k, n), note in rows:
@@ -190,9 +270,13 @@ def main() -> None:
     if args.sandwiches <= 0:
         return
     for scenario in SCENARIOS.values():
-        steps, whole, stops = make_sandwiches(lib, scenario.sandwich, args.sandwiches, args.seed, seen)
+        steps, whole, stops = make_sandwiches(
+            lib, scenario.sandwich, args.sandwiches, args.seed, seen
+        )
         skills = get_sandwich(scenario.sandwich).skills
-        print(f"\n## The {scenario.sandwich} sandwich, whole sessions of robot steps, {args.sandwiches} layouts\n")
+        print(
+            f"\n## The {scenario.sandwich} sandwich, whole sessions of robot steps, {args.sandwiches} layouts\n"
+        )
         print("| " + " | ".join(skills) + " | whole sandwich |")
         print("|" + "---|" * (len(skills) + 1))
         n = args.sandwiches

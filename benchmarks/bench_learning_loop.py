@@ -36,7 +36,9 @@ def _rate(skill: dict) -> str:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--suite", default="mw-rlb15")
     ap.add_argument("--pretrain", nargs="+", default=["window-open", "push", "window-close"])
     ap.add_argument("--new", default="door-close")
@@ -58,12 +60,23 @@ def main() -> None:
     t0 = time.perf_counter()
     for task in args.pretrain:
         demonstrations(args.suite, task, args.demos, options, demo_cache=cache)
-    new_demos = demonstrations(args.suite, args.new, args.new_demos, options, seed=99, demo_cache=cache)
+    new_demos = demonstrations(
+        args.suite, args.new, args.new_demos, options, seed=99, demo_cache=cache
+    )
     times["record"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    lib, _ = pretrain_suite(out / "lib", args.suite, tasks=args.pretrain, demos=args.demos, steps=args.pretrain_steps,
-                            device="cpu", overwrite=True, progress=False, demo_cache=cache)
+    lib, _ = pretrain_suite(
+        out / "lib",
+        args.suite,
+        tasks=args.pretrain,
+        demos=args.demos,
+        steps=args.pretrain_steps,
+        device="cpu",
+        overwrite=True,
+        progress=False,
+        demo_cache=cache,
+    )
     times["pretrain"] = time.perf_counter() - t0
 
     factory = partial(open_policy, str((out / "lib").resolve()))
@@ -84,13 +97,17 @@ def main() -> None:
     after = evaluate(factory, args.suite, [*args.pretrain, args.new], args.episodes, options)
     times["evaluate all"] = time.perf_counter() - t0
 
-    print(f"\n{args.suite}: pretrained on {', '.join(args.pretrain)} ({args.demos} demos each), "
-          f"learned {args.new} from {args.new_demos}; {args.episodes} episodes per skill; "
-          f"{torch.get_num_threads()} torch thread(s)\n")
+    print(
+        f"\n{args.suite}: pretrained on {', '.join(args.pretrain)} ({args.demos} demos each), "
+        f"learned {args.new} from {args.new_demos}; {args.episodes} episodes per skill; "
+        f"{torch.get_num_threads()} torch thread(s)\n"
+    )
     print("| stage | seconds |\n|---|---|")
     for stage, s in times.items():
         print(f"| {stage} | {s:.1f} |")
-    print("\n| skill | success before learning | success after learning | unchanged |\n|---|---|---|---|")
+    print(
+        "\n| skill | success before learning | success after learning | unchanged |\n|---|---|---|---|"
+    )
     for task in args.pretrain:
         b, a = before["skills"][task], after["skills"][task]
         print(f"| {task} | {_rate(b)} | {_rate(a)} | {b['successes'] == a['successes']} |")

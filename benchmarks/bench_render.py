@@ -63,7 +63,10 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}  {args.suite}/{args.task}  {args.size} px, {args.frames} frames"
     )
-    print(f"{'camera':<14} {'fast ms':>8} {'default ms':>11}" + (f" {'visual meshes ms':>17}" if meshes else ""))
+    print(
+        f"{'camera':<14} {'fast ms':>8} {'default ms':>11}"
+        + (f" {'visual meshes ms':>17}" if meshes else "")
+    )
     default_renderer = None
     if not args.no_default:
         # Copied before the env's first fast render, so it keeps the model's own visual settings.
@@ -73,7 +76,9 @@ def main(argv: list[str] | None = None) -> int:
     for cam in cameras:
         extra = ""
         if meshes is not None:
-            mesh_ms = _time_frames(lambda cam=cam: meshes.render(mesh_data, cam), max(5, args.frames // 3))
+            mesh_ms = _time_frames(
+                lambda cam=cam: meshes.render(mesh_data, cam), max(5, args.frames // 3)
+            )
             mesh_all.append(mesh_ms)
             extra = f" {mesh_ms:>17.1f}"
         fast = _time_frames(lambda cam=cam: env.render_camera(cam, args.size), args.frames)

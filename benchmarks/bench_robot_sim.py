@@ -30,7 +30,9 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--task", default="place-bottom-bread", help="FR3 kitchen task to replay")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--dynamics", type=float, default=0.5, help="franky dynamics factor for the replay")
+    p.add_argument(
+        "--dynamics", type=float, default=0.5, help="franky dynamics factor for the replay"
+    )
     p.add_argument("--steps", type=int, default=30, help="joint targets the check streams")
     args = p.parse_args()
     lab = load_lab_config(sim_config_path())
@@ -42,11 +44,16 @@ def main() -> None:
         print(f"  {k:28s} {v:.4g}")
     demos = record_demos("kitchen", args.task, 1, EnvOptions(), seed=args.seed)
     actions = demos.episodes[0].actions
-    cfg = RobotConfig.model_validate({
-        **lab.robot.model_dump(), "ip": HOST, "policy_hz": float(demos.fps), "max_joint_step_rad": 0.1,
-        "relative_dynamics_factor": args.dynamics,
-        "workspace": {"low": [0.2, -0.4, 0.0], "high": [0.8, 0.4, 0.6]},
-    })
+    cfg = RobotConfig.model_validate(
+        {
+            **lab.robot.model_dump(),
+            "ip": HOST,
+            "policy_hz": float(demos.fps),
+            "max_joint_step_rad": 0.1,
+            "relative_dynamics_factor": args.dynamics,
+            "workspace": {"low": [0.2, -0.4, 0.0], "high": [0.8, 0.4, 0.6]},
+        }
+    )
     with FrankySimServer(HOST, start_q=actions[0, :7]):
         scene = FrankaScene(cfg, FrankyArm(HOST, realtime=False))
         t0 = time.monotonic()

@@ -45,11 +45,29 @@ def encoders(batch: int, repeats: int) -> None:
 
     rows: list[tuple[str, int, nn.Module, bool]] = []
     for size in (64, 96):
-        rows.append(("conv (trained with the base)", size, nn.Sequential(ConvBackbone(), SpatialSoftmax(32, 32)), True))
-        rows.append(("ResNet-18 GroupNorm (trained from scratch)", size, nn.Sequential(resnet_gn(), SpatialSoftmax(512, 32)), True))
-        rows.append(("ResNet-18 frozen (features cached)", size, ResNetBackbone(pretrained=False), False))
+        rows.append(
+            (
+                "conv (trained with the base)",
+                size,
+                nn.Sequential(ConvBackbone(), SpatialSoftmax(32, 32)),
+                True,
+            )
+        )
+        rows.append(
+            (
+                "ResNet-18 GroupNorm (trained from scratch)",
+                size,
+                nn.Sequential(resnet_gn(), SpatialSoftmax(512, 32)),
+                True,
+            )
+        )
+        rows.append(
+            ("ResNet-18 frozen (features cached)", size, ResNetBackbone(pretrained=False), False)
+        )
     print(f"\n## Image encoders, {torch.get_num_threads()} torch threads, three cameras\n")
-    print(f"| encoder | px | parameters | pretraining step's images (batch {batch}), ms | control step (1 frame), ms |")
+    print(
+        f"| encoder | px | parameters | pretraining step's images (batch {batch}), ms | control step (1 frame), ms |"
+    )
     print("|---|---|---|---|---|")
     for name, size, net, trains in rows:
         x = torch.rand(batch * 3, 3, size, size)
@@ -84,8 +102,11 @@ def control_step(library: str, skill: str | None, frames: int) -> None:
     if not lib.cameras:
         raise SystemExit(f"{library}: this library's policy reads no cameras")
     skill = skill or lib.names[0]
-    options = EnvOptions(cameras=lib.cameras, image_size=lib.model.image_size,
-                         object_state=lib.state_dim > PROPRIO_DIM)  # proprioception only: images-only
+    options = EnvOptions(
+        cameras=lib.cameras,
+        image_size=lib.model.image_size,
+        object_state=lib.state_dim > PROPRIO_DIM,
+    )  # proprioception only: images-only
     env = make_env("kitchen", skill, options=options)
     policy = lib.policy(skill)
     env.reset(seed=10_000)
@@ -106,21 +127,35 @@ def control_step(library: str, skill: str | None, frames: int) -> None:
     env.close()
     n = frames / 1000.0
     cams = ", ".join(lib.cameras)
-    print(f"\n## One control step of `{skill}` seeing {cams} at {lib.model.image_size} px, "
-          f"{torch.get_num_threads()} torch threads, {frames} steps\n")
-    print("| render cameras + state, ms | policy act, ms | physics (10 x 2 ms), ms | total, ms | of the 20 ms budget at 50 Hz |")
+    print(
+        f"\n## One control step of `{skill}` seeing {cams} at {lib.model.image_size} px, "
+        f"{torch.get_num_threads()} torch threads, {frames} steps\n"
+    )
+    print(
+        "| render cameras + state, ms | policy act, ms | physics (10 x 2 ms), ms | total, ms | of the 20 ms budget at 50 Hz |"
+    )
     print("|---|---|---|---|---|")
     total = (render + act + physics) / n
-    print(f"| {render / n:.1f} | {act / n:.1f} | {physics / n:.1f} | {total:.1f} | {100 * total / 20:.0f}% |")
+    print(
+        f"| {render / n:.1f} | {act / n:.1f} | {physics / n:.1f} | {total:.1f} | {100 * total / 20:.0f}% |"
+    )
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--encoders", action="store_true", help="only the encoder table")
-    ap.add_argument("--step", action="store_true", help="only the control-step table (needs --library)")
-    ap.add_argument("--library", help="a library whose policy reads cameras (e.g. colada demo --vision's)")
+    ap.add_argument(
+        "--step", action="store_true", help="only the control-step table (needs --library)"
+    )
+    ap.add_argument(
+        "--library", help="a library whose policy reads cameras (e.g. colada demo --vision's)"
+    )
     ap.add_argument("--skill", help="the skill to roll out (default: the library's first)")
-    ap.add_argument("--batch", type=int, default=64, help="pretraining batch (the cpu-vision recipe's)")
+    ap.add_argument(
+        "--batch", type=int, default=64, help="pretraining batch (the cpu-vision recipe's)"
+    )
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--frames", type=int, default=100)
     ap.add_argument("--threads", type=int, default=2)

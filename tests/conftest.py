@@ -17,18 +17,41 @@ torch.set_num_threads(1)
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
 
-TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_vae_layers=1, n_encoder_layers=1, n_decoder_layers=2,
-            chunk_size=5, image_size=32, dropout=0.0)
+TINY = dict(
+    d_model=32,
+    n_heads=2,
+    ff_dim=64,
+    n_vae_layers=1,
+    n_encoder_layers=1,
+    n_decoder_layers=2,
+    chunk_size=5,
+    image_size=32,
+    dropout=0.0,
+)
 
 
-def tiny_spec(kind: str = "act-lora", state_dim: int = 6, action_dim: int = 3, cameras: tuple[str, ...] = (), **kw):
+def tiny_spec(
+    kind: str = "act-lora",
+    state_dim: int = 6,
+    action_dim: int = 3,
+    cameras: tuple[str, ...] = (),
+    **kw,
+):
     from colada.skills import policy_spec
 
     return policy_spec(kind, "cpu", state_dim, action_dim, cameras=cameras, **{**TINY, **kw})
 
 
-def make_episodes(offset: float, n: int = 3, T: int = 24, state_dim: int = 6, action_dim: int = 3,
-                  cameras: tuple[str, ...] = (), seed: int = 0, size: int = 32):
+def make_episodes(
+    offset: float,
+    n: int = 3,
+    T: int = 24,
+    state_dim: int = 6,
+    action_dim: int = 3,
+    cameras: tuple[str, ...] = (),
+    seed: int = 0,
+    size: int = 32,
+):
     """Episodes whose actions are a smooth function of the state (learnable)."""
     from colada.data.episodes import Episode
 
@@ -63,7 +86,12 @@ def episode_file(tmp_path: Path) -> Callable[..., Path]:
 
     def make(name: str = "skill", offset: float = 0.0, **kw) -> Path:
         path = tmp_path / f"{name}.hdf5"
-        write_episodes(path, EpisodeFile(make_episodes(offset, **kw), skill=name, task=name, description=f"do {name}"))
+        write_episodes(
+            path,
+            EpisodeFile(
+                make_episodes(offset, **kw), skill=name, task=name, description=f"do {name}"
+            ),
+        )
         return path
 
     return make

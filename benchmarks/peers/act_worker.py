@@ -74,10 +74,14 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
         from colada.policies.act import act_config as from_preset
     try:
         from colada.train.trainer import make_optimizer, train_step
-    except ImportError:  # a checkout older than train_step (bench_act --before): Trainer.fit's loop body then
+    except (
+        ImportError
+    ):  # a checkout older than train_step (bench_act --before): Trainer.fit's loop body then
         make_optimizer = torch.optim.AdamW
 
-        def train_step(model: Any, batch: dict, optimizer: Any, trainable: list, grad_clip: float) -> Any:
+        def train_step(
+            model: Any, batch: dict, optimizer: Any, trainable: list, grad_clip: float
+        ) -> Any:
             loss, _ = model.compute_loss(batch)
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
@@ -87,10 +91,21 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
 
     cams = tuple(f"cam{i}" for i in range(a.cameras)) if a.row.endswith("cams") else ()
     cfg = from_preset(
-        "cpu", a.state_dim, a.action_dim, cameras=cams, image_size=a.image_size, chunk_size=a.chunk,
-        d_model=a.d_model, n_heads=a.heads, ff_dim=a.ff, n_encoder_layers=a.encoder_layers,
-        n_decoder_layers=a.decoder_layers, n_vae_layers=a.vae_layers, dropout=a.dropout,
-        pretrained_backbone=False, train_backbone=a.row == "train-cams",
+        "cpu",
+        a.state_dim,
+        a.action_dim,
+        cameras=cams,
+        image_size=a.image_size,
+        chunk_size=a.chunk,
+        d_model=a.d_model,
+        n_heads=a.heads,
+        ff_dim=a.ff,
+        n_encoder_layers=a.encoder_layers,
+        n_decoder_layers=a.decoder_layers,
+        n_vae_layers=a.vae_layers,
+        dropout=a.dropout,
+        pretrained_backbone=False,
+        train_backbone=a.row == "train-cams",
     )
     learn = a.row.startswith("learn")
     model = ACTLoRA(cfg) if learn or a.row.startswith("chunk") else ACTFull(cfg)
@@ -105,9 +120,16 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
         images = x["images"] if cams else None
         state = x["state"]
         S, A = a.state_dim, a.action_dim
-        stats = NormStats(np.zeros(S, np.float32), np.ones(S, np.float32), np.zeros(A, np.float32), np.ones(A, np.float32))
+        stats = NormStats(
+            np.zeros(S, np.float32),
+            np.ones(S, np.float32),
+            np.zeros(A, np.float32),
+            np.ones(A, np.float32),
+        )
         runner = model.runner("skill", stats, torch.device("cpu"))
-        predict_chunk = getattr(runner, "predict_chunk", None)  # a checkout older than it: the model's
+        predict_chunk = getattr(
+            runner, "predict_chunk", None
+        )  # a checkout older than it: the model's
 
         def predict() -> Any:
             with torch.inference_mode():
@@ -122,14 +144,23 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
         g["weight_decay"] = 1e-4
     trainable = [p for g in groups for p in g["params"]]
     optimizer = make_optimizer(groups)
-    batch: dict[str, Any] = {"skill": "skill", "state": x["state"], "actions": x["actions"], "is_pad": x["is_pad"]}
+    batch: dict[str, Any] = {
+        "skill": "skill",
+        "state": x["state"],
+        "actions": x["actions"],
+        "is_pad": x["is_pad"],
+    }
     if cams and learn:  # adapters train on features cached once, as SkillLibrary.learn does
         with torch.no_grad():
             batch["features"] = model.image_features(x["images"])
     elif cams:
         batch["images"] = x["images"]
     model.train()
-    return (lambda: train_step(model, batch, optimizer, trainable, 10.0)), model, sum(p.numel() for p in trainable)
+    return (
+        (lambda: train_step(model, batch, optimizer, trainable, 10.0)),
+        model,
+        sum(p.numel() for p in trainable),
+    )
 
 
 def lerobot_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Module, int]:
@@ -142,18 +173,35 @@ def lerobot_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Mod
     cams = a.cameras if a.row.endswith("cams") else 0
     if cams:  # the state as the robot-state token, beside the cameras' tokens
         features = {"observation.state": PolicyFeature(FeatureType.STATE, (a.state_dim,))}
-        features |= {f"observation.images.cam{i}": PolicyFeature(FeatureType.VISUAL, (3, a.image_size, a.image_size))
-                     for i in range(cams)}
+        features |= {
+            f"observation.images.cam{i}": PolicyFeature(
+                FeatureType.VISUAL, (3, a.image_size, a.image_size)
+            )
+            for i in range(cams)
+        }
     else:  # LeRobot's ACT needs images or an environment state (and reads the robot state's device
         # even without one): the state's first ROBOT_DIMS as the robot state, the rest as the
         # environment's. The CVAE then reads 102 tokens, as ours does; its encoder 3, ours 2.
-        features = {"observation.state": PolicyFeature(FeatureType.STATE, (ROBOT_DIMS,)),
-                    "observation.environment_state": PolicyFeature(FeatureType.ENV, (a.state_dim - ROBOT_DIMS,))}
+        features = {
+            "observation.state": PolicyFeature(FeatureType.STATE, (ROBOT_DIMS,)),
+            "observation.environment_state": PolicyFeature(
+                FeatureType.ENV, (a.state_dim - ROBOT_DIMS,)
+            ),
+        }
     cfg = ACTConfig(
-        input_features=features, output_features={"action": PolicyFeature(FeatureType.ACTION, (a.action_dim,))},
-        chunk_size=a.chunk, n_action_steps=a.chunk, dim_model=a.d_model, n_heads=a.heads, dim_feedforward=a.ff,
-        n_encoder_layers=a.encoder_layers, n_decoder_layers=a.decoder_layers, n_vae_encoder_layers=a.vae_layers,
-        dropout=a.dropout, pretrained_backbone_weights=None, device="cpu",
+        input_features=features,
+        output_features={"action": PolicyFeature(FeatureType.ACTION, (a.action_dim,))},
+        chunk_size=a.chunk,
+        n_action_steps=a.chunk,
+        dim_model=a.d_model,
+        n_heads=a.heads,
+        dim_feedforward=a.ff,
+        n_encoder_layers=a.encoder_layers,
+        n_decoder_layers=a.decoder_layers,
+        n_vae_encoder_layers=a.vae_layers,
+        dropout=a.dropout,
+        pretrained_backbone_weights=None,
+        device="cpu",
     )
     policy = ACTPolicy(cfg)
     x = inputs(a, 1 if a.row.startswith("chunk") else a.batch)
@@ -205,8 +253,12 @@ def main() -> None:
                 ms.append((time.perf_counter() - t0) * 1000)
             reply: dict[str, Any] = {"ms": ms}
         elif cmd[0] == "info":
-            reply = {"torch": torch.__version__, "threads": torch.get_num_threads(), "trainable": trainable,
-                     "parameters": sum(p.numel() for p in model.parameters())}
+            reply = {
+                "torch": torch.__version__,
+                "threads": torch.get_num_threads(),
+                "trainable": trainable,
+                "parameters": sum(p.numel() for p in model.parameters()),
+            }
         else:
             break
         print(json.dumps(reply), flush=True)

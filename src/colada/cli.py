@@ -18,8 +18,20 @@ from colada import __version__
 from colada.errors import ColadaError
 
 COMMANDS = (
-    "demo", "chat", "plan", "record", "export", "pretrain", "learn", "eval", "bench",
-    "library", "suites", "transcribe", "study", "robot",
+    "demo",
+    "chat",
+    "plan",
+    "record",
+    "export",
+    "pretrain",
+    "learn",
+    "eval",
+    "bench",
+    "library",
+    "suites",
+    "transcribe",
+    "study",
+    "robot",
 )
 
 

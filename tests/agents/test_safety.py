@@ -94,7 +94,9 @@ def test_joint_targets_that_jump_or_have_the_wrong_shape_are_stopped(scene):
         monitor.check_action(jump)
     assert err.value.kind == "joint-jump"
     with pytest.raises(SafetyViolation) as err:
-        monitor.check_action(np.array([0.3, 0.0, -1.0, 0.0]))  # an end-effector action on a joint robot
+        monitor.check_action(
+            np.array([0.3, 0.0, -1.0, 0.0])
+        )  # an end-effector action on a joint robot
     assert err.value.kind == "shape" and "8 finite floats" in str(err.value)
 
 

@@ -24,8 +24,11 @@ def cache(tmp_path_factory):
 
 def session(cache, agent, **kw):
     # ham-and-cheese: its unknown step (spreading) comes second, so later steps follow it.
-    return run_demo(DemoOptions(agent=agent, cache=cache, device="cpu", scenario="ham-and-cheese",
-                                **{**TINY, **kw})).to_json()
+    return run_demo(
+        DemoOptions(
+            agent=agent, cache=cache, device="cpu", scenario="ham-and-cheese", **{**TINY, **kw}
+        )
+    ).to_json()
 
 
 def step(record, skill):
@@ -35,18 +38,35 @@ def step(record, skill):
 def test_colada_learns_the_unknown_skill_and_remembers_it(cache):
     first = session(cache, "colada", fresh=True)
     assert first["phase"] == 1
-    assert first["plan"] == ["place-bottom-bread", "spread-butter", "add-ham", "add-cheese", "place-top-bread", "cut-sandwich"]
-    assert first["unknown_skills"] == ["spread-butter"] and first["learned_skills"] == ["spread-butter"]
+    assert first["plan"] == [
+        "place-bottom-bread",
+        "spread-butter",
+        "add-ham",
+        "add-cheese",
+        "place-top-bread",
+        "cut-sandwich",
+    ]
+    assert first["unknown_skills"] == ["spread-butter"] and first["learned_skills"] == [
+        "spread-butter"
+    ]
     assert first["interruptions"] == 1
     assert [e["kind"] for e in first["interruption_events"]] == ["demonstrate"]
     assert step(first, "spread-butter")["outcome"] == "robot"
     said = " ".join(u["text"] for u in first["transcript"] if u["speaker"] == "robot")
-    assert "teach me" in said and "Demonstration 2 of 2" in said and "I have learned to spread butter" in said
+    assert (
+        "teach me" in said
+        and "Demonstration 2 of 2" in said
+        and "I have learned to spread butter" in said
+    )
     assert 0 < first["task_time_s"] < first["total_time_s"]
 
     second = session(cache, "colada")
     assert second["phase"] == 2
-    assert second["interruptions"] == 0 and second["unknown_skills"] == [] and second["learned_skills"] == []
+    assert (
+        second["interruptions"] == 0
+        and second["unknown_skills"] == []
+        and second["learned_skills"] == []
+    )
     assert all(s["outcome"] == "robot" for s in second["steps"])
     assert second["total_time_s"] < first["total_time_s"]
 
@@ -58,7 +78,9 @@ def test_inverse_semantics_asks_once_per_unknown_step_in_both_phases(cache):
         assert record["interruptions"] == 1 and record["learned_skills"] == []
         assert record["interruption_events"][0]["kind"] == "do-step"
         spread = step(record, "spread-butter")
-        assert spread["outcome"] == "human"  # its success depends on the steps before (tiny policies here)
+        assert (
+            spread["outcome"] == "human"
+        )  # its success depends on the steps before (tiny policies here)
 
 
 def test_inarticulate_fails_the_unknown_step_without_asking(cache):
@@ -71,14 +93,50 @@ def test_inarticulate_fails_the_unknown_step_without_asking(cache):
 
 def test_demo_cli_writes_the_design_json(cache, tmp_path, capsys):
     out = tmp_path / "session.json"
-    code = main(["demo", "--agent", "inarticulate", "--scenario", "veggie", "--cache", str(cache), "--fresh",
-                 "--pretrain-steps", "20", "--pretrain-demos", "2", "--device", "cpu", "--json", str(out), "--quiet"])
+    code = main(
+        [
+            "demo",
+            "--agent",
+            "inarticulate",
+            "--scenario",
+            "veggie",
+            "--cache",
+            str(cache),
+            "--fresh",
+            "--pretrain-steps",
+            "20",
+            "--pretrain-demos",
+            "2",
+            "--device",
+            "cpu",
+            "--json",
+            str(out),
+            "--quiet",
+        ]
+    )
     assert code == 0
     data = json.loads(out.read_text())
-    for key in ("agent", "domain", "plan", "unknown_skills", "learned_skills", "interruptions", "total_time_s",
-                "task_time_s", "task_success", "steps", "transcript"):
+    for key in (
+        "agent",
+        "domain",
+        "plan",
+        "unknown_skills",
+        "learned_skills",
+        "interruptions",
+        "total_time_s",
+        "task_time_s",
+        "task_success",
+        "steps",
+        "transcript",
+    ):
         assert key in data
-    assert data["plan"] == ["place-bottom-bread", "add-lettuce", "add-tomato", "add-cheese", "place-top-bread"]
+    assert data["plan"] == [
+        "place-bottom-bread",
+        "add-lettuce",
+        "add-tomato",
+        "add-cheese",
+        "place-top-bread",
+    ]
     assert {"speaker", "text", "t"} <= set(data["transcript"][0])
     assert "task success" in capsys.readouterr().out
 
@@ -99,12 +157,19 @@ def test_the_shipped_libraries_stand_in_for_the_first_pretraining(tmp_path):
 
     said: list[str] = []
     for vision in (False, True):
-        path = pretrained_library(tmp_path, steps=None, demos=50, seed=0, device="cpu", status=said.append,
-                                  vision=vision)
+        path = pretrained_library(
+            tmp_path, steps=None, demos=50, seed=0, device="cpu", status=said.append, vision=vision
+        )
         assert (SHIPPED_LIBRARIES / path.name).is_dir() and "ships with COLADA" in said[-1]
         lib = SkillLibrary.open(path, device="cpu")  # every file checked against its sha256
-        assert lib.names == ["place-bottom-bread", "add-ham", "add-cheese", "add-lettuce", "cut-sandwich",
-                             "place-top-bread"]
+        assert lib.names == [
+            "place-bottom-bread",
+            "add-ham",
+            "add-cheese",
+            "add-lettuce",
+            "cut-sandwich",
+            "place-top-bread",
+        ]
         assert lib.state_dim == (PROPRIO_DIM if vision else STATE_DIM)
         assert lib.cameras == (CAMERAS if vision else ())
     manifest = json.loads((path / "manifest.json").read_text())
@@ -118,8 +183,18 @@ def test_a_session_of_the_robot_that_sees(tmp_path):
     import imageio.v2 as imageio
 
     video = tmp_path / "seen.gif"
-    record = run_demo(DemoOptions(agent="colada", cache=tmp_path, device="cpu", vision=True, scenario="veggie",
-                                  demos=2, learn_steps=10, video=video)).to_json()
+    record = run_demo(
+        DemoOptions(
+            agent="colada",
+            cache=tmp_path,
+            device="cpu",
+            vision=True,
+            scenario="veggie",
+            demos=2,
+            learn_steps=10,
+            video=video,
+        )
+    ).to_json()
     assert record["learned_skills"] == ["add-tomato"]
     assert step(record, "add-tomato")["outcome"] == "robot"
     frame = imageio.mimread(video, memtest=False)[0]

@@ -17,13 +17,22 @@ def test_simulated_study_over_real_agent_sessions(tmp_path):
     def record(agent: str, phase: int, index: int) -> dict:
         made.append((agent, phase))
         # Each participant teaches their own COLADA in phase one; phase two reuses it.
-        return run_demo(DemoOptions(agent=agent, cache=cache / str(index), fresh=phase == 1, **TINY)).to_json()
+        return run_demo(
+            DemoOptions(agent=agent, cache=cache / str(index), fresh=phase == 1, **TINY)
+        ).to_json()
 
     store, _ = simulate_into(tmp_path / "study.db", n_participants=2, records=record, seed=0)
-    assert {("colada", 1), ("colada", 2), ("inverse-semantics", 1), ("inarticulate", 2)} <= set(made)
+    assert {("colada", 1), ("colada", 2), ("inverse-semantics", 1), ("inarticulate", 2)} <= set(
+        made
+    )
     analysis = analyze(store)
     by = {(r["agent"], r["phase"]): r for r in analysis.rows}
     assert by[("colada", 1)]["interruptions"] == 1 and by[("colada", 2)]["interruptions"] == 0
-    assert by[("inverse-semantics", 2)]["interruptions"] == 1 and by[("inarticulate", 1)]["interruptions"] == 0
+    assert (
+        by[("inverse-semantics", 2)]["interruptions"] == 1
+        and by[("inarticulate", 1)]["interruptions"] == 0
+    )
     files = {p.name for p in write_analysis(analysis, tmp_path / "out")}
-    assert any(name.endswith(".md") for name in files) and any(name.endswith(".tex") for name in files)
+    assert any(name.endswith(".md") for name in files) and any(
+        name.endswith(".tex") for name in files
+    )

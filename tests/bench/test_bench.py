@@ -83,7 +83,9 @@ def test_forgetting_counts_pretrained_and_learned_skills():
     pooled = policy_metrics(cells, ["p1", "p2", "h1", "h2"], rollouts=10)
     fine = pooled["finetuned"]["5"]
     assert fine["episodes"] == 40 and fine["ci95"] == pytest.approx(list(wilson_interval(12, 40)))
-    assert pooled["overall"]["5"]["episodes"] == 80 and pooled["pretrained_before"]["episodes"] == 40
+    assert (
+        pooled["overall"]["5"]["episodes"] == 80 and pooled["pretrained_before"]["episodes"] == 40
+    )
     assert pooled["pretrained_before"]["ci95"] == pytest.approx(list(wilson_interval(15, 40)))
     h2 = pooled["per_skill"]["h2"]["finetuned"]["5"]  # 10/10 and 0/10
     assert h2["episodes"] == 20 and h2["ci95"] == pytest.approx(list(wilson_interval(10, 20)))
@@ -167,7 +169,10 @@ def test_tiny_run_writes_everything_forgets_nothing_with_adapters_and_resumes(tm
     )
     # Pooled rates carry their Wilson interval and episode count (tiny: 1 rollout per skill).
     overall = saved["policies"]["act-lora"]["overall"]["2"]
-    assert overall["episodes"] == 3 and 0 <= overall["ci95"][0] <= overall["mean"] <= overall["ci95"][1] <= 1
+    assert (
+        overall["episodes"] == 3
+        and 0 <= overall["ci95"][0] <= overall["mean"] <= overall["ci95"][1] <= 1
+    )
     assert "n=3" in tables
 
     # No evaluation started from a layout a demonstration was recorded from.

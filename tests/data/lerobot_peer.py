@@ -20,14 +20,25 @@ from lerobot.datasets.lerobot_dataset import LeRobotDataset
 FEATURES = {
     "observation.state": {"dtype": "float32", "shape": (6,), "names": None},
     "action": {"dtype": "float32", "shape": (3,), "names": None},
-    "observation.images.front": {"dtype": "video", "shape": (32, 32, 3), "names": ["height", "width", "channels"]},
+    "observation.images.front": {
+        "dtype": "video",
+        "shape": (32, 32, 3),
+        "names": ["height", "width", "channels"],
+    },
 }
 
 
 def write(root: Path, out: Path, episodes: int = 3, length: int = 20) -> None:
     """Episodes whose actions follow the state (learnable), one task, one camera."""
-    ds = LeRobotDataset.create("local/peer", fps=10, root=root, robot_type="sim", features=FEATURES,
-                               use_videos=True, image_writer_threads=0)
+    ds = LeRobotDataset.create(
+        "local/peer",
+        fps=10,
+        root=root,
+        robot_type="sim",
+        features=FEATURES,
+        use_videos=True,
+        image_writer_threads=0,
+    )
     rng = np.random.default_rng(0)
     arrays: dict[str, np.ndarray] = {}
     for e in range(episodes):
@@ -37,8 +48,14 @@ def write(root: Path, out: Path, episodes: int = 3, length: int = 20) -> None:
         img[:, :16] = 200
         img[..., 0] = np.clip(s[:, :1, None] * 50 + 128, 0, 255).astype(np.uint8)
         for t in range(length):
-            ds.add_frame({"observation.state": s[t], "action": a[t], "observation.images.front": img[t],
-                          "task": "push the block to the goal"})
+            ds.add_frame(
+                {
+                    "observation.state": s[t],
+                    "action": a[t],
+                    "observation.images.front": img[t],
+                    "task": "push the block to the goal",
+                }
+            )
         ds.save_episode()
         arrays.update({f"state_{e}": s, f"action_{e}": a, f"front_{e}": img})
     ds.finalize()
@@ -47,16 +64,32 @@ def write(root: Path, out: Path, episodes: int = 3, length: int = 20) -> None:
 
 def images(root: Path, out: Path) -> None:
     """Two episodes of two tasks, the camera an `image` feature (LeRobot's use_videos=False)."""
-    features = {**FEATURES, "observation.images.front": {**FEATURES["observation.images.front"], "dtype": "image"}}
-    ds = LeRobotDataset.create("local/images", fps=10, root=root, features=features, use_videos=False,
-                               image_writer_threads=0)
+    features = {
+        **FEATURES,
+        "observation.images.front": {**FEATURES["observation.images.front"], "dtype": "image"},
+    }
+    ds = LeRobotDataset.create(
+        "local/images",
+        fps=10,
+        root=root,
+        features=features,
+        use_videos=False,
+        image_writer_threads=0,
+    )
     rng = np.random.default_rng(1)
     arrays = {}
     for e, task in enumerate(("open the drawer", "close the drawer")):
         s = rng.normal(size=(6, 6)).astype(np.float32)
         img = rng.integers(0, 256, size=(6, 32, 32, 3), dtype=np.uint8)
         for t in range(6):
-            ds.add_frame({"observation.state": s[t], "action": s[t, :3], "observation.images.front": img[t], "task": task})
+            ds.add_frame(
+                {
+                    "observation.state": s[t],
+                    "action": s[t, :3],
+                    "observation.images.front": img[t],
+                    "task": task,
+                }
+            )
         ds.save_episode()
         arrays.update({f"state_{e}": s, f"front_{e}": img})
     ds.finalize()
@@ -78,8 +111,16 @@ def read(root: Path, out: Path) -> None:
                 arrays.setdefault(f"{key}/{ep}", []).append(arr)
         tasks.append(item["task"])
     np.savez(out, **{k: np.stack(v) for k, v in arrays.items()})
-    out.with_suffix(".json").write_text(json.dumps({"tasks": sorted(set(tasks)), "fps": ds.fps,
-                                                    "episodes": ds.num_episodes, "frames": ds.num_frames}))
+    out.with_suffix(".json").write_text(
+        json.dumps(
+            {
+                "tasks": sorted(set(tasks)),
+                "fps": ds.fps,
+                "episodes": ds.num_episodes,
+                "frames": ds.num_frames,
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -13,9 +13,18 @@ from colada.errors import EpisodeError
 
 def test_round_trip_keeps_arrays_and_attrs(tmp_path, episodes):
     eps = episodes(0.0, n=2, cameras=("front",))
-    path = write_episodes(tmp_path / "d.hdf5", EpisodeFile(eps, suite="s", task="t", skill="k", description="do k", fps=12.5))
+    path = write_episodes(
+        tmp_path / "d.hdf5",
+        EpisodeFile(eps, suite="s", task="t", skill="k", description="do k", fps=12.5),
+    )
     back = read_episodes(path)
-    assert (back.suite, back.task, back.skill, back.description, back.fps) == ("s", "t", "k", "do k", 12.5)
+    assert (back.suite, back.task, back.skill, back.description, back.fps) == (
+        "s",
+        "t",
+        "k",
+        "do k",
+        12.5,
+    )
     assert len(back.episodes) == 2 and back.cameras == ["front"]
     for a, b in zip(eps, back.episodes):
         np.testing.assert_array_equal(a.actions, b.actions)
@@ -47,16 +56,58 @@ def _replace(h5, key, value):
 
 
 CASES = {
-    "nan action": (lambda h5: _replace(h5, "data/demo_1/actions", np.full((10, 2), np.nan, np.float32)), "demo_1/actions", "NaN"),
-    "inf state": (lambda h5: _replace(h5, "data/demo_0/obs/state", np.full((10, 4), np.inf, np.float32)), "demo_0/obs/state", "NaN or inf"),
-    "empty": (lambda h5: _replace(h5, "data/demo_0/actions", np.zeros((0, 2), np.float32)), "demo_0", "empty"),
-    "length mismatch": (lambda h5: _replace(h5, "data/demo_1/obs/state", np.zeros((7, 4), np.float32)), "demo_1/obs/state", "7 steps"),
-    "wrong rank": (lambda h5: _replace(h5, "data/demo_0/actions", np.zeros((10,), np.float32)), "demo_0/actions", "[T, A]"),
-    "int actions": (lambda h5: _replace(h5, "data/demo_0/actions", np.zeros((10, 2), np.int64)), "demo_0/actions", "float"),
-    "size mismatch": (lambda h5: _replace(h5, "data/demo_1/actions", np.zeros((10, 3), np.float32)), "demo_1/actions", "differs"),
-    "float images": (lambda h5: h5.create_dataset("data/demo_0/obs/front_rgb", data=np.zeros((10, 8, 8, 3), np.float32)), "front_rgb", "uint8"),
-    "no actions": (lambda h5: h5.__delitem__("data/demo_0/actions"), "demo_0/actions", "no actions"),
-    "no demos": (lambda h5: [h5.__delitem__(f"data/demo_{i}") for i in range(2)], "", "no demonstrations"),
+    "nan action": (
+        lambda h5: _replace(h5, "data/demo_1/actions", np.full((10, 2), np.nan, np.float32)),
+        "demo_1/actions",
+        "NaN",
+    ),
+    "inf state": (
+        lambda h5: _replace(h5, "data/demo_0/obs/state", np.full((10, 4), np.inf, np.float32)),
+        "demo_0/obs/state",
+        "NaN or inf",
+    ),
+    "empty": (
+        lambda h5: _replace(h5, "data/demo_0/actions", np.zeros((0, 2), np.float32)),
+        "demo_0",
+        "empty",
+    ),
+    "length mismatch": (
+        lambda h5: _replace(h5, "data/demo_1/obs/state", np.zeros((7, 4), np.float32)),
+        "demo_1/obs/state",
+        "7 steps",
+    ),
+    "wrong rank": (
+        lambda h5: _replace(h5, "data/demo_0/actions", np.zeros((10,), np.float32)),
+        "demo_0/actions",
+        "[T, A]",
+    ),
+    "int actions": (
+        lambda h5: _replace(h5, "data/demo_0/actions", np.zeros((10, 2), np.int64)),
+        "demo_0/actions",
+        "float",
+    ),
+    "size mismatch": (
+        lambda h5: _replace(h5, "data/demo_1/actions", np.zeros((10, 3), np.float32)),
+        "demo_1/actions",
+        "differs",
+    ),
+    "float images": (
+        lambda h5: h5.create_dataset(
+            "data/demo_0/obs/front_rgb", data=np.zeros((10, 8, 8, 3), np.float32)
+        ),
+        "front_rgb",
+        "uint8",
+    ),
+    "no actions": (
+        lambda h5: h5.__delitem__("data/demo_0/actions"),
+        "demo_0/actions",
+        "no actions",
+    ),
+    "no demos": (
+        lambda h5: [h5.__delitem__(f"data/demo_{i}") for i in range(2)],
+        "",
+        "no demonstrations",
+    ),
 }
 
 
@@ -81,7 +132,9 @@ def test_not_hdf5_and_missing_file(tmp_path):
 
 
 def test_write_refuses_bad_episodes_and_leaves_no_file(tmp_path):
-    bad = Episode(obs={"state": np.zeros((3, 2), np.float32)}, actions=np.full((3, 1), np.nan, np.float32))
+    bad = Episode(
+        obs={"state": np.zeros((3, 2), np.float32)}, actions=np.full((3, 1), np.nan, np.float32)
+    )
     with pytest.raises(EpisodeError, match="NaN"):
         write_episodes(tmp_path / "x.hdf5", EpisodeFile([bad]))
     assert list(tmp_path.iterdir()) == []
@@ -89,7 +142,9 @@ def test_write_refuses_bad_episodes_and_leaves_no_file(tmp_path):
 
 def test_cli_reports_bad_file_in_one_line(tmp_path, capsys):
     path = _write_raw(tmp_path / "bad.hdf5", CASES["nan action"][0])
-    code = main(["pretrain", "--library", str(tmp_path / "lib"), "--data", f"x={path}", "--steps", "1"])
+    code = main(
+        ["pretrain", "--library", str(tmp_path / "lib"), "--data", f"x={path}", "--steps", "1"]
+    )
     err = capsys.readouterr().err
     assert code == 2
     assert err.count("\n") == 1 and "Traceback" not in err and "demo_1/actions" in err

@@ -27,14 +27,25 @@ from colada.errors import EpisodeError
 HERE = Path(__file__).resolve().parent
 PEER = HERE / "lerobot_peer.py"
 PEERS = Path("~/.cache/colada/peers").expanduser()
-CANDIDATES = [os.environ.get("COLADA_LEROBOT_PYTHON", ""),
-              str(PEERS / "lerobot-0.4.4-datasets/bin/python"), str(PEERS / "lerobot-0.4.4/bin/python")]
+CANDIDATES = [
+    os.environ.get("COLADA_LEROBOT_PYTHON", ""),
+    str(PEERS / "lerobot-0.4.4-datasets/bin/python"),
+    str(PEERS / "lerobot-0.4.4/bin/python"),
+]
 
 
 def _run(py: str, *args: str, home: Path) -> subprocess.CompletedProcess:
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "SVT_LOG": "1", "HF_HUB_OFFLINE": "1",
-           "HF_HOME": str(home), "PYTHONPATH": ""}
-    return subprocess.run([py, str(PEER), *args], capture_output=True, text=True, env=env, timeout=300)
+    env = {
+        **os.environ,
+        "OMP_NUM_THREADS": "1",
+        "SVT_LOG": "1",
+        "HF_HUB_OFFLINE": "1",
+        "HF_HOME": str(home),
+        "PYTHONPATH": "",
+    }
+    return subprocess.run(
+        [py, str(PEER), *args], capture_output=True, text=True, env=env, timeout=300
+    )
 
 
 @pytest.fixture(scope="module")
@@ -50,8 +61,10 @@ def peer(tmp_path_factory) -> tuple[str, Path]:
         if probe.returncode == 0:
             return py, home
         tried.append(f"{py}: {(probe.stderr.strip().splitlines() or ['failed'])[-1]}")
-    pytest.skip("no LeRobot 0.4.4 venv that can write and decode video (set COLADA_LEROBOT_PYTHON or run "
-                ".ci/run, which makes one); tried " + "; ".join(tried))
+    pytest.skip(
+        "no LeRobot 0.4.4 venv that can write and decode video (set COLADA_LEROBOT_PYTHON or run "
+        ".ci/run, which makes one); tried " + "; ".join(tried)
+    )
 
 
 def test_lerobot_reads_what_colada_exports(tmp_path, peer, episodes):
@@ -77,7 +90,11 @@ def test_a_dataset_lerobot_wrote_learns_a_skill(tmp_path, peer, episodes, spec):
     done = _run(py, "write", str(tmp_path / "push"), str(tmp_path / "made.npz"), home=home)
     assert done.returncode == 0, done.stderr[-2000:]
     data = read_lerobot(tmp_path / "push")
-    assert data.description == "push the block to the goal" and data.cameras == ["front"] and data.fps == 10
+    assert (
+        data.description == "push the block to the goal"
+        and data.cameras == ["front"]
+        and data.fps == 10
+    )
     with np.load(tmp_path / "made.npz", allow_pickle=False) as made:
         for i, ep in enumerate(data.episodes):
             np.testing.assert_array_equal(ep.obs["state"], made[f"state_{i}"])
@@ -85,12 +102,34 @@ def test_a_dataset_lerobot_wrote_learns_a_skill(tmp_path, peer, episodes, spec):
             assert close_frames(ep.obs["front_rgb"], made[f"front_{i}"])
     # A library whose policy sees the front camera learns the skill from the folder as it is.
     lib = SkillLibrary.create(tmp_path / "lib", spec(cameras=("front",)), device="cpu")
-    lib.pretrain({"reach": ("reach", episodes(0.0, n=2, cameras=("front",)))},
-                 train=TrainConfig(steps=2, batch_size=4), progress=False)
-    assert main(["learn", "--library", str(tmp_path / "lib"), "--skill", "push",
-                 "--data", str(tmp_path / "push"), "--steps", "3", "--device", "cpu"]) == 0
+    lib.pretrain(
+        {"reach": ("reach", episodes(0.0, n=2, cameras=("front",)))},
+        train=TrainConfig(steps=2, batch_size=4),
+        progress=False,
+    )
+    assert (
+        main(
+            [
+                "learn",
+                "--library",
+                str(tmp_path / "lib"),
+                "--skill",
+                "push",
+                "--data",
+                str(tmp_path / "push"),
+                "--steps",
+                "3",
+                "--device",
+                "cpu",
+            ]
+        )
+        == 0
+    )
     lib = SkillLibrary.open(tmp_path / "lib", device="cpu")
-    assert lib.info("push").n_demos == 3 and lib.info("push").description == "push the block to the goal"
+    assert (
+        lib.info("push").n_demos == 3
+        and lib.info("push").description == "push the block to the goal"
+    )
     policy = lib.policy("push")
     policy.reset()
     first = data.episodes[0]
@@ -102,13 +141,17 @@ def test_image_features_and_one_task_of_several(tmp_path, peer):
     py, home = peer
     done = _run(py, "images", str(tmp_path / "drawer"), str(tmp_path / "made.npz"), home=home)
     assert done.returncode == 0, done.stderr[-2000:]
-    with pytest.raises(EpisodeError, match=r"holds 2 tasks \('open the drawer', 'close the drawer'\)"):
+    with pytest.raises(
+        EpisodeError, match=r"holds 2 tasks \('open the drawer', 'close the drawer'\)"
+    ):
         read_lerobot(tmp_path / "drawer")
     data = read_lerobot(tmp_path / "drawer", task="close the drawer")
     assert len(data.episodes) == 1 and data.description == "close the drawer"
     with np.load(tmp_path / "made.npz", allow_pickle=False) as made:
         np.testing.assert_array_equal(data.episodes[0].obs["state"], made["state_1"])
-        np.testing.assert_array_equal(data.episodes[0].obs["front_rgb"], made["front_1"])  # PNG: lossless
+        np.testing.assert_array_equal(
+            data.episodes[0].obs["front_rgb"], made["front_1"]
+        )  # PNG: lossless
 
 
 if __name__ == "__main__":

@@ -25,8 +25,11 @@ from colada.errors import ConfigError
 ROOT = Path(__file__).resolve().parents[2]
 # Scripts and modules that start episodes themselves: every benchmark, the agents, the CLI.
 SEEDED_SOURCES = sorted(
-    [*(ROOT / "benchmarks").glob("*.py"), *(ROOT / "src/colada/agents").glob("*.py"),
-     *(ROOT / "src/colada/commands").glob("*.py")]
+    [
+        *(ROOT / "benchmarks").glob("*.py"),
+        *(ROOT / "src/colada/agents").glob("*.py"),
+        *(ROOT / "src/colada/commands").glob("*.py"),
+    ]
 )
 # Those that evaluate no policy and learn nothing, so no layout of theirs can leak into training.
 NOT_EVALUATING = {
@@ -53,7 +56,10 @@ def test_purposes_own_disjoint_ranges_whatever_the_base_seeds():
 
 def test_seeds_are_deterministic_and_depend_on_seed_task_and_index():
     assert layout_seeds("record", 3, 4, task="push") == layout_seeds("record", 3, 4, task="push")
-    assert layout_seeds("record", 3, 2, task="push", start=2) == layout_seeds("record", 3, 4, task="push")[2:]
+    assert (
+        layout_seeds("record", 3, 2, task="push", start=2)
+        == layout_seeds("record", 3, 4, task="push")[2:]
+    )
     assert layout_seed("record", 3, 0, task="push") != layout_seed("record", 4, 0, task="push")
     assert layout_seed("record", 3, 0, task="push") != layout_seed("record", 3, 0, task="pull")
     with pytest.raises(ConfigError, match="unknown seed purpose 'train'"):
@@ -75,7 +81,9 @@ def _first_states(suite: str, task: str, seeds: list[int]) -> list[np.ndarray]:
 def _assert_no_shared_layout(recorded: list[np.ndarray], evaluated: list[np.ndarray]) -> None:
     for a in evaluated:
         for b in recorded:
-            assert not np.allclose(a, b, atol=1e-6), "an evaluation layout equals a recording layout"
+            assert not np.allclose(a, b, atol=1e-6), (
+                "an evaluation layout equals a recording layout"
+            )
 
 
 @pytest.mark.parametrize(("suite", "task"), [("mw-rlb15", "push"), ("mw-goal10", "reach")])
@@ -98,14 +106,20 @@ def test_teleoperated_takes_start_from_recording_layouts():
 
     env = make_env("mw-rlb15", "door-close", EnvOptions())
     try:
-        takes = record_teleop_episodes(env, ScriptedTeleop(env, seed=1), 2, env.task.max_steps, seed=0)
+        takes = record_teleop_episodes(
+            env, ScriptedTeleop(env, seed=1), 2, env.task.max_steps, seed=0
+        )
     finally:
         env.close()
     seeds = [ep.seed for ep in takes]
     assert seeds == layout_seeds("record", 0, 2, task="door-close")  # the expert succeeds at once
-    evaluated = evaluate(expert_policy, "mw-rlb15", ["door-close"], 2, max_steps=1)["skills"]["door-close"]["seeds"]
+    evaluated = evaluate(expert_policy, "mw-rlb15", ["door-close"], 2, max_steps=1)["skills"][
+        "door-close"
+    ]["seeds"]
     assert not set(seeds) & set(evaluated)
-    _assert_no_shared_layout([ep.obs["state"][0] for ep in takes], _first_states("mw-rlb15", "door-close", evaluated))
+    _assert_no_shared_layout(
+        [ep.obs["state"][0] for ep in takes], _first_states("mw-rlb15", "door-close", evaluated)
+    )
 
 
 def test_kitchen_recordings_and_evaluations_start_from_different_layouts():
@@ -114,32 +128,73 @@ def test_kitchen_recordings_and_evaluations_start_from_different_layouts():
     record = layout_seeds("record", 0, 4, task=task)
     res = evaluate(expert_policy, "kitchen", [task], 4, seed=0, max_steps=1)["skills"][task]
     assert not set(record) & set(res["seeds"])
-    _assert_no_shared_layout(_first_states("kitchen", task, record), _first_states("kitchen", task, res["seeds"]))
+    _assert_no_shared_layout(
+        _first_states("kitchen", task, record), _first_states("kitchen", task, res["seeds"])
+    )
 
 
 def test_colada_eval_never_evaluates_on_a_recorded_layout(tmp_path, capsys):
     data = tmp_path / "push.hdf5"
-    assert main(["record", "--suite", "mw-rlb15", "--task", "push", "--episodes", "2", "--out", str(data)]) == 0
+    assert (
+        main(
+            [
+                "record",
+                "--suite",
+                "mw-rlb15",
+                "--task",
+                "push",
+                "--episodes",
+                "2",
+                "--out",
+                str(data),
+            ]
+        )
+        == 0
+    )
     lib = tmp_path / "lib"
     assert main(["pretrain", "--library", str(lib), "--data", f"push={data}", "--steps", "1"]) == 0
     out = tmp_path / "eval.json"
-    assert main(["eval", "--library", str(lib), "--suite", "mw-rlb15", "--episodes", "3",
-                 "--max-steps", "2", "--json", str(out)]) == 0
+    assert (
+        main(
+            [
+                "eval",
+                "--library",
+                str(lib),
+                "--suite",
+                "mw-rlb15",
+                "--episodes",
+                "3",
+                "--max-steps",
+                "2",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     result = json.loads(out.read_text())["skills"]["push"]
     assert result["n"] == 3 and result["ci95"] == [0.0, pytest.approx(0.5615, abs=1e-4)]  # 0/3
     demos = read_episodes(data).episodes
     recorded = [ep.seed for ep in demos]
     assert {purpose_of(s) for s in result["seeds"]} == {"evaluate"}
-    assert {purpose_of(s) for s in recorded} == {"record"} and not set(recorded) & set(result["seeds"])
-    _assert_no_shared_layout([ep.obs["state"][0] for ep in demos], _first_states("mw-rlb15", "push", result["seeds"]))
+    assert {purpose_of(s) for s in recorded} == {"record"} and not set(recorded) & set(
+        result["seeds"]
+    )
+    _assert_no_shared_layout(
+        [ep.obs["state"][0] for ep in demos], _first_states("mw-rlb15", "push", result["seeds"])
+    )
 
 
 def _seeded_calls(tree: ast.AST) -> list[ast.Call]:
     """Calls that start an episode from a seed: `x.reset(seed=...)` or `x.reset(<seed>)`."""
     calls = []
     for node in ast.walk(tree):
-        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "reset":
+        if (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Attribute)
+            and node.func.attr == "reset"
+        ):
             if node.args or any(k.arg == "seed" for k in node.keywords):
                 calls.append(node)
     return calls
@@ -147,8 +202,12 @@ def _seeded_calls(tree: ast.AST) -> list[ast.Call]:
 
 def _helper_names(tree: ast.AST) -> set[str]:
     """Names bound to layout seeds: `s = layout_seed(...)`, `for s in layout_seeds(...)`."""
+
     def from_helper(value: ast.AST) -> bool:
-        return isinstance(value, ast.Call) and getattr(value.func, "id", "") in ("layout_seed", "layout_seeds")
+        return isinstance(value, ast.Call) and getattr(value.func, "id", "") in (
+            "layout_seed",
+            "layout_seeds",
+        )
 
     names = set()
     for node in ast.walk(tree):
@@ -169,8 +228,12 @@ def test_benchmarks_agents_and_cli_draw_every_layout_from_the_seed_helper(path):
     tree = ast.parse(path.read_text())
     allowed = _helper_names(tree)
     for call in _seeded_calls(tree):
-        seed = next((k.value for k in call.keywords if k.arg == "seed"), call.args[0] if call.args else None)
+        seed = next(
+            (k.value for k in call.keywords if k.arg == "seed"), call.args[0] if call.args else None
+        )
         ok = (isinstance(seed, ast.Name) and seed.id in allowed) or (
             isinstance(seed, ast.Call) and getattr(seed.func, "id", "") == "layout_seed"
         )
-        assert ok, f"{path.name}:{call.lineno}: reset() with a seed not drawn from colada.envs.seeds"
+        assert ok, (
+            f"{path.name}:{call.lineno}: reset() with a seed not drawn from colada.envs.seeds"
+        )

@@ -140,10 +140,14 @@ def test_replayed_frames_arrive_on_time_then_go_stale(tmp_path):
     assert report.frame_numbers["front"] == 2 and images["front_rgb"][5, 5, 0] == 80
     assert report.timestamps_s["front"] == pytest.approx(500.1)  # stamped in the host's time
     clock.advance(0.5)  # the recording ended 0.3 s ago: a stale camera, not a frozen picture
-    with pytest.raises(HardwareError, match=r"camera 'front' \(front\): newest frame is \d+ ms old"):
+    with pytest.raises(
+        HardwareError, match=r"camera 'front' \(front\): newest frame is \d+ ms old"
+    ):
         rig.grab()
     with pytest.raises(HardwareError, match=r"no timestamps\.csv"):
         ReplayCamera(tmp_path / "side", clock)
-    (tmp_path / "front" / "timestamps.csv").write_text("number,t_s,file\n0,0.1,a.png\n1,0.0,b.png\n")
+    (tmp_path / "front" / "timestamps.csv").write_text(
+        "number,t_s,file\n0,0.1,a.png\n1,0.0,b.png\n"
+    )
     with pytest.raises(HardwareError, match="backwards"):
         ReplayCamera(tmp_path / "front", clock)

@@ -128,7 +128,9 @@ def test_gripper_commands_only_on_change(lab):
 
 def test_danger_from_external_torque_and_collision(lab):
     box = {"low": [0.25, -0.35, -0.06], "high": [0.70, 0.35, 0.55]}
-    scene, _, _ = _scene(_robot(lab, workspace=box, max_speed_m_s=0.3, control="ee_delta"), table_z=0.0)
+    scene, _, _ = _scene(
+        _robot(lab, workspace=box, max_speed_m_s=0.3, control="ee_delta"), table_z=0.0
+    )
     scene.reset()
     reasons = []
     for _ in range(80):
@@ -281,8 +283,14 @@ def test_six_dof_spacemouse_is_recorded_as_joint_targets_via_ik(lab):
     T0 = forward_kinematics(scene._reading.q)
     # Deadman held: push away (+x on the robot) and twist the cap (yaw); then grip, then done.
     events = [{"t": 0.1 * i, "y": 1.0, "yaw": 0.55, "buttons": [1, 0]} for i in range(10)]
-    events += [{"t": 1.1, "buttons": [1, 1]}, {"t": 1.2, "buttons": [1, 0]}, {"t": 2.0, "buttons": [0, 1]}]
-    teleop = SpaceMouseTeleop(ReplaySpaceMouse(events), lab.spacemouse.mapping(), lab.spacemouse.buttons())
+    events += [
+        {"t": 1.1, "buttons": [1, 1]},
+        {"t": 1.2, "buttons": [1, 0]},
+        {"t": 2.0, "buttons": [0, 1]},
+    ]
+    teleop = SpaceMouseTeleop(
+        ReplaySpaceMouse(events), lab.spacemouse.mapping(), lab.spacemouse.buttons()
+    )
     ep = record_teleop_demo(scene, teleop, max_steps=50)
     assert ep.actions.shape == (12, 8)  # 7 joint targets + gripper, the kitchen's action
     assert ep.actions[-1, 7] == 1.0 and ep.actions[0, 7] == -1.0  # the right button closed it
@@ -292,7 +300,10 @@ def test_six_dof_spacemouse_is_recorded_as_joint_targets_via_ik(lab):
     # rad of yaw); small enough steps that the adapter's joint speed limit does not bend the path.
     assert moved[0] == pytest.approx(0.10, abs=0.005) and np.abs(moved[1:]).max() < 0.005
     turn = matrix_rotvec(T1[:3, :3] @ T0[:3, :3].T)
-    assert turn[2] == pytest.approx(10 * 0.5 * cfg.rotation_scale_rad, abs=0.01) and np.abs(turn[:2]).max() < 0.01
+    assert (
+        turn[2] == pytest.approx(10 * 0.5 * cfg.rotation_scale_rad, abs=0.01)
+        and np.abs(turn[:2]).max() < 0.01
+    )
     assert np.abs(scene.tcp() - T1[:3, 3]).max() < 0.01  # and the arm went there
 
 

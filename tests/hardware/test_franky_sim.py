@@ -41,8 +41,17 @@ def test_robot_check_passes_on_the_simulated_arm(server, sim_lab):
     assert not failed, failed
     names = [r.name for r in report.rows]
     assert names == [
-        "connect", "home", "joint stream", "latency", "ee delta", "gripper", "speed limit",
-        "workspace limit", "safety stop", "reconnect", "shutdown",
+        "connect",
+        "home",
+        "joint stream",
+        "latency",
+        "ee delta",
+        "gripper",
+        "speed limit",
+        "workspace limit",
+        "safety stop",
+        "reconnect",
+        "shutdown",
     ]
     f = report.figures
     assert f["stream_settled_error_rad"] <= 0.02 and f["home_error_rad"] <= 0.01
@@ -54,7 +63,9 @@ def test_check_cli_against_a_closed_port_is_one_line_exit_2():
     assert not port_open("127.0.0.9")
     out = subprocess.run(
         [sys.executable, "-m", "colada.cli", "robot", "check", "--host", "127.0.0.9"],
-        capture_output=True, text=True, timeout=60,
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert out.returncode == 2, out.stderr
     lines = out.stderr.strip().splitlines()
@@ -63,8 +74,20 @@ def test_check_cli_against_a_closed_port_is_one_line_exit_2():
 
 def test_bad_check_arguments_are_one_line():
     out = subprocess.run(
-        [sys.executable, "-m", "colada.cli", "robot", "check", "--host", "127.0.0.9", "--steps", "1"],
-        capture_output=True, text=True, timeout=60,
+        [
+            sys.executable,
+            "-m",
+            "colada.cli",
+            "robot",
+            "check",
+            "--host",
+            "127.0.0.9",
+            "--steps",
+            "1",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert out.returncode == 2 and out.stderr.count("\n") == 1 and "--steps" in out.stderr
 
@@ -113,11 +136,16 @@ def _replay_config(sim_lab, host: str):
     frame (the kitchen's workspace, seen from the FR3's base), franky's dynamics factor 0.5."""
     from colada.hardware.config import RobotConfig
 
-    return RobotConfig.model_validate({
-        **sim_lab.robot.model_dump(), "ip": host, "policy_hz": 20.0, "max_joint_step_rad": 0.1,
-        "relative_dynamics_factor": 0.5,
-        "workspace": {"low": [0.2, -0.4, 0.0], "high": [0.8, 0.4, 0.6]},
-    })
+    return RobotConfig.model_validate(
+        {
+            **sim_lab.robot.model_dump(),
+            "ip": host,
+            "policy_hz": 20.0,
+            "max_joint_step_rad": 0.1,
+            "relative_dynamics_factor": 0.5,
+            "workspace": {"low": [0.2, -0.4, 0.0], "high": [0.8, 0.4, 0.6]},
+        }
+    )
 
 
 def test_a_kitchen_episode_replayed_on_the_simulated_arm_tracks_its_targets(sim_lab):
@@ -150,17 +178,24 @@ def test_cameras_to_policy_to_arm_on_replayed_kitchen_frames(sim_lab, tmp_path):
     from colada.hardware.config import CameraDevice
 
     roles = ("front", "top", "wrist")
-    demos = record_demos("kitchen", "place-bottom-bread", 1, EnvOptions(cameras=roles, image_size=32), seed=0)
+    demos = record_demos(
+        "kitchen", "place-bottom-bread", 1, EnvOptions(cameras=roles, image_size=32), seed=0
+    )
     ep = demos.episodes[0]
     for role in roles:
         write_replay_frames(tmp_path / role, ep.obs[f"{role}_rgb"], demos.fps)
     cams = CamerasConfig(
-        image_size=32, fps=30, devices=[CameraDevice(role=r, serial=f"00000{i}") for i, r in enumerate(roles)]
+        image_size=32,
+        fps=30,
+        devices=[CameraDevice(role=r, serial=f"00000{i}") for i, r in enumerate(roles)],
     )
     host = "127.0.0.6"
     with FrankySimServer(host, start_q=ep.actions[0, :7]):
-        scene = FrankaScene(_replay_config(sim_lab, host), FrankyArm(host, realtime=False),
-                            replay_rig(tmp_path, cams))
+        scene = FrankaScene(
+            _replay_config(sim_lab, host),
+            FrankyArm(host, realtime=False),
+            replay_rig(tmp_path, cams),
+        )
         try:
             obs = scene.reset(home=False)
             assert sorted(obs) == ["front_rgb", "state", "top_rgb", "wrist_rgb"]
@@ -170,7 +205,10 @@ def test_cameras_to_policy_to_arm_on_replayed_kitchen_frames(sim_lab, tmp_path):
                 n = scene.last_sync.frame_numbers["front"]
                 assert abs(n - (k + 1)) <= 2, (k, n)  # frames keep pace with the policy's clock
                 for role in roles:
-                    assert np.array_equal(obs[f"{role}_rgb"], ep.obs[f"{role}_rgb"][scene.last_sync.frame_numbers[role]])
+                    assert np.array_equal(
+                        obs[f"{role}_rgb"],
+                        ep.obs[f"{role}_rgb"][scene.last_sync.frame_numbers[role]],
+                    )
                 assert scene.last_sync.skew_ms <= cams.max_skew_ms
             scene.arm.wait()
             r = settle(scene.arm.read)

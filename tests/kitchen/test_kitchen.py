@@ -83,7 +83,9 @@ def test_the_state_does_not_depend_on_the_running_skill(scene: KitchenScene) -> 
     np.testing.assert_array_equal(states[0], states[1])
     np.testing.assert_array_equal(states[0], states[2])
     tomato = STATE_LAYOUT.index("tomato_x")
-    np.testing.assert_allclose(states[0][tomato : tomato + 3], scene.food_pos("tomato") - scene.tcp(), atol=1e-6)
+    np.testing.assert_allclose(
+        states[0][tomato : tomato + 3], scene.food_pos("tomato") - scene.tcp(), atol=1e-6
+    )
 
 
 def test_joint_targets_move_the_arm_within_the_step_limit(scene: KitchenScene) -> None:
@@ -286,7 +288,10 @@ def test_knocked_off_food_is_dangerous(scene: KitchenScene) -> None:
 def test_the_arm_pushes_food_it_runs_into(scene: KitchenScene) -> None:
     scene.reset(0)
     ham = scene.food_pos("ham")
-    for goal in (ham + np.array([0.0, 0.07, 0.1]), ham + np.array([0.0, 0.07, 0.012])):  # closed hand down beside the ham
+    for goal in (
+        ham + np.array([0.0, 0.07, 0.1]),
+        ham + np.array([0.0, 0.07, 0.012]),
+    ):  # closed hand down beside the ham
         for _ in range(60):
             scene.step(scene.action_for_point(goal, 1.0))
     assert scene.danger() is None and scene.held is None
@@ -318,7 +323,9 @@ def test_a_grasp_needs_both_fingers_on_the_item(scene: KitchenScene) -> None:
     assert scene.food_pos("bottom-bread")[2] > z0 + 0.03  # carried up with the hand
     for _ in range(25):
         scene.step(ee(scene, 0.0, 0.0, 0.0, -1.0))
-    assert scene.held is None and scene.food_pos("bottom-bread")[2] < z0 + 0.01  # fell under physics
+    assert (
+        scene.held is None and scene.food_pos("bottom-bread")[2] < z0 + 0.01
+    )  # fell under physics
 
 
 def test_a_tool_let_go_away_from_its_holder_falls(scene: KitchenScene) -> None:

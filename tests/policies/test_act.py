@@ -16,8 +16,17 @@ from colada.train import TrainConfig, Trainer, cache_features
 
 act_config = ACTConfig.from_preset
 
-TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
-            chunk_size=4, image_size=32, dropout=0.0)
+TINY = dict(
+    d_model=32,
+    n_heads=2,
+    ff_dim=64,
+    n_vae_layers=2,
+    n_encoder_layers=2,
+    n_decoder_layers=2,
+    chunk_size=4,
+    image_size=32,
+    dropout=0.0,
+)
 
 
 @pytest.mark.parametrize("cameras", [(), ("front", "wrist")])
@@ -30,9 +39,11 @@ def test_act_overfits_a_tiny_dataset(cameras, episodes):
     ds = SkillDataset("s", eps, stats, chunk_size=4, cameras=cameras, image_size=32)
     cache_features(model, [ds], torch.device("cpu"))
     assert (ds.features is not None) == bool(cameras)
-    result = Trainer(TrainConfig(steps=300, batch_size=24, lr=2e-3, schedule="constant"), progress=False, log_every=10).fit(
-        model, model.trainable_parameters("pretrain"), SkillSampler({"s": ds}, 24)
-    )
+    result = Trainer(
+        TrainConfig(steps=300, batch_size=24, lr=2e-3, schedule="constant"),
+        progress=False,
+        log_every=10,
+    ).fit(model, model.trainable_parameters("pretrain"), SkillSampler({"s": ds}, 24))
     assert result.losses[-1] < result.losses[0] / 10, result.losses
 
 
@@ -42,7 +53,9 @@ def test_every_decoder_layer_shapes_the_output():
     state = torch.randn(2, 6)
     before = net(state)[0]
     with torch.no_grad():
-        net.decoder.layers[-1].ff.ff2.weight.add_(0.5)  # the last layer counts (ACT kept only the first)
+        net.decoder.layers[-1].ff.ff2.weight.add_(
+            0.5
+        )  # the last layer counts (ACT kept only the first)
     assert not torch.allclose(before, net(state)[0])
 
 
@@ -86,9 +99,15 @@ def test_chunk_queue_executes_n_action_steps_then_asks_again():
 
 
 def test_presets_and_validation():
-    assert PRESETS["libero"]["d_model"] == 256 and PRESETS["libero"]["n_heads"] == 8 and PRESETS["libero"]["n_decoder_layers"] == 4
+    assert (
+        PRESETS["libero"]["d_model"] == 256
+        and PRESETS["libero"]["n_heads"] == 8
+        and PRESETS["libero"]["n_decoder_layers"] == 4
+    )
     rl = act_config("rlbench", 10, 4)
-    assert rl.ff_dim == 2048 and rl.n_heads == 6 and rl.n_decoder_layers == 6 and rl.d_model % 6 == 0
+    assert (
+        rl.ff_dim == 2048 and rl.n_heads == 6 and rl.n_decoder_layers == 6 and rl.d_model % 6 == 0
+    )
     assert rl.n_vae_layers == 4 and rl.n_encoder_layers == 4
     with pytest.raises(ConfigError, match="divisible"):
         ACTConfig(state_dim=3, action_dim=2, d_model=100, n_heads=3)

@@ -15,14 +15,25 @@ from colada.policies.lora import BY_HAND_MIN, AdaptedLinear, _FrozenBaseLoRA
 from colada.policies.normalize import NormStats
 from colada.policies.transformer import Encoder, dropout
 
-SIZE = dict(d_model=32, n_heads=4, ff_dim=64, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
-            chunk_size=6, dropout=0.0)
+SIZE = dict(
+    d_model=32,
+    n_heads=4,
+    ff_dim=64,
+    n_vae_layers=2,
+    n_encoder_layers=2,
+    n_decoder_layers=2,
+    chunk_size=6,
+    dropout=0.0,
+)
 
 
 def unmerged(layer: AdaptedLinear, x: torch.Tensor) -> torch.Tensor:
     """x W^T + b + s (x A^T) B^T: the adapter as its definition reads."""
     n = layer.active
-    return F.linear(x, layer.weight, layer.bias) + layer.lora_scale[n] * (x @ layer.lora_A[n].t()) @ layer.lora_B[n].t()
+    return (
+        F.linear(x, layer.weight, layer.bias)
+        + layer.lora_scale[n] * (x @ layer.lora_A[n].t()) @ layer.lora_B[n].t()
+    )
 
 
 def layer_with_adapter(n_in: int = 16, n_out: int = 12) -> AdaptedLinear:
@@ -53,7 +64,9 @@ def test_frozen_base_backward_is_the_adapters_true_gradient():
     layer = layer_with_adapter().double()
     a, b = layer.lora_A["s"], layer.lora_B["s"]
     x = torch.randn(3, 5, 16, dtype=torch.float64, requires_grad=True)
-    assert torch.autograd.gradcheck(lambda x, a, b: _FrozenBaseLoRA.apply(x, layer.weight, layer.bias, a, b, 2.0), (x, a, b))
+    assert torch.autograd.gradcheck(
+        lambda x, a, b: _FrozenBaseLoRA.apply(x, layer.weight, layer.bias, a, b, 2.0), (x, a, b)
+    )
 
 
 @pytest.mark.parametrize("size", [(16, 12), (256, 320)])  # autograd's merged path; _FrozenBaseLoRA
@@ -69,7 +82,9 @@ def test_learning_a_skill_trains_only_the_adapter_with_its_true_gradient(size):
         p.grad = None
     unmerged(layer, x).square().sum().backward()
     assert layer.weight.grad is None
-    for got, p in zip(reference, (layer.lora_A["s"], layer.lora_B["s"])):  # float32, summed differently
+    for got, p in zip(
+        reference, (layer.lora_A["s"], layer.lora_B["s"])
+    ):  # float32, summed differently
         assert (got - p.grad).abs().max() <= 1e-5 * p.grad.abs().max()
 
 
@@ -136,7 +151,12 @@ def test_dropout_keeps_one_minus_p_unbiased_and_is_seeded():
 @pytest.mark.parametrize("cameras", [(), ("front", "wrist")])
 def test_a_runners_frozen_network_acts_as_the_eager_one_and_follows_learning(cameras):
     model = two_skill_model(cameras=cameras, image_size=32, pretrained_backbone=False)
-    stats = NormStats(np.zeros(6, np.float32), np.ones(6, np.float32), np.zeros(3, np.float32), np.ones(3, np.float32))
+    stats = NormStats(
+        np.zeros(6, np.float32),
+        np.ones(6, np.float32),
+        np.zeros(3, np.float32),
+        np.ones(3, np.float32),
+    )
     state = torch.randn(1, 6)
     images = torch.rand(1, len(cameras), 3, 32, 32) if cameras else None
     runners = {k: model.runner(k, stats, torch.device("cpu")) for k in ("a", "b")}

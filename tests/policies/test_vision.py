@@ -18,16 +18,44 @@ from colada.train.features import cache_features
 
 FAST = TrainConfig(steps=30, batch_size=8, lr=1e-3, lr_backbone=1e-3)
 CAMS = ("front",)
-GMM_TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_layers=1, head_hidden=32, chunk_size=3, history=2,
-                image_size=32, keypoints=8)
-ACT_TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_vae_layers=1, n_encoder_layers=1, n_decoder_layers=2,
-                chunk_size=5, image_size=32, dropout=0.0, keypoints=8)
+GMM_TINY = dict(
+    d_model=32,
+    n_heads=2,
+    ff_dim=64,
+    n_layers=1,
+    head_hidden=32,
+    chunk_size=3,
+    history=2,
+    image_size=32,
+    keypoints=8,
+)
+ACT_TINY = dict(
+    d_model=32,
+    n_heads=2,
+    ff_dim=64,
+    n_vae_layers=1,
+    n_encoder_layers=1,
+    n_decoder_layers=2,
+    chunk_size=5,
+    image_size=32,
+    dropout=0.0,
+    keypoints=8,
+)
 
 
 def conv_spec(kind: str, state_dim: int = 6, action_dim: int = 3):
     tiny = GMM_TINY if kind == "gmm-lora" else ACT_TINY
-    return policy_spec(kind, "cpu", state_dim, action_dim, cameras=CAMS, backbone="conv", train_backbone=True,
-                       image_shift=2, **tiny)
+    return policy_spec(
+        kind,
+        "cpu",
+        state_dim,
+        action_dim,
+        cameras=CAMS,
+        backbone="conv",
+        train_backbone=True,
+        image_shift=2,
+        **tiny,
+    )
 
 
 def backbone_tensors(lib: SkillLibrary) -> dict[str, torch.Tensor]:
@@ -45,7 +73,12 @@ def test_random_shift_moves_each_picture_within_its_padding() -> None:
     padded = F.pad(x, (2, 2, 2, 2), mode="replicate")
     offsets = set()
     for b in range(6):
-        hits = [(i, j) for i in range(5) for j in range(5) if torch.equal(y[b], padded[b, :, i : i + 8, j : j + 8])]
+        hits = [
+            (i, j)
+            for i in range(5)
+            for j in range(5)
+            if torch.equal(y[b], padded[b, :, i : i + 8, j : j + 8])
+        ]
         assert hits, "each output is a window of its own padded picture"
         offsets.add(hits[0])
     assert len(offsets) > 1  # and the windows differ between pictures
@@ -54,7 +87,11 @@ def test_random_shift_moves_each_picture_within_its_padding() -> None:
 def test_conv_backbone_shapes_and_keypoints() -> None:
     net = ConvBackbone()
     maps = net(torch.rand(2, 3, 64, 64))
-    assert maps.shape == (2, ConvBackbone.channels, 16, 16) == (2, 32, ConvBackbone.feature_size(64), 16)
+    assert (
+        maps.shape
+        == (2, ConvBackbone.channels, 16, 16)
+        == (2, 32, ConvBackbone.feature_size(64), 16)
+    )
     # A keypoint lands where its heat map peaks: one bright pixel in the right half, low row.
     kp = SpatialSoftmax(1, 1)
     with torch.no_grad():
@@ -62,7 +99,7 @@ def test_conv_backbone_shapes_and_keypoints() -> None:
         kp.conv.bias.zero_()
     x = torch.zeros(1, 1, 9, 9)
     x[0, 0, 6, 8] = 1.0
-    (kx, ky), = kp(x).view(1, 2).tolist()
+    ((kx, ky),) = kp(x).view(1, 2).tolist()
     assert kx > 0.9 and 0.4 < ky < 0.6
     with pytest.raises(ConfigError, match="unknown image backbone 'vit'"):
         make_backbone("vit", pretrained=False)
@@ -71,13 +108,22 @@ def test_conv_backbone_shapes_and_keypoints() -> None:
 
 
 @pytest.mark.parametrize("kind", ["act-lora", "gmm-lora"])
-def test_backbone_learns_in_pretraining_and_is_frozen_while_a_skill_learns(tmp_path, episodes, kind) -> None:
+def test_backbone_learns_in_pretraining_and_is_frozen_while_a_skill_learns(
+    tmp_path, episodes, kind
+) -> None:
     spec = conv_spec(kind)
     assert spec.recipe == "cpu-vision"
     lib = SkillLibrary.create(tmp_path / "lib", spec, device="cpu")
     at_init = backbone_tensors(lib)
-    lib.pretrain({"reach": ("reach", episodes(0.0, cameras=CAMS)), "push": ("push", episodes(1.0, seed=1, cameras=CAMS))},
-                 train=FAST, progress=False, source={"suite": "test"})
+    lib.pretrain(
+        {
+            "reach": ("reach", episodes(0.0, cameras=CAMS)),
+            "push": ("push", episodes(1.0, seed=1, cameras=CAMS)),
+        },
+        train=FAST,
+        progress=False,
+        source={"suite": "test"},
+    )
     trained = backbone_tensors(lib)
     assert any(not torch.equal(trained[k], at_init[k]) for k in trained)  # it learned with the base
 
@@ -86,11 +132,15 @@ def test_backbone_learns_in_pretraining_and_is_frozen_while_a_skill_learns(tmp_p
     assert manifest["base"]["pretraining"] == {"seed": 0, "steps": 30, "suite": "test"}
 
     base_before = {k: v.clone() for k, v in lib.model.base_state_dict().items()}
-    result = lib.learn("close", "close the door", episodes(-1.0, seed=2, cameras=CAMS), train=FAST, progress=False)
+    result = lib.learn(
+        "close", "close the door", episodes(-1.0, seed=2, cameras=CAMS), train=FAST, progress=False
+    )
     assert result.steps == 30
     learned = lib.model.adapter_state_dict("close")
     assert any(k.endswith("lora_B") or "lora_B" in k for k in learned)
-    assert any(float(v.abs().sum()) > 0 for k, v in learned.items() if "lora_B" in k)  # B starts at zero
+    assert any(
+        float(v.abs().sum()) > 0 for k, v in learned.items() if "lora_B" in k
+    )  # B starts at zero
     assert all(torch.equal(v, base_before[k]) for k, v in lib.model.base_state_dict().items())
     assert all(torch.equal(v, trained[k]) for k, v in backbone_tensors(lib).items())
 
@@ -131,12 +181,29 @@ def seeing_library(tmp_path):
         target = np.tanh(np.cumsum(rng.normal(scale=0.3, size=T)))[:, None].astype(np.float32)
         img = np.zeros((T, 32, 32, 3), np.uint8)
         img[..., 0] = ((target[:, :, None] + 1) * 120).astype(np.uint8)  # brightness = the action
-        eps.append(Episode(obs={"state": np.zeros((T, 2), np.float32), "front_rgb": img}, actions=target, seed=0))
-    spec = policy_spec("act-lora", "cpu", 2, 1, cameras=CAMS, backbone="conv", train_backbone=True,
-                       **{**ACT_TINY, "chunk_size": 1})
+        eps.append(
+            Episode(
+                obs={"state": np.zeros((T, 2), np.float32), "front_rgb": img},
+                actions=target,
+                seed=0,
+            )
+        )
+    spec = policy_spec(
+        "act-lora",
+        "cpu",
+        2,
+        1,
+        cameras=CAMS,
+        backbone="conv",
+        train_backbone=True,
+        **{**ACT_TINY, "chunk_size": 1},
+    )
     lib = SkillLibrary.create(tmp_path / "lib", spec, device="cpu")
-    lib.pretrain({"look": ("look", eps)}, train=TrainConfig(steps=150, batch_size=16, lr=1e-3, lr_backbone=1e-3),
-                 progress=False)
+    lib.pretrain(
+        {"look": ("look", eps)},
+        train=TrainConfig(steps=150, batch_size=16, lr=1e-3, lr_backbone=1e-3),
+        progress=False,
+    )
     return lib, eps
 
 
@@ -168,9 +235,28 @@ def test_pretrain_cli_builds_a_library_that_sees_and_says_how(tmp_path) -> None:
     from colada.envs.kitchen import PROPRIO_DIM
 
     lib = tmp_path / "lib"
-    argv = ["pretrain", "--library", str(lib), "--suite", "kitchen", "--tasks", "add-ham", "--demos", "1",
-            "--cameras", "wrist", "--image-size", "32", "--no-object-state", "--backbone", "conv",
-            "--steps", "3", "--device", "cpu"]
+    argv = [
+        "pretrain",
+        "--library",
+        str(lib),
+        "--suite",
+        "kitchen",
+        "--tasks",
+        "add-ham",
+        "--demos",
+        "1",
+        "--cameras",
+        "wrist",
+        "--image-size",
+        "32",
+        "--no-object-state",
+        "--backbone",
+        "conv",
+        "--steps",
+        "3",
+        "--device",
+        "cpu",
+    ]
     import os
 
     os.environ["COLADA_CACHE"] = str(tmp_path / "cache")
@@ -181,7 +267,12 @@ def test_pretrain_cli_builds_a_library_that_sees_and_says_how(tmp_path) -> None:
     opened = SkillLibrary.open(lib, device="cpu")
     assert opened.state_dim == PROPRIO_DIM and opened.cameras == ("wrist",)
     cfg = opened.model.config
-    assert (cfg.backbone, cfg.train_backbone, cfg.image_size, cfg.image_shift) == ("conv", True, 32, 4)
+    assert (cfg.backbone, cfg.train_backbone, cfg.image_size, cfg.image_shift) == (
+        "conv",
+        True,
+        32,
+        4,
+    )
     base = json.loads((lib / "manifest.json").read_text())["base"]
     assert base["backbone"] == "random, trained in pretraining"
     made = base["pretraining"]
@@ -189,6 +280,23 @@ def test_pretrain_cli_builds_a_library_that_sees_and_says_how(tmp_path) -> None:
     assert made["command"].startswith("colada ") and "--no-object-state" in made["command"]
     # `colada eval` observes the way the base was trained: proprioception and the wrist camera.
     out = tmp_path / "eval.json"
-    assert main(["eval", "--library", str(lib), "--suite", "kitchen", "--episodes", "1", "--max-steps", "3",
-                 "--json", str(out), "--no-record"]) == 0
+    assert (
+        main(
+            [
+                "eval",
+                "--library",
+                str(lib),
+                "--suite",
+                "kitchen",
+                "--episodes",
+                "1",
+                "--max-steps",
+                "3",
+                "--json",
+                str(out),
+                "--no-record",
+            ]
+        )
+        == 0
+    )
     assert json.loads(out.read_text())["skills"]["add-ham"]["n"] == 1

@@ -29,7 +29,9 @@ FAST = TrainConfig(steps=30, batch_size=8, lr=1e-3)
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def probe_obs(n: int = 4, state_dim: int = 6, cameras: tuple[str, ...] = ()) -> list[dict[str, np.ndarray]]:
+def probe_obs(
+    n: int = 4, state_dim: int = 6, cameras: tuple[str, ...] = ()
+) -> list[dict[str, np.ndarray]]:
     rng = np.random.default_rng(123)
     out = []
     for _ in range(n):
@@ -49,27 +51,51 @@ def rollout_actions(lib: SkillLibrary, skill: str, observations) -> np.ndarray:
 @pytest.fixture
 def pretrained(tmp_path, spec, episodes):
     lib = SkillLibrary.create(tmp_path / "lib", spec("act-lora"), device="cpu")
-    lib.pretrain({"reach": ("reach the goal", episodes(0.0)), "push": ("push the block", episodes(1.0, seed=1))},
-                 train=FAST, progress=False)
+    lib.pretrain(
+        {
+            "reach": ("reach the goal", episodes(0.0)),
+            "push": ("push the block", episodes(1.0, seed=1)),
+        },
+        train=FAST,
+        progress=False,
+    )
     return lib
 
 
 @pytest.mark.parametrize("cameras", [(), ("front",)])
 def test_learning_a_skill_forgets_nothing(tmp_path, spec, episodes, cameras):
     lib = SkillLibrary.create(tmp_path / "lib", spec("act-lora", cameras=cameras), device="cpu")
-    lib.pretrain({"reach": ("reach", episodes(0.0, cameras=cameras)), "push": ("push", episodes(1.0, seed=1, cameras=cameras))},
-                 train=FAST, progress=False)
+    lib.pretrain(
+        {
+            "reach": ("reach", episodes(0.0, cameras=cameras)),
+            "push": ("push", episodes(1.0, seed=1, cameras=cameras)),
+        },
+        train=FAST,
+        progress=False,
+    )
     obs = probe_obs(cameras=cameras)
     before = {s: rollout_actions(lib, s, obs) for s in ("reach", "push")}
     base_before = {k: v.clone() for k, v in lib.model.base_state_dict().items()}
-    adapters_before = {s: {k: v.clone() for k, v in lib.model.adapter_state_dict(s).items()} for s in ("reach", "push")}
+    adapters_before = {
+        s: {k: v.clone() for k, v in lib.model.adapter_state_dict(s).items()}
+        for s in ("reach", "push")
+    }
 
-    result = lib.learn("close", "close the door", episodes(-1.0, seed=2, cameras=cameras), train=FAST, progress=False)
+    result = lib.learn(
+        "close",
+        "close the door",
+        episodes(-1.0, seed=2, cameras=cameras),
+        train=FAST,
+        progress=False,
+    )
 
     assert result.final_loss < result.losses[0]  # the new adapter did learn
     for s in ("reach", "push"):
         assert np.array_equal(rollout_actions(lib, s, obs), before[s])
-        assert all(torch.equal(v, adapters_before[s][k]) for k, v in lib.model.adapter_state_dict(s).items())
+        assert all(
+            torch.equal(v, adapters_before[s][k])
+            for k, v in lib.model.adapter_state_dict(s).items()
+        )
     assert all(torch.equal(v, base_before[k]) for k, v in lib.model.base_state_dict().items())
     assert not np.array_equal(rollout_actions(lib, "close", obs), before["reach"])
     reopened = SkillLibrary.open(lib.root, device="cpu")
@@ -80,8 +106,20 @@ def test_learning_a_skill_forgets_nothing(tmp_path, spec, episodes, cameras):
 def _gmm_spec():
     from colada.skills.build import policy_spec
 
-    return policy_spec("gmm-lora", "cpu", 6, 3, d_model=32, n_heads=2, ff_dim=64, n_layers=1, head_hidden=64,
-                       history=2, chunk_size=5, dropout=0.0)
+    return policy_spec(
+        "gmm-lora",
+        "cpu",
+        6,
+        3,
+        d_model=32,
+        n_heads=2,
+        ff_dim=64,
+        n_layers=1,
+        head_hidden=64,
+        history=2,
+        chunk_size=5,
+        dropout=0.0,
+    )
 
 
 def _actions(policy, observations) -> np.ndarray:
@@ -90,10 +128,20 @@ def _actions(policy, observations) -> np.ndarray:
 
 
 @pytest.mark.parametrize("kind", ["act-lora", "gmm-lora"])
-def test_the_base_alone_is_the_model_with_no_adapter_and_changes_nothing(tmp_path, spec, episodes, kind):
-    lib = SkillLibrary.create(tmp_path / "lib", spec() if kind == "act-lora" else _gmm_spec(), device="cpu")
-    lib.pretrain({"reach": ("reach the goal", episodes(0.0)), "push": ("push the block", episodes(1.0, seed=1))},
-                 train=FAST, progress=False)
+def test_the_base_alone_is_the_model_with_no_adapter_and_changes_nothing(
+    tmp_path, spec, episodes, kind
+):
+    lib = SkillLibrary.create(
+        tmp_path / "lib", spec() if kind == "act-lora" else _gmm_spec(), device="cpu"
+    )
+    lib.pretrain(
+        {
+            "reach": ("reach the goal", episodes(0.0)),
+            "push": ("push the block", episodes(1.0, seed=1)),
+        },
+        train=FAST,
+        progress=False,
+    )
     obs = probe_obs()
     before = {s: rollout_actions(lib, s, obs) for s in ("reach", "push")}
     base = _actions(lib.base_policy("reach", "reach the goal"), obs)
@@ -135,7 +183,9 @@ def test_round_trip_in_a_fresh_process(pretrained):
         p = lib.policy("push"); p.reset()
         print(json.dumps([p.act(o).tolist() for o in obs]))
     """)
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=True
+    ).stdout
     # The same actions to float32 rounding: a fresh process's frozen network (ACTRunner) may pick
     # other MKL kernel paths (they depend on buffer alignment), so not bitwise.
     got = np.asarray(json.loads(out), dtype=np.float32)
@@ -147,7 +197,9 @@ def test_manifest_records_files_and_skills(pretrained):
     assert manifest["schema_version"] == 1 and manifest["policy"]["type"] == "act-lora"
     assert [s["name"] for s in manifest["skills"]] == ["reach", "push"]
     for s in manifest["skills"]:
-        assert (pretrained.root / s["adapter"]["file"]).is_file() and len(s["adapter"]["sha256"]) == 64
+        assert (pretrained.root / s["adapter"]["file"]).is_file() and len(
+            s["adapter"]["sha256"]
+        ) == 64
         assert s["n_demos"] == 3 and s["pretrained"]
 
 
@@ -202,13 +254,33 @@ def test_kill_9_during_learn_leaves_the_old_library_valid(pretrained, episode_fi
     data = episode_file("slow", offset=0.5, n=4)
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.Popen(
-        [sys.executable, "-m", "colada.cli", "learn", "--library", str(pretrained.root), "--skill", "slow",
-         "--data", str(data), "--steps", "100000", "--device", "cpu"],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+        [
+            sys.executable,
+            "-m",
+            "colada.cli",
+            "learn",
+            "--library",
+            str(pretrained.root),
+            "--skill",
+            "slow",
+            "--data",
+            str(data),
+            "--steps",
+            "100000",
+            "--device",
+            "cpu",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        env=env,
     )
     try:
         deadline = time.time() + 120
-        while time.time() < deadline and not any(pretrained.root.rglob("*.tmp")) and proc.poll() is None:
+        while (
+            time.time() < deadline
+            and not any(pretrained.root.rglob("*.tmp"))
+            and proc.poll() is None
+        ):
             time.sleep(0.5)
             if time.time() > deadline - 110:  # training has started well before this
                 break

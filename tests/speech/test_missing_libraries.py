@@ -25,7 +25,11 @@ def _without_portaudio(tmp_path: Path) -> list[str]:
     """A command prefix that runs its command where PortAudio cannot be found."""
     if ctypes.util.find_library("portaudio") is None:
         return []  # a fresh machine already
-    patterns = ("/usr/lib/*/libportaudio.so*", "/usr/lib/libportaudio.so*", "/usr/local/lib/libportaudio.so*")
+    patterns = (
+        "/usr/lib/*/libportaudio.so*",
+        "/usr/lib/libportaudio.so*",
+        "/usr/local/lib/libportaudio.so*",
+    )
     libs = sorted({os.path.realpath(p) for pattern in patterns for p in glob.glob(pattern)})
     if os.geteuid() != 0 or shutil.which("unshare") is None or not libs:
         pytest.skip("hiding PortAudio needs root and unshare(1) (a private mount namespace)")
@@ -36,7 +40,9 @@ def _without_portaudio(tmp_path: Path) -> list[str]:
     return ["unshare", "--mount", "sh", "-c", script, "sh"]
 
 
-def _run(prefix: list[str], code_or_args: list[str], stdin: str = "") -> subprocess.CompletedProcess[str]:
+def _run(
+    prefix: list[str], code_or_args: list[str], stdin: str = ""
+) -> subprocess.CompletedProcess[str]:
     return subprocess.run([*prefix, sys.executable, *code_or_args], input=stdin, capture_output=True,
                           text=True, timeout=120, env={**os.environ, "OMP_NUM_THREADS": "1"})  # fmt: skip
 

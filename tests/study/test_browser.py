@@ -203,7 +203,9 @@ def test_ranking_page_names_robots_by_label(live: LiveStudy, browser_context: ob
         made = live_session_next(live, pid, 2)
         base = f"{live.url}/api/sessions/{made['sid']}"
         for seq, kind in ((1, "start"), (2, "end")):
-            post(f"{base}/events", made["agent_token"], {"seq": seq, "nonce": nonce(), "type": kind})
+            post(
+                f"{base}/events", made["agent_token"], {"seq": seq, "nonce": nonce(), "type": kind}
+            )
     labels = live.store.condition_of(pid)["labels"]
     page = browser_context.new_page()  # type: ignore[attr-defined]
     page.goto(f"{live.url}/join/{token}")
@@ -213,7 +215,11 @@ def test_ranking_page_names_robots_by_label(live: LiveStudy, browser_context: ob
     html = page.content()
     assert not re.search("|".join(AGENTS), html, re.IGNORECASE), "the ranking page names an agent"
     names = page.eval_on_selector_all("select", "els => els.map(e => e.name)")
-    assert len(names) == 21 and {n.split(":", 2)[2] for n in names} == {"Robot A", "Robot B", "Robot C"}
+    assert len(names) == 21 and {n.split(":", 2)[2] for n in names} == {
+        "Robot A",
+        "Robot B",
+        "Robot C",
+    }
     rank = {labels["colada"]: "1", labels["inverse-semantics"]: "2", labels["inarticulate"]: "3"}
     for name in names:
         page.select_option(f"select[name='{name}']", rank[name.split(":", 2)[2]])
@@ -227,6 +233,8 @@ def test_ranking_page_names_robots_by_label(live: LiveStudy, browser_context: ob
 
 def live_session_next(live: LiveStudy, pid: str, phase: int) -> dict[str, str]:
     """Register the participant's next session (the agent comes from their order)."""
-    r = httpx.post(f"{live.url}/admin/sessions", headers=live.admin, json={"pid": pid, "phase": phase})
+    r = httpx.post(
+        f"{live.url}/admin/sessions", headers=live.admin, json={"pid": pid, "phase": phase}
+    )
     r.raise_for_status()
     return r.json()

@@ -51,7 +51,9 @@ def test_scripted_noise_is_seeded(env):
     assert not np.array_equal(a.actions, c.actions)
     assert np.all(np.abs(a.actions[:, -1]) <= 1.0)  # the gripper command stays in range
     clean = record_teleop_demo(env, ScriptedTeleop(env, seed=1), 30, seed=0)
-    assert 0.0 < np.abs(a.actions[:, :7] - clean.actions[:, :7]).max() < 0.1  # a shaky hand, not chaos
+    assert (
+        0.0 < np.abs(a.actions[:, :7] - clean.actions[:, :7]).max() < 0.1
+    )  # a shaky hand, not chaos
 
 
 def test_spacemouse_replay_moves_the_kitchen_hand():

@@ -14,16 +14,30 @@ def test_takes_are_recorded_until_enough_succeed():
     env = make_env("kitchen", "add-cheese", EnvOptions())
     teleop = ScriptedTeleop(env, noise=0.05, seed=1)
     takes = []
-    episodes = record_teleop_episodes(env, teleop, 2, env.task.max_steps, seed=10,
-                                      on_take=lambda kept, ok: takes.append(ok))
+    episodes = record_teleop_episodes(
+        env, teleop, 2, env.task.max_steps, seed=10, on_take=lambda kept, ok: takes.append(ok)
+    )
     env.close()
     assert len(episodes) == 2 and all(e.success for e in episodes)
     assert takes.count(True) == 2
 
 
 def test_spacemouse_without_a_lab_file_is_a_one_line_error(tmp_path, capsys):
-    code = main(["record", "--suite", "kitchen", "--task", "add-ham", "--episodes", "1",
-                 "--out", str(tmp_path / "x.hdf5"), "--teleop", "spacemouse"])
+    code = main(
+        [
+            "record",
+            "--suite",
+            "kitchen",
+            "--task",
+            "add-ham",
+            "--episodes",
+            "1",
+            "--out",
+            str(tmp_path / "x.hdf5"),
+            "--teleop",
+            "spacemouse",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and "--lab" in err and err.count("\n") == 1
 

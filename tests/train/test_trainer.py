@@ -13,8 +13,16 @@ from colada.policies.act_lora import ACTLoRA
 from colada.policies.normalize import NormStats
 from colada.train import TrainConfig, Trainer
 
-TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_vae_layers=1, n_encoder_layers=1, n_decoder_layers=1,
-            chunk_size=4, dropout=0.1)
+TINY = dict(
+    d_model=32,
+    n_heads=2,
+    ff_dim=64,
+    n_vae_layers=1,
+    n_encoder_layers=1,
+    n_decoder_layers=1,
+    chunk_size=4,
+    dropout=0.1,
+)
 
 
 class Interrupting:
@@ -48,10 +56,17 @@ def test_resume_after_interrupt_reaches_the_same_weights(tmp_path, episodes):
     model, sampler = _setup(episodes)
     ckpt = tmp_path / "run.ckpt.safetensors"
     with pytest.raises(KeyboardInterrupt):
-        Trainer(cfg, progress=False).fit(model, model.trainable_parameters("pretrain"), Interrupting(sampler, 13), checkpoint=ckpt)
+        Trainer(cfg, progress=False).fit(
+            model,
+            model.trainable_parameters("pretrain"),
+            Interrupting(sampler, 13),
+            checkpoint=ckpt,
+        )
     assert ckpt.exists()
     model, sampler = _setup(episodes)  # a fresh process would start from scratch like this
-    result = Trainer(cfg, progress=False).fit(model, model.trainable_parameters("pretrain"), sampler, checkpoint=ckpt)
+    result = Trainer(cfg, progress=False).fit(
+        model, model.trainable_parameters("pretrain"), sampler, checkpoint=ckpt
+    )
     assert result.resumed_from == 10
     assert all(torch.equal(v, expected[k]) for k, v in model.base_state_dict().items())
     assert not ckpt.exists()
@@ -62,10 +77,14 @@ def test_checkpoint_of_another_model_is_refused(tmp_path, episodes):
     model, sampler = _setup(episodes)
     ckpt = tmp_path / "c.safetensors"
     with pytest.raises(KeyboardInterrupt):
-        Trainer(cfg, progress=False).fit(model, model.trainable_parameters("pretrain"), Interrupting(sampler, 8), checkpoint=ckpt)
+        Trainer(cfg, progress=False).fit(
+            model, model.trainable_parameters("pretrain"), Interrupting(sampler, 8), checkpoint=ckpt
+        )
     model, sampler = _setup(episodes)
     with pytest.raises(ConfigError, match="different model"):
-        Trainer(cfg, progress=False).fit(model, model.trainable_parameters("learn", "s"), sampler, checkpoint=ckpt)
+        Trainer(cfg, progress=False).fit(
+            model, model.trainable_parameters("learn", "s"), sampler, checkpoint=ckpt
+        )
 
 
 def test_validation_loss_and_schedule():

@@ -68,8 +68,12 @@ class AgentConfig:
             raise ConfigError(f"demos must be >= 1, got {self.demos}")
 
 
-def _scripted(scene: Scene, monitor: SafetyMonitor, motion: Callable[[], np.ndarray | None] | None,
-              on_step: Callable[[], None] | None) -> str | None:
+def _scripted(
+    scene: Scene,
+    monitor: SafetyMonitor,
+    motion: Callable[[], np.ndarray | None] | None,
+    on_step: Callable[[], None] | None,
+) -> str | None:
     """Step a scripted motion (an action per call, None when done) through the safety monitor.
     Returns a safety stop's reason, if any."""
     if motion is None:
@@ -89,23 +93,32 @@ def _scripted(scene: Scene, monitor: SafetyMonitor, motion: Callable[[], np.ndar
     return None
 
 
-def go_home(scene: Scene, monitor: SafetyMonitor, on_step: Callable[[], None] | None = None) -> str | None:
+def go_home(
+    scene: Scene, monitor: SafetyMonitor, on_step: Callable[[], None] | None = None
+) -> str | None:
     """Bring the hand back to where skills start (scenes that have a home pose), a tool left in
     the hand back to its holder first; the motion goes through the safety monitor too. Returns
     a safety stop's reason, if any."""
     return _scripted(scene, monitor, getattr(scene, "home_action", None), on_step)
 
 
-def prepare(scene: Scene, skill: str, monitor: SafetyMonitor,
-            on_step: Callable[[], None] | None = None) -> str | None:
+def prepare(
+    scene: Scene, skill: str, monitor: SafetyMonitor, on_step: Callable[[], None] | None = None
+) -> str | None:
     """The scripted motion before `skill`'s learned part (scenes that have one: the kitchen
     fetches a tool skill's tool from its holder). Returns a safety stop's reason, if any."""
     motion = getattr(scene, "prepare_action", None)
     return _scripted(scene, monitor, (lambda: motion(skill)) if motion else None, on_step)
 
 
-def run_step(scene: Scene, policy: Policy, skill: str, monitor: SafetyMonitor, limit: int,
-             on_step: Callable[[], None] | None = None) -> tuple[bool, int, str | None]:
+def run_step(
+    scene: Scene,
+    policy: Policy,
+    skill: str,
+    monitor: SafetyMonitor,
+    limit: int,
+    on_step: Callable[[], None] | None = None,
+) -> tuple[bool, int, str | None]:
     """One robot step of a session: go home, the skill's scripted preparation, then its policy
     (`run_policy`). Returns (success, policy steps, the safety stop's reason or None)."""
     stop = go_home(scene, monitor, on_step) or prepare(scene, skill, monitor, on_step)
@@ -114,8 +127,14 @@ def run_step(scene: Scene, policy: Policy, skill: str, monitor: SafetyMonitor, l
     return run_policy(scene, policy, skill, monitor, limit, on_step)
 
 
-def run_policy(scene: Scene, policy: Policy, skill: str, monitor: SafetyMonitor, limit: int,
-               on_step: Callable[[], None] | None = None) -> tuple[bool, int, str | None]:
+def run_policy(
+    scene: Scene,
+    policy: Policy,
+    skill: str,
+    monitor: SafetyMonitor,
+    limit: int,
+    on_step: Callable[[], None] | None = None,
+) -> tuple[bool, int, str | None]:
     """Run `policy` for `skill` from the scene's current state, every action through `monitor`,
     until success or `limit` steps. Returns (success, steps, the safety stop's reason or None)."""
     policy.reset()
@@ -196,7 +215,13 @@ class Agent:
             self._exchange(said, expect)
             said = self.dialog.transcript[before + 1 :]
             phase = self.dialog.phase
-            expect = asks.CONFIRM if phase == "confirm" else asks.CLARIFY if phase == "clarify" else asks.REQUEST
+            expect = (
+                asks.CONFIRM
+                if phase == "confirm"
+                else asks.CLARIFY
+                if phase == "clarify"
+                else asks.REQUEST
+            )
         if not self.dialog.confirmed:
             raise DialogError(f"no confirmed plan after {self.config.max_turns} turns of dialog")
 
@@ -208,8 +233,14 @@ class Agent:
 
     def _execute(self, skill: str) -> tuple[bool, int, str | None]:
         """Go home, prepare, then run `skill`'s policy until success or its step limit."""
-        return run_step(self.scene, self.library.policy(skill), skill, self.monitor, self.max_steps(skill),
-                        on_step=self._tick)
+        return run_step(
+            self.scene,
+            self.library.policy(skill),
+            skill,
+            self.monitor,
+            self.max_steps(skill),
+            on_step=self._tick,
+        )
 
     def _ask_to_do(self, record: SessionRecord, step: PlanStep, skill: str) -> bool:
         event = Interruption("do-step", skill, step.text, self.clock.now)
@@ -238,7 +269,11 @@ class Agent:
             said = self._emit(self.dialog.say(helpers.demonstration_prompt(i, n)))
             demo = self.user.demonstrate(skill, i, n)
             if demo is None:
-                self._emit(self.dialog.say(helpers.report_failure(step.text, "I could not record that demonstration")))
+                self._emit(
+                    self.dialog.say(
+                        helpers.report_failure(step.text, "I could not record that demonstration")
+                    )
+                )
                 break
             episodes.append(demo)
             self._exchange(said, asks.DEMO_DONE)
@@ -250,7 +285,9 @@ class Agent:
         self._learn(record, step, skill, episodes)
         return True
 
-    def _learn(self, record: SessionRecord, step: PlanStep, skill: str, episodes: list[Episode]) -> None:
+    def _learn(
+        self, record: SessionRecord, step: PlanStep, skill: str, episodes: list[Episode]
+    ) -> None:
         every = self.config.progress_every
         next_report = [0.0]  # the first report comes once the trainer can estimate the time left
         last = [time.perf_counter()]
@@ -265,16 +302,25 @@ class Agent:
             if done >= min(10, total) and fraction >= next_report[0] and fraction < 1:
                 next_report[0] = (int(fraction / every) + 1) * every
                 tick()
-                self._emit(self.dialog.say(helpers.learning_progress(step.text, eta, fraction)), charge=False)
+                self._emit(
+                    self.dialog.say(helpers.learning_progress(step.text, eta, fraction)),
+                    charge=False,
+                )
 
         t0 = time.perf_counter()
-        result = self.library.learn(skill, step.text, episodes, train=self.config.learn, progress=progress)
+        result = self.library.learn(
+            skill, step.text, episodes, train=self.config.learn, progress=progress
+        )
         seconds = time.perf_counter() - t0
         tick()
         self._emit(self.dialog.say(helpers.learning_progress(step.text, 0.0, 1.0)))
         record.learned_skills.append(skill)
-        record.learning[skill] = {"demos": len(episodes), "seconds": round(seconds, 2), "steps": result.steps,
-                                  "final_loss": round(result.final_loss, 5)}
+        record.learning[skill] = {
+            "demos": len(episodes),
+            "seconds": round(seconds, 2),
+            "steps": result.steps,
+            "final_loss": round(result.final_loss, 5),
+        }
         self.dialog.set_skills(self.library.descriptions())
 
     def _skill_for(self, step: PlanStep) -> str:
@@ -303,22 +349,46 @@ class Agent:
                     success, steps, stop = self._execute(skill)
                 else:
                     outcome = "failed"
-                    self._emit(self.dialog.say(helpers.report_failure(step.text, "I could not learn it")))
+                    self._emit(
+                        self.dialog.say(helpers.report_failure(step.text, "I could not learn it"))
+                    )
             elif strategy == "inverse-semantics":
                 outcome, success = "human", self._ask_to_do(record, step, skill)
             else:
                 outcome = "failed"
-                self._emit(self.dialog.say(helpers.report_failure(step.text, "I don't know how to do that")))
+                self._emit(
+                    self.dialog.say(
+                        helpers.report_failure(step.text, "I don't know how to do that")
+                    )
+                )
             if stop:
-                self._emit(self.dialog.say(helpers.report_safety_stop(step.text, stop.split(": ", 1)[-1])))
-                record.safety_events.append({"skill": skill, "reason": stop, "t": round(self.clock.now, 2)})
+                self._emit(
+                    self.dialog.say(helpers.report_safety_stop(step.text, stop.split(": ", 1)[-1]))
+                )
+                record.safety_events.append(
+                    {"skill": skill, "reason": stop, "t": round(self.clock.now, 2)}
+                )
             if outcome == "robot" and not success:
                 if not stop:
-                    self._emit(self.dialog.say(helpers.report_failure(step.text, "it did not work this time")))
+                    self._emit(
+                        self.dialog.say(
+                            helpers.report_failure(step.text, "it did not work this time")
+                        )
+                    )
                 if strategy == "colada" and self.config.help_after_failure:
                     outcome, success = "human", self._ask_to_do(record, step, skill)
-            record.steps.append(StepOutcome(skill, step.text, outcome, bool(success), known=known, steps=steps,
-                                            seconds=self.clock.now - start, safety_stop=stop))
+            record.steps.append(
+                StepOutcome(
+                    skill,
+                    step.text,
+                    outcome,
+                    bool(success),
+                    known=known,
+                    steps=steps,
+                    seconds=self.clock.now - start,
+                    safety_stop=stop,
+                )
+            )
         go_home(self.scene, self.monitor, on_step=self._tick)  # the last step's tool goes back too
         record.task_success = bool(task_success()) and all(s.success for s in record.steps)
         self._emit(self.dialog.finish(record.task_success))

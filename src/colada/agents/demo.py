@@ -102,12 +102,20 @@ def observation(vision: bool) -> EnvOptions:
 
 
 def pretrained_library(
-    cache: Path, *, steps: int | None, demos: int, seed: int, device: str, status: Status | None,
+    cache: Path,
+    *,
+    steps: int | None,
+    demos: int,
+    seed: int,
+    device: str,
+    status: Status | None,
     vision: bool = False,
 ) -> Path:
     """The demo's pretrained library: in the cache, else copied from the shipped ones, else built."""
     kind = f"vision{VISION_VERSION}-" if vision else ""
-    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{LIBRARY_VERSION}" + (f"-s{steps}" if steps else "")
+    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{LIBRARY_VERSION}" + (
+        f"-s{steps}" if steps else ""
+    )
     name += f"-seed{seed}" if seed else ""
     path = cache / "libraries" / name
     shipped = SHIPPED_LIBRARIES / name
@@ -125,13 +133,29 @@ def pretrained_library(
                 status(f"rebuilding the pretrained library ({e})")
     tasks = [t for t in get_suite(DEMO_SUITE).task_names if t not in DEMO_UNKNOWN]
     if status:
-        status(f"first run: pretraining the robot on {len(tasks)} kitchen skills ({', '.join(tasks)})")
+        status(
+            f"first run: pretraining the robot on {len(tasks)} kitchen skills ({', '.join(tasks)})"
+        )
     seen = observation(vision)
-    pretrain_suite(path, DEMO_SUITE, tasks=tasks, demos=demos, steps=steps, seed=seed, noise=PRETRAIN_NOISE,
-                   cameras=seen.cameras, image_size=seen.image_size if vision else None,
-                   object_state=seen.object_state, backbone=VISION_BACKBONE if vision else None,
-                   device=device, overwrite=True, progress=status is not None, status=status, demo_cache=cache / "demos",
-                   command="colada demo" + (" --vision" if vision else "") + " (its first run)")
+    pretrain_suite(
+        path,
+        DEMO_SUITE,
+        tasks=tasks,
+        demos=demos,
+        steps=steps,
+        seed=seed,
+        noise=PRETRAIN_NOISE,
+        cameras=seen.cameras,
+        image_size=seen.image_size if vision else None,
+        object_state=seen.object_state,
+        backbone=VISION_BACKBONE if vision else None,
+        device=device,
+        overwrite=True,
+        progress=status is not None,
+        status=status,
+        demo_cache=cache / "demos",
+        command="colada demo" + (" --vision" if vision else "") + " (its first run)",
+    )
     return path
 
 
@@ -142,8 +166,13 @@ def _memory(cache: Path, agent: str, scenario: str) -> Path:
 UserFactory = Callable[[Scenario, SessionClock, object], User]
 
 
-def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None = None,
-             status: Status | None = None, make_user: UserFactory | None = None) -> SessionRecord:
+def run_demo(
+    options: DemoOptions,
+    *,
+    on_say: Callable[[Utterance], None] | None = None,
+    status: Status | None = None,
+    make_user: UserFactory | None = None,
+) -> SessionRecord:
     """Run one session of `options.agent` on `options.scenario`; returns its record.
 
     `make_user(scenario, clock, scene)` gives the person (default: the `SimulatedUser`);
@@ -153,8 +182,15 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
 
     scenario: Scenario = get_scenario(options.scenario)
     cache = options.cache or cache_dir()
-    base = pretrained_library(cache, steps=options.pretrain_steps, demos=options.pretrain_demos, seed=options.pretrain_seed,
-                              device=options.device, status=status, vision=options.vision)
+    base = pretrained_library(
+        cache,
+        steps=options.pretrain_steps,
+        demos=options.pretrain_demos,
+        seed=options.pretrain_seed,
+        device=options.device,
+        status=status,
+        vision=options.vision,
+    )
     who = scenario.name if make_user is None else "chat"
     memory = _memory(cache, options.agent, who + ("-vision" if options.vision else ""))
     if options.fresh and memory.exists():
@@ -172,13 +208,24 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
 
     clock = SessionClock()
     seen = observation(options.vision)
-    scene = KitchenScene(cameras=seen.cameras, image_size=seen.image_size, object_state=seen.object_state)
+    scene = KitchenScene(
+        cameras=seen.cameras, image_size=seen.image_size, object_state=seen.object_state
+    )
     scene.reset(seed=layout_seed("session", options.seed, sessions["sessions"]))
     domain = load_domain(scenario.domain)
-    dialog = DialogManager(domain, make_planner(options.planner, domain), skills=library.descriptions(), clock=clock)
+    dialog = DialogManager(
+        domain, make_planner(options.planner, domain), skills=library.descriptions(), clock=clock
+    )
     if make_user is None:
-        user: User = SimulatedUser(scenario, clock, suite=DEMO_SUITE, do_step=scene.apply_by_person,
-                                   timing=options.timing, seed=options.seed + sessions["sessions"], observe=seen)
+        user: User = SimulatedUser(
+            scenario,
+            clock,
+            suite=DEMO_SUITE,
+            do_step=scene.apply_by_person,
+            timing=options.timing,
+            seed=options.seed + sessions["sessions"],
+            observe=seen,
+        )
     else:
         user = make_user(scenario, clock, scene)
     frames: list[np.ndarray] = []
@@ -190,27 +237,47 @@ def run_demo(options: DemoOptions, *, on_say: Callable[[Utterance], None] | None
             frames.append(scene.render("front", 256))
             return
         # What the robot saw: its cameras side by side at their own size (enlarged when written).
-        frames.append(np.concatenate([scene.render(cam, seen.image_size) for cam in seen.cameras], axis=1))
+        frames.append(
+            np.concatenate([scene.render(cam, seen.image_size) for cam in seen.cameras], axis=1)
+        )
 
     suite = get_suite(DEMO_SUITE)
-    learn = replace(library.recipe("learn"), steps=options.learn_steps) if options.learn_steps else None
+    learn = (
+        replace(library.recipe("learn"), steps=options.learn_steps) if options.learn_steps else None
+    )
     agent = Agent(
         AgentConfig(strategy=options.agent, demos=options.demos, learn=learn),
-        library, scene, dialog, user, clock, kitchen_limits(),
+        library,
+        scene,
+        dialog,
+        user,
+        clock,
+        kitchen_limits(),
         max_steps=lambda skill: suite.task(skill).max_steps if skill in suite.task_names else 300,
-        on_say=on_say, on_frame=grab if options.video else None, timing=options.timing,
+        on_say=on_say,
+        on_frame=grab if options.video else None,
+        timing=options.timing,
     )
-    record = SessionRecord(agent=options.agent, domain=scenario.domain, scenario=scenario.name if make_user is None else "chat",
-                           phase=sessions["sessions"] + 1)
+    record = SessionRecord(
+        agent=options.agent,
+        domain=scenario.domain,
+        scenario=scenario.name if make_user is None else "chat",
+        phase=sessions["sessions"] + 1,
+    )
     # The simulated person wants the scenario's sandwich; a real one wants what they confirmed.
     wanted = get_sandwich(scenario.sandwich) if make_user is None else None
     try:
-        agent.run(record, task_success=lambda: sandwich_success(scene, wanted or _kitchen_plan(record.plan)))
+        agent.run(
+            record,
+            task_success=lambda: sandwich_success(scene, wanted or _kitchen_plan(record.plan)),
+        )
     finally:
         if options.video and frames:
             from colada.envs.video import write_video
 
-            scale = max(1, 256 // seen.image_size) if seen.cameras else 1  # as large as the front view
+            scale = (
+                max(1, 256 // seen.image_size) if seen.cameras else 1
+            )  # as large as the front view
             record.learning["video"] = str(write_video(options.video, frames, fps=10, scale=scale))
         scene.close()
     sessions["sessions"] += 1

@@ -19,7 +19,9 @@ from colada.train.trainer import Progress, TrainResult
 Status = Callable[[str], None]
 
 
-def suite_tasks(suite: str, fold: int | None = None, tasks: Sequence[str] | None = None) -> list[str]:
+def suite_tasks(
+    suite: str, fold: int | None = None, tasks: Sequence[str] | None = None
+) -> list[str]:
     """The tasks to pretrain on: `tasks`, or every task of the suite outside `fold`."""
     spec = get_suite(suite)
     if tasks:
@@ -74,16 +76,36 @@ def pretrain_suite(
     for task in names:
         if status:
             status(f"demonstrations of {task}: {demos}")
-        skills[task] = (spec_suite.task(task).description, demonstrations(
-            suite, task, demos, options, seed=seed, noise=noise, demo_cache=demo_cache))
+        skills[task] = (
+            spec_suite.task(task).description,
+            demonstrations(
+                suite, task, demos, options, seed=seed, noise=noise, demo_cache=demo_cache
+            ),
+        )
     first = next(iter(skills.values()))[1][0]
-    spec = policy_spec(kind, preset, first.obs["state"].shape[1], first.actions.shape[1], cameras=tuple(cameras),
-                       **image_overrides(tuple(cameras), size, backbone))
+    spec = policy_spec(
+        kind,
+        preset,
+        first.obs["state"].shape[1],
+        first.actions.shape[1],
+        cameras=tuple(cameras),
+        **image_overrides(tuple(cameras), size, backbone),
+    )
     lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
     if status:
         status(f"pretraining {kind} on {len(names)} skills")
-    source = {"suite": suite, "tasks": names, "demos": demos, "noise": noise, "object_state": object_state,
-              **({"command": command} if command else {})}
-    result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress,
-                          source=source)
+    source = {
+        "suite": suite,
+        "tasks": names,
+        "demos": demos,
+        "noise": noise,
+        "object_state": object_state,
+        **({"command": command} if command else {}),
+    }
+    result = lib.pretrain(
+        skills,
+        train=train_config(lib.recipe("pretrain"), steps, seed),
+        progress=progress,
+        source=source,
+    )
     return lib, result

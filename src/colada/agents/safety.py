@@ -46,7 +46,9 @@ class SafetyLimits:
     def __post_init__(self) -> None:
         lo, hi = np.asarray(self.workspace_lo), np.asarray(self.workspace_hi)
         if lo.shape != (3,) or hi.shape != (3,) or not (lo < hi).all():
-            raise ConfigError(f"workspace box must have lo < hi in x, y, z; got {self.workspace_lo} .. {self.workspace_hi}")
+            raise ConfigError(
+                f"workspace box must have lo < hi in x, y, z; got {self.workspace_lo} .. {self.workspace_hi}"
+            )
         for name in ("action_scale", "max_action", "max_step", "max_jerk", "max_joint_jump"):
             if getattr(self, name) <= 0:
                 raise ConfigError(f"safety limit {name} must be > 0, got {getattr(self, name)}")
@@ -89,12 +91,16 @@ class SafetyMonitor:
         a scene in joint-position control also gives `command_target`, `command_point` and
         `joint_jump`."""
         joints = getattr(scene, "control", None) in ("joint", "joint_position")
-        return cls(limits, position=scene.tcp, danger=scene.danger,  # type: ignore[attr-defined]
-                   surface=getattr(scene, "surface_height", None),
-                   on_stop=getattr(scene, "stop_motion", None),
-                   target_of=scene.command_target if joints else None,  # type: ignore[attr-defined]
-                   command=scene.command_point if joints else None,  # type: ignore[attr-defined]
-                   joint_jump=scene.joint_jump if joints else None)  # type: ignore[attr-defined]
+        return cls(
+            limits,
+            position=scene.tcp,
+            danger=scene.danger,  # type: ignore[attr-defined]
+            surface=getattr(scene, "surface_height", None),
+            on_stop=getattr(scene, "stop_motion", None),
+            target_of=scene.command_target if joints else None,  # type: ignore[attr-defined]
+            command=scene.command_point if joints else None,  # type: ignore[attr-defined]
+            joint_jump=scene.joint_jump if joints else None,
+        )  # type: ignore[attr-defined]
 
     def reset(self) -> None:
         """Forget the previous commands (a new skill starts)."""
@@ -120,35 +126,56 @@ class SafetyMonitor:
         if self.target_of is None:
             worst = float(np.abs(a).max())
             if worst > lim.max_action:
-                raise self._violation("action-size", f"action component {worst:.2f} exceeds {lim.max_action}")
+                raise self._violation(
+                    "action-size", f"action component {worst:.2f} exceeds {lim.max_action}"
+                )
             xyz = np.clip(a[:3], -1.0, 1.0)  # what the robot will actually execute
             target = np.asarray(self.position(), dtype=np.float64) + xyz * lim.action_scale
         else:
             if abs(a[-1]) > lim.max_action:
-                raise self._violation("action-size", f"gripper command {a[-1]:.2f} exceeds {lim.max_action}")
+                raise self._violation(
+                    "action-size", f"gripper command {a[-1]:.2f} exceeds {lim.max_action}"
+                )
             try:
                 jump = float(self.joint_jump(a)) if self.joint_jump else 0.0
                 target = np.asarray(self.target_of(a), dtype=np.float64)
             except EnvError as e:  # the scene's own check of the action's shape
                 raise self._violation("shape", str(e)) from None
             if jump > lim.max_joint_jump:
-                raise self._violation("joint-jump", f"a joint target jumps {jump:.2f} rad in one step (limit {lim.max_joint_jump})")
+                raise self._violation(
+                    "joint-jump",
+                    f"a joint target jumps {jump:.2f} rad in one step (limit {lim.max_joint_jump})",
+                )
             command = self.command() if self.command else self.position()
             xyz = (target - np.asarray(command, dtype=np.float64)) / lim.action_scale
         speed = float(np.linalg.norm(xyz))
         if speed > lim.max_step:
-            raise self._violation("speed", f"commanded {speed * lim.action_scale * 100:.1f} cm in one step exceeds {lim.max_step * lim.action_scale * 100:.1f} cm")
+            raise self._violation(
+                "speed",
+                f"commanded {speed * lim.action_scale * 100:.1f} cm in one step exceeds {lim.max_step * lim.action_scale * 100:.1f} cm",
+            )
         if len(self._prev) >= 2:
             jerk = float(np.linalg.norm(xyz - 2 * self._prev[-1] + self._prev[-2]))
             if jerk > lim.max_jerk:
-                raise self._violation("jerk", f"command changed too abruptly ({jerk:.2f} > {lim.max_jerk})")
+                raise self._violation(
+                    "jerk", f"command changed too abruptly ({jerk:.2f} > {lim.max_jerk})"
+                )
         lo, hi = np.asarray(lim.workspace_lo), np.asarray(lim.workspace_hi)
         if self.surface is not None and target[2] < self.surface(target) + self.clearance:
-            raise self._violation("workspace", f"the hand would move below the safe height above the surface under it (target {np.round(target, 3).tolist()})")
+            raise self._violation(
+                "workspace",
+                f"the hand would move below the safe height above the surface under it (target {np.round(target, 3).tolist()})",
+            )
         if (target < lo).any() or (target > hi).any():
             axis = "xyz"[int(np.argmax(np.maximum(lo - target, target - hi)))]
-            what = "below the safe height above the table" if target[2] < lo[2] else f"outside the workspace in {axis}"
-            raise self._violation("workspace", f"the hand would move {what} (target {np.round(target, 3).tolist()})")
+            what = (
+                "below the safe height above the table"
+                if target[2] < lo[2]
+                else f"outside the workspace in {axis}"
+            )
+            raise self._violation(
+                "workspace", f"the hand would move {what} (target {np.round(target, 3).tolist()})"
+            )
         self._prev = [*self._prev[-1:], xyz]
         self.steps += 1
         return a.astype(np.float32)

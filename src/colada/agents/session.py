@@ -100,12 +100,23 @@ class SessionRecord:
             "task_time_s": round(self.task_time_s, 2),
             "task_success": bool(self.task_success),
             "steps": [
-                {"skill": s.skill, "outcome": s.outcome, "success": bool(s.success), "text": s.text,
-                 "known": s.known, "sim_steps": s.steps, "seconds": round(s.seconds, 2), "safety_stop": s.safety_stop}
+                {
+                    "skill": s.skill,
+                    "outcome": s.outcome,
+                    "success": bool(s.success),
+                    "text": s.text,
+                    "known": s.known,
+                    "sim_steps": s.steps,
+                    "seconds": round(s.seconds, 2),
+                    "safety_stop": s.safety_stop,
+                }
                 for s in self.steps
             ],
             "interruption_events": [i.to_json() for i in self.interruption_events],
-            "transcript": [{"speaker": u.speaker, "text": u.text, "t": round(u.t, 2), "kind": u.kind} for u in self.transcript],
+            "transcript": [
+                {"speaker": u.speaker, "text": u.text, "t": round(u.t, 2), "kind": u.kind}
+                for u in self.transcript
+            ],
             "safety_events": list(self.safety_events),
             "learning": dict(self.learning),
         }

@@ -26,7 +26,14 @@ from colada.teleop.record import record_teleop_take
 SIMULATED_TAKE_SEED, TERMINAL_TAKE_SEED = 50_000, 60_000
 
 # What the robot's last turn asked for (a hint a simulated person needs; a real one hears it).
-REQUEST, CONFIRM, CLARIFY, TEACH, DEMO_DONE, STEP_DONE = "request", "confirm", "clarify", "teach", "demo-done", "step-done"
+REQUEST, CONFIRM, CLARIFY, TEACH, DEMO_DONE, STEP_DONE = (
+    "request",
+    "confirm",
+    "clarify",
+    "teach",
+    "demo-done",
+    "step-done",
+)
 
 
 class User(Protocol):
@@ -87,7 +94,9 @@ class SimulatedUser:
         if expect == REQUEST:
             return self._say(self.scenario.request)
         if expect == CONFIRM:
-            return self._say(self._corrections.pop(0) if self._corrections else "Yes, that's right.")
+            return self._say(
+                self._corrections.pop(0) if self._corrections else "Yes, that's right."
+            )
         if expect == TEACH:
             return self._say("Ready." if self.willing_to_teach else "No, not now.")
         if expect in (DEMO_DONE, STEP_DONE):

@@ -57,7 +57,7 @@ def rate(successes: int, n: int) -> dict[str, Any]:
 
 
 def format_rate(successes: int, n: int) -> str:
-    """"0.85 [0.64, 0.95] (17/20)": a success rate with its 95% Wilson interval and n."""
+    """ "0.85 [0.64, 0.95] (17/20)": a success rate with its 95% Wilson interval and n."""
     lo, hi = wilson_interval(successes, n)
     return f"{successes / n:.2f} [{lo:.2f}, {hi:.2f}] ({successes}/{n})"
 
@@ -121,7 +121,9 @@ def before_learning(cells: Sequence[dict[str, Any]], rollouts: int | None) -> di
     with `rollouts` the Wilson interval over all their episodes."""
     stat = mean_se([fold_metrics(c)["pretrained_before"] for c in cells]).to_json()
     if rollouts:
-        k = sum(round(c["after_pretrain"][t] * rollouts) for c in cells for t in c["pretrain_tasks"])
+        k = sum(
+            round(c["after_pretrain"][t] * rollouts) for c in cells for t in c["pretrain_tasks"]
+        )
         n = rollouts * sum(len(c["pretrain_tasks"]) for c in cells)
         stat.update(episodes=n, ci95=list(wilson_interval(k, n)) if n else None)
     return stat

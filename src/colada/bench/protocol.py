@@ -71,8 +71,12 @@ class LibraryPolicies:
 
 
 def _env_options(preset: BenchPreset) -> EnvOptions:
-    return EnvOptions(cameras=tuple(preset.cameras), image_size=preset.image_size, seed=preset.seed,
-                      object_state=preset.object_state)
+    return EnvOptions(
+        cameras=tuple(preset.cameras),
+        image_size=preset.image_size,
+        seed=preset.seed,
+        object_state=preset.object_state,
+    )
 
 
 def cell_demos(

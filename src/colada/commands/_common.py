@@ -10,9 +10,16 @@ from colada.errors import ConfigError
 
 
 def add_device(parser: argparse.ArgumentParser, threads: int = 0) -> None:
-    parser.add_argument("--device", default="auto", help="auto (CUDA when present), cpu or cuda[:N]")
-    parser.add_argument("--threads", type=int, default=threads,
-                        help="CPU threads for torch (0: torch's default)" + (f"; default {threads}" if threads else ""))
+    parser.add_argument(
+        "--device", default="auto", help="auto (CUDA when present), cpu or cuda[:N]"
+    )
+    parser.add_argument(
+        "--threads",
+        type=int,
+        default=threads,
+        help="CPU threads for torch (0: torch's default)"
+        + (f"; default {threads}" if threads else ""),
+    )
 
 
 def apply_threads(args: argparse.Namespace) -> None:
@@ -25,8 +32,12 @@ def apply_threads(args: argparse.Namespace) -> None:
 
 
 def add_training(parser: argparse.ArgumentParser, steps: int | None = None) -> None:
-    parser.add_argument("--steps", type=int, default=steps, help="optimizer steps (default: the preset's)")
-    parser.add_argument("--seed", type=int, default=0, help="seed for data, training and evaluation")
+    parser.add_argument(
+        "--steps", type=int, default=steps, help="optimizer steps (default: the preset's)"
+    )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed for data, training and evaluation"
+    )
     add_device(parser)
 
 
@@ -37,7 +48,9 @@ def _nearest_existing(path: Path) -> Path:
     return Path(".")
 
 
-def check_destination(path: str | os.PathLike[str] | None, option: str, kind: str = "file") -> Path | None:
+def check_destination(
+    path: str | os.PathLike[str] | None, option: str, kind: str = "file"
+) -> Path | None:
     """Refuse a destination that cannot be written, before any work starts.
 
     `kind` is "file" (the path must not be a folder) or "folder" (it must not be a file). The
@@ -65,7 +78,7 @@ def check_destination(path: str | os.PathLike[str] | None, option: str, kind: st
 def require_text(text: str | None, option: str) -> str:
     """Empty or whitespace-only text is bad input; returns it stripped."""
     if text is None or not text.strip():
-        raise ConfigError(f"{option}: empty text, expected words (e.g. {option} \"make a sandwich\")")
+        raise ConfigError(f'{option}: empty text, expected words (e.g. {option} "make a sandwich")')
     return text.strip()
 
 

@@ -25,16 +25,34 @@ from colada.commands._common import (
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser("chat", help="talk with the robot; it works in the simulated kitchen")
     p.add_argument("--dialog-only", action="store_true", help="stop once the plan is confirmed")
-    p.add_argument("--agent", default="colada", choices=["colada", "inverse-semantics", "inarticulate"])
-    p.add_argument("--teleop", default="scripted", choices=["scripted", "keyboard"],
-                   help="how you give demonstrations in simulation")
+    p.add_argument(
+        "--agent", default="colada", choices=["colada", "inverse-semantics", "inarticulate"]
+    )
+    p.add_argument(
+        "--teleop",
+        default="scripted",
+        choices=["scripted", "keyboard"],
+        help="how you give demonstrations in simulation",
+    )
     p.add_argument("--demos", type=int, default=5)
-    p.add_argument("--fresh", action="store_true", help="forget what the robot learned in earlier chats")
+    p.add_argument(
+        "--fresh", action="store_true", help="forget what the robot learned in earlier chats"
+    )
     p.add_argument("--cache", type=Path)
-    p.add_argument("--pretrain-steps", type=int, help="training steps if the kitchen library must be built")
-    p.add_argument("--pretrain-demos", type=int, help="demonstrations per skill for that pretraining (default: the demo's, 50)")
-    p.add_argument("--speech", action="store_true", help="talk instead of typing (microphone, or --speech-in)")
-    p.add_argument("--speech-in", nargs="+", type=Path, metavar="WAV", help="your turns as WAV files")
+    p.add_argument(
+        "--pretrain-steps", type=int, help="training steps if the kitchen library must be built"
+    )
+    p.add_argument(
+        "--pretrain-demos",
+        type=int,
+        help="demonstrations per skill for that pretraining (default: the demo's, 50)",
+    )
+    p.add_argument(
+        "--speech", action="store_true", help="talk instead of typing (microphone, or --speech-in)"
+    )
+    p.add_argument(
+        "--speech-in", nargs="+", type=Path, metavar="WAV", help="your turns as WAV files"
+    )
     p.add_argument("--speech-out", type=Path, help="write the robot's speech here as WAV files")
     p.add_argument("--stt", default="whisper", choices=["whisper", "pocketsphinx", "openai"])
     p.add_argument("--tts", default="piper", choices=["piper", "espeak", "openai"])
@@ -53,9 +71,15 @@ def _channel(args: argparse.Namespace, vocabulary: list[str]):
         return TextChannel()
     from colada.speech import open_voice_channel
 
-    return open_voice_channel(vocabulary, stt=args.stt, tts=args.tts, vad=args.vad,
-                              inputs=[str(p) for p in args.speech_in] if args.speech_in else None,
-                              output_dir=args.speech_out, push_to_talk=args.push_to_talk)
+    return open_voice_channel(
+        vocabulary,
+        stt=args.stt,
+        tts=args.tts,
+        vad=args.vad,
+        inputs=[str(p) for p in args.speech_in] if args.speech_in else None,
+        output_dir=args.speech_out,
+        push_to_talk=args.push_to_talk,
+    )
 
 
 def _listen(channel) -> str:
@@ -123,19 +147,36 @@ def _agent_chat(args: argparse.Namespace, channel) -> int:
         teleop = terminal_demonstrations(DEMO_SUITE)
 
     def make_user(scenario, clock, scene):
-        return TerminalUser(do_step=scene.apply_by_person, teleop=teleop, read=lambda _prompt: _listen(channel))
+        return TerminalUser(
+            do_step=scene.apply_by_person, teleop=teleop, read=lambda _prompt: _listen(channel)
+        )
 
     def say(u) -> None:
         if u.speaker == "robot" and u.kind != "listening":
             channel.say(u.text)
 
-    options = DemoOptions(agent=args.agent, planner=args.llm, demos=args.demos, fresh=args.fresh, cache=args.cache,
-                          device=args.device, pretrain_steps=args.pretrain_steps, pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS)
+    options = DemoOptions(
+        agent=args.agent,
+        planner=args.llm,
+        demos=args.demos,
+        fresh=args.fresh,
+        cache=args.cache,
+        device=args.device,
+        pretrain_steps=args.pretrain_steps,
+        pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS,
+    )
     try:
-        record = run_demo(options, on_say=say, make_user=make_user, status=lambda m: print(f"• {m}", file=sys.stderr))
+        record = run_demo(
+            options,
+            on_say=say,
+            make_user=make_user,
+            status=lambda m: print(f"• {m}", file=sys.stderr),
+        )
     except EOFError:
         return 0
     done = sum(s.success for s in record.steps)
-    print(f"{done}/{len(record.steps)} steps done · interruptions {record.interruptions}"
-          + (f" · learned {', '.join(record.learned_skills)}" if record.learned_skills else ""))
+    print(
+        f"{done}/{len(record.steps)} steps done · interruptions {record.interruptions}"
+        + (f" · learned {', '.join(record.learned_skills)}" if record.learned_skills else "")
+    )
     return 0

@@ -11,11 +11,21 @@ from colada.errors import ConfigError
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "export", help="write an episode file as a LeRobot dataset folder, or a LeRobot dataset as HDF5"
+        "export",
+        help="write an episode file as a LeRobot dataset folder, or a LeRobot dataset as HDF5",
     )
-    p.add_argument("--data", required=True, help="episode source: COLADA or LIBERO HDF5, or a LeRobot dataset folder")
-    p.add_argument("--to", required=True, nargs=2, metavar=("FORMAT", "PATH"),
-                   help="lerobot DIR (a LeRobotDataset v3.0 folder) or hdf5 FILE.hdf5")
+    p.add_argument(
+        "--data",
+        required=True,
+        help="episode source: COLADA or LIBERO HDF5, or a LeRobot dataset folder",
+    )
+    p.add_argument(
+        "--to",
+        required=True,
+        nargs=2,
+        metavar=("FORMAT", "PATH"),
+        help="lerobot DIR (a LeRobotDataset v3.0 folder) or hdf5 FILE.hdf5",
+    )
     p.add_argument("--overwrite", action="store_true", help="replace an existing destination")
     p.set_defaults(func=run)
 
@@ -32,12 +42,24 @@ def run(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     start = time.perf_counter()
-    with Progress(TextColumn("encoding video frames"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                  transient=True) as bar:
+    with Progress(
+        TextColumn("encoding video frames"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        transient=True,
+    ) as bar:
         job = bar.add_task("encode", total=None)
-        data = convert_episodes(args.data, fmt, dest, overwrite=args.overwrite,
-                                progress=lambda done, total: bar.update(job, completed=done, total=total))
+        data = convert_episodes(
+            args.data,
+            fmt,
+            dest,
+            overwrite=args.overwrite,
+            progress=lambda done, total: bar.update(job, completed=done, total=total),
+        )
     steps = sum(len(e) for e in data.episodes)
-    print(f"wrote {len(data.episodes)} episodes ({steps} steps, cameras {data.cameras or 'none'}) "
-          f"as {fmt} to {dest} in {time.perf_counter() - start:.1f} s")
+    print(
+        f"wrote {len(data.episodes)} episodes ({steps} steps, cameras {data.cameras or 'none'}) "
+        f"as {fmt} to {dest} in {time.perf_counter() - start:.1f} s"
+    )
     return 0

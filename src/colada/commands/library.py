@@ -33,13 +33,21 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps([s.to_json() for s in lib.skills], indent=2))
             return 0
         share = lib.parameter_share()
-        table = Table(title=f"{args.library}: {lib.spec.kind}, {len(lib.names)} skills, adapter {share['share']:.1%} of base")
+        table = Table(
+            title=f"{args.library}: {lib.spec.kind}, {len(lib.names)} skills, adapter {share['share']:.1%} of base"
+        )
         for col in ("skill", "description", "demos", "pretrained", "created", "success"):
             table.add_column(col)
         for s in lib.skills:
             sr = s.metrics.get("success_rate")
-            table.add_row(s.name, s.description, str(s.n_demos), "yes" if s.pretrained else "no", s.created,
-                          "" if sr is None else f"{sr:.2f}")
+            table.add_row(
+                s.name,
+                s.description,
+                str(s.n_demos),
+                "yes" if s.pretrained else "no",
+                s.created,
+                "" if sr is None else f"{sr:.2f}",
+            )
         Console().print(table)
     elif args.action == "show":
         print(json.dumps(lib.info(args.skill).to_json() if args.skill else lib.manifest, indent=2))

@@ -43,7 +43,9 @@ class SkillDataset:
         self.lengths = lengths
         self.starts = np.concatenate([[0], np.cumsum(lengths)[:-1]])
         self.state = torch.from_numpy(
-            np.concatenate([stats.normalize_state(np.asarray(e.obs["state"], np.float32)) for e in episodes])
+            np.concatenate(
+                [stats.normalize_state(np.asarray(e.obs["state"], np.float32)) for e in episodes]
+            )
         )
         t_max = int(lengths.max())
         A = episodes[0].actions.shape[1]
@@ -78,12 +80,19 @@ class SkillDataset:
         is_pad = steps >= torch.from_numpy(self.lengths)[ep][:, None]
         if self.history > 1:
             back = torch.arange(self.history - 1, -1, -1)
-            frames = idx[:, None] - torch.minimum(back[None, :], t[:, None])  # repeat the first frame
+            frames = idx[:, None] - torch.minimum(
+                back[None, :], t[:, None]
+            )  # repeat the first frame
             state = self.state[frames]
         else:
             frames = idx
             state = self.state[idx]
-        out: dict[str, object] = {"skill": self.skill, "state": state, "actions": actions, "is_pad": is_pad}
+        out: dict[str, object] = {
+            "skill": self.skill,
+            "state": state,
+            "actions": actions,
+            "is_pad": is_pad,
+        }
         if self.features is not None:
             out["features"] = self.features[frames].float()
         elif self.images is not None:
@@ -105,7 +114,12 @@ def _stack_images(
         frames = []
         for i, e in enumerate(episodes):
             if key not in e.obs:
-                raise EpisodeError(skill, f"has no camera '{cam}' (the policy reads {', '.join(cameras)})", f"demo_{i}", f"obs/{key}")
+                raise EpisodeError(
+                    skill,
+                    f"has no camera '{cam}' (the policy reads {', '.join(cameras)})",
+                    f"demo_{i}",
+                    f"obs/{key}",
+                )
             frames.append(torch.from_numpy(np.asarray(e.obs[key])))
         x = torch.cat(frames).permute(0, 3, 1, 2)  # [N, 3, H, W] uint8
         if size is not None and (x.shape[-1] != size or x.shape[-2] != size):
@@ -117,7 +131,9 @@ def _stack_images(
 def _resize_uint8(x: torch.Tensor, size: int, block: int = 512) -> torch.Tensor:
     out = []
     for i in range(0, x.shape[0], block):
-        y = F.interpolate(x[i : i + block].float(), size=(size, size), mode="bilinear", align_corners=False)
+        y = F.interpolate(
+            x[i : i + block].float(), size=(size, size), mode="bilinear", align_corners=False
+        )
         out.append(y.round().clamp(0, 255).to(torch.uint8))
     return torch.cat(out)
 

@@ -86,11 +86,15 @@ def validate_episodes(episodes: Sequence[Episode], source: object = "<memory>") 
         demo = f"demo_{i}"
         actions = np.asarray(ep.actions)
         if actions.ndim != 2:
-            raise EpisodeError(source, f"expected actions of shape [T, A], got {actions.shape}", demo, "actions")
+            raise EpisodeError(
+                source, f"expected actions of shape [T, A], got {actions.shape}", demo, "actions"
+            )
         if actions.shape[0] == 0:
             raise EpisodeError(source, "is empty (0 steps)", demo, "actions")
         if not np.issubdtype(actions.dtype, np.floating):
-            raise EpisodeError(source, f"expected float actions, got {actions.dtype}", demo, "actions")
+            raise EpisodeError(
+                source, f"expected float actions, got {actions.dtype}", demo, "actions"
+            )
         if not np.isfinite(actions).all():
             raise EpisodeError(source, "contains NaN or inf", demo, "actions")
         if "state" not in ep.obs:
@@ -101,34 +105,53 @@ def validate_episodes(episodes: Sequence[Episode], source: object = "<memory>") 
             where = f"obs/{key}"
             if arr.shape[:1] != (T,):
                 raise EpisodeError(
-                    source, f"has {arr.shape[0] if arr.ndim else 0} steps but actions have {T}", demo, where
+                    source,
+                    f"has {arr.shape[0] if arr.ndim else 0} steps but actions have {T}",
+                    demo,
+                    where,
                 )
             if key == "state":
                 if arr.ndim != 2:
-                    raise EpisodeError(source, f"expected shape [T, S], got {arr.shape}", demo, where)
+                    raise EpisodeError(
+                        source, f"expected shape [T, S], got {arr.shape}", demo, where
+                    )
                 if not np.issubdtype(arr.dtype, np.floating):
-                    raise EpisodeError(source, f"expected float state, got {arr.dtype}", demo, where)
+                    raise EpisodeError(
+                        source, f"expected float state, got {arr.dtype}", demo, where
+                    )
                 if not np.isfinite(arr).all():
                     raise EpisodeError(source, "contains NaN or inf", demo, where)
             elif key.endswith("_rgb"):
                 if arr.ndim != 4 or arr.shape[-1] != 3:
-                    raise EpisodeError(source, f"expected shape [T, H, W, 3], got {arr.shape}", demo, where)
+                    raise EpisodeError(
+                        source, f"expected shape [T, H, W, 3], got {arr.shape}", demo, where
+                    )
                 if arr.dtype != np.uint8:
-                    raise EpisodeError(source, f"expected uint8 images, got {arr.dtype}", demo, where)
+                    raise EpisodeError(
+                        source, f"expected uint8 images, got {arr.dtype}", demo, where
+                    )
         cams = ep.cameras
         s, a = ep.obs["state"].shape[1], actions.shape[1]
         if ref_state is None:
             ref_state, ref_action, ref_cams = s, a, cams
         else:
             if s != ref_state:
-                raise EpisodeError(source, f"state size {s} differs from demo_0's {ref_state}", demo, "obs/state")
+                raise EpisodeError(
+                    source, f"state size {s} differs from demo_0's {ref_state}", demo, "obs/state"
+                )
             if a != ref_action:
-                raise EpisodeError(source, f"action size {a} differs from demo_0's {ref_action}", demo, "actions")
+                raise EpisodeError(
+                    source, f"action size {a} differs from demo_0's {ref_action}", demo, "actions"
+                )
             if cams != ref_cams:
-                raise EpisodeError(source, f"cameras {cams} differ from demo_0's {ref_cams}", demo, "obs")
+                raise EpisodeError(
+                    source, f"cameras {cams} differ from demo_0's {ref_cams}", demo, "obs"
+                )
 
 
-def write_episodes(path: str | os.PathLike[str], file: EpisodeFile, *, compress: bool = True) -> Path:
+def write_episodes(
+    path: str | os.PathLike[str], file: EpisodeFile, *, compress: bool = True
+) -> Path:
     """Validate and write `file` atomically. Images are gzip-compressed and chunked per frame."""
     path = Path(path)
     validate_episodes(file.episodes, path)
@@ -147,8 +170,11 @@ def write_episodes(path: str | os.PathLike[str], file: EpisodeFile, *, compress:
                 arr = np.ascontiguousarray(value)
                 if key.endswith("_rgb"):
                     obs.create_dataset(
-                        key, data=arr, chunks=(1, *arr.shape[1:]),
-                        compression="gzip" if compress else None, compression_opts=1 if compress else None,
+                        key,
+                        data=arr,
+                        chunks=(1, *arr.shape[1:]),
+                        compression="gzip" if compress else None,
+                        compression_opts=1 if compress else None,
                     )
                 else:
                     obs.create_dataset(key, data=arr.astype(np.float32))
@@ -182,7 +208,9 @@ def read_episodes(
         data = h5["data"]
         version = int(data.attrs.get("schema_version", SCHEMA_VERSION))
         if version > SCHEMA_VERSION:
-            raise EpisodeError(path, f"schema_version {version} is newer than this COLADA ({SCHEMA_VERSION})")
+            raise EpisodeError(
+                path, f"schema_version {version} is newer than this COLADA ({SCHEMA_VERSION})"
+            )
         names = sorted((k for k in data if k.startswith("demo_")), key=_demo_key)
         episodes: list[Episode] = []
         for name in names:
@@ -214,6 +242,9 @@ def read_episodes(
             )
         attrs = {k: data.attrs[k] for k in FILE_ATTRS if k in data.attrs}
     # h5py returns numpy scalars/bytes for attrs; normalise to Python types
-    clean = {k: (v.decode() if isinstance(v, bytes) else v.item() if hasattr(v, "item") else v) for k, v in attrs.items()}
+    clean = {
+        k: (v.decode() if isinstance(v, bytes) else v.item() if hasattr(v, "item") else v)
+        for k, v in attrs.items()
+    }
     validate_episodes(episodes, path)
     return EpisodeFile(episodes=episodes, **clean)  # type: ignore[arg-type]

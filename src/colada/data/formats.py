@@ -16,7 +16,9 @@ from colada.errors import ConfigError
 FORMATS = ("hdf5", "lerobot")
 
 
-def load_episode_file(path: str | os.PathLike[str], cameras: Sequence[str] | None = ()) -> EpisodeFile:
+def load_episode_file(
+    path: str | os.PathLike[str], cameras: Sequence[str] | None = ()
+) -> EpisodeFile:
     """Read any episode source, loading the images of `cameras` only (`()`, the default: none,
     for state-only policies; None: every camera)."""
     from colada.data import lerobot, libero
@@ -30,8 +32,14 @@ def load_episode_file(path: str | os.PathLike[str], cameras: Sequence[str] | Non
     return read_episodes(path, cameras=cams, load_images=load_images)
 
 
-def write_episode_file(path: str | os.PathLike[str], file: EpisodeFile, fmt: str = "hdf5",
-                       *, overwrite: bool = False, progress: Callable[[int, int], None] | None = None) -> Path:
+def write_episode_file(
+    path: str | os.PathLike[str],
+    file: EpisodeFile,
+    fmt: str = "hdf5",
+    *,
+    overwrite: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
     """Write `file` as an HDF5 episode file or a LeRobot dataset folder (atomically either way).
 
     `progress(done, total)` follows the video encoding of a LeRobot folder."""
@@ -46,8 +54,14 @@ def write_episode_file(path: str | os.PathLike[str], file: EpisodeFile, fmt: str
     raise ConfigError(f"unknown episode format '{fmt}' (known: {', '.join(FORMATS)})")
 
 
-def convert_episodes(source: str | os.PathLike[str], fmt: str, dest: str | os.PathLike[str],
-                     *, overwrite: bool = False, progress: Callable[[int, int], None] | None = None) -> EpisodeFile:
+def convert_episodes(
+    source: str | os.PathLike[str],
+    fmt: str,
+    dest: str | os.PathLike[str],
+    *,
+    overwrite: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> EpisodeFile:
     """Read every episode of `source` (cameras included) and write them to `dest` as `fmt`."""
     if fmt not in FORMATS:
         raise ConfigError(f"unknown episode format '{fmt}' (known: {', '.join(FORMATS)})")

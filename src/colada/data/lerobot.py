@@ -65,13 +65,18 @@ def frame_error(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
     """Mean absolute error (levels of 255) and PSNR (dB) between two uint8 frame stacks."""
     d = a.astype(np.float64) - b.astype(np.float64)
     mse = float((d**2).mean())
-    return {"mean_abs": float(np.abs(d).mean()), "psnr_db": 99.0 if mse == 0 else float(10 * np.log10(255**2 / mse))}
+    return {
+        "mean_abs": float(np.abs(d).mean()),
+        "psnr_db": 99.0 if mse == 0 else float(10 * np.log10(255**2 / mse)),
+    }
 
 
 def within_frame_tolerance(a: np.ndarray, b: np.ndarray) -> bool:
     """Whether `b` is `a` through the video codec, as FRAME_TOLERANCE states."""
     e = frame_error(a, b)
-    return e["mean_abs"] <= FRAME_TOLERANCE["mean_abs"] and e["psnr_db"] >= FRAME_TOLERANCE["psnr_db"]
+    return (
+        e["mean_abs"] <= FRAME_TOLERANCE["mean_abs"] and e["psnr_db"] >= FRAME_TOLERANCE["psnr_db"]
+    )
 
 
 def _pyarrow():
@@ -79,7 +84,9 @@ def _pyarrow():
         import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError:
-        raise ColadaError("pyarrow not found, needed for LeRobot datasets: pip install 'colada[lerobot]'") from None
+        raise ColadaError(
+            "pyarrow not found, needed for LeRobot datasets: pip install 'colada[lerobot]'"
+        ) from None
     return pa, pq
 
 
@@ -87,7 +94,9 @@ def _av():
     try:
         import av
     except ImportError:
-        raise ColadaError("PyAV not found, needed for LeRobot dataset videos: pip install 'colada[lerobot]'") from None
+        raise ColadaError(
+            "PyAV not found, needed for LeRobot dataset videos: pip install 'colada[lerobot]'"
+        ) from None
     return av
 
 
@@ -101,7 +110,7 @@ def camera_key(camera: str) -> str:
 
 
 def _camera_of(key: str) -> str:
-    return key[len(IMAGES):] if key.startswith(IMAGES) else key.replace(".", "_")
+    return key[len(IMAGES) :] if key.startswith(IMAGES) else key.replace(".", "_")
 
 
 # ----------------------------------------------------------------------------------- writing
@@ -111,8 +120,11 @@ def check_replaceable(path: str | os.PathLike[str]) -> None:
     """Replacing a folder deletes it: allow it only for a LeRobot dataset or an empty folder."""
     path = Path(path)
     if path.is_dir() and any(path.iterdir()) and not (path / INFO_PATH).is_file():
-        raise EpisodeError(path, f"is a folder with files but no {INFO_PATH}; refusing to replace it "
-                           "with a LeRobot dataset (name a new or empty folder)")
+        raise EpisodeError(
+            path,
+            f"is a folder with files but no {INFO_PATH}; refusing to replace it "
+            "with a LeRobot dataset (name a new or empty folder)",
+        )
 
 
 def _stats(x: np.ndarray) -> dict[str, Any]:
@@ -124,7 +136,10 @@ def _stats(x: np.ndarray) -> dict[str, Any]:
         flat = x.reshape(x.shape[0], -1).astype(np.float64)
         shape = flat.shape[1:]
     out: dict[str, Any] = {
-        "min": flat.min(0), "max": flat.max(0), "mean": flat.mean(0), "std": flat.std(0),
+        "min": flat.min(0),
+        "max": flat.max(0),
+        "mean": flat.mean(0),
+        "std": flat.std(0),
     }
     out.update({f"q{round(q * 100):02d}": np.quantile(flat, q, axis=0) for q in QUANTILES})
     out = {k: v.reshape(shape).tolist() for k, v in out.items()}
@@ -132,7 +147,9 @@ def _stats(x: np.ndarray) -> dict[str, Any]:
     return out
 
 
-def _encode_video(path: Path, frames: np.ndarray, fps: int, tick: Callable[[], None] = lambda: None) -> None:
+def _encode_video(
+    path: Path, frames: np.ndarray, fps: int, tick: Callable[[], None] = lambda: None
+) -> None:
     av = _av()
     # SVT-AV1 prints its whole configuration to stderr unless told to keep to errors.
     os.environ.setdefault("SVT_LOG", "1")
@@ -154,12 +171,20 @@ def _encode_video(path: Path, frames: np.ndarray, fps: int, tick: Callable[[], N
 
 def _integer_fps(fps: float, source: object) -> int:
     if fps <= 0 or abs(fps - round(fps)) > 1e-6:
-        raise EpisodeError(source, f"fps {fps} is not a whole number of frames per second, which LeRobot's videos need")
+        raise EpisodeError(
+            source,
+            f"fps {fps} is not a whole number of frames per second, which LeRobot's videos need",
+        )
     return int(round(fps))
 
 
-def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite: bool = False,
-                  progress: Callable[[int, int], None] | None = None) -> Path:
+def write_lerobot(
+    path: str | os.PathLike[str],
+    file: EpisodeFile,
+    *,
+    overwrite: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
     """Validate and write `file` as a LeRobotDataset v3.0 folder, atomically (temp folder, rename).
 
     `progress(done, total)` is called per video frame encoded (the slow part)."""
@@ -179,7 +204,8 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
     action = np.concatenate([e.actions for e in eps]).astype(np.float32)
     frame_index = np.concatenate([np.arange(n, dtype=np.int64) for n in lengths])
     columns = {
-        STATE: state, ACTION: action,
+        STATE: state,
+        ACTION: action,
         "timestamp": (frame_index / fps).astype(np.float32),
         "frame_index": frame_index,
         "episode_index": np.repeat(np.arange(len(eps), dtype=np.int64), lengths),
@@ -197,28 +223,53 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
     for cam in cams:
         H, W = eps[0].obs[f"{cam}_rgb"].shape[1:3]
         if H % 2 or W % 2:  # yuv420p keeps one colour sample per 2x2 pixels
-            raise EpisodeError(path, f"camera '{cam}' frames are {H}x{W}; LeRobot's yuv420p video needs "
-                               "even sizes", None, f"obs/{cam}_rgb")
+            raise EpisodeError(
+                path,
+                f"camera '{cam}' frames are {H}x{W}; LeRobot's yuv420p video needs even sizes",
+                None,
+                f"obs/{cam}_rgb",
+            )
         features[camera_key(cam)] = {
-            "dtype": "video", "shape": [int(H), int(W), 3], "names": ["height", "width", "channels"],
-            "info": {"video.height": int(H), "video.width": int(W), "video.codec": "av1",
-                     "video.pix_fmt": PIX_FMT, "video.is_depth_map": False, "video.fps": fps,
-                     "video.channels": 3, "has_audio": False},
+            "dtype": "video",
+            "shape": [int(H), int(W), 3],
+            "names": ["height", "width", "channels"],
+            "info": {
+                "video.height": int(H),
+                "video.width": int(W),
+                "video.codec": "av1",
+                "video.pix_fmt": PIX_FMT,
+                "video.is_depth_map": False,
+                "video.fps": fps,
+                "video.channels": 3,
+                "has_audio": False,
+            },
         }
     features["timestamp"] = {"dtype": "float32", "shape": [1], "names": None}
     for name in INDEX_COLUMNS[1:]:
         features[name] = {"dtype": "int64", "shape": [1], "names": None}
     info = {
-        "codebase_version": CODEBASE_VERSION, "robot_type": None,
-        "total_episodes": len(eps), "total_frames": total, "total_tasks": 1,
-        "chunks_size": 1000, "data_files_size_in_mb": 100, "video_files_size_in_mb": 200,
-        "fps": fps, "splits": {"train": f"0:{len(eps)}"},
-        "data_path": DATA_PATH, "video_path": VIDEO_PATH if cams else None, "features": features,
+        "codebase_version": CODEBASE_VERSION,
+        "robot_type": None,
+        "total_episodes": len(eps),
+        "total_frames": total,
+        "total_tasks": 1,
+        "chunks_size": 1000,
+        "data_files_size_in_mb": 100,
+        "video_files_size_in_mb": 200,
+        "fps": fps,
+        "splits": {"train": f"0:{len(eps)}"},
+        "data_path": DATA_PATH,
+        "video_path": VIDEO_PATH if cams else None,
+        "features": features,
     }
     episode_rows: dict[str, list[Any]] = {
-        "episode_index": list(range(len(eps))), "tasks": [[task]] * len(eps), "length": lengths,
-        "data/chunk_index": [0] * len(eps), "data/file_index": [0] * len(eps),
-        "dataset_from_index": starts[:-1].tolist(), "dataset_to_index": starts[1:].tolist(),
+        "episode_index": list(range(len(eps))),
+        "tasks": [[task]] * len(eps),
+        "length": lengths,
+        "data/chunk_index": [0] * len(eps),
+        "data/file_index": [0] * len(eps),
+        "dataset_from_index": starts[:-1].tolist(),
+        "dataset_to_index": starts[1:].tolist(),
     }
     for cam in cams:
         key = camera_key(cam)
@@ -227,13 +278,23 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
         episode_rows[f"videos/{key}/from_timestamp"] = (starts[:-1] / fps).tolist()
         episode_rows[f"videos/{key}/to_timestamp"] = (starts[1:] / fps).tolist()
     per_episode = [
-        {STATE: e.obs["state"], ACTION: e.actions,
-         **{camera_key(c): e.obs[f"{c}_rgb"] for c in cams},
-         **{k: columns[k][starts[i]:starts[i + 1], None] for k in INDEX_COLUMNS}}
+        {
+            STATE: e.obs["state"],
+            ACTION: e.actions,
+            **{camera_key(c): e.obs[f"{c}_rgb"] for c in cams},
+            **{k: columns[k][starts[i] : starts[i + 1], None] for k in INDEX_COLUMNS},
+        }
         for i, e in enumerate(eps)
     ]
     for key in per_episode[0]:
-        for stat in ("min", "max", "mean", "std", "count", *(f"q{round(q * 100):02d}" for q in QUANTILES)):
+        for stat in (
+            "min",
+            "max",
+            "mean",
+            "std",
+            "count",
+            *(f"q{round(q * 100):02d}" for q in QUANTILES),
+        ):
             episode_rows[f"stats/{key}/{stat}"] = []
         for ep in per_episode:
             for stat, value in _stats(ep[key]).items():
@@ -244,8 +305,13 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
     for k in INDEX_COLUMNS:
         stats[k] = _stats(columns[k][:, None])
     colada = {
-        "schema_version": 1, "suite": file.suite, "task": file.task, "skill": file.skill,
-        "description": file.description, "control": file.control, "fps": file.fps,
+        "schema_version": 1,
+        "suite": file.suite,
+        "task": file.task,
+        "skill": file.skill,
+        "description": file.description,
+        "control": file.control,
+        "fps": file.fps,
         "extra": {k: (v.item() if hasattr(v, "item") else v) for k, v in file.extra.items()},
         "episodes": [{"success": bool(e.success), "seed": int(e.seed)} for e in eps],
     }
@@ -265,17 +331,40 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
         for cam in cams:
             frames = np.concatenate([e.obs[f"{cam}_rgb"] for e in eps])
             stats[camera_key(cam)] = _stats(frames)
-            _encode_video(tmp / VIDEO_PATH.format(video_key=camera_key(cam), chunk_index=0, file_index=0),
-                          frames, fps, tick)
+            _encode_video(
+                tmp / VIDEO_PATH.format(video_key=camera_key(cam), chunk_index=0, file_index=0),
+                frames,
+                fps,
+                tick,
+            )
         episodes_file = tmp / EPISODES_PATH.format(chunk_index=0, file_index=0)
         episodes_file.parent.mkdir(parents=True)
         pq.write_table(pa.table(episode_rows), episodes_file, compression="snappy")
         # LeRobot reads tasks with pandas: the task text is the frame's index column.
-        tasks = pa.table({"task_index": pa.array([0], pa.int64()), "__index_level_0__": pa.array([task])})
-        pandas_meta = {"index_columns": ["__index_level_0__"], "column_indexes": [], "columns": [
-            {"name": "task_index", "field_name": "task_index", "pandas_type": "int64", "numpy_type": "int64", "metadata": None},
-            {"name": None, "field_name": "__index_level_0__", "pandas_type": "unicode", "numpy_type": "object", "metadata": None},
-        ], "pandas_version": "2.2.3"}
+        tasks = pa.table(
+            {"task_index": pa.array([0], pa.int64()), "__index_level_0__": pa.array([task])}
+        )
+        pandas_meta = {
+            "index_columns": ["__index_level_0__"],
+            "column_indexes": [],
+            "columns": [
+                {
+                    "name": "task_index",
+                    "field_name": "task_index",
+                    "pandas_type": "int64",
+                    "numpy_type": "int64",
+                    "metadata": None,
+                },
+                {
+                    "name": None,
+                    "field_name": "__index_level_0__",
+                    "pandas_type": "unicode",
+                    "numpy_type": "object",
+                    "metadata": None,
+                },
+            ],
+            "pandas_version": "2.2.3",
+        }
         tasks = tasks.replace_schema_metadata({b"pandas": json.dumps(pandas_meta).encode()})
         pq.write_table(tasks, tmp / TASKS_PATH)
         (tmp / INFO_PATH).write_text(json.dumps(info, indent=4) + "\n")
@@ -290,8 +379,12 @@ def write_lerobot(path: str | os.PathLike[str], file: EpisodeFile, *, overwrite:
 def _read_json(root: Path, rel: str) -> Any:
     p = root / rel
     if not p.is_file():
-        raise EpisodeError(root, f"has no {rel} (not a LeRobot v3 dataset folder)" if rel == INFO_PATH
-                           else f"has no {rel}")
+        raise EpisodeError(
+            root,
+            f"has no {rel} (not a LeRobot v3 dataset folder)"
+            if rel == INFO_PATH
+            else f"has no {rel}",
+        )
     try:
         return json.loads(p.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as e:
@@ -317,18 +410,30 @@ def _column_array(table, name: str, shape: Sequence[int], where: Path) -> np.nda
     """A [N, *shape] numpy array from a scalar or (nested) list column."""
     pa, _ = _pyarrow()
     col = table.column(name).combine_chunks()
-    while pa.types.is_list(col.type) or pa.types.is_fixed_size_list(col.type) or pa.types.is_large_list(col.type):
+    while (
+        pa.types.is_list(col.type)
+        or pa.types.is_fixed_size_list(col.type)
+        or pa.types.is_large_list(col.type)
+    ):
         col = col.flatten()
     values = col.to_numpy(zero_copy_only=False)
     size = int(np.prod(shape)) if len(shape) else 1
     if values.size != table.num_rows * size:
-        raise EpisodeError(where, f"column '{name}' holds {values.size} values, expected "
-                           f"{table.num_rows} rows of shape {list(shape)}")
+        raise EpisodeError(
+            where,
+            f"column '{name}' holds {values.size} values, expected "
+            f"{table.num_rows} rows of shape {list(shape)}",
+        )
     return values.reshape(table.num_rows, *([] if tuple(shape) == (1,) else shape))
 
 
-def _decode_segments(root: Path, rel: str, segments: dict[int, tuple[float, float, int]], fps: float,
-                     shape: Sequence[int]) -> dict[int, np.ndarray]:
+def _decode_segments(
+    root: Path,
+    rel: str,
+    segments: dict[int, tuple[float, float, int]],
+    fps: float,
+    shape: Sequence[int],
+) -> dict[int, np.ndarray]:
     """Frames of each episode (episode -> [L, H, W, 3]) from one video file of many episodes."""
     av = _av()
     p = root / rel
@@ -349,11 +454,16 @@ def _decode_segments(root: Path, rel: str, segments: dict[int, tuple[float, floa
     for ep, (start, end, length) in segments.items():
         picked = [i for i in np.flatnonzero((times >= start - half) & (times < end - half))]
         if len(picked) != length:
-            raise EpisodeError(p, f"holds {len(picked)} frames for episode {ep} "
-                               f"({start:.3f}-{end:.3f} s), expected {length}")
+            raise EpisodeError(
+                p,
+                f"holds {len(picked)} frames for episode {ep} "
+                f"({start:.3f}-{end:.3f} s), expected {length}",
+            )
         stack = np.stack([frames[i][1] for i in picked])
         if tuple(stack.shape[1:]) != tuple(shape):
-            raise EpisodeError(p, f"frames are {list(stack.shape[1:])}, meta/info.json says {list(shape)}")
+            raise EpisodeError(
+                p, f"frames are {list(stack.shape[1:])}, meta/info.json says {list(shape)}"
+            )
         out[ep] = stack
     return out
 
@@ -372,8 +482,13 @@ def _decode_images(table, name: str, where: Path) -> np.ndarray:
     return np.stack(out).astype(np.uint8)
 
 
-def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None = None,
-                 load_images: bool = True, task: str | None = None) -> EpisodeFile:
+def read_lerobot(
+    path: str | os.PathLike[str],
+    *,
+    cameras: Sequence[str] | None = None,
+    load_images: bool = True,
+    task: str | None = None,
+) -> EpisodeFile:
     """Read a LeRobotDataset v3.0 folder as an `EpisodeFile`.
 
     `observation.state` and `action` become the state and actions; each video or image feature
@@ -391,30 +506,45 @@ def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None 
         raise EpisodeError(info_file, "is not a JSON object")
     version = str(info.get("codebase_version", ""))
     if not version.startswith("v3"):
-        raise EpisodeError(info_file, f"codebase_version is '{version or 'missing'}', expected v3.0 "
-                           "(convert older datasets with LeRobot's convert_dataset_v21_to_v30)")
+        raise EpisodeError(
+            info_file,
+            f"codebase_version is '{version or 'missing'}', expected v3.0 "
+            "(convert older datasets with LeRobot's convert_dataset_v21_to_v30)",
+        )
     for key in ("fps", "features", "data_path"):
         if key not in info:
             raise EpisodeError(info_file, f"has no '{key}'")
     features = info["features"]
     for key in (STATE, ACTION):
         if key not in features:
-            raise EpisodeError(info_file, f"has no feature '{key}' (COLADA needs state and actions)")
+            raise EpisodeError(
+                info_file, f"has no feature '{key}' (COLADA needs state and actions)"
+            )
     fps = float(info["fps"])
     image_keys = [k for k, f in features.items() if f.get("dtype") in ("video", "image")]
-    wanted = [] if not load_images else [
-        k for k in image_keys if cameras is None or _camera_of(k) in cameras]
+    wanted = (
+        []
+        if not load_images
+        else [k for k in image_keys if cameras is None or _camera_of(k) in cameras]
+    )
     if cameras is not None and load_images:
         known = {_camera_of(k) for k in image_keys}
         for cam in cameras:
             if cam not in known:
-                raise EpisodeError(info_file, f"has no camera '{cam}' (feature '{camera_key(cam)}'; "
-                                   f"cameras: {sorted(known) or 'none'})")
+                raise EpisodeError(
+                    info_file,
+                    f"has no camera '{cam}' (feature '{camera_key(cam)}'; "
+                    f"cameras: {sorted(known) or 'none'})",
+                )
     task_table = _read_table(root, TASKS_PATH, ["task_index"])
-    text_col = next((c for c in ("task", "__index_level_0__") if c in task_table.column_names), None)
+    text_col = next(
+        (c for c in ("task", "__index_level_0__") if c in task_table.column_names), None
+    )
     if text_col is None:
         raise EpisodeError(root / TASKS_PATH, "has no column 'task' (the task text)")
-    task_text = dict(zip(task_table.column("task_index").to_pylist(), task_table.column(text_col).to_pylist()))
+    task_text = dict(
+        zip(task_table.column("task_index").to_pylist(), task_table.column(text_col).to_pylist())
+    )
 
     meta_dir = root / "meta/episodes"
     meta_files = sorted(meta_dir.glob("chunk-*/file-*.parquet"))
@@ -423,7 +553,10 @@ def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None 
     needed = ["episode_index", "data/chunk_index", "data/file_index"]
     for k in wanted:
         if features[k]["dtype"] == "video":
-            needed += [f"videos/{k}/{c}" for c in ("chunk_index", "file_index", "from_timestamp", "to_timestamp")]
+            needed += [
+                f"videos/{k}/{c}"
+                for c in ("chunk_index", "file_index", "from_timestamp", "to_timestamp")
+            ]
     episodes_meta: list[dict[str, Any]] = []
     for f in meta_files:
         rel = str(f.relative_to(root))
@@ -436,14 +569,19 @@ def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None 
     data_cols = [STATE, ACTION, "episode_index", "frame_index", "task_index"]
     data_cols += [k for k in wanted if features[k]["dtype"] == "image"]
     rows: dict[int, dict[str, np.ndarray]] = {}
-    for chunk, index in sorted({(r["data/chunk_index"], r["data/file_index"]) for r in episodes_meta}):
+    for chunk, index in sorted(
+        {(r["data/chunk_index"], r["data/file_index"]) for r in episodes_meta}
+    ):
         rel = info["data_path"].format(chunk_index=chunk, file_index=index)
         table = _read_table(root, rel, data_cols)
         where = root / rel
         arrays = {
             STATE: _column_array(table, STATE, features[STATE]["shape"], where),
             ACTION: _column_array(table, ACTION, features[ACTION]["shape"], where),
-            **{k: _column_array(table, k, [1], where) for k in ("episode_index", "frame_index", "task_index")},
+            **{
+                k: _column_array(table, k, [1], where)
+                for k in ("episode_index", "frame_index", "task_index")
+            },
         }
         for k in wanted:
             if features[k]["dtype"] == "image":
@@ -454,8 +592,13 @@ def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None 
             rows[int(ep)] = {k: v[sel] for k, v in arrays.items()}
     for r in episodes_meta:
         if r["episode_index"] not in rows:
-            raise EpisodeError(root, f"episode {r['episode_index']} has no rows in "
-                               + info["data_path"].format(chunk_index=r["data/chunk_index"], file_index=r["data/file_index"]))
+            raise EpisodeError(
+                root,
+                f"episode {r['episode_index']} has no rows in "
+                + info["data_path"].format(
+                    chunk_index=r["data/chunk_index"], file_index=r["data/file_index"]
+                ),
+            )
 
     # Which task each episode is: the text of its frames' task_index.
     ep_tasks = {}
@@ -468,12 +611,17 @@ def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None 
     if task is not None:
         order = [ep for ep in order if ep_tasks[ep] == task]
         if not order:
-            raise EpisodeError(root, f"has no episode of task '{task}' (tasks: {sorted(set(ep_tasks.values()))})")
+            raise EpisodeError(
+                root, f"has no episode of task '{task}' (tasks: {sorted(set(ep_tasks.values()))})"
+            )
     distinct = list(dict.fromkeys(ep_tasks[ep] for ep in order))
     if len(distinct) > 1:
         shown = ", ".join(f"'{t}'" for t in distinct[:3]) + (", ..." if len(distinct) > 3 else "")
-        raise EpisodeError(root, f"holds {len(distinct)} tasks ({shown}); COLADA learns one skill per "
-                           "dataset, so pick one (read_lerobot(..., task=TEXT))")
+        raise EpisodeError(
+            root,
+            f"holds {len(distinct)} tasks ({shown}); COLADA learns one skill per "
+            "dataset, so pick one (read_lerobot(..., task=TEXT))",
+        )
 
     images: dict[str, dict[int, np.ndarray]] = {}
     for k in wanted:
@@ -487,8 +635,10 @@ def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None 
                 continue
             loc = (r[f"videos/{k}/chunk_index"], r[f"videos/{k}/file_index"])
             by_file.setdefault(loc, {})[r["episode_index"]] = (
-                float(r[f"videos/{k}/from_timestamp"]), float(r[f"videos/{k}/to_timestamp"]),
-                len(rows[r["episode_index"]][ACTION]))
+                float(r[f"videos/{k}/from_timestamp"]),
+                float(r[f"videos/{k}/to_timestamp"]),
+                len(rows[r["episode_index"]][ACTION]),
+            )
         images[k] = {}
         for (chunk, index), segs in by_file.items():
             rel = info["video_path"].format(video_key=k, chunk_index=chunk, file_index=index)
@@ -507,18 +657,39 @@ def read_lerobot(path: str | os.PathLike[str], *, cameras: Sequence[str] | None 
         for k in wanted:
             obs[f"{_camera_of(k)}_rgb"] = images[k][ep] if features[k]["dtype"] == "video" else a[k]
         meta = per_ep[ep] if ep < len(per_ep) and isinstance(per_ep[ep], dict) else {}
-        episodes.append(Episode(obs=obs, actions=a[ACTION].astype(np.float32),
-                                success=bool(meta.get("success", True)), seed=int(meta.get("seed", -1))))
+        episodes.append(
+            Episode(
+                obs=obs,
+                actions=a[ACTION].astype(np.float32),
+                success=bool(meta.get("success", True)),
+                seed=int(meta.get("seed", -1)),
+            )
+        )
     validate_episodes(episodes, root)
     text = distinct[0] if distinct else ""
     if not colada_meta:
         slug = "-".join("".join(c if c.isalnum() else " " for c in text.lower()).split())
-        return EpisodeFile(episodes=episodes, suite="lerobot", task=slug, skill=slug, description=text,
-                           control="unknown", fps=fps,
-                           extra={"source": str(root), "format": "lerobot", "robot_type": str(info.get("robot_type") or "")})
+        return EpisodeFile(
+            episodes=episodes,
+            suite="lerobot",
+            task=slug,
+            skill=slug,
+            description=text,
+            control="unknown",
+            fps=fps,
+            extra={
+                "source": str(root),
+                "format": "lerobot",
+                "robot_type": str(info.get("robot_type") or ""),
+            },
+        )
     return EpisodeFile(
-        episodes=episodes, suite=str(colada_meta.get("suite", "")), task=str(colada_meta.get("task", "")),
-        skill=str(colada_meta.get("skill", "")), description=str(colada_meta.get("description", text)),
-        control=str(colada_meta.get("control", "ee_delta")), fps=float(colada_meta.get("fps", fps)),
+        episodes=episodes,
+        suite=str(colada_meta.get("suite", "")),
+        task=str(colada_meta.get("task", "")),
+        skill=str(colada_meta.get("skill", "")),
+        description=str(colada_meta.get("description", text)),
+        control=str(colada_meta.get("control", "ee_delta")),
+        fps=float(colada_meta.get("fps", fps)),
         extra=dict(colada_meta.get("extra", {})),
     )

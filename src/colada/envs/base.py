@@ -136,7 +136,9 @@ def get_suite(name: str) -> SuiteSpec:
     return _SUITES[name]
 
 
-def make_env(suite: str, task: str, options: EnvOptions | None = None, **kwargs: object) -> SkillEnv:
+def make_env(
+    suite: str, task: str, options: EnvOptions | None = None, **kwargs: object
+) -> SkillEnv:
     """Create the environment of `task` in `suite`. kwargs are `EnvOptions` fields."""
     spec = get_suite(suite)
     task_spec = spec.task(task)
@@ -151,4 +153,6 @@ def make_env(suite: str, task: str, options: EnvOptions | None = None, **kwargs:
 def check_cameras(requested: Sequence[str], available: Sequence[str], where: str) -> None:
     unknown = [c for c in requested if c not in available]
     if unknown:
-        raise UnknownNameError(f"{where} has no camera '{unknown[0]}' (known: {', '.join(available)})")
+        raise UnknownNameError(
+            f"{where} has no camera '{unknown[0]}' (known: {', '.join(available)})"
+        )

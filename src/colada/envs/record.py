@@ -37,7 +37,9 @@ def scripted_demonstration(
     if skill not in get_suite(suite).task_names:
         return None
     try:
-        return record_demos(suite, skill, 1, options or EnvOptions(), seed=seed, noise=noise).episodes[0]
+        return record_demos(
+            suite, skill, 1, options or EnvOptions(), seed=seed, noise=noise
+        ).episodes[0]
     except ColadaError:
         return None
 
@@ -81,7 +83,9 @@ def record_demos(
         for attempt in range(attempts):
             if len(kept) == n:
                 break
-            ep = _record_one(env, layout_seed("record", seed, attempt, task=task), limit, tail_steps)
+            ep = _record_one(
+                env, layout_seed("record", seed, attempt, task=task), limit, tail_steps
+            )
             if ep is not None:
                 kept.append(ep)
                 if progress is not None:
@@ -222,5 +226,7 @@ def demonstrations(
 ) -> list[Episode]:
     """`n` successful expert episodes of a task, recorded once and cached on disk (in
     `demo_cache`, default `cache_dir() / "demos"`)."""
-    path = cached_demos(demo_cache or cache_dir() / "demos", suite, task, n, options, seed, noise=noise)
+    path = cached_demos(
+        demo_cache or cache_dir() / "demos", suite, task, n, options, seed, noise=noise
+    )
     return read_episodes(path, cameras=options.cameras, load_images=bool(options.cameras)).episodes

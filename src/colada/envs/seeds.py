@@ -51,7 +51,12 @@ def layout_seed(purpose: Purpose, base_seed: int, index: int, *, task: str = "")
         raise ConfigError(f"layout index must be >= 0, got {index}")
     # crc32, not hash(): Python salts str hashes per process.
     ss = np.random.SeedSequence(
-        [int(base_seed) & 0xFFFFFFFF, zlib.crc32(task.encode()), int(index), PURPOSES.index(purpose)]
+        [
+            int(base_seed) & 0xFFFFFFFF,
+            zlib.crc32(task.encode()),
+            int(index),
+            PURPOSES.index(purpose),
+        ]
     )
     return span.start + int(ss.generate_state(1)[0]) % RANGE_SIZE
 
@@ -71,4 +76,3 @@ def purpose_of(seed: int) -> Purpose:
         if int(seed) in span:
             return purpose
     raise ConfigError(f"seed {seed} lies outside every layout range (0 .. {3 * RANGE_SIZE - 1})")
-

@@ -27,7 +27,9 @@ def video_suffix() -> str:
     return ".mp4" if has_ffmpeg() else ".gif"
 
 
-def write_video(path: str | os.PathLike[str], frames: Sequence[np.ndarray], fps: float, scale: int = 1) -> Path:
+def write_video(
+    path: str | os.PathLike[str], frames: Sequence[np.ndarray], fps: float, scale: int = 1
+) -> Path:
     """Write uint8 [H, W, 3] frames atomically, each enlarged `scale` times (nearest pixel: a
     policy's 64 px pictures stay small in memory and as sharp as it saw them). The suffix of
     `path` picks the format (.mp4 or .gif); MP4 needs imageio-ffmpeg. Returns the path written."""

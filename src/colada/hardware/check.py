@@ -60,7 +60,9 @@ def _robot(config: RobotConfig, **changes: object) -> RobotConfig:
     except ValidationError as e:
         first = e.errors()[0]
         where = ".".join(str(p) for p in first["loc"]) or "robot"
-        raise ConfigError(f"robot.{where}: {str(first['msg']).removeprefix('Value error, ')}") from None
+        raise ConfigError(
+            f"robot.{where}: {str(first['msg']).removeprefix('Value error, ')}"
+        ) from None
 
 
 def settle(
@@ -121,7 +123,11 @@ class RobotCheck:
         """All checks in order; raises `HardwareError` only if the arm cannot be reached."""
         scene = self._scene()
         scene.connect()  # HardwareError: nothing to check
-        self._add("connect", True, f"{self.host}, dynamics factor {self.config.relative_dynamics_factor:g}")
+        self._add(
+            "connect",
+            True,
+            f"{self.host}, dynamics factor {self.config.relative_dynamics_factor:g}",
+        )
         try:
             for name, fn in (
                 ("home", self.check_home),
@@ -202,7 +208,11 @@ class RobotCheck:
             seen_cmd = None
             while time.perf_counter() - t0 < 2.0:
                 r = self.arm.read()
-                if seen_cmd is None and r.q_d is not None and np.abs(r.q_d - start.q_d).max() > 1e-7:
+                if (
+                    seen_cmd is None
+                    and r.q_d is not None
+                    and np.abs(r.q_d - start.q_d).max() > 1e-7
+                ):
                     seen_cmd = time.perf_counter() - t0
                 if np.abs(r.q - start.q).max() > 1e-4:
                     to_motion.append(time.perf_counter() - t0)
@@ -245,7 +255,12 @@ class RobotCheck:
         miss = float(np.abs(r.ee_pos - target).max()) if target is not None else float("inf")
         want = steps * min(scene.config.action_scale_m, scene.config.max_step_m)
         turn = 2 * np.arccos(min(1.0, abs(float(np.dot(quat0, r.ee_quat)))))
-        ok = miss <= 0.01 and moved[0] >= 0.5 * want and np.abs(moved[1:]).max() <= 0.01 and turn <= 0.05
+        ok = (
+            miss <= 0.01
+            and moved[0] >= 0.5 * want
+            and np.abs(moved[1:]).max() <= 0.01
+            and turn <= 0.05
+        )
         self.arm.move_joints(self.home, wait=True)
         return ok, (
             f"+x for {steps} steps ({want * 100:.1f} cm asked, {leashed} steps held by the leash): "
@@ -261,7 +276,12 @@ class RobotCheck:
         w_closed = self.arm.read().gripper_width
         released = self.arm.move_gripper(self.arm.max_width)
         w_open = self.arm.read().gripper_width
-        ok = moved and released and abs(w_half - half) < 0.005 and abs(w_open - self.arm.max_width) < 0.005
+        ok = (
+            moved
+            and released
+            and abs(w_half - half) < 0.005
+            and abs(w_open - self.arm.max_width) < 0.005
+        )
         ok = ok and w_closed < 0.01
         return ok, (
             f"move to {half * 1000:.0f} mm: {w_half * 1000:.1f} mm; grasp (empty hand, "
@@ -355,7 +375,10 @@ class RobotCheck:
         scene.reconnect()
         after = self.arm.read().q
         drift = float(np.abs(after - before).max())
-        return drift < 1e-3, f"connection closed and made again; joints moved {drift:.1e} rad meanwhile"
+        return (
+            drift < 1e-3,
+            f"connection closed and made again; joints moved {drift:.1e} rad meanwhile",
+        )
 
     def check_shutdown(self) -> tuple[bool, str]:
         self._scene().close()
@@ -363,7 +386,10 @@ class RobotCheck:
         probe.connect()  # the robot takes one client: this fails unless the session was released
         probe.read()
         probe.close()
-        return not self.arm.connected, "motion stopped, connection released (a new client connected)"
+        return (
+            not self.arm.connected,
+            "motion stopped, connection released (a new client connected)",
+        )
 
 
 def run_robot_check(lab: LabConfig, host: str | None = None, stream_steps: int = 30) -> CheckReport:

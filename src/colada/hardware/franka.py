@@ -244,7 +244,9 @@ class FrankaScene:
         kinematics (position and orientation); in ee_delta mode the rotation is dropped."""
         d = np.asarray(delta, dtype=np.float64).ravel()
         if d.shape not in ((4,), (7,)) or not np.all(np.isfinite(d)):
-            raise EnvError(f"an end-effector delta must be 4 or 7 finite floats, got shape {d.shape}")
+            raise EnvError(
+                f"an end-effector delta must be 4 or 7 finite floats, got shape {d.shape}"
+            )
         if self.control == "ee_delta":
             return d[[0, 1, 2, -1]]
         q0 = self._q_cmd if self._q_cmd is not None else (self._reading or self._read()).q
@@ -252,7 +254,10 @@ class FrankaScene:
         position = T[:3, 3] + np.clip(d[:3], -1.0, 1.0) * self.config.action_scale_m
         rotation = T[:3, :3]
         if d.shape == (7,):
-            rotation = rotvec_matrix(np.clip(d[3:6], -1.0, 1.0) * self.config.rotation_scale_rad) @ rotation
+            rotation = (
+                rotvec_matrix(np.clip(d[3:6], -1.0, 1.0) * self.config.rotation_scale_rad)
+                @ rotation
+            )
         return np.concatenate([pose_ik(q0, position, rotation), [float(np.clip(d[-1], -1.0, 1.0))]])
 
     # ------------------------------------------- joint-position actions, for the safety monitor
@@ -318,7 +323,10 @@ class FrankaScene:
             if hit.size:
                 return f"the FR3 detected a collision ({name} {int(hit[0]) + 1})"
         j = int(np.argmax(np.abs(r.tau_ext)))
-        if self.config.external_torque_estimate and abs(r.tau_ext[j]) > self.config.danger_torque_nm:
+        if (
+            self.config.external_torque_estimate
+            and abs(r.tau_ext[j]) > self.config.danger_torque_nm
+        ):
             return (
                 f"external torque {abs(r.tau_ext[j]):.1f} N m on joint {j + 1} exceeds "
                 f"danger_torque_nm {self.config.danger_torque_nm:g}"

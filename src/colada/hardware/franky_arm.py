@@ -143,7 +143,9 @@ class FrankyArm:
         robot = self._need()
         self._call("a joint motion", robot.move, self.joint_motion(q), asynchronous=True)
         if wait and not self._call("waiting for a motion", robot.join_motion, timeout_s):
-            raise HardwareError(f"Franka at {self.ip}: a joint motion did not end in {timeout_s:g} s")
+            raise HardwareError(
+                f"Franka at {self.ip}: a joint motion did not end in {timeout_s:g} s"
+            )
 
     def wait(self, timeout_s: float = 30.0) -> None:
         """Wait until the running motion has reached its target."""
@@ -163,7 +165,9 @@ class FrankyArm:
             raise HardwareError(f"Franka at {self.ip}: not connected (call connect() first)")
         future, self._grip_future = self._grip_future, None
         if future is not None and not self._call("a gripper command", future.wait, timeout_s):
-            raise HardwareError(f"Franka at {self.ip}: a gripper command did not end in {timeout_s:g} s")
+            raise HardwareError(
+                f"Franka at {self.ip}: a gripper command did not end in {timeout_s:g} s"
+            )
         return self._gripper
 
     def move_gripper(self, width: float, *, wait: bool = True, timeout_s: float = 10.0) -> bool:

@@ -349,7 +349,9 @@ class ReplayCamera:
             try:
                 rows.append((int(parts[0]), float(parts[1]), parts[2].strip()))
             except ValueError:
-                raise HardwareError(f"{index}: line {i + 1}: number and t_s must be numbers") from None
+                raise HardwareError(
+                    f"{index}: line {i + 1}: number and t_s must be numbers"
+                ) from None
         if not rows:
             raise HardwareError(f"{index}: no frames")
         if any(b[1] < a[1] for a, b in itertools.pairwise(rows)):
@@ -371,7 +373,11 @@ class ReplayCamera:
         if self._i >= len(self.rows):
             if not self.loop:
                 return None
-            span = self.rows[-1][1] - self.rows[0][1] + (self.rows[1][1] - self.rows[0][1] if len(self.rows) > 1 else 0.0)
+            span = (
+                self.rows[-1][1]
+                - self.rows[0][1]
+                + (self.rows[1][1] - self.rows[0][1] if len(self.rows) > 1 else 0.0)
+            )
             self._offset += span
             self._i = 0
         number, t, name = self.rows[self._i]
@@ -387,9 +393,7 @@ class ReplayCamera:
         self._offset = None
 
 
-def write_replay_frames(
-    folder: str | os.PathLike[str], images: np.ndarray, fps: float
-) -> Path:
+def write_replay_frames(folder: str | os.PathLike[str], images: np.ndarray, fps: float) -> Path:
     """Write uint8 [T, H, W, 3] frames as a replay camera folder (PNGs + timestamps.csv) at `fps`."""
     from PIL import Image
 
@@ -409,7 +413,9 @@ def write_replay_frames(
     return out
 
 
-def replay_rig(root: str | os.PathLike[str], config: CamerasConfig, clock: Clock | None = None) -> CameraRig:
+def replay_rig(
+    root: str | os.PathLike[str], config: CamerasConfig, clock: Clock | None = None
+) -> CameraRig:
     """A rig of `ReplayCamera`s, one per configured role, from `root/<role>/` folders."""
     clock = clock or WallClock()
     sources = {d.role: ReplayCamera(Path(root) / d.role, clock) for d in config.devices}

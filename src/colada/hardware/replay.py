@@ -37,7 +37,9 @@ def replay_joint_episode(
         raise EnvError(f"replaying joint targets needs a joint_position scene, not {scene.control}")
     a = np.asarray(actions, dtype=np.float64)
     if a.ndim != 2 or a.shape[1] != scene.action_dim or not np.all(np.isfinite(a)):
-        raise EnvError(f"an episode of joint actions must be [T, {scene.action_dim}] finite floats, got {a.shape}")
+        raise EnvError(
+            f"an episode of joint actions must be [T, {scene.action_dim}] finite floats, got {a.shape}"
+        )
     scene.reset(home=False)
     scene.arm.move_joints(a[0, :7], wait=True)
     start = settle(scene.arm.read)

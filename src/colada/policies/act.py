@@ -71,7 +71,9 @@ class ACTConfig:
     def __post_init__(self) -> None:
         object.__setattr__(self, "cameras", tuple(self.cameras))
         if self.state_dim <= 0 or self.action_dim <= 0:
-            raise ConfigError(f"state_dim and action_dim must be positive, got {self.state_dim}, {self.action_dim}")
+            raise ConfigError(
+                f"state_dim and action_dim must be positive, got {self.state_dim}, {self.action_dim}"
+            )
         if self.d_model % self.n_heads:
             raise ConfigError(f"d_model {self.d_model} is not divisible by n_heads {self.n_heads}")
         if self.chunk_size < 1:
@@ -79,7 +81,9 @@ class ACTConfig:
         if self.execution not in ("ensemble", "chunk"):
             raise ConfigError(f"execution must be 'ensemble' or 'chunk', got '{self.execution}'")
         if not 0 <= self.n_action_steps <= self.chunk_size:
-            raise ConfigError(f"n_action_steps must be in [0, chunk_size={self.chunk_size}], got {self.n_action_steps}")
+            raise ConfigError(
+                f"n_action_steps must be in [0, chunk_size={self.chunk_size}], got {self.n_action_steps}"
+            )
         if self.lora_rank < 1:
             raise ConfigError(f"lora_rank must be >= 1, got {self.lora_rank}")
         if len(set(self.cameras)) != len(self.cameras):
@@ -98,7 +102,9 @@ class ACTConfig:
         return d
 
     @classmethod
-    def from_preset(cls, preset: str, state_dim: int, action_dim: int, **overrides: Any) -> ACTConfig:
+    def from_preset(
+        cls, preset: str, state_dim: int, action_dim: int, **overrides: Any
+    ) -> ACTConfig:
         """The config of a named size (`PRESETS`), with field overrides."""
         if preset not in PRESETS:
             raise ConfigError(f"unknown ACT preset '{preset}' (known: {', '.join(PRESETS)})")
@@ -116,12 +122,40 @@ class ACTConfig:
 PRESETS: dict[str, dict[str, Any]] = {
     # No dropout at this size: on two cores torch's CPU dropout took 44 % of a training step's
     # forward pass (20 calls per step); kitchen rollouts succeed as often without it.
-    "cpu": dict(d_model=64, n_heads=4, ff_dim=256, n_vae_layers=2, n_encoder_layers=2, n_decoder_layers=2,
-                chunk_size=10, image_size=96, dropout=0.0, train_backbone=False),
-    "libero": dict(d_model=256, n_heads=8, ff_dim=1024, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=4,
-                   chunk_size=100, image_size=128, train_backbone=True),
-    "rlbench": dict(d_model=384, n_heads=6, ff_dim=2048, n_vae_layers=4, n_encoder_layers=4, n_decoder_layers=6,
-                    chunk_size=100, image_size=128, train_backbone=True),
+    "cpu": dict(
+        d_model=64,
+        n_heads=4,
+        ff_dim=256,
+        n_vae_layers=2,
+        n_encoder_layers=2,
+        n_decoder_layers=2,
+        chunk_size=10,
+        image_size=96,
+        dropout=0.0,
+        train_backbone=False,
+    ),
+    "libero": dict(
+        d_model=256,
+        n_heads=8,
+        ff_dim=1024,
+        n_vae_layers=4,
+        n_encoder_layers=4,
+        n_decoder_layers=4,
+        chunk_size=100,
+        image_size=128,
+        train_backbone=True,
+    ),
+    "rlbench": dict(
+        d_model=384,
+        n_heads=6,
+        ff_dim=2048,
+        n_vae_layers=4,
+        n_encoder_layers=4,
+        n_decoder_layers=6,
+        chunk_size=100,
+        image_size=128,
+        train_backbone=True,
+    ),
 }
 
 
@@ -133,7 +167,13 @@ class ACT(nn.Module):
         super().__init__()
         self.cfg = cfg
         d = cfg.d_model
-        enc = dict(d_model=d, n_heads=cfg.n_heads, ff_dim=cfg.ff_dim, dropout=cfg.dropout, pre_norm=cfg.pre_norm)
+        enc = dict(
+            d_model=d,
+            n_heads=cfg.n_heads,
+            ff_dim=cfg.ff_dim,
+            dropout=cfg.dropout,
+            pre_norm=cfg.pre_norm,
+        )
         # CVAE encoder (training only).
         self.vae_encoder = Encoder(cfg.n_vae_layers, **enc)
         self.cls_embed = nn.Parameter(torch.zeros(1, 1, d))
@@ -155,7 +195,9 @@ class ACT(nn.Module):
                 # ACT's image tokens: every cell of every camera's feature map.
                 self.image_proj = nn.Conv2d(self.backbone.channels, d, kernel_size=1)
                 fs = self.backbone.feature_size(cfg.image_size)
-                self.register_buffer("image_pos", sinusoid_2d(fs, fs, d)[None, None], persistent=False)
+                self.register_buffer(
+                    "image_pos", sinusoid_2d(fs, fs, d)[None, None], persistent=False
+                )
             else:
                 # One token per camera: its keypoints, projected through a layer each skill's
                 # adapter can change (which keypoints matter is the skill's to learn).
@@ -204,7 +246,11 @@ class ACT(nn.Module):
     ) -> tuple[torch.Tensor, torch.Tensor]:
         B = state.shape[0]
         tokens = torch.cat(
-            [self.cls_embed.expand(B, -1, -1), self.vae_state_proj(state)[:, None], self.vae_action_proj(actions)],
+            [
+                self.cls_embed.expand(B, -1, -1),
+                self.vae_state_proj(state)[:, None],
+                self.vae_action_proj(actions),
+            ],
             dim=1,
         )
         tokens = tokens + self.vae_pos[:, : tokens.shape[1]]
@@ -230,7 +276,9 @@ class ACT(nn.Module):
         else:
             mu = logvar = None
             z = torch.zeros(B, self.cfg.latent_dim, device=state.device, dtype=state.dtype)
-        tokens = torch.stack([self.latent_out_proj(z), self.state_proj(state)], dim=1) + self.token_pos
+        tokens = (
+            torch.stack([self.latent_out_proj(z), self.state_proj(state)], dim=1) + self.token_pos
+        )
         if self.cfg.cameras:
             if features is None:
                 raise ConfigError("this ACT model uses cameras but got no image features")
@@ -246,11 +294,17 @@ class ACT(nn.Module):
         weights (and adapter) and every chunk after that reuses it."""
         layer = self.decoder.layers[0]
         if self._prefix_reads is None:
-            self._prefix_reads = [m for m in layer.modules() if isinstance(m, (nn.Linear, nn.LayerNorm))]
+            self._prefix_reads = [
+                m for m in layer.modules() if isinstance(m, (nn.Linear, nn.LayerNorm))
+            ]
         key = list(stamp(self.queries))
         for m in self._prefix_reads:  # the modules' own tensors and the active adapter's
             active = getattr(m, "active", None)
-            tensors = [m.weight, m.bias] if active is None else [m.weight, m.bias, m.lora_A[active], m.lora_B[active]]
+            tensors = (
+                [m.weight, m.bias]
+                if active is None
+                else [m.weight, m.bias, m.lora_A[active], m.lora_B[active]]
+            )
             key.append(active)
             key += stamp(*tensors)
         if self._prefix is None or self._prefix[0] != key:
@@ -258,12 +312,18 @@ class ACT(nn.Module):
         return self._prefix[1]
 
     def loss(
-        self, state: torch.Tensor, features: torch.Tensor | None, actions: torch.Tensor, is_pad: torch.Tensor
+        self,
+        state: torch.Tensor,
+        features: torch.Tensor | None,
+        actions: torch.Tensor,
+        is_pad: torch.Tensor,
     ) -> tuple[torch.Tensor, dict[str, float]]:
         pred, mu, logvar = self(state, features, actions, is_pad)
         assert mu is not None and logvar is not None
         valid = (~is_pad).unsqueeze(-1).to(pred.dtype)
-        l1 = (F.l1_loss(pred, actions, reduction="none") * valid).sum() / (valid.sum() * pred.shape[-1]).clamp(min=1)
+        l1 = (F.l1_loss(pred, actions, reduction="none") * valid).sum() / (
+            valid.sum() * pred.shape[-1]
+        ).clamp(min=1)
         kl = (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp())).sum(-1).mean()
         total = l1 + self.cfg.kl_weight * kl
         return total, {"l1": float(l1.detach()), "kl": float(kl.detach())}

@@ -50,7 +50,9 @@ class _ACTFamily(SkillModel):
                     features = self.image_features(images)
             else:
                 if self.config.image_shift:
-                    images = random_shift(images.flatten(0, 1), self.config.image_shift).view(images.shape)
+                    images = random_shift(images.flatten(0, 1), self.config.image_shift).view(
+                        images.shape
+                    )
                 features = self.image_features(images)
         return self.net.loss(batch["state"], features, batch["actions"], batch["is_pad"])
 
@@ -66,12 +68,16 @@ class _ACTFamily(SkillModel):
         self._require(skill)
         return ACTRunner(self, skill, stats, device)
 
-    def base_runner(self, stats: NormStats, device: torch.device, description: str = "") -> ACTRunner:
+    def base_runner(
+        self, stats: NormStats, device: torch.device, description: str = ""
+    ) -> ACTRunner:
         # ACT reads no language: the base alone is the network with every adapter off (for the
         # `act` baseline, which has none, the network as it is).
         return ACTRunner(self, None, stats, device)
 
-    def predict_chunk(self, skill: str | None, state: torch.Tensor, images: torch.Tensor | None) -> torch.Tensor:
+    def predict_chunk(
+        self, skill: str | None, state: torch.Tensor, images: torch.Tensor | None
+    ) -> torch.Tensor:
         """Normalized state [B, S] (+ images [B, N, 3, H, W] in [0, 1]) -> normalized chunk;
         `skill` None runs the base alone."""
         if self.training:
@@ -127,7 +133,8 @@ class ACTFull(_ACTFamily):
             raise ConfigError(f"unknown training mode '{mode}'")
         self.requires_grad_(False)
         chosen = [
-            (n, p) for n, p in self.named_parameters()
+            (n, p)
+            for n, p in self.named_parameters()
             if not n.startswith("net.backbone.") or self.config.train_backbone
         ]
         for _, p in chosen:
@@ -141,21 +148,29 @@ class ACTFull(_ACTFamily):
     def load_adapter_state_dict(self, skill: str, state: dict[str, torch.Tensor]) -> None:
         self._require(skill)
         if state:
-            raise ConfigError(f"the act baseline has no adapters, but skill '{skill}' came with {len(state)} tensors")
+            raise ConfigError(
+                f"the act baseline has no adapters, but skill '{skill}' came with {len(state)} tensors"
+            )
 
 
 class ACTRunner:
     """Executes one skill (None: the base alone): normalizes observations, predicts chunks,
     ensembles or queues them."""
 
-    def __init__(self, model: _ACTFamily, skill: str | None, stats: NormStats, device: torch.device) -> None:
+    def __init__(
+        self, model: _ACTFamily, skill: str | None, stats: NormStats, device: torch.device
+    ) -> None:
         self.model = model
         self.skill = skill
         self._where = "the base" if skill is None else f"skill '{skill}'"
         self.stats = stats
         self.device = device
         cfg = model.config
-        self._ensembler = TemporalEnsembler(cfg.chunk_size, cfg.ensemble_m) if cfg.execution == "ensemble" else None
+        self._ensembler = (
+            TemporalEnsembler(cfg.chunk_size, cfg.ensemble_m)
+            if cfg.execution == "ensemble"
+            else None
+        )
         self._queue = ChunkQueue(cfg.action_steps) if cfg.execution == "chunk" else None
         self._frozen: torch.jit.ScriptModule | None = None
 
@@ -186,11 +201,15 @@ class ACTRunner:
         cfg = self.model.config
         state = np.asarray(obs.get("state"), dtype=np.float32)
         if state.shape != (cfg.state_dim,):
-            raise ShapeMismatchError(f"{self._where}: obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)")
+            raise ShapeMismatchError(
+                f"{self._where}: obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)"
+            )
         s = torch.from_numpy(self.stats.normalize_state(state))[None].to(self.device)
         images = None
         if cfg.cameras:
-            images = images_to_tensor(obs, cfg.cameras, cfg.image_size, self.device, where=self._where)
+            images = images_to_tensor(
+                obs, cfg.cameras, cfg.image_size, self.device, where=self._where
+            )
         with torch.inference_mode():
             chunk = self.predict_chunk(s, images)[0].float().cpu().numpy()
         return self.stats.unnormalize_action(chunk)
@@ -235,7 +254,9 @@ def _frozen_network(
     args = (state,) if images is None else (state, images)
     with torch.no_grad(), warnings.catch_warnings():
         warnings.simplefilter("ignore", torch.jit.TracerWarning)
-        warnings.simplefilter("ignore", FutureWarning)  # jit's deprecation: see ACTRunner.predict_chunk
+        warnings.simplefilter(
+            "ignore", FutureWarning
+        )  # jit's deprecation: see ACTRunner.predict_chunk
         frozen = torch.jit.freeze(torch.jit.trace(_Predict(model), args, check_trace=False).eval())
     cache[key] = (current, frozen)
     while len(cache) > FROZEN_KEPT:  # each holds a copy of the weights
@@ -244,21 +265,29 @@ def _frozen_network(
 
 
 def images_to_tensor(
-    obs: dict[str, np.ndarray], cameras: tuple[str, ...], size: int, device: torch.device, where: str
+    obs: dict[str, np.ndarray],
+    cameras: tuple[str, ...],
+    size: int,
+    device: torch.device,
+    where: str,
 ) -> torch.Tensor:
     """uint8 [H, W, 3] per camera -> float [1, N, 3, size, size] in [0, 1]."""
     frames = []
     for cam in cameras:
         key = f"{cam}_rgb"
         if key not in obs:
-            raise ShapeMismatchError(f"{where}: observation lacks '{key}' (cameras: {', '.join(cameras)})")
+            raise ShapeMismatchError(
+                f"{where}: observation lacks '{key}' (cameras: {', '.join(cameras)})"
+            )
         img = np.asarray(obs[key])
         if img.ndim != 3 or img.shape[-1] != 3 or img.dtype != np.uint8:
-            raise ShapeMismatchError(f"{where}: obs['{key}'] must be uint8 [H, W, 3], got {img.dtype} {img.shape}")
+            raise ShapeMismatchError(
+                f"{where}: obs['{key}'] must be uint8 [H, W, 3], got {img.dtype} {img.shape}"
+            )
         frames.append(torch.from_numpy(np.ascontiguousarray(img)).permute(2, 0, 1))
     x = torch.stack(frames)[None].to(device=device, dtype=torch.float32) / 255.0
     if x.shape[-1] != size or x.shape[-2] != size:
-        x = F.interpolate(x.flatten(0, 1), size=(size, size), mode="bilinear", align_corners=False).view(
-            1, len(cameras), 3, size, size
-        )
+        x = F.interpolate(
+            x.flatten(0, 1), size=(size, size), mode="bilinear", align_corners=False
+        ).view(1, len(cameras), 3, size, size)
     return x

@@ -58,10 +58,21 @@ class ResNetBackbone(nn.Module):
             self.weights_source = "imagenet"
         log.info("ResNet-18 backbone: %s weights", self.weights_source)
         self.body = nn.Sequential(
-            net.conv1, net.bn1, net.relu, net.maxpool, net.layer1, net.layer2, net.layer3, net.layer4
+            net.conv1,
+            net.bn1,
+            net.relu,
+            net.maxpool,
+            net.layer1,
+            net.layer2,
+            net.layer3,
+            net.layer4,
         )
-        self.register_buffer("mean", torch.from_numpy(IMAGENET_MEAN).view(1, 3, 1, 1), persistent=False)
-        self.register_buffer("std", torch.from_numpy(IMAGENET_STD).view(1, 3, 1, 1), persistent=False)
+        self.register_buffer(
+            "mean", torch.from_numpy(IMAGENET_MEAN).view(1, 3, 1, 1), persistent=False
+        )
+        self.register_buffer(
+            "std", torch.from_numpy(IMAGENET_STD).view(1, 3, 1, 1), persistent=False
+        )
 
     def forward(self, images: torch.Tensor) -> torch.Tensor:
         return self.body((images - self.mean) / self.std)
@@ -89,9 +100,12 @@ class ConvBackbone(nn.Module):
         super().__init__()
         self.weights_source = "random"
         self.body = nn.Sequential(
-            nn.Conv2d(3, 16, 5, stride=2, padding=2), nn.ReLU(),
-            nn.Conv2d(16, 32, 3, stride=2, padding=1), nn.ReLU(),
-            nn.Conv2d(32, self.channels, 3, padding=1), nn.ReLU(),
+            nn.Conv2d(3, 16, 5, stride=2, padding=2),
+            nn.ReLU(),
+            nn.Conv2d(16, 32, 3, stride=2, padding=1),
+            nn.ReLU(),
+            nn.Conv2d(32, self.channels, 3, padding=1),
+            nn.ReLU(),
         )
 
     def forward(self, images: torch.Tensor) -> torch.Tensor:
@@ -139,7 +153,9 @@ class SpatialSoftmax(nn.Module):
         return (attn @ grid).flatten(1)
 
 
-def random_shift(images: torch.Tensor, pad: int, generator: torch.Generator | None = None) -> torch.Tensor:
+def random_shift(
+    images: torch.Tensor, pad: int, generator: torch.Generator | None = None
+) -> torch.Tensor:
     """Each picture of [B, 3, H, W] moved by up to `pad` pixels in x and y (edges replicated):
     DrQ's augmentation (Kostrikov et al. 2021), which keeps a CNN trained from scratch on few
     demonstrations from keying on exact pixel positions."""

@@ -80,7 +80,9 @@ class SkillModel(nn.Module, abc.ABC):
 
     def _require(self, skill: str) -> None:
         if skill not in self.skills:
-            raise UnknownSkillError(f"skill '{skill}' is not in this model (known: {', '.join(self.skills) or 'none'})")
+            raise UnknownSkillError(
+                f"skill '{skill}' is not in this model (known: {', '.join(self.skills) or 'none'})"
+            )
 
     def image_features(self, images: torch.Tensor) -> torch.Tensor:
         """Images in [0, 1] -> frozen-backbone features [..., C, h, w] (the network's backbone)."""
@@ -155,7 +157,9 @@ def register_policy(kind: str) -> Callable[[type[SkillModel]], type[SkillModel]]
 def policy_class(kind: str) -> type[SkillModel]:
     _import_builtin()
     if kind not in _REGISTRY:
-        raise UnknownNameError(f"unknown policy type '{kind}' (known: {', '.join(sorted(_REGISTRY))})")
+        raise UnknownNameError(
+            f"unknown policy type '{kind}' (known: {', '.join(sorted(_REGISTRY))})"
+        )
     return _REGISTRY[kind]
 
 
@@ -179,11 +183,17 @@ def iter_named_floats(state: dict[str, torch.Tensor]) -> Iterator[tuple[str, tor
             yield k, v
 
 
-def check_state_dict(expected: dict[str, torch.Tensor], got: dict[str, torch.Tensor], where: str) -> None:
+def check_state_dict(
+    expected: dict[str, torch.Tensor], got: dict[str, torch.Tensor], where: str
+) -> None:
     missing = sorted(set(expected) - set(got))
     extra = sorted(set(got) - set(expected))
     if missing or extra:
-        raise ConfigError(f"{where}: tensors do not match the model (missing {missing[:3]}, unexpected {extra[:3]})")
+        raise ConfigError(
+            f"{where}: tensors do not match the model (missing {missing[:3]}, unexpected {extra[:3]})"
+        )
     for k, v in expected.items():
         if tuple(v.shape) != tuple(got[k].shape):
-            raise ConfigError(f"{where}: tensor '{k}' has shape {tuple(got[k].shape)}, expected {tuple(v.shape)}")
+            raise ConfigError(
+                f"{where}: tensor '{k}' has shape {tuple(got[k].shape)}, expected {tuple(v.shape)}"
+            )

@@ -120,7 +120,9 @@ class GMMConfig:
         return d
 
     @classmethod
-    def from_preset(cls, preset: str, state_dim: int, action_dim: int, **overrides: Any) -> GMMConfig:
+    def from_preset(
+        cls, preset: str, state_dim: int, action_dim: int, **overrides: Any
+    ) -> GMMConfig:
         """The config of a named size (`PRESETS`), with field overrides."""
         if preset not in PRESETS:
             raise ConfigError(f"unknown GMM preset '{preset}' (known: {', '.join(PRESETS)})")
@@ -298,7 +300,9 @@ class GMMLoRA(AdapterSkills, SkillModel):
                 images = images[:, None]
             B, H = images.shape[:2]
             if not self.backbone_frozen and self.config.image_shift:
-                images = random_shift(images.flatten(0, 2), self.config.image_shift).view(images.shape)
+                images = random_shift(images.flatten(0, 2), self.config.image_shift).view(
+                    images.shape
+                )
             with torch.set_grad_enabled(not self.backbone_frozen):
                 features = self.image_features(images.flatten(0, 1)).unflatten(0, (B, H))
         elif features is not None and features.dim() == 5:
@@ -332,7 +336,9 @@ class GMMLoRA(AdapterSkills, SkillModel):
         self._require(skill)
         return GMMRunner(self, skill, stats, device)
 
-    def base_runner(self, stats: NormStats, device: torch.device, description: str = "") -> GMMRunner:
+    def base_runner(
+        self, stats: NormStats, device: torch.device, description: str = ""
+    ) -> GMMRunner:
         # The base conditions on language: no adapter, the task's own description.
         if not description.strip():
             raise ConfigError("GMM-LoRA's base alone needs the task's description to condition on")

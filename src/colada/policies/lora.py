@@ -61,7 +61,9 @@ class AdaptedLinear(nn.Linear):
         a = torch.empty(rank, self.in_features, device=self.weight.device, dtype=self.weight.dtype)
         nn.init.kaiming_uniform_(a, a=math.sqrt(5))  # as nn.Linear (and peft) initialize A
         self.lora_A[name] = nn.Parameter(a)
-        self.lora_B[name] = nn.Parameter(torch.zeros(self.out_features, rank, device=a.device, dtype=a.dtype))
+        self.lora_B[name] = nn.Parameter(
+            torch.zeros(self.out_features, rank, device=a.device, dtype=a.dtype)
+        )
         self.lora_scale[name] = alpha / rank
         self._merged = None
 
@@ -94,7 +96,9 @@ class AdaptedLinear(nn.Linear):
         return self._merged[5]
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        if not torch.is_grad_enabled():  # acting: one addmm on a 2-D view (F.linear on 3-D costs 2x)
+        if (
+            not torch.is_grad_enabled()
+        ):  # acting: one addmm on a 2-D view (F.linear on 3-D costs 2x)
             w_t = self.merged_weight_t()
             x2 = x.reshape(-1, self.in_features)
             y = torch.addmm(self.bias, x2, w_t) if self.bias is not None else x2 @ w_t
@@ -103,7 +107,11 @@ class AdaptedLinear(nn.Linear):
         if name is None:
             return F.linear(x, self.weight, self.bias)
         a, b, s = self.lora_A[name], self.lora_B[name], self.lora_scale[name]
-        if self._by_hand and not self.weight.requires_grad and (self.bias is None or not self.bias.requires_grad):
+        if (
+            self._by_hand
+            and not self.weight.requires_grad
+            and (self.bias is None or not self.bias.requires_grad)
+        ):
             return _FrozenBaseLoRA.apply(x, self.weight, self.bias, a, b, s)
         return F.linear(x, torch.addmm(self.weight, b, a, alpha=s), self.bias)
 
@@ -116,8 +124,15 @@ class _FrozenBaseLoRA(torch.autograd.Function):
     """
 
     @staticmethod
-    def forward(ctx: Any, x: torch.Tensor, weight: torch.Tensor, bias: torch.Tensor | None, a: torch.Tensor,
-                b: torch.Tensor, scale: float) -> torch.Tensor:
+    def forward(
+        ctx: Any,
+        x: torch.Tensor,
+        weight: torch.Tensor,
+        bias: torch.Tensor | None,
+        a: torch.Tensor,
+        b: torch.Tensor,
+        scale: float,
+    ) -> torch.Tensor:
         merged = torch.addmm(weight, b, a, alpha=scale)
         ctx.save_for_backward(x, merged, a, b)
         ctx.scale = scale
@@ -164,7 +179,9 @@ class AdapterSkills:
             raise ConfigError(f"skill '{skill}' already has an adapter")
         name = adapter_name(skill)
         if any(adapter_name(s) == name for s in self.skills):
-            raise ConfigError(f"skill '{skill}' collides with an existing skill's adapter name '{name}'")
+            raise ConfigError(
+                f"skill '{skill}' collides with an existing skill's adapter name '{name}'"
+            )
         for layer in self._layers:
             layer.add_adapter(name, self.config.lora_rank, self.config.lora_alpha)
         self.skills.append(skill)
@@ -190,12 +207,16 @@ class AdapterSkills:
         self._active = skill
 
     def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
-        """"pretrain": the base (the backbone only if it trains) and every adapter; "learn": the
+        """ "pretrain": the base (the backbone only if it trains) and every adapter; "learn": the
         one skill's A and B tensors, nothing else."""
         self.requires_grad_(False)  # type: ignore[attr-defined]
         named = list(self.named_parameters())  # type: ignore[attr-defined]
         if mode == "pretrain":
-            chosen = [(n, p) for n, p in named if not n.startswith("net.backbone.") or self.config.train_backbone]
+            chosen = [
+                (n, p)
+                for n, p in named
+                if not n.startswith("net.backbone.") or self.config.train_backbone
+            ]
         elif mode == "learn":
             if skill is None:
                 raise ConfigError("learning needs the skill whose adapter to train")
@@ -226,7 +247,9 @@ class AdapterSkills:
     def _load_adapter_tensors(self, skill: str, state: dict[str, torch.Tensor]) -> None:
         check_state_dict(self._adapter_tensors(skill), state, f"adapter of '{skill}'")
         name = adapter_name(skill)
-        _, unexpected = self.net.load_state_dict({f"{k}.{name}": v for k, v in state.items()}, strict=False)
+        _, unexpected = self.net.load_state_dict(
+            {f"{k}.{name}": v for k, v in state.items()}, strict=False
+        )
         if unexpected:
             raise ConfigError(f"adapter of '{skill}' has unexpected tensors {unexpected[:3]}")
 
@@ -238,14 +261,18 @@ class AdapterSkills:
 
 def base_tensors(net: nn.Module) -> dict[str, torch.Tensor]:
     """A network's weights without any adapter tensors."""
-    return {k: v.detach().cpu().contiguous() for k, v in net.state_dict().items() if ".lora_" not in k}
+    return {
+        k: v.detach().cpu().contiguous() for k, v in net.state_dict().items() if ".lora_" not in k
+    }
 
 
 def load_base_tensors(net: nn.Module, state: dict[str, torch.Tensor]) -> None:
     check_state_dict(base_tensors(net), state, "base weights")
     missing, unexpected = net.load_state_dict(state, strict=False)
     if unexpected or [m for m in missing if ".lora_" not in m]:
-        raise ConfigError(f"base weights do not fit the model (missing {missing[:3]}, unexpected {unexpected[:3]})")
+        raise ConfigError(
+            f"base weights do not fit the model (missing {missing[:3]}, unexpected {unexpected[:3]})"
+        )
 
 
 def adapter_name(skill: str) -> str:
@@ -256,7 +283,9 @@ def adapter_name(skill: str) -> str:
 def param_groups(chosen: list[tuple[str, nn.Parameter]]) -> list[dict[str, Any]]:
     """Optimizer groups: the backbone apart (it gets its own learning rate)."""
     backbone = [p for n, p in chosen if n.startswith("net.backbone.")]
-    groups: list[dict[str, Any]] = [{"params": [p for n, p in chosen if not n.startswith("net.backbone.")], "group": "main"}]
+    groups: list[dict[str, Any]] = [
+        {"params": [p for n, p in chosen if not n.startswith("net.backbone.")], "group": "main"}
+    ]
     if backbone:
         groups.append({"params": backbone, "group": "backbone"})
     return groups

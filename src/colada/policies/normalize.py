@@ -44,11 +44,19 @@ class NormStats:
         return (action * self.action_std + self.action_mean).astype(np.float32)
 
     def to_json(self) -> dict[str, list[float]]:
-        return {k: getattr(self, k).tolist() for k in ("state_mean", "state_std", "action_mean", "action_std")}
+        return {
+            k: getattr(self, k).tolist()
+            for k in ("state_mean", "state_std", "action_mean", "action_std")
+        }
 
     @classmethod
     def from_json(cls, obj: dict[str, list[float]]) -> NormStats:
         try:
-            return cls(**{k: np.asarray(obj[k], dtype=np.float32) for k in ("state_mean", "state_std", "action_mean", "action_std")})
+            return cls(
+                **{
+                    k: np.asarray(obj[k], dtype=np.float32)
+                    for k in ("state_mean", "state_std", "action_mean", "action_std")
+                }
+            )
         except KeyError as e:
             raise ConfigError(f"normalization stats lack '{e.args[0]}'") from None

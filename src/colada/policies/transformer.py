@@ -37,7 +37,9 @@ def dropout(x: torch.Tensor, p: float, training: bool) -> torch.Tensor:
         return x
     n = x.numel()
     words = torch.empty((n + 1) // 2, dtype=torch.int32, device=x.device).random_()
-    bits = words.view(torch.int16)[:n].view(x.shape).bitwise_and_(2**_BITS - 1)  # int32 draws are >= 0
+    bits = (
+        words.view(torch.int16)[:n].view(x.shape).bitwise_and_(2**_BITS - 1)
+    )  # int32 draws are >= 0
     drop = round(p * 2**_BITS)
     keep = (bits >= drop).to(x.dtype).mul_(2**_BITS / (2**_BITS - drop))
     return x * keep
@@ -59,7 +61,10 @@ class Attention(nn.Module):
         return self.q_proj(x).view(B, T, self.n_heads, D // self.n_heads).transpose(1, 2)
 
     def forward(
-        self, x: torch.Tensor, memory: torch.Tensor, key_padding: torch.Tensor | None,
+        self,
+        x: torch.Tensor,
+        memory: torch.Tensor,
+        key_padding: torch.Tensor | None,
         q: torch.Tensor | None = None,
     ) -> torch.Tensor:
         """x [B, T, D] attends to memory [B, S, D]; `q`: x's projected queries, when known."""
@@ -95,7 +100,9 @@ class FeedForward(nn.Module):
 
 
 class EncoderLayer(nn.Module):
-    def __init__(self, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool) -> None:
+    def __init__(
+        self, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
+    ) -> None:
         super().__init__()
         self.attn = Attention(d_model, n_heads, dropout)
         self.ff = FeedForward(d_model, ff_dim, dropout)
@@ -107,7 +114,9 @@ class EncoderLayer(nn.Module):
     def drop(self, x: torch.Tensor) -> torch.Tensor:
         return dropout(x, self.p, self.training)
 
-    def forward(self, x: torch.Tensor, key_padding: torch.Tensor | None = None, first_only: bool = False) -> torch.Tensor:
+    def forward(
+        self, x: torch.Tensor, key_padding: torch.Tensor | None = None, first_only: bool = False
+    ) -> torch.Tensor:
         """x [B, T, D] -> [B, T, D]; `first_only`: the first token's output alone, [B, 1, D] (every
         token still serves as key and value)."""
         q = x[:, :1] if first_only else x
@@ -120,7 +129,9 @@ class EncoderLayer(nn.Module):
 
 
 class DecoderLayer(nn.Module):
-    def __init__(self, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool) -> None:
+    def __init__(
+        self, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
+    ) -> None:
         super().__init__()
         self.self_attn = Attention(d_model, n_heads, dropout)
         self.cross_attn = Attention(d_model, n_heads, dropout)
@@ -145,7 +156,10 @@ class DecoderLayer(nn.Module):
         return x, self.cross_attn.query(x)
 
     def forward(
-        self, x: torch.Tensor, memory: torch.Tensor, prefix: tuple[torch.Tensor, torch.Tensor] | None = None
+        self,
+        x: torch.Tensor,
+        memory: torch.Tensor,
+        prefix: tuple[torch.Tensor, torch.Tensor] | None = None,
     ) -> torch.Tensor:
         """x [1 or B, K, D] (one row serves the whole batch); `prefix`: `self.prefix(x)`, when the
         caller has it (it does not depend on the memory)."""
@@ -164,12 +178,18 @@ class DecoderLayer(nn.Module):
 
 
 class Encoder(nn.Module):
-    def __init__(self, n_layers: int, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool) -> None:
+    def __init__(
+        self, n_layers: int, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
+    ) -> None:
         super().__init__()
-        self.layers = nn.ModuleList(EncoderLayer(d_model, n_heads, ff_dim, dropout, pre_norm) for _ in range(n_layers))
+        self.layers = nn.ModuleList(
+            EncoderLayer(d_model, n_heads, ff_dim, dropout, pre_norm) for _ in range(n_layers)
+        )
         self.norm = nn.LayerNorm(d_model) if pre_norm else nn.Identity()
 
-    def forward(self, x: torch.Tensor, key_padding: torch.Tensor | None = None, first_only: bool = False) -> torch.Tensor:
+    def forward(
+        self, x: torch.Tensor, key_padding: torch.Tensor | None = None, first_only: bool = False
+    ) -> torch.Tensor:
         """`first_only`: the first token's output alone, [B, 1, D] (the CVAE reads only its CLS)."""
         last = len(self.layers) - 1
         for i, layer in enumerate(self.layers):
@@ -180,13 +200,20 @@ class Encoder(nn.Module):
 class Decoder(nn.Module):
     """Every layer's output feeds the next and the last one is used (ACT kept only the first)."""
 
-    def __init__(self, n_layers: int, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool) -> None:
+    def __init__(
+        self, n_layers: int, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
+    ) -> None:
         super().__init__()
-        self.layers = nn.ModuleList(DecoderLayer(d_model, n_heads, ff_dim, dropout, pre_norm) for _ in range(n_layers))
+        self.layers = nn.ModuleList(
+            DecoderLayer(d_model, n_heads, ff_dim, dropout, pre_norm) for _ in range(n_layers)
+        )
         self.norm = nn.LayerNorm(d_model)
 
     def forward(
-        self, x: torch.Tensor, memory: torch.Tensor, prefix: tuple[torch.Tensor, torch.Tensor] | None = None
+        self,
+        x: torch.Tensor,
+        memory: torch.Tensor,
+        prefix: tuple[torch.Tensor, torch.Tensor] | None = None,
     ) -> torch.Tensor:
         """`prefix`: the first layer's `prefix(x)`, when the caller has it cached."""
         for i, layer in enumerate(self.layers):

@@ -12,7 +12,9 @@ from colada.skills.library import SkillLibrary, policy_spec
 from colada.train.trainer import Progress, TrainConfig, TrainResult
 
 
-def image_overrides(cameras: tuple[str, ...], image_size: int | None, backbone: str | None) -> dict[str, Any]:
+def image_overrides(
+    cameras: tuple[str, ...], image_size: int | None, backbone: str | None
+) -> dict[str, Any]:
     """Model-config fields for a policy reading `cameras`: the image size, and for the `conv`
     backbone training it with the base under a 4-pixel random shift (a CNN trained from scratch
     on a few dozen layouts per skill otherwise keys on exact pixel positions)."""
@@ -26,7 +28,9 @@ def image_overrides(cameras: tuple[str, ...], image_size: int | None, backbone: 
     return out
 
 
-def train_config(base: TrainConfig, steps: int | None = None, seed: int | None = None) -> TrainConfig:
+def train_config(
+    base: TrainConfig, steps: int | None = None, seed: int | None = None
+) -> TrainConfig:
     from dataclasses import replace
 
     changes: dict[str, Any] = {}
@@ -58,11 +62,21 @@ def pretrain_from_files(
         raise ConfigError("pretraining needs at least one --data NAME=FILE")
     loaded = {name: load_episode_file(path, cameras) for name, path in files.items()}
     first = next(iter(loaded.values()))
-    spec = policy_spec(kind, preset, first.state_dim, first.action_dim, cameras=cameras,
-                       **image_overrides(cameras, image_size, backbone))
+    spec = policy_spec(
+        kind,
+        preset,
+        first.state_dim,
+        first.action_dim,
+        cameras=cameras,
+        **image_overrides(cameras, image_size, backbone),
+    )
     lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
-    skills = {name: (f.description or name.replace("-", " "), f.episodes) for name, f in loaded.items()}
-    result = lib.pretrain(skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress)
+    skills = {
+        name: (f.description or name.replace("-", " "), f.episodes) for name, f in loaded.items()
+    }
+    result = lib.pretrain(
+        skills, train=train_config(lib.recipe("pretrain"), steps, seed), progress=progress
+    )
     return lib, result
 
 
@@ -82,7 +96,11 @@ def learn_from_file(
     lib = SkillLibrary.open(library, device=device)
     data = load_episode_file(path, lib.cameras)
     result = lib.learn(
-        skill, description or data.description or skill, data.episodes,
-        train=train_config(lib.recipe("learn"), steps, seed), progress=progress, replace_existing=replace_existing,
+        skill,
+        description or data.description or skill,
+        data.episodes,
+        train=train_config(lib.recipe("learn"), steps, seed),
+        progress=progress,
+        replace_existing=replace_existing,
     )
     return lib, result

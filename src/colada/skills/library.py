@@ -61,7 +61,9 @@ DEFAULT_RECIPES: dict[str, dict[str, TrainConfig]] = {
     # cameras against 0.8 s at 128), and the backbone learns at the base's rate (ACT's 1e-5 is
     # for fine-tuning ImageNet weights). Learning a skill reads cached features.
     "cpu-vision": {
-        "pretrain": TrainConfig(steps=4000, batch_size=64, lr=1e-3, lr_backbone=1e-3, warmup_steps=100),
+        "pretrain": TrainConfig(
+            steps=4000, batch_size=64, lr=1e-3, lr_backbone=1e-3, warmup_steps=100
+        ),
         "learn": TrainConfig(steps=2000, batch_size=128, lr=1e-3),
     },
     "default": {
@@ -87,7 +89,11 @@ class PolicySpec:
         try:
             kind = obj["type"]
             config_cls = policy_class(kind).config_class
-            return cls(kind=kind, config=config_cls.from_json(dict(obj["config"])), recipe=obj.get("recipe", "default"))
+            return cls(
+                kind=kind,
+                config=config_cls.from_json(dict(obj["config"])),
+                recipe=obj.get("recipe", "default"),
+            )
         except KeyError as e:
             raise LibraryError(f"manifest policy entry lacks '{e.args[0]}'") from None
 
@@ -124,7 +130,14 @@ def _now() -> str:
 class SkillLibrary:
     """A folder of skills sharing one base policy. Use `create` or `open`."""
 
-    def __init__(self, root: Path, spec: PolicySpec, manifest: dict[str, Any], model: SkillModel, device: torch.device):
+    def __init__(
+        self,
+        root: Path,
+        spec: PolicySpec,
+        manifest: dict[str, Any],
+        model: SkillModel,
+        device: torch.device,
+    ):
         self.root = root
         self.spec = spec
         self._manifest = manifest
@@ -134,12 +147,16 @@ class SkillLibrary:
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
-    def create(cls, path: str | Path, spec: PolicySpec, *, device: str = "auto", overwrite: bool = False) -> SkillLibrary:
+    def create(
+        cls, path: str | Path, spec: PolicySpec, *, device: str = "auto", overwrite: bool = False
+    ) -> SkillLibrary:
         """A new, empty library at `path` (the folder must be empty unless `overwrite`)."""
         root = Path(path)
         if root.exists() and any(root.iterdir()):
             if not overwrite:
-                raise LibraryError(f"{root}: folder exists and is not empty (pass overwrite to replace it)")
+                raise LibraryError(
+                    f"{root}: folder exists and is not empty (pass overwrite to replace it)"
+                )
             shutil.rmtree(root)
         root.mkdir(parents=True, exist_ok=True)
         dev = resolve_device(device)
@@ -169,7 +186,9 @@ class SkillLibrary:
         manifest = store.read_manifest(root)
         version = manifest.get("schema_version")
         if not isinstance(version, int) or version > SCHEMA_VERSION:
-            raise LibraryError(f"{root / store.MANIFEST}: schema_version {version!r} is not supported (<= {SCHEMA_VERSION})")
+            raise LibraryError(
+                f"{root / store.MANIFEST}: schema_version {version!r} is not supported (<= {SCHEMA_VERSION})"
+            )
         store.verify_files(root, manifest)
         spec = PolicySpec.from_json(manifest["policy"])
         dev = resolve_device(device)
@@ -179,7 +198,9 @@ class SkillLibrary:
         for entry in manifest["skills"]:
             model.add_skill(entry["name"], entry.get("description", ""))
             if entry.get("adapter"):
-                model.load_adapter_state_dict(entry["name"], cls._load_tensors(root / entry["adapter"]["file"]))
+                model.load_adapter_state_dict(
+                    entry["name"], cls._load_tensors(root / entry["adapter"]["file"])
+                )
         model.to(dev).eval()
         return lib
 
@@ -206,7 +227,9 @@ class SkillLibrary:
         for entry in self._manifest["skills"]:
             if entry["name"] == name:
                 return SkillInfo(**entry)
-        raise UnknownSkillError(f"{self.root}: no skill '{name}' (known: {', '.join(self.names) or 'none'})")
+        raise UnknownSkillError(
+            f"{self.root}: no skill '{name}' (known: {', '.join(self.names) or 'none'})"
+        )
 
     def descriptions(self) -> dict[str, str]:
         return {e["name"]: e["description"] for e in self._manifest["skills"]}
@@ -239,7 +262,9 @@ class SkillLibrary:
     def stats(self, name: str) -> NormStats:
         if name not in self._stats:
             entry = self.info(name)
-            self._stats[name] = NormStats.from_json(json.loads((self.root / entry.stats["file"]).read_text()))
+            self._stats[name] = NormStats.from_json(
+                json.loads((self.root / entry.stats["file"]).read_text())
+            )
         return self._stats[name]
 
     def policy(self, name: str) -> Runner:
@@ -259,7 +284,11 @@ class SkillLibrary:
     def parameter_share(self) -> dict[str, float]:
         counts = self.model.parameter_counts()
         adapter = counts.get("adapter", 0)
-        return {"base": counts["base"], "adapter": adapter, "share": adapter / max(1, counts["base"])}
+        return {
+            "base": counts["base"],
+            "adapter": adapter,
+            "share": adapter / max(1, counts["base"]),
+        }
 
     # -- learning -------------------------------------------------------------------------
     def _check_episodes(self, name: str, episodes: Sequence[Episode]) -> None:
@@ -277,12 +306,19 @@ class SkillLibrary:
                 )
             for cam in self.cameras:
                 if f"{cam}_rgb" not in ep.obs:
-                    raise ShapeMismatchError(f"skill '{name}' demo_{i}: no '{cam}' images (the library's policy reads {', '.join(self.cameras)})")
+                    raise ShapeMismatchError(
+                        f"skill '{name}' demo_{i}: no '{cam}' images (the library's policy reads {', '.join(self.cameras)})"
+                    )
 
     def _dataset(self, name: str, episodes: Sequence[Episode], stats: NormStats) -> SkillDataset:
         return SkillDataset(
-            name, episodes, stats, self.model.chunk_size, cameras=self.cameras,
-            image_size=self.model.image_size if self.cameras else None, history=self.model.history,
+            name,
+            episodes,
+            stats,
+            self.model.chunk_size,
+            cameras=self.cameras,
+            image_size=self.model.image_size if self.cameras else None,
+            history=self.model.history,
         )
 
     def pretrain(
@@ -298,7 +334,9 @@ class SkillLibrary:
         The manifest's `base.pretraining` records the recipe's seed and steps plus `source`
         (JSON: e.g. the suite, demonstrations and noise the episodes came from)."""
         if self.names:
-            raise LibraryError(f"{self.root}: already has skills; pretrain builds a new library (use learn to add one)")
+            raise LibraryError(
+                f"{self.root}: already has skills; pretrain builds a new library (use learn to add one)"
+            )
         if not skills:
             raise ConfigError("pretraining needs at least one skill")
         for name, (_, episodes) in skills.items():
@@ -306,7 +344,10 @@ class SkillLibrary:
             self._check_episodes(name, episodes)
         cfg = train or self.recipe("pretrain")
         torch.manual_seed(cfg.seed)
-        stats = {n: NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps]) for n, (_, eps) in skills.items()}
+        stats = {
+            n: NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
+            for n, (_, eps) in skills.items()
+        }
         datasets = {n: self._dataset(n, eps, stats[n]) for n, (_, eps) in skills.items()}
         try:
             for name, (description, _) in skills.items():
@@ -321,7 +362,11 @@ class SkillLibrary:
             self._reload()
             raise
         self.model.eval()
-        self._manifest["base"]["pretraining"] = {"seed": cfg.seed, "steps": cfg.steps, **dict(source or {})}
+        self._manifest["base"]["pretraining"] = {
+            "seed": cfg.seed,
+            "steps": cfg.steps,
+            **dict(source or {}),
+        }
         for name, (description, episodes) in skills.items():
             self._add_entry(name, description, episodes, stats[name], result, cfg, pretrained=True)
         self._commit(base=True, skills=list(skills))
@@ -343,20 +388,24 @@ class SkillLibrary:
         self._check_episodes(name, episodes)
         if name in self.names:
             if not replace_existing:
-                raise LibraryError(f"{self.root}: skill '{name}' exists (remove it first or pass replace_existing)")
+                raise LibraryError(
+                    f"{self.root}: skill '{name}' exists (remove it first or pass replace_existing)"
+                )
             self.remove(name)
         cfg = train or self.recipe("learn")
         torch.manual_seed(cfg.seed)
-        stats = NormStats.from_arrays([e.obs["state"] for e in episodes], [e.actions for e in episodes])
+        stats = NormStats.from_arrays(
+            [e.obs["state"] for e in episodes], [e.actions for e in episodes]
+        )
         dataset = self._dataset(name, episodes, stats)
         try:
             self.model.add_skill(name, description)
             self.model.to(self.device)
             groups = self.model.trainable_parameters("learn", name)
             cache_features(self.model, [dataset], self.device)
-            result = Trainer(cfg, self.device, progress=progress, description=f"learning {name}").fit(
-                self.model, groups, SkillSampler({name: dataset}, cfg.batch_size)
-            )
+            result = Trainer(
+                cfg, self.device, progress=progress, description=f"learning {name}"
+            ).fit(self.model, groups, SkillSampler({name: dataset}, cfg.batch_size))
         except BaseException:
             self._reload()
             raise
@@ -386,8 +435,14 @@ class SkillLibrary:
 
     # -- internals ------------------------------------------------------------------------
     def _add_entry(
-        self, name: str, description: str, episodes: Sequence[Episode], stats: NormStats,
-        result: TrainResult, cfg: TrainConfig, pretrained: bool,
+        self,
+        name: str,
+        description: str,
+        episodes: Sequence[Episode],
+        stats: NormStats,
+        result: TrainResult,
+        cfg: TrainConfig,
+        pretrained: bool,
     ) -> None:
         slug = slugify(name)
         self._stats[name] = stats
@@ -397,10 +452,18 @@ class SkillLibrary:
                 description=description,
                 n_demos=len(episodes),
                 created=_now(),
-                adapter={"file": f"skills/{slug}/adapter.safetensors", "sha256": ""} if self.model.uses_adapters else None,
+                adapter={"file": f"skills/{slug}/adapter.safetensors", "sha256": ""}
+                if self.model.uses_adapters
+                else None,
                 stats={"file": f"skills/{slug}/stats.json", "sha256": ""},
-                train={"steps": cfg.steps, "seconds": round(result.seconds, 2), "final_loss": result.final_loss,
-                       "batch_size": cfg.batch_size, "lr": cfg.lr, "seed": cfg.seed},
+                train={
+                    "steps": cfg.steps,
+                    "seconds": round(result.seconds, 2),
+                    "final_loss": result.final_loss,
+                    "batch_size": cfg.batch_size,
+                    "lr": cfg.lr,
+                    "seed": cfg.seed,
+                },
                 pretrained=pretrained,
             ).to_json()
         )
@@ -416,7 +479,9 @@ class SkillLibrary:
                 continue
             if entry["adapter"] is not None:
                 files[entry["adapter"]["file"]] = save(self.model.adapter_state_dict(entry["name"]))
-            files[entry["stats"]["file"]] = (json.dumps(self._stats[entry["name"]].to_json()) + "\n").encode()
+            files[entry["stats"]["file"]] = (
+                json.dumps(self._stats[entry["name"]].to_json()) + "\n"
+            ).encode()
         for rel, data in files.items():
             digest = hashlib.sha256(data).hexdigest()
             if rel == BASE_FILE:
@@ -441,12 +506,18 @@ def episodes_state_action(episodes: Sequence[Episode]) -> tuple[int, int, list[s
 
 
 def policy_spec(
-    kind: str, preset: str, state_dim: int, action_dim: int, cameras: tuple[str, ...] = (), **overrides: Any
+    kind: str,
+    preset: str,
+    state_dim: int,
+    action_dim: int,
+    cameras: tuple[str, ...] = (),
+    **overrides: Any,
 ) -> PolicySpec:
     """The spec of a registered policy family ("act-lora", "act", "gmm-lora", ...) at a preset
     size: its config class builds the config (`from_preset`), `recipe_name` picks the recipe."""
-    config = policy_class(kind).config_class.from_preset(preset, state_dim, action_dim, cameras=tuple(cameras),
-                                                         **overrides)
+    config = policy_class(kind).config_class.from_preset(
+        preset, state_dim, action_dim, cameras=tuple(cameras), **overrides
+    )
     return PolicySpec(kind=kind, config=config, recipe=recipe_name(preset, config))
 
 
@@ -465,7 +536,11 @@ def open_policy(path: str, skill: str, device: str = "cpu") -> Runner:
     again if its manifest changed). Module-level, so `functools.partial` of it pickles for
     evaluation worker processes."""
     key = (str(Path(path).resolve()), device)
-    mtime = (Path(path) / store.MANIFEST).stat().st_mtime if (Path(path) / store.MANIFEST).exists() else 0.0
+    mtime = (
+        (Path(path) / store.MANIFEST).stat().st_mtime
+        if (Path(path) / store.MANIFEST).exists()
+        else 0.0
+    )
     cached = _OPEN.get(key)
     if cached is None or cached[0] != mtime:
         cached = (mtime, SkillLibrary.open(path, device=device))

@@ -64,7 +64,10 @@ def recover(root: Path) -> str | None:
             journal = list(pending["journal"])
             files = _manifest_files(pending["manifest"])
             complete = all(
-                ((root / (rel + NEW)).exists() and sha256_file(root / (rel + NEW)) == files.get(rel))
+                (
+                    (root / (rel + NEW)).exists()
+                    and sha256_file(root / (rel + NEW)) == files.get(rel)
+                )
                 or ((root / rel).exists() and sha256_file(root / rel) == files.get(rel))
                 for rel in journal
             )
@@ -98,9 +101,13 @@ def read_manifest(root: Path) -> dict[str, Any]:
     try:
         manifest = json.loads(path.read_text())
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise IntegrityError(f"{path}: corrupt JSON ({e.__class__.__name__} at byte {getattr(e, 'pos', '?')})") from None
+        raise IntegrityError(
+            f"{path}: corrupt JSON ({e.__class__.__name__} at byte {getattr(e, 'pos', '?')})"
+        ) from None
     if not isinstance(manifest, dict) or manifest.get("checksum") != manifest_checksum(manifest):
-        raise IntegrityError(f"{path}: checksum mismatch (the manifest was corrupted or edited by hand)")
+        raise IntegrityError(
+            f"{path}: checksum mismatch (the manifest was corrupted or edited by hand)"
+        )
     return manifest
 
 

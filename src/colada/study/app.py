@@ -14,7 +14,6 @@ is read; bodies are capped on the stream; cookie-authenticated POSTs carry the s
 token and a matching Origin; logins are rate-limited; every response has the security headers.
 """
 
-
 import collections
 import csv
 import hmac
@@ -244,7 +243,9 @@ def create_app(
     def _invalid(exc: ValidationError, prefix: str = "data") -> HTTPError:
         first = exc.errors()[0]
         where = ".".join(str(p) for p in first["loc"])
-        return HTTPError(422, f"{prefix}.{where}: {first['msg']}" if where else f"{prefix}: {first['msg']}")
+        return HTTPError(
+            422, f"{prefix}.{where}: {first['msg']}" if where else f"{prefix}: {first['msg']}"
+        )
 
     # -- who is calling ------------------------------------------------------------------------
     def allowed_origin(request: Request) -> str:
@@ -276,7 +277,9 @@ def create_app(
             session = cookie_session(request, PARTICIPANT_COOKIE, "participant")
             pid = session["pid"] if session else None
         if pid is None:
-            raise HTTPError(401, "participant token missing, unknown or expired; open your join link")
+            raise HTTPError(
+                401, "participant token missing, unknown or expired; open your join link"
+            )
         return pid
 
     def researcher(request: Request) -> None:
@@ -365,7 +368,10 @@ def create_app(
         """
         ended = []
         refused: HTTPError | None = None
-        for cookie, role in ((PARTICIPANT_COOKIE, "participant"), (RESEARCHER_COOKIE, "researcher")):
+        for cookie, role in (
+            (PARTICIPANT_COOKIE, "participant"),
+            (RESEARCHER_COOKIE, "researcher"),
+        ):
             try:
                 session = cookie_session(request, cookie, role)
             except HTTPError as e:
@@ -425,7 +431,11 @@ def create_app(
     # -- participant API -----------------------------------------------------------------------
     def phase_done(sessions: list[dict[str, Any]], phase: int) -> dict[str, str]:
         """label -> agent of a phase whose sessions with all three agents have ended, else {}."""
-        ended = {s["label"]: s["agent"] for s in sessions if s["phase"] == phase and s["ended_t"] is not None}
+        ended = {
+            s["label"]: s["agent"]
+            for s in sessions
+            if s["phase"] == phase and s["ended_t"] is not None
+        }
         return ended if set(ended.values()) == set(AGENTS) else {}
 
     @app.get("/api/me/state")
@@ -484,7 +494,8 @@ def create_app(
 
     @app.post("/api/me/events")
     def me_event(
-        pid: Annotated[str, Depends(participant)], event: Annotated[ParticipantEvent, Depends(participant_event_body)]
+        pid: Annotated[str, Depends(participant)],
+        event: Annotated[ParticipantEvent, Depends(participant_event_body)],
     ) -> dict[str, Any]:
         data = dict(event.data)
         try:
@@ -510,7 +521,9 @@ def create_app(
 
     @app.post("/api/me/interruptions/{iid}/answer")
     def me_answer(
-        iid: str, pid: Annotated[str, Depends(participant)], answer: Annotated[Answer, Depends(answer_body)]
+        iid: str,
+        pid: Annotated[str, Depends(participant)],
+        answer: Annotated[Answer, Depends(answer_body)],
     ) -> dict[str, Any]:
         return store.answer_interruption(
             pid, iid, answer.seq, answer.nonce, answer.text, answer.client_t
@@ -530,7 +543,8 @@ def create_app(
 
     @app.post("/api/me/questionnaires")
     def me_questionnaire(
-        pid: Annotated[str, Depends(participant)], body: Annotated[QuestionnaireIn, Depends(questionnaire_in_body)]
+        pid: Annotated[str, Depends(participant)],
+        body: Annotated[QuestionnaireIn, Depends(questionnaire_in_body)],
     ) -> dict[str, Any]:
         responses = body.responses
         if body.instrument == "ranking":
@@ -568,7 +582,9 @@ def create_app(
 
     # -- agent API -----------------------------------------------------------------------------
     @app.post("/api/sessions/{sid}/events")
-    def agent_event(sid: str, event: Annotated[AgentEvent, Depends(agent_event_body)]) -> dict[str, Any]:
+    def agent_event(
+        sid: str, event: Annotated[AgentEvent, Depends(agent_event_body)]
+    ) -> dict[str, Any]:
         data: dict[str, Any] = {} if event.record is None else {"record": event.record}
         return store.record_agent_event(
             sid, event.seq, event.nonce, event.type, data, event.client_t

@@ -199,7 +199,9 @@ def score_ranking(responses: dict[str, Any], agents: tuple[str, ...]) -> dict[st
             raise StudyError(f"ranking: {descriptor!r} must rank exactly {', '.join(agents)}")
         values = list(ranks.values())
         # type() is int: True and 2.0 compare equal to ranks but are not answers to this form
-        if any(type(v) is not int for v in values) or sorted(values) != list(range(1, len(agents) + 1)):
+        if any(type(v) is not int for v in values) or sorted(values) != list(
+            range(1, len(agents) + 1)
+        ):
             raise StudyError(
                 f"ranking: {descriptor!r} ranks {values}, expected a permutation of 1..{len(agents)}"
             )

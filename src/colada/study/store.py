@@ -186,9 +186,12 @@ class EventStore:
             con = self._con()
             with self._write_lock:
                 has_meta = con.execute("SELECT 1 FROM sqlite_master WHERE name = 'meta'").fetchone()
-                old = has_meta and con.execute(
-                    "SELECT value FROM meta WHERE key = 'schema_version'"
-                ).fetchone()
+                old = (
+                    has_meta
+                    and con.execute(
+                        "SELECT value FROM meta WHERE key = 'schema_version'"
+                    ).fetchone()
+                )
                 if old and old[0] == "1":
                     for sql in _MIGRATE_1_2:
                         con.execute(sql)
@@ -245,16 +248,29 @@ class EventStore:
         pid, token = _new_id("P", 4), secrets.token_urlsafe(24)
         with self._write() as con:
             # A counter, not COUNT(*): a withdrawal must not hand its condition out twice.
-            row = con.execute("SELECT value FROM meta WHERE key = 'participants_created'").fetchone()
-            index = int(row[0]) if row else int(con.execute("SELECT COUNT(*) FROM participants").fetchone()[0])
+            row = con.execute(
+                "SELECT value FROM meta WHERE key = 'participants_created'"
+            ).fetchone()
+            index = (
+                int(row[0])
+                if row
+                else int(con.execute("SELECT COUNT(*) FROM participants").fetchone()[0])
+            )
             con.execute("INSERT OR REPLACE INTO meta (key, value) VALUES ('participants_created', ?)",
                         (str(index + 1),))  # fmt: skip
             order, labels = condition(index)
             con.execute(
                 "INSERT INTO participants (pid, token_hash, prompt_seed, created_t, condition,"
                 " agent_order, labels) VALUES (?, ?, ?, ?, ?, ?, ?)",
-                (pid, hash_token(token), secrets.randbelow(2**31), self.clock(),
-                 index % len(AGENTS), json.dumps(order), json.dumps(labels)),
+                (
+                    pid,
+                    hash_token(token),
+                    secrets.randbelow(2**31),
+                    self.clock(),
+                    index % len(AGENTS),
+                    json.dumps(order),
+                    json.dumps(labels),
+                ),
             )
         return pid, token
 
@@ -294,7 +310,9 @@ class EventStore:
             taken = {s["agent"] for s in self.rows("sessions", pid) if s["phase"] == phase}
             agent = next((a for a in cond["agent_order"] if a not in taken), None)
             if agent is None:
-                raise ConflictError(f"participant {pid} has sessions with every agent in phase {phase}")
+                raise ConflictError(
+                    f"participant {pid} has sessions with every agent in phase {phase}"
+                )
         sid, token = _new_id("S"), secrets.token_urlsafe(24)
         label = cond["labels"][agent]
         try:
@@ -480,8 +498,12 @@ class EventStore:
             if session["started_t"] is None or session["ended_t"] is not None:
                 raise ConflictError(f"session {sid} is not running")
             eid, now = self._insert_event(
-                con, seq, nonce, "interruption",
-                {"iid": iid, "kind": kind, "text": text, "skill": skill}, session=session,
+                con,
+                seq,
+                nonce,
+                "interruption",
+                {"iid": iid, "kind": kind, "text": text, "skill": skill},
+                session=session,
             )
             con.execute(
                 "INSERT INTO interruptions (iid, sid, pid, kind, text, skill, created_t)"
@@ -525,8 +547,14 @@ class EventStore:
             if row["resolved_t"] is not None:
                 raise ConflictError(f"interruption {iid}: the robot no longer needs this help")
             eid, now = self._insert_event(
-                con, seq, nonce, "interruption_answer", {"iid": iid, "text": text},
-                session=session, pid=pid, client_t=client_t,
+                con,
+                seq,
+                nonce,
+                "interruption_answer",
+                {"iid": iid, "text": text},
+                session=session,
+                pid=pid,
+                client_t=client_t,
             )
             con.execute(
                 "UPDATE interruptions SET answered_t = ?, answer = ? WHERE iid = ?",
@@ -575,8 +603,14 @@ class EventStore:
         scope = sid if sid is not None else f"phase{phase}"
         with self._write() as con:
             eid, now = self._insert_event(
-                con, seq, nonce, "questionnaire", {"instrument": instrument, "scope": scope},
-                session=session, pid=pid, client_t=client_t,
+                con,
+                seq,
+                nonce,
+                "questionnaire",
+                {"instrument": instrument, "scope": scope},
+                session=session,
+                pid=pid,
+                client_t=client_t,
             )
             try:
                 con.execute(
@@ -654,11 +688,47 @@ class EventStore:
         """
         keep = {
             "participants": ("pid", "created_t"),
-            "sessions": ("sid", "label", "phase", "created_t", "started_t", "task_started_t", "ended_t"),
-            "events": ("id", "stream", "seq", "source", "sid", "type", "server_t", "client_t", "data"),
-            "interruptions": ("iid", "sid", "kind", "text", "skill", "created_t", "shown_t",
-                              "answered_t", "answer", "resolved_t"),
-            "questionnaires": ("id", "scope", "sid", "phase", "instrument", "responses", "server_t"),
+            "sessions": (
+                "sid",
+                "label",
+                "phase",
+                "created_t",
+                "started_t",
+                "task_started_t",
+                "ended_t",
+            ),
+            "events": (
+                "id",
+                "stream",
+                "seq",
+                "source",
+                "sid",
+                "type",
+                "server_t",
+                "client_t",
+                "data",
+            ),
+            "interruptions": (
+                "iid",
+                "sid",
+                "kind",
+                "text",
+                "skill",
+                "created_t",
+                "shown_t",
+                "answered_t",
+                "answer",
+                "resolved_t",
+            ),
+            "questionnaires": (
+                "id",
+                "scope",
+                "sid",
+                "phase",
+                "instrument",
+                "responses",
+                "server_t",
+            ),
         }
         out = {t: [{k: r[k] for k in cols} for r in self.rows(t, pid)] for t, cols in keep.items()}
         for e in out["events"]:

@@ -81,8 +81,10 @@ class TwistMapping:
             raise ConfigError(f"twist mapping: axes {list(self.axes)} use a device axis twice")
         if self.rot_axes is not None:
             if len(self.rot_axes) != 3:
-                raise ConfigError(f"twist mapping: rot_axes must name 3 device axes, got {list(self.rot_axes)}")
-            rot = [_parse_axis(a, "twist mapping") [0] for a in self.rot_axes]
+                raise ConfigError(
+                    f"twist mapping: rot_axes must name 3 device axes, got {list(self.rot_axes)}"
+                )
+            rot = [_parse_axis(a, "twist mapping")[0] for a in self.rot_axes]
             if len(set(rot)) != 3 or set(rot) & set(used):
                 raise ConfigError(
                     f"twist mapping: rot_axes {list(self.rot_axes)} must use 3 device axes not in axes {list(self.axes)}"

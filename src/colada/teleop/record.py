@@ -76,9 +76,15 @@ def record_teleop_demo(
                     obs = hold()
                 continue
             a = np.asarray(a, dtype=np.float32).ravel()
-            if a.shape == (POSE_ACTION_DIM,) and (native == ACTION_DIM or not getattr(target, "ee_rotation", False)):
+            if a.shape == (POSE_ACTION_DIM,) and (
+                native == ACTION_DIM or not getattr(target, "ee_rotation", False)
+            ):
                 a = a[[0, 1, 2, -1]]  # a target whose hand keeps its orientation: rotation dropped
-            if a.shape in ((ACTION_DIM,), (POSE_ACTION_DIM,)) and native not in (ACTION_DIM, POSE_ACTION_DIM) and np.all(np.isfinite(a)):
+            if (
+                a.shape in ((ACTION_DIM,), (POSE_ACTION_DIM,))
+                and native not in (ACTION_DIM, POSE_ACTION_DIM)
+                and np.all(np.isfinite(a))
+            ):
                 a = np.asarray(to_native(a), dtype=np.float32)  # a device's twist, as joint targets
             if a.shape != (native,) or not np.all(np.isfinite(a)):
                 raise TeleopError(
@@ -122,7 +128,9 @@ def _action_space(target: object) -> tuple[int, object]:
         native = int(getattr(target, "action_dim", ACTION_DIM))
     convert = getattr(target, "ee_action", None)
     if native != ACTION_DIM and not callable(convert):
-        raise ConfigError(f"{type(target).__name__} takes {native}-D actions and has no ee_action() for a device's twist")
+        raise ConfigError(
+            f"{type(target).__name__} takes {native}-D actions and has no ee_action() for a device's twist"
+        )
     return native, convert
 
 
@@ -149,14 +157,17 @@ def record_teleop_episodes(
     for take in range(limit):
         if len(kept) == n:
             break
-        episode = record_teleop_demo(env, teleop, max_steps, seed=layout_seed("record", seed, take, task=task),
-                                   tick=tick)
+        episode = record_teleop_demo(
+            env, teleop, max_steps, seed=layout_seed("record", seed, take, task=task), tick=tick
+        )
         if episode.success:
             kept.append(episode)
         if on_take:
             on_take(len(kept), bool(episode.success))
     if len(kept) < n:
-        raise TeleopError(f"only {len(kept)} of {n} teleoperated takes succeeded in {limit} attempts")
+        raise TeleopError(
+            f"only {len(kept)} of {n} teleoperated takes succeeded in {limit} attempts"
+        )
     return kept
 
 
@@ -174,7 +185,11 @@ def record_teleop_take(
     env = make_env(suite, task, options or EnvOptions())
     try:
         return record_teleop_demo(
-            env, teleop, env.task.max_steps, seed=layout_seed("record", seed, 0, task=task), tick=tick
+            env,
+            teleop,
+            env.task.max_steps,
+            seed=layout_seed("record", seed, 0, task=task),
+            tick=tick,
         )
     finally:
         env.close()
@@ -200,11 +215,23 @@ def record_teleop_file(
     env = make_env(suite, task, options)
     try:
         episodes = record_teleop_episodes(
-            env, teleop, n, spec.max_steps, seed=seed, tick=tick, max_attempts=max_attempts, on_take=on_take
+            env,
+            teleop,
+            n,
+            spec.max_steps,
+            seed=seed,
+            tick=tick,
+            max_attempts=max_attempts,
+            on_take=on_take,
         )
     finally:
         env.close()
     return EpisodeFile(
-        episodes, suite=suite, task=task, skill=task, description=spec.description, fps=hz,
+        episodes,
+        suite=suite,
+        task=task,
+        skill=task,
+        description=spec.description,
+        fps=hz,
         extra={"teleop": source},
     )

@@ -70,7 +70,9 @@ class TrainConfig:
             return 1.0
         span = max(1, self.steps - self.warmup_steps)
         progress = min(1.0, (step - self.warmup_steps) / span)
-        return self.min_lr_ratio + (1 - self.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress))
+        return self.min_lr_ratio + (1 - self.min_lr_ratio) * 0.5 * (
+            1 + math.cos(math.pi * progress)
+        )
 
 
 @dataclass
@@ -100,8 +102,11 @@ def make_optimizer(groups: list[dict[str, Any]]) -> torch.optim.AdamW:
 
 
 def train_step(
-    model: Trainable, batch: dict[str, Any], optimizer: torch.optim.Optimizer,
-    trainable: list[torch.nn.Parameter], grad_clip: float,
+    model: Trainable,
+    batch: dict[str, Any],
+    optimizer: torch.optim.Optimizer,
+    trainable: list[torch.nn.Parameter],
+    grad_clip: float,
 ) -> torch.Tensor:
     """One optimizer step on `batch`; returns the (detached) loss. Raises on a non-finite loss."""
     loss, _ = model.compute_loss(batch)
@@ -116,7 +121,10 @@ def train_step(
 
 
 def _to_device(batch: dict[str, Any], device: torch.device) -> dict[str, Any]:
-    return {k: v.to(device, non_blocking=True) if isinstance(v, torch.Tensor) else v for k, v in batch.items()}
+    return {
+        k: v.to(device, non_blocking=True) if isinstance(v, torch.Tensor) else v
+        for k, v in batch.items()
+    }
 
 
 class Trainer:
@@ -153,7 +161,9 @@ class Trainer:
             if not params:
                 continue
             lr = cfg.lr_backbone if g.get("group") == "backbone" else cfg.lr
-            groups.append({"params": params, "lr": lr, "base_lr": lr, "weight_decay": cfg.weight_decay})
+            groups.append(
+                {"params": params, "lr": lr, "base_lr": lr, "weight_decay": cfg.weight_decay}
+            )
         if not groups:
             raise ConfigError("nothing to train: no parameter requires a gradient")
         trainable = [p for g in groups for p in g["params"]]
@@ -187,14 +197,28 @@ class Trainer:
                 if done % self.log_every == 0 or done == cfg.steps:
                     result.losses.append(float(np.mean(window)))
                     window = []
-                if val_sampler is not None and cfg.val_every and done % cfg.val_every == 0 and done < cfg.steps:
+                if (
+                    val_sampler is not None
+                    and cfg.val_every
+                    and done % cfg.val_every == 0
+                    and done < cfg.steps
+                ):
                     result.val_losses.append((done, self.validate(model, val_sampler)))
-                if ckpt is not None and cfg.checkpoint_every and done % cfg.checkpoint_every == 0 and done < cfg.steps:
+                if (
+                    ckpt is not None
+                    and cfg.checkpoint_every
+                    and done % cfg.checkpoint_every == 0
+                    and done < cfg.steps
+                ):
                     self._save_checkpoint(ckpt, done, trainable, names, optimizer, rng, signature)
                 elapsed = time.perf_counter() - t0
                 eta = elapsed / max(1, done - start) * (cfg.steps - done)
                 if bar is not None and task is not None:
-                    bar.update(task, completed=done, description=f"{self.description} loss {window[-1] if window else result.losses[-1]:.3f}")
+                    bar.update(
+                        task,
+                        completed=done,
+                        description=f"{self.description} loss {window[-1] if window else result.losses[-1]:.3f}",
+                    )
                 elif callable(self.progress):
                     self.progress(done, cfg.steps, float(loss), eta)
         finally:
@@ -228,8 +252,13 @@ class Trainer:
             return None
         from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-        bar = Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                       TimeRemainingColumn(), transient=True)
+        bar = Progress(
+            TextColumn("{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total}"),
+            TimeRemainingColumn(),
+            transient=True,
+        )
         bar.start()
         return bar
 
@@ -239,8 +268,14 @@ class Trainer:
         return json.dumps([[names[id(p)], list(p.shape)] for p in trainable])
 
     def _save_checkpoint(
-        self, path: Path, step: int, trainable: list[torch.nn.Parameter], names: dict[int, str],
-        optimizer: torch.optim.Optimizer, rng: np.random.Generator, signature: str,
+        self,
+        path: Path,
+        step: int,
+        trainable: list[torch.nn.Parameter],
+        names: dict[int, str],
+        optimizer: torch.optim.Optimizer,
+        rng: np.random.Generator,
+        signature: str,
     ) -> None:
         tensors: dict[str, torch.Tensor] = {}
         steps: dict[str, float] = {}
@@ -264,15 +299,21 @@ class Trainer:
             save_file(tensors, str(tmp), metadata=meta)
 
     def _load_checkpoint(
-        self, path: Path, trainable: list[torch.nn.Parameter], names: dict[int, str],
-        optimizer: torch.optim.Optimizer, signature: str,
+        self,
+        path: Path,
+        trainable: list[torch.nn.Parameter],
+        names: dict[int, str],
+        optimizer: torch.optim.Optimizer,
+        signature: str,
     ) -> tuple[int, np.random.Generator]:
         from safetensors import safe_open
 
         with safe_open(str(path), framework="pt") as f:
             meta = f.metadata() or {}
         if meta.get("signature") != signature:
-            raise ConfigError(f"{path}: checkpoint belongs to a different model or skill; delete it to start over")
+            raise ConfigError(
+                f"{path}: checkpoint belongs to a different model or skill; delete it to start over"
+            )
         tensors = load_file(str(path))
         steps = json.loads(meta["adam_steps"])
         with torch.no_grad():
@@ -292,7 +333,7 @@ class Trainer:
 
 
 def resolve_device(device: str = "auto") -> torch.device:
-    """"auto" picks CUDA when present, else CPU."""
+    """ "auto" picks CUDA when present, else CPU."""
     if device == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     try:

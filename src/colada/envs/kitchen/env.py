@@ -39,8 +39,12 @@ class KitchenSkillEnv(SkillEnv):
         self.options = options or EnvOptions()
         check_skill(task.name)
         check_cameras(self.options.cameras, CAMERAS, "suite 'kitchen'")
-        self.scene = KitchenScene(cameras=self.options.cameras, image_size=self.options.image_size,
-                                  control=self.options.control or "joint", object_state=self.options.object_state)
+        self.scene = KitchenScene(
+            cameras=self.options.cameras,
+            image_size=self.options.image_size,
+            control=self.options.control or "joint",
+            object_state=self.options.object_state,
+        )
         self._rng = np.random.default_rng(self.options.seed)
         self._noise_rng = np.random.default_rng(self.options.seed + 1)
         self._steps = 0
@@ -57,8 +61,10 @@ class KitchenSkillEnv(SkillEnv):
         else:
             lo, hi = self.scene.joint_limits()
             self.action_space = gym.spaces.Box(
-                np.append(lo, -1.0).astype(np.float32), np.append(hi, 1.0).astype(np.float32),
-                (ACTION_DIM,), np.float32,
+                np.append(lo, -1.0).astype(np.float32),
+                np.append(hi, 1.0).astype(np.float32),
+                (ACTION_DIM,),
+                np.float32,
             )
 
     def reset(

@@ -57,8 +57,10 @@ def _spread_target(scene: KitchenScene, top: str, covered: np.ndarray) -> np.nda
     """
     n = SPREAD_GRID
     cells = scene.spread_cells(top).reshape(n, n, 2)  # [row (y), column (x), xy]
-    lanes = ((0, range(n - 1, -1, -1), 0.5 * (cells[0, 0, 0] + cells[0, 1, 0])),
-             (n - 1, range(n), 0.5 * (cells[0, -2, 0] + cells[0, -1, 0])))
+    lanes = (
+        (0, range(n - 1, -1, -1), 0.5 * (cells[0, 0, 0] + cells[0, 1, 0])),
+        (n - 1, range(n), 0.5 * (cells[0, -2, 0] + cells[0, -1, 0])),
+    )
     flat = covered.reshape(n, n)
     for col, rows, lane_x in lanes:
         for r in rows:
@@ -91,7 +93,9 @@ def _drive(scene: KitchenScene, point: np.ndarray, goal: np.ndarray, grip: float
     return scene.action_for_point(new, grip)
 
 
-def _waypoint(point: np.ndarray, target: np.ndarray, travel_z: float, flat: float = 0.008) -> np.ndarray:
+def _waypoint(
+    point: np.ndarray, target: np.ndarray, travel_z: float, flat: float = 0.008
+) -> np.ndarray:
     """Next goal for `point`: over the target at travel height, then down a cone onto it; within
     `flat` of the target (horizontally) the goal is the target itself."""
     dxy = float(np.linalg.norm(target[:2] - point[:2]))
@@ -111,7 +115,10 @@ def _tool_waypoint(scene: KitchenScene, tool: str, target: np.ndarray) -> np.nda
     if in_socket and np.linalg.norm(target[:2] - holder[:2]) > 0.004:
         return np.array([holder[0], holder[1], clear_z + 0.01])  # straight up and out
     goal = _waypoint(origin, target, TOOL_TRAVEL_Z, flat=0.004)
-    if np.linalg.norm(target[:2] - holder[:2]) < 0.004 and np.linalg.norm(origin[:2] - holder[:2]) > 0.004:
+    if (
+        np.linalg.norm(target[:2] - holder[:2]) < 0.004
+        and np.linalg.norm(origin[:2] - holder[:2]) > 0.004
+    ):
         goal[2] = max(goal[2], clear_z)  # over the socket before going down into it
     return goal
 

@@ -179,7 +179,11 @@ def build_model(visual_meshes: bool = False) -> object:
         geom.group = 3 if visual_meshes else 2
         geom.contype = 1
         geom.conaffinity = 1 | 2 | 4 | 8  # itself, food, fixed things, tool bodies
-        geom.rgba = [0.2, 0.2, 0.22, 1] if geom.parent.name in ("hand", "fr3_link7") else [0.93, 0.93, 0.95, 1]
+        geom.rgba = (
+            [0.2, 0.2, 0.22, 1]
+            if geom.parent.name in ("hand", "fr3_link7")
+            else [0.93, 0.93, 0.95, 1]
+        )
     for body in robot.bodies:
         body.gravcomp = 1.0  # the real arm's controller compensates gravity
     for name in ("finger_joint1", "finger_joint2"):
@@ -192,12 +196,19 @@ def build_model(visual_meshes: bool = False) -> object:
     # A camera on the hand, 6 cm behind the fingers, looking down past them.
     hand.add_camera(name="wrist", pos=[-0.07, 0.0, 0.02], xyaxes=[0, -1, 0, -0.95, 0, 0.3], fovy=80)
     robot.add_exclude(bodyname1="left_finger", bodyname2="right_finger")
-    frame = kitchen.worldbody.add_frame(pos=BASE_POS.tolist(), quat=[np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)])
+    frame = kitchen.worldbody.add_frame(
+        pos=BASE_POS.tolist(), quat=[np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)]
+    )
     frame.attach_body(robot.body("base"), "", "")
     for name in (*FOOD, *TOOLS):
-        kitchen.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name1="hand", name2=name,
-                             objtype=mujoco.mjtObj.mjOBJ_BODY, active=False,
-                             solref=[0.01, 1]).name = f"grasp_{name}"
+        kitchen.add_equality(
+            type=mujoco.mjtEq.mjEQ_WELD,
+            name1="hand",
+            name2=name,
+            objtype=mujoco.mjtObj.mjOBJ_BODY,
+            active=False,
+            solref=[0.01, 1],
+        ).name = f"grasp_{name}"
     model = kitchen.compile()
     model.opt.tolerance = 1e-8  # Newton converges in a few iterations here
     model.opt.iterations = 20
@@ -234,7 +245,10 @@ class KitchenScene:
     """
 
     def __init__(
-        self, cameras: tuple[str, ...] = (), image_size: int = 128, control: str = "joint",
+        self,
+        cameras: tuple[str, ...] = (),
+        image_size: int = 128,
+        control: str = "joint",
         object_state: bool = True,
     ) -> None:
         import mujoco
@@ -245,7 +259,9 @@ class KitchenScene:
                     f"the kitchen has no camera '{cam}' (known: {', '.join(CAMERAS)})"
                 )
         if control not in CONTROLS:
-            raise UnknownNameError(f"unknown kitchen control '{control}' (known: {', '.join(CONTROLS)})")
+            raise UnknownNameError(
+                f"unknown kitchen control '{control}' (known: {', '.join(CONTROLS)})"
+            )
         self._mj = mujoco
         self.control = control
         self.model = build_model()
@@ -437,7 +453,9 @@ class KitchenScene:
         this scene's control mode."""
         delta = np.asarray(delta, dtype=np.float64).ravel()
         if delta.shape != (EE_ACTION_DIM,) or not np.all(np.isfinite(delta)):
-            raise EnvError(f"an end-effector delta must be {EE_ACTION_DIM} finite floats, got {delta.tolist()}")
+            raise EnvError(
+                f"an end-effector delta must be {EE_ACTION_DIM} finite floats, got {delta.tolist()}"
+            )
         point = self.command_point() + np.clip(delta[:3], -1.0, 1.0) * EE_SCALE
         return self.action_for_point(point, float(np.clip(delta[3], -1.0, 1.0)))
 
@@ -486,7 +504,9 @@ class KitchenScene:
     def surface_height(self, xy: np.ndarray) -> float:
         """Height of the fixed surface under a point: the plate's top over the plate, else the
         table's (a safety monitor keeps commanded fingertips above it)."""
-        over_plate = np.linalg.norm(np.asarray(xy[:2]) - self.plate_center()[:2]) < PLATE_RADIUS + 0.01
+        over_plate = (
+            np.linalg.norm(np.asarray(xy[:2]) - self.plate_center()[:2]) < PLATE_RADIUS + 0.01
+        )
         return PLATE_TOP if over_plate else TABLE_Z
 
     def holder_point(self, tool: str) -> np.ndarray:
@@ -516,7 +536,8 @@ class KitchenScene:
             return False
         p, h = self.tool_pos(tool), self.holder_point(tool)
         return bool(
-            np.linalg.norm(p[:2] - h[:2]) < 0.015 and abs(p[2] - h[2]) < 0.006
+            np.linalg.norm(p[:2] - h[:2]) < 0.015
+            and abs(p[2] - h[2]) < 0.006
             and self.tool_axis(tool)[2] > 0.97
         )
 
@@ -816,8 +837,10 @@ class KitchenScene:
                     continue
                 mj.mj_contactForce(m, d, i, force)
                 if force[0] > STRIKE_FORCE or c.dist < -STRIKE_PENETRATION:
-                    return (f"{what} struck {self._strikable[other]} ({force[0]:.1f} N, "
-                            f"{max(0.0, -c.dist) * 1000:.1f} mm deep)")
+                    return (
+                        f"{what} struck {self._strikable[other]} ({force[0]:.1f} N, "
+                        f"{max(0.0, -c.dist) * 1000:.1f} mm deep)"
+                    )
         tcp = self.tcp()
         if tcp[2] < TABLE_Z - STRIKE_PENETRATION:
             return f"the fingertips are {1000 * (TABLE_Z - tcp[2]):.1f} mm below the table top"

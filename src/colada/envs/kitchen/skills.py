@@ -180,8 +180,11 @@ def prepare_precondition(scene: object, skill: str, rng: np.random.Generator) ->
     s = scene
 
     def put(name: str) -> None:
-        s.place_on_stack(name, rng.uniform(-STACK_JITTER, STACK_JITTER, 2),  # type: ignore[attr-defined]
-                         yaw=float(rng.uniform(-STACK_YAW, STACK_YAW)))
+        s.place_on_stack(
+            name,
+            rng.uniform(-STACK_JITTER, STACK_JITTER, 2),  # type: ignore[attr-defined]
+            yaw=float(rng.uniform(-STACK_YAW, STACK_YAW)),
+        )
 
     def butter() -> None:
         s.apply_by_person("spread-butter")  # type: ignore[attr-defined]
