@@ -96,6 +96,7 @@ def control_step(library: str, skill: str | None, frames: int) -> None:
 
     from colada.envs import EnvOptions, make_env
     from colada.envs.kitchen import PROPRIO_DIM
+    from colada.envs.seeds import layout_seed
     from colada.skills import SkillLibrary
 
     lib = SkillLibrary.open(library, device="cpu")
@@ -109,7 +110,7 @@ def control_step(library: str, skill: str | None, frames: int) -> None:
     )  # proprioception only: images-only
     env = make_env("kitchen", skill, options=options)
     policy = lib.policy(skill)
-    env.reset(seed=10_000)
+    env.reset(seed=layout_seed("evaluation", 0, 0, task=skill))
     policy.reset()
     scene = env.scene
     render = act = physics = 0.0
