@@ -120,8 +120,12 @@ def pretrained_library(
     path = cache / "libraries" / name
     shipped = SHIPPED_LIBRARIES / name
     if not (path / "manifest.json").exists() and (shipped / "manifest.json").exists():
+        # Copied beside, then renamed: an interrupted copy never looks like a library.
+        partial = path.with_name(path.name + ".partial")
+        shutil.rmtree(partial, ignore_errors=True)
+        shutil.copytree(shipped, partial)
         shutil.rmtree(path, ignore_errors=True)
-        shutil.copytree(shipped, path)
+        partial.rename(path)
         if status:
             status(f"using the pretrained library that ships with COLADA ({name})")
     if (path / "manifest.json").exists():
