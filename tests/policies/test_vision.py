@@ -10,6 +10,7 @@ import pytest
 import torch
 
 from colada.errors import ConfigError
+from colada.policies.act import ACTConfig
 from colada.policies.backbone import ConvBackbone, SpatialSoftmax, make_backbone
 from colada.skills import SkillLibrary
 from colada.skills.build import policy_spec
@@ -29,33 +30,19 @@ GMM_TINY = dict(
     image_size=32,
     keypoints=8,
 )
-ACT_TINY = dict(
-    d_model=32,
-    n_heads=2,
-    ff_dim=64,
-    n_vae_layers=1,
-    n_encoder_layers=1,
-    n_decoder_layers=2,
-    chunk_size=5,
-    image_size=32,
-    dropout=0.0,
-    keypoints=8,
-)
+CONV = dict(backbone="conv", train_backbone=True, image_shift=2)
 
 
-def conv_spec(kind: str, state_dim: int = 6, action_dim: int = 3):
-    tiny = GMM_TINY if kind == "gmm-lora" else ACT_TINY
-    return policy_spec(
-        kind,
-        "cpu",
-        state_dim,
-        action_dim,
-        cameras=CAMS,
-        backbone="conv",
-        train_backbone=True,
-        image_shift=2,
-        **tiny,
-    )
+@pytest.fixture
+def conv_spec(spec):
+    """A tiny spec seeing through the conv backbone: conftest's tiny ACT, or a tiny GMM-LoRA."""
+
+    def make(kind: str = "act-lora", **kw):
+        if kind == "gmm-lora":
+            return policy_spec("gmm-lora", "cpu", 6, 3, cameras=CAMS, **{**CONV, **GMM_TINY, **kw})
+        return spec(kind, cameras=CAMS, **{"keypoints": 8, **CONV, **kw})
+
+    return make
 
 
 def backbone_tensors(lib: SkillLibrary) -> dict[str, torch.Tensor]:
@@ -104,12 +91,12 @@ def test_conv_backbone_shapes_and_keypoints() -> None:
     with pytest.raises(ConfigError, match="unknown image backbone 'vit'"):
         make_backbone("vit", pretrained=False)
     with pytest.raises(ConfigError, match="unknown image backbone"):
-        conv_spec("act-lora").config.__class__(state_dim=2, action_dim=2, backbone="vit")
+        ACTConfig(state_dim=2, action_dim=2, backbone="vit")
 
 
 @pytest.mark.parametrize("kind", ["act-lora", "gmm-lora"])
 def test_backbone_learns_in_pretraining_and_is_frozen_while_a_skill_learns(
-    tmp_path, episodes, kind
+    tmp_path, episodes, conv_spec, kind
 ) -> None:
     spec = conv_spec(kind)
     assert spec.recipe == "cpu-vision"
@@ -137,7 +124,7 @@ def test_backbone_learns_in_pretraining_and_is_frozen_while_a_skill_learns(
     )
     assert result.steps == 30
     learned = lib.model.adapter_state_dict("close")
-    assert any(k.endswith("lora_B") or "lora_B" in k for k in learned)
+    assert any("lora_B" in k for k in learned)
     assert any(
         float(v.abs().sum()) > 0 for k, v in learned.items() if "lora_B" in k
     )  # B starts at zero
@@ -145,7 +132,7 @@ def test_backbone_learns_in_pretraining_and_is_frozen_while_a_skill_learns(
     assert all(torch.equal(v, trained[k]) for k, v in backbone_tensors(lib).items())
 
 
-def test_features_are_cached_only_while_the_backbone_is_frozen(spec, episodes) -> None:
+def test_features_are_cached_only_while_the_backbone_is_frozen(conv_spec, episodes) -> None:
     from colada.data.dataset import SkillDataset
     from colada.policies.base import policy_class
     from colada.policies.normalize import NormStats
@@ -171,7 +158,7 @@ def test_features_are_cached_only_while_the_backbone_is_frozen(spec, episodes) -
 
 
 @pytest.fixture
-def seeing_library(tmp_path):
+def seeing_library(tmp_path, conv_spec):
     from colada.data.episodes import Episode
 
     rng = np.random.default_rng(0)
@@ -188,16 +175,7 @@ def seeing_library(tmp_path):
                 seed=0,
             )
         )
-    spec = policy_spec(
-        "act-lora",
-        "cpu",
-        2,
-        1,
-        cameras=CAMS,
-        backbone="conv",
-        train_backbone=True,
-        **{**ACT_TINY, "chunk_size": 1},
-    )
+    spec = conv_spec("act-lora", state_dim=2, action_dim=1, chunk_size=1, image_shift=0)
     lib = SkillLibrary.create(tmp_path / "lib", spec, device="cpu")
     lib.pretrain(
         {"look": ("look", eps)},
