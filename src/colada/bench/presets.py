@@ -41,6 +41,7 @@ class BenchPreset:
     cameras: tuple[str, ...] = ()
     image_size: int = 128
     object_state: bool = True  # False: proprioception only (with cameras: the policy sees only)
+    goal: bool = True  # False: no goal position in the state either (where the suite has one)
     backbone: str | None = None  # None: the model preset's image backbone
     max_steps: int | None = None  # None: each task's own step limit
     device: str = "auto"
@@ -67,6 +68,7 @@ class BenchPreset:
             "cameras": list(self.cameras),
             "image_size": self.image_size,
             "object_state": self.object_state,
+            "goal": self.goal,
             "backbone": self.backbone,
             "max_steps": self.max_steps,
             "device": self.device,
@@ -166,6 +168,7 @@ PRESETS: dict[str, BenchPreset] = {
         cameras=("corner", "gripperPOV"),
         image_size=64,
         object_state=False,
+        goal=False,
         backbone="conv",
         device="cpu",
         recipes=_recipes(

@@ -76,6 +76,7 @@ def _env_options(preset: BenchPreset) -> EnvOptions:
         image_size=preset.image_size,
         seed=preset.seed,
         object_state=preset.object_state,
+        goal=preset.goal,
     )
 
 

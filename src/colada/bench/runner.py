@@ -204,11 +204,12 @@ def _readme(res: dict[str, Any], policies: Sequence[str]) -> str:
 
 
 def _observations(cfg: dict) -> str:
-    state = (
-        "state"
-        if cfg.get("object_state", True)
-        else "proprioception only (no object or goal poses)"
-    )
+    if cfg.get("object_state", True):
+        state = "state"
+    elif cfg.get("goal", True):
+        state = "proprioception and the goal position (no object poses)"
+    else:
+        state = "proprioception only (no object or goal poses)"
     if not cfg["cameras"]:
         return state + " only" if state == "state" else state
     backbone = f", {cfg['backbone']} backbone" if cfg.get("backbone") else ""
