@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from colada.errors import ConfigError
@@ -148,3 +150,15 @@ def dialog_parts_from(args: argparse.Namespace):
         skills_file=args.skills,
         without=args.without,
     )
+
+
+@contextmanager
+def progress_bar(label: str, total: int | None = None) -> Iterator[Callable[[int, int], None]]:
+    """A transient rich bar; yields `update(done, total)` for a part's `progress=` callback."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), transient=True
+    ) as bar:
+        job = bar.add_task(label, total=total)
+        yield lambda done, total: bar.update(job, completed=done, total=total)

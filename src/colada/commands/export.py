@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from colada.commands._common import check_destination
+from colada.commands._common import check_destination, progress_bar
 from colada.errors import ConfigError
 
 
@@ -39,23 +39,15 @@ def run(args: argparse.Namespace) -> int:
     if fmt == "hdf5" and not dest.endswith((".hdf5", ".h5")):
         raise ConfigError(f"--to hdf5 must name an .hdf5 file, got '{dest}'")
     check_destination(dest, "--to", "folder" if fmt == "lerobot" else "file")
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     start = time.perf_counter()
-    with Progress(
-        TextColumn("encoding video frames"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        transient=True,
-    ) as bar:
-        job = bar.add_task("encode", total=None)
+    with progress_bar("encoding video frames") as progress:
         data = convert_episodes(
             args.data,
             fmt,
             dest,
             overwrite=args.overwrite,
-            progress=lambda done, total: bar.update(job, completed=done, total=total),
+            progress=progress,
         )
     steps = sum(len(e) for e in data.episodes)
     print(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from colada.commands._common import check_destination
+from colada.commands._common import check_destination, progress_bar
 from colada.errors import ConfigError
 
 
@@ -53,7 +53,6 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from colada.data.formats import write_episode_file
     from colada.envs.base import EnvOptions, check_cameras, get_suite
@@ -84,14 +83,7 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.teleop != "scripted":
         return _record_teleop(args, spec, options)
-    with Progress(
-        TextColumn(f"recording {args.suite}/{args.task}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        transient=True,
-    ) as bar:
-        job = bar.add_task("record", total=args.episodes)
+    with progress_bar(f"recording {args.suite}/{args.task}", args.episodes) as progress:
         demos = record_demos(
             args.suite,
             args.task,
@@ -100,23 +92,10 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             noise=args.noise,
             max_attempts=args.max_attempts,
-            progress=lambda done, total: bar.update(job, completed=done),
+            progress=progress,
         )
-    with Progress(
-        TextColumn("encoding video frames"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        transient=True,
-    ) as bar:
-        job = bar.add_task("encode", total=None)
-        path = write_episode_file(
-            args.out,
-            demos,
-            args.format,
-            overwrite=True,
-            progress=lambda done, total: bar.update(job, completed=done, total=total),
-        )
+    with progress_bar("encoding video frames") as progress:
+        path = write_episode_file(args.out, demos, args.format, overwrite=True, progress=progress)
     steps = sum(len(e) for e in demos.episodes)
     print(
         f"wrote {len(demos.episodes)} episodes ({steps} steps, state {demos.state_dim}, "
