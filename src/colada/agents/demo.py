@@ -240,10 +240,10 @@ def run_demo(
         if not seen.cameras:
             frames.append(scene.render("front", 256))
             return
-        # What the robot saw: its cameras side by side at their own size (enlarged when written).
-        frames.append(
-            np.concatenate([scene.render(cam, seen.image_size) for cam in seen.cameras], axis=1)
-        )
+        # What the robot saw: the pictures its last step observed, side by side at their own size
+        # (enlarged when written), not rendered a second time.
+        seen_now = scene.last_observation
+        frames.append(np.concatenate([seen_now[f"{cam}_rgb"] for cam in seen.cameras], axis=1))
 
     suite = get_suite(DEMO_SUITE)
     learn = (

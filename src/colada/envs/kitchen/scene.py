@@ -658,6 +658,7 @@ class KitchenScene:
         obs = {"state": state if self.object_state else state[:PROPRIO_DIM].copy()}
         for cam in self.cameras if cameras is None else cameras:
             obs[f"{cam}_rgb"] = self.render(cam, image_size)
+        self.last_observation = obs  # what `step` just returned, for a recorder to reuse
         return obs
 
     def render(self, camera: str, size: int | None = None) -> np.ndarray:
