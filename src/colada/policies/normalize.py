@@ -1,4 +1,12 @@
-"""Per-skill normalization statistics: z-score of state and actions, std clipped at 1e-2."""
+"""Per-skill normalization statistics: z-score of state and actions, std clipped at 1e-2.
+
+A state entry that never varied in a skill's demonstrations (the spatula's butter in every
+add-ham demo: none) is stored with std 0 and normalizes to 0 whatever its value: the skill's
+policy learned nothing about it, so it must not react to it. Dividing by the 1e-2 floor instead
+turned a spatula left buttered by a failed spread into a 100-sigma input, and every later step's
+first action into a joint jump the safety monitor stopped. Stats written before this rule have
+no zero std and behave as they did.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +18,7 @@ import numpy as np
 from colada.errors import ConfigError
 
 STD_MIN = 1e-2
+CONSTANT_STD = 1e-6  # a state entry whose std is below this never varied: ignored
 IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
 IMAGENET_STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
 
@@ -29,19 +38,27 @@ class NormStats:
         a = np.concatenate([np.asarray(x, dtype=np.float64) for x in actions], axis=0)
         return cls(
             state_mean=s.mean(0).astype(np.float32),
-            state_std=np.maximum(s.std(0), STD_MIN).astype(np.float32),
+            state_std=_state_std(s.std(0)),
             action_mean=a.mean(0).astype(np.float32),
             action_std=np.maximum(a.std(0), STD_MIN).astype(np.float32),
         )
 
     def normalize_state(self, state: np.ndarray) -> np.ndarray:
-        return ((state - self.state_mean) / self.state_std).astype(np.float32)
+        """(state - mean) / std, with 0 for the entries that never varied (std 0)."""
+        centred = np.asarray(state, dtype=np.float32) - self.state_mean
+        out = np.zeros(np.broadcast_shapes(centred.shape, self.state_std.shape), dtype=np.float32)
+        return np.divide(centred, self.state_std, out=out, where=self.state_std > 0)
 
     def normalize_action(self, action: np.ndarray) -> np.ndarray:
         return ((action - self.action_mean) / self.action_std).astype(np.float32)
 
     def unnormalize_action(self, action: np.ndarray) -> np.ndarray:
         return (action * self.action_std + self.action_mean).astype(np.float32)
+
+    @property
+    def ignored_state(self) -> np.ndarray:
+        """Indices of the state entries this skill's policy ignores (they never varied)."""
+        return np.flatnonzero(self.state_std == 0)
 
     def to_json(self) -> dict[str, list[float]]:
         return {
@@ -60,3 +77,7 @@ class NormStats:
             )
         except KeyError as e:
             raise ConfigError(f"normalization stats lack '{e.args[0]}'") from None
+
+
+def _state_std(std: np.ndarray) -> np.ndarray:
+    return np.where(std < CONSTANT_STD, 0.0, np.maximum(std, STD_MIN)).astype(np.float32)
