@@ -177,6 +177,38 @@ def test_the_shipped_libraries_stand_in_for_the_first_pretraining(tmp_path):
     assert manifest["base"]["pretraining"]["object_state"] is False
 
 
+def test_an_interrupted_first_pretraining_leaves_no_library_behind(tmp_path, monkeypatch):
+    """A first run stopped while it pretrains must not leave a library a later run takes for the
+    pretrained robot (the library exists before it trains); one that lacks a skill is rebuilt."""
+    import colada.agents.demo as demo
+    from colada.skills import SkillLibrary
+
+    real = demo.pretrain_suite
+
+    def interrupted(library, *args, **kwargs):
+        real(library, *args, **kwargs)
+        raise KeyboardInterrupt  # Ctrl-C at the last moment: the library is all there
+
+    monkeypatch.setattr(demo, "pretrain_suite", interrupted)
+    kw = dict(steps=3, demos=1, seed=0, device="cpu")
+    with pytest.raises(KeyboardInterrupt):
+        demo.pretrained_library(tmp_path, status=None, **kw)
+    monkeypatch.undo()
+    assert not [p for p in (tmp_path / "libraries").iterdir() if not p.name.endswith(".partial")]
+
+    said: list[str] = []
+    path = demo.pretrained_library(tmp_path, status=said.append, **kw)
+    assert "first run: pretraining" in " ".join(said)
+    assert not path.with_name(path.name + ".partial").exists()
+    lib = SkillLibrary.open(path, device="cpu")
+    assert "add-ham" in lib.names and "add-tomato" not in lib.names
+    lib.remove("add-ham")
+    said.clear()
+    again = demo.pretrained_library(tmp_path, status=said.append, **kw)
+    assert "rebuilding the pretrained library (it lacks add-ham)" in said
+    assert "add-ham" in SkillLibrary.open(again, device="cpu").names
+
+
 def test_a_session_of_the_robot_that_sees(tmp_path):
     """`colada demo --vision`: the shipped vision library, a skill learned from camera demos
     (features cached), and a video of what the three cameras saw."""

@@ -128,21 +128,27 @@ def pretrained_library(
         partial.rename(path)
         if status:
             status(f"using the pretrained library that ships with COLADA ({name})")
+    tasks = [t for t in get_suite(DEMO_SUITE).task_names if t not in DEMO_UNKNOWN]
     if (path / "manifest.json").exists():
         try:
-            SkillLibrary.open(path, device="cpu")
-            return path
+            missing = [t for t in tasks if t not in SkillLibrary.open(path, device="cpu").names]
+            if not missing:
+                return path
+            reason = f"it lacks {', '.join(missing)}"
         except LibraryError as e:
-            if status:
-                status(f"rebuilding the pretrained library ({e})")
-    tasks = [t for t in get_suite(DEMO_SUITE).task_names if t not in DEMO_UNKNOWN]
+            reason = str(e)
+        if status:
+            status(f"rebuilding the pretrained library ({reason})")
     if status:
         status(
             f"first run: pretraining the robot on {len(tasks)} kitchen skills ({', '.join(tasks)})"
         )
     seen = observation(vision)
+    # Built beside, then renamed: an interrupted pretraining never looks like a library (a
+    # library is created before it trains, so one stopped halfway would open, with no skills).
+    partial = path.with_name(path.name + ".partial")
     pretrain_suite(
-        path,
+        partial,
         DEMO_SUITE,
         tasks=tasks,
         demos=demos,
@@ -160,6 +166,8 @@ def pretrained_library(
         demo_cache=cache / "demos",
         command="colada demo" + (" --vision" if vision else "") + " (its first run)",
     )
+    shutil.rmtree(path, ignore_errors=True)
+    partial.rename(path)
     return path
 
 
