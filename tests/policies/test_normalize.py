@@ -11,9 +11,18 @@ from colada.policies.normalize import STD_MIN, NormStats
 
 def _stats() -> NormStats:
     rng = np.random.default_rng(0)
-    # Entry 0 varies widely, entry 1 barely (below the floor), entry 2 never (a flag always 0).
+    # Entry 0 varies widely, entry 1 a little (below the floor), entry 2 never (a flag always
+    # 0), entry 3 only by jitter (a resting slice's quaternion).
     states = [
-        np.stack([rng.normal(0, 2, 50), rng.normal(5, 1e-3, 50), np.zeros(50)], axis=1)
+        np.stack(
+            [
+                rng.normal(0, 2, 50),
+                rng.normal(5, 4e-3, 50),
+                np.zeros(50),
+                rng.normal(1, 3e-4, 50),
+            ],
+            axis=1,
+        )
         for _ in range(3)
     ]
     actions = [rng.normal(0, 1, (50, 2)) for _ in range(3)]
@@ -22,11 +31,12 @@ def _stats() -> NormStats:
 
 def test_an_entry_that_never_varied_is_ignored_whatever_its_value():
     stats = _stats()
-    assert stats.state_std[2] == 0.0
-    assert stats.ignored_state.tolist() == [2]
-    # A failed step left the flag set: a skill that never saw it set does not react to it.
-    flagged = stats.normalize_state(np.array([1.0, 5.0, 1.0], dtype=np.float32))
-    assert flagged[2] == 0.0
+    assert stats.state_std[2] == 0.0 and stats.state_std[3] == 0.0
+    assert stats.ignored_state.tolist() == [2, 3]
+    # A failed step left the flag set and the slice tilted: a skill that never saw either
+    # change does not react to them.
+    flagged = stats.normalize_state(np.array([1.0, 5.0, 1.0, 0.96], dtype=np.float32))
+    assert flagged[2] == 0.0 and flagged[3] == 0.0
     assert np.isfinite(flagged).all()
     # The entries that did vary normalize as before: the wide one by its std, the barely
     # varying one by the floor.
@@ -37,7 +47,7 @@ def test_an_entry_that_never_varied_is_ignored_whatever_its_value():
 
 def test_batches_normalize_like_single_states_and_the_rule_survives_json():
     stats = _stats()
-    batch = np.array([[1.0, 5.0, 1.0], [-3.0, 4.9, 0.0]], dtype=np.float32)
+    batch = np.array([[1.0, 5.0, 1.0, 1.0], [-3.0, 4.9, 0.0, 0.9]], dtype=np.float32)
     rows = np.stack([stats.normalize_state(s) for s in batch])
     np.testing.assert_array_equal(stats.normalize_state(batch), rows)
     again = NormStats.from_json(json.loads(json.dumps(stats.to_json())))

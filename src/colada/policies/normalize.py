@@ -1,7 +1,7 @@
 """Per-skill normalization statistics: z-score of state and actions, std clipped at 1e-2.
 
 A state entry that never varied in a skill's demonstrations (the spatula's butter in every
-add-ham demo: none) is stored with std 0 and normalizes to 0 whatever its value: the skill's
+add-ham demo: none; a resting slice's tilt, beyond jitter) is stored with std 0 and normalizes to 0 whatever its value: the skill's
 policy learned nothing about it, so it must not react to it. Dividing by the 1e-2 floor instead
 turned a spatula left buttered by a failed spread into a 100-sigma input, and every later step's
 first action into a joint jump the safety monitor stopped. Stats written before this rule have
@@ -18,7 +18,11 @@ import numpy as np
 from colada.errors import ConfigError
 
 STD_MIN = 1e-2
-CONSTANT_STD = 1e-6  # a state entry whose std is below this never varied: ignored
+# A state entry whose std is below this never varied beyond jitter (a millimetre, or a resting
+# object's quaternion wobbling by 1e-4-1e-3 under contact): ignored. The place-top-bread policy
+# met a cheese tilted 32 degrees by a failed add-cheese as a 28-sigma input on its qx (std 8e-4
+# in its demos, floored to 1e-2), and asked for a joint jump at its first action.
+CONSTANT_STD = 1e-3
 IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
 IMAGENET_STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
 
