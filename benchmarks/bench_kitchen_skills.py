@@ -19,7 +19,7 @@ interval.
 and its own joints and gripper, no object poses, and a CNN trained with the base.
 
     python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0] [--vision]
-        [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d50-v6]   # skip pretraining
+        [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d50-v8]   # skip pretraining
         [--steps N --learn-steps N]                                          # N small: a smoke run
 
 Prints a table of successes per skill with the training times, and per sandwich the success of

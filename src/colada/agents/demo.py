@@ -42,8 +42,10 @@ PRETRAIN_DEMOS = 50  # per pretrained skill: layouts enough for the honest state
 # noise-free expert, who never misses, never shows. At 0.7 every expert still succeeds.
 PRETRAIN_NOISE = 0.7
 # Bump when the demo's pretraining recipe changes, to rebuild caches (6: FR3 kitchen v7, seed
-# ranges; 7: DART noise, kitchen v8).
-LIBRARY_VERSION = 7
+# ranges; 7: DART noise, kitchen v8; 8: the state robot's stats ignore entries that never varied,
+# policies/normalize.py - its network is version 7's, its stats recomputed from the same demos).
+LIBRARY_VERSION = 8
+VISION_LIBRARY_VERSION = 7  # the vision robot's library, whose stats are as they were
 # `colada demo --vision`: the robot sees the kitchen only through its three cameras (64 px) and
 # its own joints; a small CNN learns to see with the base in pretraining (policies/backbone.py).
 VISION_IMAGE_SIZE = 64
@@ -113,7 +115,8 @@ def pretrained_library(
 ) -> Path:
     """The demo's pretrained library: in the cache, else copied from the shipped ones, else built."""
     kind = f"vision{VISION_VERSION}-" if vision else ""
-    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{LIBRARY_VERSION}" + (
+    version = VISION_LIBRARY_VERSION if vision else LIBRARY_VERSION
+    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{version}" + (
         f"-s{steps}" if steps else ""
     )
     name += f"-seed{seed}" if seed else ""
