@@ -303,15 +303,9 @@ def presets(names: list[str]) -> None:
         for cams in ((), ("front", "wrist")):
             cfg = ACTConfig.from_preset("cpu", S, A, cameras=cams, pretrained_backbone=False, **kw)
             model = ACTLoRA(cfg)
-            model.add_skill("a")
-            model.add_skill("b")
+            model.add_skill("a", "", NormStats.identity(S, A))
+            model.add_skill("b", "", NormStats.identity(S, A))
             model.eval()
-            stats = NormStats(
-                np.zeros(S, np.float32),
-                np.ones(S, np.float32),
-                np.zeros(A, np.float32),
-                np.ones(A, np.float32),
-            )
             obs = {"state": np.zeros(S, np.float32)}
             for cam in cams:
                 obs[f"{cam}_rgb"] = np.zeros((cfg.image_size, cfg.image_size, 3), np.uint8)
@@ -321,7 +315,7 @@ def presets(names: list[str]) -> None:
                 object.__setattr__(
                     model, "config", type(cfg)(**{**cfg.to_json(), "execution": mode})
                 )
-                runners[mode] = {k: model.runner(k, stats, torch.device("cpu")) for k in ("a", "b")}
+                runners[mode] = {k: model.runner(k, torch.device("cpu")) for k in ("a", "b")}
                 runner = runners[mode]["a"]
                 runner.reset()
                 act_ms[mode] = timed(lambda r=runner, o=obs: r.act(o), 100, mean=True)

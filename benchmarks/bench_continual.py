@@ -47,9 +47,9 @@ def main() -> None:
     for kind, recipe in preset.recipes.items():
         spec = policy_spec(kind, recipe.model_preset, S, A, **recipe.overrides)
         model = policy_class(kind)(spec.config)
-        model.add_skill("a", "do a")
-        model.add_skill("b", "do b")
-        ds = SkillDataset("a", eps, stats, model.chunk_size, history=model.history)
+        model.add_skill("a", "do a", stats)
+        model.add_skill("b", "do b", stats)
+        ds = SkillDataset("a", eps, model.chunk_size, history=model.history)
         sampler = SkillSampler({"a": ds}, recipe.pretrain.batch_size)
         figures = {}
         for mode in ("pretrain", "learn"):
@@ -66,7 +66,7 @@ def main() -> None:
                 opt.step()
             figures[mode] = (time.perf_counter() - t0) / args.steps * 1e3
         model.eval()
-        runner = model.runner("b", stats, torch.device("cpu"))
+        runner = model.runner("b", torch.device("cpu"))
         runner.reset()
         obs = {"state": rng.normal(size=S).astype(np.float32)}
         for _ in range(3):

@@ -53,10 +53,7 @@ SHARED = {"colada", "colada.errors", "colada.io", "colada.protocols", "colada.st
 
 # Imports that break the arrows today, each with the issue item that removes it. The test fails
 # when one of them is gone, so this list always says what remains.
-KNOWN: dict[tuple[str, str], str] = {
-    # issue 21 item 1: normalization lives with the model; NormStats moves to data/ if needed.
-    ("data/dataset.py", "colada.policies.normalize"): "issue 21 item 1",
-}
+KNOWN: dict[tuple[str, str], str] = {}
 # Import circles are allowed only inside these folders (the FR3 and dialog issues rework them).
 CIRCLES_ALLOWED = ("colada.envs.kitchen", "colada.dialog")
 

@@ -65,8 +65,13 @@ def inputs(a: argparse.Namespace, batch: int) -> dict[str, torch.Tensor]:
 
 
 def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Module, int]:
+    import inspect
+
+    import numpy as np
+
     from colada.policies.act import ACTConfig
     from colada.policies.act_lora import ACTFull, ACTLoRA
+    from colada.policies.normalize import NormStats
 
     try:
         from_preset = ACTConfig.from_preset
@@ -109,24 +114,30 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
     )
     learn = a.row.startswith("learn")
     model = ACTLoRA(cfg) if learn or a.row.startswith("chunk") else ACTFull(cfg)
-    model.add_skill("skill")
+    S, A = a.state_dim, a.action_dim
+    stats = NormStats(
+        np.zeros(S, np.float32),
+        np.ones(S, np.float32),
+        np.zeros(A, np.float32),
+        np.ones(A, np.float32),
+    )
+    # This checkout registers a skill's stats with it; an older one (--before) took them per runner.
+    registers_stats = "stats" in inspect.signature(model.add_skill).parameters
+    if registers_stats:
+        model.add_skill("skill", "", stats)
+    else:
+        model.add_skill("skill")
     x = inputs(a, 1 if a.row.startswith("chunk") else a.batch)
     if a.row.startswith("chunk"):  # what a control step runs: the skill's runner
-        import numpy as np
-
-        from colada.policies.normalize import NormStats
-
         model.eval()
         images = x["images"] if cams else None
         state = x["state"]
-        S, A = a.state_dim, a.action_dim
-        stats = NormStats(
-            np.zeros(S, np.float32),
-            np.ones(S, np.float32),
-            np.zeros(A, np.float32),
-            np.ones(A, np.float32),
+        device = torch.device("cpu")
+        runner = (
+            model.runner("skill", device)
+            if registers_stats
+            else model.runner("skill", stats, device)
         )
-        runner = model.runner("skill", stats, torch.device("cpu"))
         predict_chunk = getattr(
             runner, "predict_chunk", None
         )  # a checkout older than it: the model's

@@ -35,8 +35,8 @@ def test_act_overfits_a_tiny_dataset(cameras, episodes):
     eps = episodes(0.3, n=2, T=12, cameras=cameras)
     stats = NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
     model = ACTLoRA(act_config("cpu", 6, 3, cameras=cameras, pretrained_backbone=False, **TINY))
-    model.add_skill("s")
-    ds = SkillDataset("s", eps, stats, chunk_size=4, cameras=cameras, image_size=32)
+    model.add_skill("s", "", stats)
+    ds = SkillDataset("s", eps, chunk_size=4, cameras=cameras, image_size=32)
     cache_features(model, [ds], torch.device("cpu"))
     assert (ds.features is not None) == bool(cameras)
     result = Trainer(

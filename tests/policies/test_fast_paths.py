@@ -4,7 +4,6 @@ cheap dropout."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 import torch
 import torch.nn.functional as F
@@ -92,8 +91,8 @@ def two_skill_model(**overrides) -> ACTLoRA:
     """A small ACT-LoRA with skills "a" and "b" whose adapters differ from the base (B != 0)."""
     torch.manual_seed(0)
     model = ACTLoRA(ACTConfig.from_preset("cpu", 6, 3, **SIZE, **overrides))
-    model.add_skill("a")
-    model.add_skill("b")
+    model.add_skill("a", "", NormStats.identity(6, 3))
+    model.add_skill("b", "", NormStats.identity(6, 3))
     with torch.no_grad():
         for n, p in model.named_parameters():
             if "lora_B" in n:
@@ -151,15 +150,9 @@ def test_dropout_keeps_one_minus_p_unbiased_and_is_seeded():
 @pytest.mark.parametrize("cameras", [(), ("front", "wrist")])
 def test_a_runners_frozen_network_acts_as_the_eager_one_and_follows_learning(cameras):
     model = two_skill_model(cameras=cameras, image_size=32, pretrained_backbone=False)
-    stats = NormStats(
-        np.zeros(6, np.float32),
-        np.ones(6, np.float32),
-        np.zeros(3, np.float32),
-        np.ones(3, np.float32),
-    )
     state = torch.randn(1, 6)
     images = torch.rand(1, len(cameras), 3, 32, 32) if cameras else None
-    runners = {k: model.runner(k, stats, torch.device("cpu")) for k in ("a", "b")}
+    runners = {k: model.runner(k, torch.device("cpu")) for k in ("a", "b")}
 
     def eager(skill: str) -> torch.Tensor:
         with torch.inference_mode():

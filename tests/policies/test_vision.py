@@ -139,12 +139,13 @@ def test_features_are_cached_only_while_the_backbone_is_frozen(conv_spec, episod
 
     s = conv_spec("act-lora")
     model = policy_class(s.kind)(s.config)
-    model.add_skill("reach")
     eps = episodes(0.0, cameras=CAMS)
-    stats = NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
+    model.add_skill(
+        "reach", "", NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
+    )
 
     def dataset() -> SkillDataset:
-        return SkillDataset("reach", eps, stats, model.chunk_size, cameras=CAMS, image_size=32)
+        return SkillDataset("reach", eps, model.chunk_size, cameras=CAMS, image_size=32)
 
     model.trainable_parameters("pretrain")
     assert not model.backbone_frozen

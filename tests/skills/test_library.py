@@ -151,8 +151,9 @@ def test_the_base_alone_is_the_model_with_no_adapter_and_changes_nothing(
     for s in ("reach", "push"):
         assert np.array_equal(rollout_actions(lib, s, obs), before[s])
     # A fresh adapter starts at zero (B = 0): exactly the base, bitwise.
-    lib.model.add_skill("fresh", "reach the goal")  # GMM-LoRA: the same language as the base gets
-    fresh = _actions(lib.model.runner("fresh", lib.stats("reach"), lib.device), obs)
+    # GMM-LoRA: the same language as the base gets; the same stats as `base_policy("reach")`.
+    lib.model.add_skill("fresh", "reach the goal", lib.stats("reach"))
+    fresh = _actions(lib.model.runner("fresh", lib.device), obs)
     assert np.array_equal(_actions(lib.base_policy("reach", "reach the goal"), obs), fresh)
     with pytest.raises(UnknownSkillError):
         lib.base_policy("juggle")

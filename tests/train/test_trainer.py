@@ -43,8 +43,8 @@ def _setup(episodes):
     eps = episodes(0.2, n=2, T=16)
     stats = NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
     model = ACTLoRA(ACTConfig.from_preset("cpu", 6, 3, **TINY))
-    model.add_skill("s")
-    return model, SkillSampler({"s": SkillDataset("s", eps, stats, 4)}, 8)
+    model.add_skill("s", "", stats)
+    return model, SkillSampler({"s": SkillDataset("s", eps, 4)}, 8)
 
 
 def test_resume_after_interrupt_reaches_the_same_weights(tmp_path, episodes):

@@ -1,8 +1,10 @@
 """Training samples of one skill, held in memory and batched by vectorized indexing.
 
-A sample is a timestep t of an episode: the (normalized) state at t - or a window of the last
-`history` states - the images or cached backbone features at t, and the next `chunk_size`
-actions, zero-padded past the episode's end with an `is_pad` mask (ACT's sampling).
+A sample is a timestep t of an episode: the state at t - or a window of the last `history`
+states - the images or cached backbone features at t, and the next `chunk_size` actions,
+zero-padded past the episode's end with an `is_pad` mask (ACT's sampling). State and actions are
+in the demonstrations' own units: the policy normalizes them with the stats registered with the
+skill (`SkillModel.add_skill`), as it does when it acts.
 Demonstration sets here are small (a few to a few hundred episodes), so everything lives in
 tensors and a batch is one gather: no DataLoader workers competing for two cores.
 """
@@ -17,7 +19,6 @@ import torch.nn.functional as F
 
 from colada.data.episodes import Episode
 from colada.errors import EpisodeError, ShapeMismatchError
-from colada.policies.normalize import NormStats
 
 
 class SkillDataset:
@@ -27,7 +28,6 @@ class SkillDataset:
         self,
         skill: str,
         episodes: Sequence[Episode],
-        stats: NormStats,
         chunk_size: int,
         cameras: Sequence[str] = (),
         image_size: int | None = None,
@@ -43,15 +43,13 @@ class SkillDataset:
         self.lengths = lengths
         self.starts = np.concatenate([[0], np.cumsum(lengths)[:-1]])
         self.state = torch.from_numpy(
-            np.concatenate(
-                [stats.normalize_state(np.asarray(e.obs["state"], np.float32)) for e in episodes]
-            )
+            np.concatenate([np.asarray(e.obs["state"], np.float32) for e in episodes])
         )
         t_max = int(lengths.max())
         A = episodes[0].actions.shape[1]
         padded = np.zeros((len(episodes), t_max + chunk_size, A), dtype=np.float32)
         for i, e in enumerate(episodes):
-            padded[i, : len(e)] = stats.normalize_action(np.asarray(e.actions, np.float32))
+            padded[i, : len(e)] = np.asarray(e.actions, np.float32)
         self.actions = torch.from_numpy(padded)
         self.episode_of = torch.from_numpy(np.repeat(np.arange(len(episodes)), lengths))
         self.t_of = torch.from_numpy(np.concatenate([np.arange(n) for n in lengths]))

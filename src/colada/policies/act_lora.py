@@ -5,7 +5,8 @@ Adapters (`colada.policies.lora`) sit on our transformer's named linears (`LORA_
 attention q/k/v/out and feed-forward of the CVAE encoder, the state encoder and the decoder.
 Learning a skill trains only that skill's adapter; the base and every other adapter are not in
 the optimizer and have requires_grad off, so their tensors - and the other skills' actions -
-stay bitwise identical.
+stay bitwise identical. Each skill's normalization stats are registered with it
+(`add_skill`) and applied here, in `compute_loss` and in `ACTRunner`.
 """
 
 from __future__ import annotations
@@ -54,7 +55,8 @@ class _ACTFamily(SkillModel):
                         images.shape
                     )
                 features = self.image_features(images)
-        return self.net.loss(batch["state"], features, batch["actions"], batch["is_pad"])
+        state, actions = self.normalized(batch)
+        return self.net.loss(state, features, actions, batch["is_pad"])
 
     # -- weights --------------------------------------------------------------------------
     def base_state_dict(self) -> dict[str, torch.Tensor]:
@@ -64,16 +66,13 @@ class _ACTFamily(SkillModel):
         load_base_tensors(self.net, state)
 
     # -- execution ------------------------------------------------------------------------
-    def runner(self, skill: str, stats: NormStats, device: torch.device) -> ACTRunner:
-        self._require(skill)
-        return ACTRunner(self, skill, stats, device)
+    def runner(self, skill: str, device: torch.device) -> ACTRunner:
+        return ACTRunner(self, skill, self.stats(skill), device)
 
-    def base_runner(
-        self, stats: NormStats, device: torch.device, description: str = ""
-    ) -> ACTRunner:
+    def base_runner(self, stats_of: str, device: torch.device, description: str = "") -> ACTRunner:
         # ACT reads no language: the base alone is the network with every adapter off (for the
         # `act` baseline, which has none, the network as it is).
-        return ACTRunner(self, None, stats, device)
+        return ACTRunner(self, None, self.stats(stats_of), device)
 
     def predict_chunk(
         self, skill: str | None, state: torch.Tensor, images: torch.Tensor | None
@@ -114,13 +113,10 @@ class ACTFull(_ACTFamily):
 
     uses_adapters = False
 
-    def add_skill(self, skill: str, description: str = "") -> None:
-        if skill in self.skills:
-            raise ConfigError(f"skill '{skill}' already exists")
+    def _add_skill(self, skill: str, description: str) -> None:
         self.skills.append(skill)
 
-    def remove_skill(self, skill: str) -> None:
-        self._require(skill)
+    def _remove_skill(self, skill: str) -> None:
         self.skills.remove(skill)
 
     def set_skill(self, skill: str | None) -> None:
@@ -154,8 +150,8 @@ class ACTFull(_ACTFamily):
 
 
 class ACTRunner:
-    """Executes one skill (None: the base alone): normalizes observations, predicts chunks,
-    ensembles or queues them."""
+    """Executes one skill (None: the base alone): normalizes observations with `stats` (the
+    skill's, from the model), predicts chunks, ensembles or queues them."""
 
     def __init__(
         self, model: _ACTFamily, skill: str | None, stats: NormStats, device: torch.device

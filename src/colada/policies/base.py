@@ -1,37 +1,33 @@
 """The contract between a policy family and the skill library, and a small registry.
 
 A `SkillModel` holds one network for every skill of a library: a shared base plus, for adapter
-families, one adapter per skill. The library saves `base_state_dict()` and each
-`adapter_state_dict(skill)` as safetensors, and asks `runner(skill, stats)` for an object with
-`reset()` and `act(obs) -> float32 [A]`.
+families, one adapter per skill, and each skill's normalization stats, registered with it
+(`add_skill(skill, description, stats)`). The model normalizes inside: `compute_loss` takes a
+batch in the demonstrations' own units, and `runner(skill, device)` gives an object with
+`reset()` and `act(obs) -> float32 [A]` (a `colada.protocols.Policy`) that normalizes with the
+same stats, so training and acting cannot disagree. The library saves `base_state_dict()`, each
+`adapter_state_dict(skill)` as safetensors and each `stats(skill)` as JSON.
 """
 
 from __future__ import annotations
 
 import abc
 from collections.abc import Callable, Iterator
-from typing import Any, ClassVar, Protocol
+from typing import Any, ClassVar
 
 import numpy as np
 import torch
 from torch import nn
 
-from colada.errors import ConfigError, UnknownNameError, UnknownSkillError
+from colada.errors import ConfigError, ShapeMismatchError, UnknownNameError, UnknownSkillError
 from colada.policies.normalize import NormStats
+from colada.protocols import Policy
 
 Batch = dict[str, Any]
 
 
-class Runner(Protocol):
-    """What `SkillLibrary.policy(name)` returns."""
-
-    def reset(self) -> None: ...
-
-    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray: ...
-
-
 class SkillModel(nn.Module, abc.ABC):
-    """A policy network serving all skills of one library."""
+    """A policy network serving all skills of one library, with each skill's normalization."""
 
     kind: ClassVar[str]
     config_class: ClassVar[Any]
@@ -39,6 +35,10 @@ class SkillModel(nn.Module, abc.ABC):
     history: ClassVar[int] = 1  # observation steps per sample (GMM uses a window)
 
     config: Any
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._stats: dict[str, NormStats] = {}
 
     # Every family's config carries these fields, so the model answers from it.
     @property
@@ -88,13 +88,57 @@ class SkillModel(nn.Module, abc.ABC):
         """Images in [0, 1] -> frozen-backbone features [..., C, h, w] (the network's backbone)."""
         return self.net.image_features(images)  # type: ignore[attr-defined]
 
-    @abc.abstractmethod
-    def add_skill(self, skill: str, description: str = "") -> None:
-        """Make room for a skill (a fresh adapter for adapter families)."""
+    # -- skills and their normalization ----------------------------------------------------
+    def add_skill(self, skill: str, description: str, stats: NormStats) -> None:
+        """Make room for a skill (a fresh adapter for adapter families), normalized with `stats`
+        in training and acting alike."""
+        if skill in self.skills:
+            raise ConfigError(f"skill '{skill}' already exists")
+        self._check_stats(skill, stats)
+        self._add_skill(skill, description)
+        self._stats[skill] = stats
+
+    def remove_skill(self, skill: str) -> None:
+        """Drop a skill's own parameters and stats."""
+        self._require(skill)
+        self._remove_skill(skill)
+        self._stats.pop(skill, None)
+
+    def stats(self, skill: str) -> NormStats:
+        """The normalization stats registered with `skill`."""
+        self._require(skill)
+        return self._stats[skill]
+
+    def _check_stats(self, skill: str, stats: NormStats) -> None:
+        sizes = {"state": int(self.config.state_dim), "action": int(self.config.action_dim)}
+        for kind, size in sizes.items():
+            for field in ("mean", "std"):
+                shape = tuple(np.shape(getattr(stats, f"{kind}_{field}")))
+                if shape != (size,):
+                    raise ShapeMismatchError(
+                        f"skill '{skill}': normalization {kind}_{field} has shape {shape}, expected ({size},)"
+                    )
+
+    def normalized(self, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
+        """A batch's state and action chunk in its skill's normalized units. Padded steps are 0
+        (the dataset pads in the demonstrations' units)."""
+        stats = self.stats(batch["skill"])
+        state, actions = batch["state"], batch["actions"]
+
+        def tensor(x: np.ndarray) -> torch.Tensor:
+            return torch.from_numpy(x).to(state.device)
+
+        state = (state - tensor(stats.state_mean)) / tensor(stats.state_std)
+        actions = (actions - tensor(stats.action_mean)) / tensor(stats.action_std)
+        return state, actions.masked_fill(batch["is_pad"][..., None], 0.0)
 
     @abc.abstractmethod
-    def remove_skill(self, skill: str) -> None:
-        """Drop a skill's own parameters."""
+    def _add_skill(self, skill: str, description: str) -> None:
+        """The family's own room for a new skill (an adapter; GMM-LoRA also its language)."""
+
+    @abc.abstractmethod
+    def _remove_skill(self, skill: str) -> None:
+        """Drop the family's own parameters of `skill`."""
 
     @abc.abstractmethod
     def set_skill(self, skill: str | None) -> None:
@@ -102,7 +146,8 @@ class SkillModel(nn.Module, abc.ABC):
 
     @abc.abstractmethod
     def compute_loss(self, batch: Batch) -> tuple[torch.Tensor, dict[str, float]]:
-        """Training loss of one batch of a single skill (`batch["skill"]`)."""
+        """Training loss of one batch of a single skill (`batch["skill"]`), state and actions in
+        the demonstrations' units (normalized here, with `normalized`)."""
 
     @abc.abstractmethod
     def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
@@ -125,13 +170,13 @@ class SkillModel(nn.Module, abc.ABC):
         """Load a skill's own weights."""
 
     @abc.abstractmethod
-    def runner(self, skill: str, stats: NormStats, device: torch.device) -> Runner:
-        """An executor of `skill` with its normalization stats."""
+    def runner(self, skill: str, device: torch.device) -> Policy:
+        """An executor of `skill`, normalizing with the skill's stats."""
 
-    def base_runner(self, stats: NormStats, device: torch.device, description: str = "") -> Runner:
+    def base_runner(self, stats_of: str, device: torch.device, description: str = "") -> Policy:
         """An executor of the shared base with no skill's adapter (what the model does on a task
-        before it has learned it), normalizing with `stats`; a language-conditioned family
-        conditions on `description`."""
+        before it has learned it). The base has no normalization of its own: it normalizes with
+        skill `stats_of`'s stats. A language-conditioned family conditions on `description`."""
         raise ConfigError(f"policy '{self.kind}' cannot run its base alone")
 
     def parameter_counts(self) -> dict[str, int]:

@@ -269,13 +269,13 @@ class GMMLoRA(AdapterSkills, SkillModel):
         return self.config.history
 
     # -- skills ---------------------------------------------------------------------------
-    def add_skill(self, skill: str, description: str = "") -> None:
-        super().add_skill(skill, description)
+    def _add_skill(self, skill: str, description: str) -> None:
+        super()._add_skill(skill, description)
         # Embedded on first use: a library being reopened loads the stored embedding instead.
         self._descriptions[skill] = description or skill.replace("-", " ")
 
-    def remove_skill(self, skill: str) -> None:
-        super().remove_skill(skill)
+    def _remove_skill(self, skill: str) -> None:
+        super()._remove_skill(skill)
         self._descriptions.pop(skill, None)
         self._language.pop(skill, None)
 
@@ -290,7 +290,7 @@ class GMMLoRA(AdapterSkills, SkillModel):
     def compute_loss(self, batch: Batch) -> tuple[torch.Tensor, dict[str, float]]:
         skill = batch["skill"]
         self.set_skill(skill)
-        state = batch["state"]
+        state, actions = self.normalized(batch)
         if state.dim() == 2:  # a dataset built with history 1
             state = state[:, None]
         features = batch.get("features")
@@ -308,7 +308,7 @@ class GMMLoRA(AdapterSkills, SkillModel):
         elif features is not None and features.dim() == 5:
             features = features[:, None]
         lang = self.language(skill).to(state.device)[None].expand(state.shape[0], -1)
-        return self.net.loss(state, lang, features, batch["actions"], batch["is_pad"])
+        return self.net.loss(state, lang, features, actions, batch["is_pad"])
 
     # -- weights --------------------------------------------------------------------------
     def adapter_state_dict(self, skill: str) -> dict[str, torch.Tensor]:
@@ -332,14 +332,12 @@ class GMMLoRA(AdapterSkills, SkillModel):
         return {**super().parameter_counts(), "adapter": self.adapter_parameters() + LANGUAGE_DIM}
 
     # -- execution ------------------------------------------------------------------------
-    def runner(self, skill: str, stats: NormStats, device: torch.device) -> GMMRunner:
-        self._require(skill)
-        return GMMRunner(self, skill, stats, device)
+    def runner(self, skill: str, device: torch.device) -> GMMRunner:
+        return GMMRunner(self, skill, self.stats(skill), device)
 
-    def base_runner(
-        self, stats: NormStats, device: torch.device, description: str = ""
-    ) -> GMMRunner:
+    def base_runner(self, stats_of: str, device: torch.device, description: str = "") -> GMMRunner:
         # The base conditions on language: no adapter, the task's own description.
+        stats = self.stats(stats_of)
         if not description.strip():
             raise ConfigError("GMM-LoRA's base alone needs the task's description to condition on")
         return GMMRunner(self, None, stats, device, language=sentence_embedding(description))
@@ -365,7 +363,8 @@ class GMMLoRA(AdapterSkills, SkillModel):
 
 
 class GMMRunner:
-    """Executes one skill: keeps the last `history` observations, takes one action per step.
+    """Executes one skill: normalizes observations with `stats` (the skill's, from the model),
+    keeps the last `history` of them, takes one action per step.
 
     Sampling draws from a generator reseeded on every `reset()`, so an episode's actions depend
     only on its observations (and evaluation results only on the rollout seeds).

@@ -159,8 +159,9 @@ class AdapterSkills:
     `self.net`, routing by skill, choosing what trains, and the base/adapter tensors.
 
     Mixed into a `SkillModel` whose `self.net` holds the layers and whose `self.config` has
-    `lora_rank`, `lora_alpha` and `train_backbone`. Subclasses extend `add_skill` and
-    `remove_skill` for per-skill state of their own.
+    `lora_rank`, `lora_alpha` and `train_backbone` (`SkillModel.add_skill` checks the name and
+    keeps the stats, then calls `_add_skill`). Subclasses extend `_add_skill` and `_remove_skill`
+    for per-skill state of their own.
     """
 
     net: nn.Module
@@ -174,9 +175,7 @@ class AdapterSkills:
         self._active = None
         self._layers = adapted_layers(self.net)
 
-    def add_skill(self, skill: str, description: str = "") -> None:
-        if skill in self.skills:
-            raise ConfigError(f"skill '{skill}' already has an adapter")
+    def _add_skill(self, skill: str, description: str) -> None:
         name = adapter_name(skill)
         if any(adapter_name(s) == name for s in self.skills):
             raise ConfigError(
@@ -187,8 +186,7 @@ class AdapterSkills:
         self.skills.append(skill)
         self._active = None
 
-    def remove_skill(self, skill: str) -> None:
-        self._require(skill)
+    def _remove_skill(self, skill: str) -> None:
         name = adapter_name(skill)
         for layer in self._layers:
             layer.remove_adapter(name)

@@ -34,6 +34,17 @@ class NormStats:
             action_std=np.maximum(a.std(0), STD_MIN).astype(np.float32),
         )
 
+    @classmethod
+    def identity(cls, state_dim: int, action_dim: int) -> NormStats:
+        """Stats that leave state and actions as they are (mean 0, std 1)."""
+        zeros, ones = np.zeros, np.ones
+        return cls(
+            state_mean=zeros(state_dim, np.float32),
+            state_std=ones(state_dim, np.float32),
+            action_mean=zeros(action_dim, np.float32),
+            action_std=ones(action_dim, np.float32),
+        )
+
     def normalize_state(self, state: np.ndarray) -> np.ndarray:
         return ((state - self.state_mean) / self.state_std).astype(np.float32)
 

@@ -38,8 +38,9 @@ from colada.errors import (
     ShapeMismatchError,
     UnknownSkillError,
 )
-from colada.policies.base import Runner, SkillModel, policy_class
+from colada.policies.base import SkillModel, policy_class
 from colada.policies.normalize import NormStats
+from colada.protocols import Policy
 from colada.skills import store
 from colada.train.features import cache_features
 from colada.train.trainer import Progress, TrainConfig, Trainer, TrainResult, resolve_device
@@ -143,7 +144,6 @@ class SkillLibrary:
         self._manifest = manifest
         self.model = model
         self.device = device
-        self._stats: dict[str, NormStats] = {}
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
@@ -196,7 +196,8 @@ class SkillLibrary:
         model.load_base_state_dict(cls._load_tensors(root / manifest["base"]["file"]))
         lib = cls(root, spec, manifest, model, dev)
         for entry in manifest["skills"]:
-            model.add_skill(entry["name"], entry.get("description", ""))
+            stats = NormStats.from_json(json.loads((root / entry["stats"]["file"]).read_text()))
+            model.add_skill(entry["name"], entry.get("description", ""), stats)
             if entry.get("adapter"):
                 model.load_adapter_state_dict(
                     entry["name"], cls._load_tensors(root / entry["adapter"]["file"])
@@ -260,26 +261,23 @@ class SkillLibrary:
         return DEFAULT_RECIPES.get(self.spec.recipe, DEFAULT_RECIPES["default"])[mode]
 
     def stats(self, name: str) -> NormStats:
-        if name not in self._stats:
-            entry = self.info(name)
-            self._stats[name] = NormStats.from_json(
-                json.loads((self.root / entry.stats["file"]).read_text())
-            )
-        return self._stats[name]
+        """Skill `name`'s normalization stats (the model's, saved in its stats.json)."""
+        self.info(name)
+        return self.model.stats(name)
 
-    def policy(self, name: str) -> Runner:
+    def policy(self, name: str) -> Policy:
         """An executor of skill `name`: `reset()`, then `act(obs) -> float32 [A]` each step."""
         self.info(name)
-        return self.model.runner(name, self.stats(name), self.device)
+        return self.model.runner(name, self.device)
 
-    def base_policy(self, stats_of: str, description: str = "") -> Runner:
+    def base_policy(self, stats_of: str, description: str = "") -> Policy:
         """An executor of the shared base with no skill's adapter: what the library does on a
         task before any adapter was learned for it (the baseline a new skill's rate is shown
         beside). The base has no normalization of its own, so it uses skill `stats_of`'s;
         GMM-LoRA's base conditions on `description` (ACT's reads no language). Running it
         changes nothing: every skill's policy acts as before."""
         self.info(stats_of)
-        return self.model.base_runner(self.stats(stats_of), self.device, description)
+        return self.model.base_runner(stats_of, self.device, description)
 
     def parameter_share(self) -> dict[str, float]:
         counts = self.model.parameter_counts()
@@ -310,11 +308,10 @@ class SkillLibrary:
                         f"skill '{name}' demo_{i}: no '{cam}' images (the library's policy reads {', '.join(self.cameras)})"
                     )
 
-    def _dataset(self, name: str, episodes: Sequence[Episode], stats: NormStats) -> SkillDataset:
+    def _dataset(self, name: str, episodes: Sequence[Episode]) -> SkillDataset:
         return SkillDataset(
             name,
             episodes,
-            stats,
             self.model.chunk_size,
             cameras=self.cameras,
             image_size=self.model.image_size if self.cameras else None,
@@ -344,14 +341,10 @@ class SkillLibrary:
             self._check_episodes(name, episodes)
         cfg = train or self.recipe("pretrain")
         torch.manual_seed(cfg.seed)
-        stats = {
-            n: NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
-            for n, (_, eps) in skills.items()
-        }
-        datasets = {n: self._dataset(n, eps, stats[n]) for n, (_, eps) in skills.items()}
+        datasets = {n: self._dataset(n, eps) for n, (_, eps) in skills.items()}
         try:
-            for name, (description, _) in skills.items():
-                self.model.add_skill(name, description)
+            for name, (description, episodes) in skills.items():
+                self.model.add_skill(name, description, _stats_of(episodes))
             self.model.to(self.device)
             groups = self.model.trainable_parameters("pretrain")
             cache_features(self.model, datasets.values(), self.device)
@@ -368,7 +361,7 @@ class SkillLibrary:
             **dict(source or {}),
         }
         for name, (description, episodes) in skills.items():
-            self._add_entry(name, description, episodes, stats[name], result, cfg, pretrained=True)
+            self._add_entry(name, description, episodes, result, cfg, pretrained=True)
         self._commit(base=True, skills=list(skills))
         return result
 
@@ -394,12 +387,9 @@ class SkillLibrary:
             self.remove(name)
         cfg = train or self.recipe("learn")
         torch.manual_seed(cfg.seed)
-        stats = NormStats.from_arrays(
-            [e.obs["state"] for e in episodes], [e.actions for e in episodes]
-        )
-        dataset = self._dataset(name, episodes, stats)
+        dataset = self._dataset(name, episodes)
         try:
-            self.model.add_skill(name, description)
+            self.model.add_skill(name, description, _stats_of(episodes))
             self.model.to(self.device)
             groups = self.model.trainable_parameters("learn", name)
             cache_features(self.model, [dataset], self.device)
@@ -410,7 +400,7 @@ class SkillLibrary:
             self._reload()
             raise
         self.model.eval()
-        self._add_entry(name, description, episodes, stats, result, cfg, pretrained=False)
+        self._add_entry(name, description, episodes, result, cfg, pretrained=False)
         self._commit(base=not self.model.uses_adapters, skills=[name])
         return result
 
@@ -420,7 +410,6 @@ class SkillLibrary:
         self._manifest["skills"] = [e for e in self._manifest["skills"] if e["name"] != name]
         self._commit()
         self.model.remove_skill(name)
-        self._stats.pop(name, None)
         folder = self.root / Path(entry.stats["file"]).parent
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -439,13 +428,11 @@ class SkillLibrary:
         name: str,
         description: str,
         episodes: Sequence[Episode],
-        stats: NormStats,
         result: TrainResult,
         cfg: TrainConfig,
         pretrained: bool,
     ) -> None:
         slug = slugify(name)
-        self._stats[name] = stats
         self._manifest["skills"].append(
             SkillInfo(
                 name=name,
@@ -480,7 +467,7 @@ class SkillLibrary:
             if entry["adapter"] is not None:
                 files[entry["adapter"]["file"]] = save(self.model.adapter_state_dict(entry["name"]))
             files[entry["stats"]["file"]] = (
-                json.dumps(self._stats[entry["name"]].to_json()) + "\n"
+                json.dumps(self.model.stats(entry["name"]).to_json()) + "\n"
             ).encode()
         for rel, data in files.items():
             digest = hashlib.sha256(data).hexdigest()
@@ -496,7 +483,12 @@ class SkillLibrary:
     def _reload(self) -> None:
         """After a failed or interrupted training run, put the in-memory model back as on disk."""
         fresh = SkillLibrary.open(self.root, device=str(self.device))
-        self.model, self._manifest, self._stats = fresh.model, fresh._manifest, {}
+        self.model, self._manifest = fresh.model, fresh._manifest
+
+
+def _stats_of(episodes: Sequence[Episode]) -> NormStats:
+    """A skill's normalization stats: over every timestep of its demonstrations."""
+    return NormStats.from_arrays([e.obs["state"] for e in episodes], [e.actions for e in episodes])
 
 
 def episodes_state_action(episodes: Sequence[Episode]) -> tuple[int, int, list[str]]:
@@ -531,7 +523,7 @@ def recipe_name(preset: str, config: Any) -> str:
 _OPEN: dict[tuple[str, str], tuple[float, SkillLibrary]] = {}
 
 
-def open_policy(path: str, skill: str, device: str = "cpu") -> Runner:
+def open_policy(path: str, skill: str, device: str = "cpu") -> Policy:
     """A skill's executor from a library folder; the library is opened once per process (and
     again if its manifest changed). Module-level, so `functools.partial` of it pickles for
     evaluation worker processes."""

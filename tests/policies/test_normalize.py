@@ -1,0 +1,68 @@
+"""Normalization lives with the model: a skill's stats are registered with it and applied inside
+the policy, in training (`SkillModel.normalized`) and acting (its runner) alike."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from colada.data.dataset import SkillDataset
+from colada.errors import ShapeMismatchError, UnknownSkillError
+from colada.policies.base import policy_class
+from colada.policies.normalize import NormStats
+from colada.skills import policy_spec
+
+GMM_TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_layers=1, head_hidden=64, history=4)
+
+
+def _model(spec, kind: str):
+    if kind == "gmm-lora":
+        s = policy_spec(kind, "cpu", 6, 3, chunk_size=5, dropout=0.0, **GMM_TINY)
+    else:
+        s = spec(kind)
+    return policy_class(s.kind)(s.config)
+
+
+def _stats(eps) -> NormStats:
+    return NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
+
+
+@pytest.mark.parametrize("kind", ["act-lora", "act", "gmm-lora"])
+def test_a_skills_stats_are_registered_with_it_and_go_with_it(spec, episodes, kind):
+    model = _model(spec, kind)
+    stats = _stats(episodes(0.5))
+    model.add_skill("reach", "reach the goal", stats)
+    assert model.stats("reach") is stats
+    assert model.runner("reach", torch.device("cpu")).stats is stats
+    assert model.base_runner("reach", torch.device("cpu"), "reach the goal").stats is stats
+    with pytest.raises(ShapeMismatchError, match=r"skill 'push': normalization state_mean"):
+        model.add_skill("push", "", NormStats.identity(5, 3))
+    with pytest.raises(ShapeMismatchError, match=r"action_mean has shape \(4,\), expected \(3,\)"):
+        model.add_skill("push", "", NormStats.identity(6, 4))
+    assert model.skills == ["reach"]  # a rejected skill leaves nothing behind
+    model.remove_skill("reach")
+    with pytest.raises(UnknownSkillError):
+        model.stats("reach")
+
+
+@pytest.mark.parametrize("kind", ["act-lora", "gmm-lora"])
+def test_training_batches_are_normalized_inside_the_model(spec, episodes, kind):
+    """The dataset keeps the demonstrations' units; the model normalizes a batch with the
+    skill's stats to the bit what `NormStats` gives for the same numbers, pads staying 0."""
+    model = _model(spec, kind)
+    eps = episodes(0.5, n=2, T=9)
+    stats = _stats(eps)
+    model.add_skill("reach", "reach the goal", stats)
+    ds = SkillDataset("reach", eps, model.chunk_size, history=model.history)
+    batch = ds.batch(np.arange(len(ds)))
+    raw_state = np.concatenate([e.obs["state"] for e in eps])
+    assert np.array_equal(ds.state.numpy(), raw_state)  # not normalized by the dataset
+    state, actions = model.normalized(batch)
+    expected = torch.from_numpy(stats.normalize_state(raw_state))
+    got = state[:, -1] if state.dim() == 3 else state  # GMM: the window's newest step
+    assert torch.equal(got, expected)
+    is_pad = batch["is_pad"]
+    assert is_pad.any() and torch.all(actions[is_pad] == 0)
+    first = torch.from_numpy(stats.normalize_action(np.asarray(eps[0].actions)))
+    assert torch.equal(actions[0], first[: model.chunk_size])
