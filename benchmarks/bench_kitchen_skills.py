@@ -29,7 +29,6 @@ each step and of the whole sandwich.
 from __future__ import annotations
 
 import argparse
-import functools
 import shutil
 import tempfile
 import time
@@ -55,7 +54,7 @@ from colada.envs.kitchen import KitchenScene, get_sandwich, sandwich_success
 from colada.envs.record import scripted_demonstration
 from colada.envs.rollout import PolicyFactory, evaluate
 from colada.envs.seeds import layout_seeds
-from colada.skills.library import SkillLibrary, open_policy
+from colada.skills.library import LibraryPolicies, SkillLibrary
 from colada.skills.matching import SkillMatcher
 
 SUITE = "kitchen"
@@ -72,7 +71,7 @@ def successes(
 
 
 def own_policy(lib: SkillLibrary) -> PolicyFactory:
-    return functools.partial(open_policy, str(lib.root), device="cpu")
+    return LibraryPolicies(lib.root, device="cpu")
 
 
 def nearest_sibling(lib: SkillLibrary, description: str, among: list[str]) -> tuple[str, float]:

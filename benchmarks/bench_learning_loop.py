@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import tempfile
 import time
-from functools import partial
 from pathlib import Path
 
 import torch
@@ -28,7 +27,7 @@ from colada.bench.metrics import format_rate
 from colada.envs import EnvOptions, get_suite
 from colada.envs.record import demonstrations
 from colada.envs.rollout import evaluate
-from colada.skills.library import open_policy
+from colada.skills.library import LibraryPolicies
 
 
 def _rate(skill: dict) -> str:
@@ -79,7 +78,7 @@ def main() -> None:
     )
     times["pretrain"] = time.perf_counter() - t0
 
-    factory = partial(open_policy, str((out / "lib").resolve()))
+    factory = LibraryPolicies(out / "lib")
     t0 = time.perf_counter()
     before = evaluate(factory, args.suite, args.pretrain, args.episodes, options)
     times["evaluate pretrained"] = time.perf_counter() - t0

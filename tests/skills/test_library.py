@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -23,6 +24,7 @@ from colada.errors import (
     UnknownSkillError,
 )
 from colada.skills import SkillLibrary, store
+from colada.skills.library import LibraryPolicies
 from colada.train import TrainConfig
 
 FAST = TrainConfig(steps=30, batch_size=8, lr=1e-3)
@@ -191,6 +193,32 @@ def test_round_trip_in_a_fresh_process(pretrained):
     # other MKL kernel paths (they depend on buffer alignment), so not bitwise.
     got = np.asarray(json.loads(out), dtype=np.float32)
     assert np.abs(got - expected).max() <= 1e-5, np.abs(got - expected).max()
+
+
+def test_the_policy_factory_pickles_as_a_path_and_reopens_on_a_new_manifest(pretrained, episodes):
+    obs = probe_obs()
+    in_process = LibraryPolicies(pretrained.root, library=pretrained)
+    assert in_process("push").model is pretrained.model  # the caller's tensors, not a copy
+    assert np.array_equal(
+        _actions(in_process("push"), obs), rollout_actions(pretrained, "push", obs)
+    )
+    clone = pickle.loads(pickle.dumps(in_process))  # what an evaluation worker gets
+    assert clone.__dict__ == {
+        "path": str(pretrained.root.resolve()),
+        "device": "cpu",
+        "_library": None,
+    }
+    first = clone("push").model
+    assert pickle.loads(pickle.dumps(clone))("push").model is first  # opened once per process
+    assert (
+        np.abs(_actions(clone("push"), obs) - rollout_actions(pretrained, "push", obs)).max()
+        <= 1e-5
+    )
+    with pytest.raises(UnknownSkillError):
+        clone("wipe")
+    time.sleep(0.01)  # a manifest written later has a later mtime
+    pretrained.learn("wipe", "wipe the table", episodes(2.0, seed=2), train=FAST, progress=False)
+    assert clone("wipe").model is not first  # the library changed on disk: opened again
 
 
 def test_manifest_records_files_and_skills(pretrained):

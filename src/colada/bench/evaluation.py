@@ -4,7 +4,6 @@ recorded into the library's manifest beside each skill."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +11,7 @@ from colada.bench.metrics import wilson_interval
 from colada.envs import EnvOptions, get_suite
 from colada.envs.rollout import evaluate
 from colada.errors import UnknownSkillError
-from colada.skills.library import SkillLibrary, open_policy
+from colada.skills.library import LibraryPolicies, SkillLibrary
 
 
 def evaluate_library(
@@ -43,7 +42,7 @@ def evaluate_library(
         object_state=lib.pretraining.get("object_state", True),  # as the base was trained
     )
     result = evaluate(
-        partial(open_policy, str(Path(library).resolve())),
+        LibraryPolicies(library),
         suite,
         names,
         episodes,

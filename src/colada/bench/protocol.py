@@ -43,31 +43,9 @@ from colada.envs.record import demonstrations
 from colada.envs.rollout import evaluate
 from colada.io import write_json_atomic
 from colada.skills.build import image_overrides, policy_spec
-from colada.skills.library import SkillLibrary
+from colada.skills.library import LibraryPolicies, SkillLibrary
 
 Status = Callable[[str], None]
-
-
-class LibraryPolicies:
-    """A picklable policy factory over a library folder: `factory(task)` -> that skill's runner.
-
-    The library opens once per process (in rollout workers too); the open library is not pickled.
-    """
-
-    def __init__(
-        self, path: str | Path, device: str = "cpu", library: SkillLibrary | None = None
-    ) -> None:
-        self.path = str(path)
-        self.device = device
-        self._library = library
-
-    def __getstate__(self) -> dict[str, Any]:
-        return {"path": self.path, "device": self.device, "_library": None}
-
-    def __call__(self, task: str) -> Any:
-        if self._library is None:
-            self._library = SkillLibrary.open(self.path, device=self.device)
-        return self._library.policy(task)
 
 
 def _env_options(preset: BenchPreset) -> EnvOptions:

@@ -9,6 +9,7 @@
     lib.learn(name, description, episodes)      # a new adapter only; the base is frozen
     policy = lib.policy(name); policy.reset(); action = policy.act(obs)
     base = lib.base_policy(stats_of=name)       # the base alone, no adapter (a baseline)
+    factory = LibraryPolicies(path)             # picklable: factory(name) -> lib.policy(name)
 
 Learning changes only the new skill's files; every write goes through a journaled commit, so a
 crash, kill -9 or Ctrl-C leaves the previous library intact.
@@ -520,21 +521,43 @@ def recipe_name(preset: str, config: Any) -> str:
     return "cpu-vision" if config.cameras and config.train_backbone else "cpu"
 
 
+class LibraryPolicies:
+    """The policy factory of a library folder: `factory(skill)` -> that skill's executor (a
+    `colada.protocols.PolicyFactory`, what `envs.rollout.evaluate` takes).
+
+    It pickles as its path and device, so evaluation worker processes can rebuild it; there the
+    library is opened once per process (and again if its manifest changed). Given the caller's
+    open `library`, it runs that one (in this process; it is not pickled): the same tensors as
+    the caller's, so the same actions to the last bit. A library opened afresh acts the same to
+    float32 rounding only (its frozen network may take other MKL kernel paths, which depend on
+    buffer alignment; tests/skills/test_library.py).
+    """
+
+    def __init__(
+        self, path: str | Path, device: str = "cpu", library: SkillLibrary | None = None
+    ) -> None:
+        self.path = str(Path(path).resolve())
+        self.device = device
+        self._library = library
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"path": self.path, "device": self.device, "_library": None}
+
+    def __call__(self, skill: str) -> Policy:
+        if self._library is not None:
+            return self._library.policy(skill)
+        return _opened(self.path, self.device).policy(skill)
+
+
 _OPEN: dict[tuple[str, str], tuple[float, SkillLibrary]] = {}
 
 
-def open_policy(path: str, skill: str, device: str = "cpu") -> Policy:
-    """A skill's executor from a library folder; the library is opened once per process (and
-    again if its manifest changed). Module-level, so `functools.partial` of it pickles for
-    evaluation worker processes."""
-    key = (str(Path(path).resolve()), device)
-    mtime = (
-        (Path(path) / store.MANIFEST).stat().st_mtime
-        if (Path(path) / store.MANIFEST).exists()
-        else 0.0
-    )
-    cached = _OPEN.get(key)
+def _opened(path: str, device: str) -> SkillLibrary:
+    """The library at `path`, opened once per process (and again if its manifest changed)."""
+    manifest = Path(path) / store.MANIFEST
+    mtime = manifest.stat().st_mtime if manifest.exists() else 0.0
+    cached = _OPEN.get((path, device))
     if cached is None or cached[0] != mtime:
         cached = (mtime, SkillLibrary.open(path, device=device))
-        _OPEN[key] = cached
-    return cached[1].policy(skill)
+        _OPEN[(path, device)] = cached
+    return cached[1]
