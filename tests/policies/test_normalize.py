@@ -10,7 +10,7 @@ import torch
 from colada.data.dataset import SkillDataset
 from colada.errors import ShapeMismatchError, UnknownSkillError
 from colada.policies.base import policy_class
-from colada.policies.normalize import NormStats
+from colada.policies.normalize import FIELDS, NormStats
 from colada.skills import policy_spec
 
 GMM_TINY = dict(d_model=32, n_heads=2, ff_dim=64, n_layers=1, head_hidden=64, history=4)
@@ -66,3 +66,12 @@ def test_training_batches_are_normalized_inside_the_model(spec, episodes, kind):
     assert is_pad.any() and torch.all(actions[is_pad] == 0)
     first = torch.from_numpy(stats.normalize_action(np.asarray(eps[0].actions)))
     assert torch.equal(actions[0], first[: model.chunk_size])
+
+
+def test_stats_are_float32_whatever_they_are_built_from():
+    # Training normalizes in torch and acting in numpy: both must see the same float32 numbers.
+    stats = NormStats(np.zeros(2), np.full(2, 0.1), [0.5], [2.0])
+    assert {getattr(stats, f).dtype for f in FIELDS} == {np.dtype(np.float32)}
+    assert stats.normalize_state(np.ones(2, np.float32)).dtype == np.float32
+    again = NormStats.from_json(stats.to_json())
+    assert all(np.array_equal(getattr(again, f), getattr(stats, f)) for f in FIELDS)

@@ -12,6 +12,7 @@ from colada.errors import ConfigError
 STD_MIN = 1e-2
 IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
 IMAGENET_STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
+FIELDS = ("state_mean", "state_std", "action_mean", "action_std")
 
 
 @dataclass(frozen=True)
@@ -22,6 +23,12 @@ class NormStats:
     state_std: np.ndarray
     action_mean: np.ndarray
     action_std: np.ndarray
+
+    def __post_init__(self) -> None:
+        # float32 throughout, so normalizing a float32 batch (training, in torch) and a float32
+        # observation (acting, in numpy) are the same float32 operations.
+        for name in FIELDS:
+            object.__setattr__(self, name, np.asarray(getattr(self, name), dtype=np.float32))
 
     @classmethod
     def from_arrays(cls, states: Sequence[np.ndarray], actions: Sequence[np.ndarray]) -> NormStats:
@@ -37,12 +44,8 @@ class NormStats:
     @classmethod
     def identity(cls, state_dim: int, action_dim: int) -> NormStats:
         """Stats that leave state and actions as they are (mean 0, std 1)."""
-        zeros, ones = np.zeros, np.ones
         return cls(
-            state_mean=zeros(state_dim, np.float32),
-            state_std=ones(state_dim, np.float32),
-            action_mean=zeros(action_dim, np.float32),
-            action_std=ones(action_dim, np.float32),
+            np.zeros(state_dim), np.ones(state_dim), np.zeros(action_dim), np.ones(action_dim)
         )
 
     def normalize_state(self, state: np.ndarray) -> np.ndarray:
@@ -55,19 +58,11 @@ class NormStats:
         return (action * self.action_std + self.action_mean).astype(np.float32)
 
     def to_json(self) -> dict[str, list[float]]:
-        return {
-            k: getattr(self, k).tolist()
-            for k in ("state_mean", "state_std", "action_mean", "action_std")
-        }
+        return {k: getattr(self, k).tolist() for k in FIELDS}
 
     @classmethod
     def from_json(cls, obj: dict[str, list[float]]) -> NormStats:
         try:
-            return cls(
-                **{
-                    k: np.asarray(obj[k], dtype=np.float32)
-                    for k in ("state_mean", "state_std", "action_mean", "action_std")
-                }
-            )
+            return cls(**{k: np.asarray(obj[k], dtype=np.float32) for k in FIELDS})
         except KeyError as e:
             raise ConfigError(f"normalization stats lack '{e.args[0]}'") from None
