@@ -342,6 +342,26 @@ def test_interrupted_commit_rolls_back_or_forward(pretrained, episodes):
     assert not (root / store.PENDING).exists()
 
 
+@pytest.mark.parametrize(
+    "content",
+    [b"not json", b"[1, 2]", b'{"state_mean": [0.0]}', b"state of another model"],
+    ids=["not-json", "a-list", "a-field-missing", "wrong-sizes"],
+)
+def test_stats_that_do_not_fit_the_model_name_the_file(pretrained, content):
+    import hashlib
+
+    from colada.policies.normalize import NormStats
+
+    root = pretrained.root
+    if content == b"state of another model":  # intact JSON, sizes of a 5-d state
+        content = json.dumps(NormStats.identity(5, 3).to_json()).encode()
+    manifest = pretrained.manifest
+    manifest["skills"][1]["stats"]["sha256"] = hashlib.sha256(content).hexdigest()
+    store.commit(root, {"skills/push/stats.json": content}, manifest)  # checksums agree
+    with pytest.raises(LibraryError, match=r"push/stats\.json: not the stats of skill 'push'"):
+        SkillLibrary.open(root, device="cpu")
+
+
 def test_create_refuses_a_non_empty_folder(tmp_path, spec):
     (tmp_path / "lib").mkdir()
     (tmp_path / "lib" / "precious.txt").write_text("keep me")

@@ -197,8 +197,14 @@ class SkillLibrary:
         model.load_base_state_dict(cls._load_tensors(root / manifest["base"]["file"]))
         lib = cls(root, spec, manifest, model, dev)
         for entry in manifest["skills"]:
-            stats = NormStats.from_json(json.loads((root / entry["stats"]["file"]).read_text()))
-            model.add_skill(entry["name"], entry.get("description", ""), stats)
+            path = root / entry["stats"]["file"]
+            try:
+                stats = NormStats.from_json(json.loads(path.read_text()))
+                model.add_skill(entry["name"], entry.get("description", ""), stats)
+            except (ValueError, TypeError) as e:  # not JSON, a missing field, a wrong size
+                raise LibraryError(
+                    f"{path}: not the stats of skill '{entry['name']}' ({e})"
+                ) from None
             if entry.get("adapter"):
                 model.load_adapter_state_dict(
                     entry["name"], cls._load_tensors(root / entry["adapter"]["file"])
