@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -23,6 +24,7 @@ from colada.errors import (
     UnknownSkillError,
 )
 from colada.skills import SkillLibrary, store
+from colada.skills.library import LibraryPolicies
 from colada.train import TrainConfig
 
 FAST = TrainConfig(steps=30, batch_size=8, lr=1e-3)
@@ -151,8 +153,9 @@ def test_the_base_alone_is_the_model_with_no_adapter_and_changes_nothing(
     for s in ("reach", "push"):
         assert np.array_equal(rollout_actions(lib, s, obs), before[s])
     # A fresh adapter starts at zero (B = 0): exactly the base, bitwise.
-    lib.model.add_skill("fresh", "reach the goal")  # GMM-LoRA: the same language as the base gets
-    fresh = _actions(lib.model.runner("fresh", lib.stats("reach"), lib.device), obs)
+    # GMM-LoRA: the same language as the base gets; the same stats as `base_policy("reach")`.
+    lib.model.add_skill("fresh", "reach the goal", lib.stats("reach"))
+    fresh = _actions(lib.model.runner("fresh", lib.device), obs)
     assert np.array_equal(_actions(lib.base_policy("reach", "reach the goal"), obs), fresh)
     with pytest.raises(UnknownSkillError):
         lib.base_policy("juggle")
@@ -190,6 +193,32 @@ def test_round_trip_in_a_fresh_process(pretrained):
     # other MKL kernel paths (they depend on buffer alignment), so not bitwise.
     got = np.asarray(json.loads(out), dtype=np.float32)
     assert np.abs(got - expected).max() <= 1e-5, np.abs(got - expected).max()
+
+
+def test_the_policy_factory_pickles_as_a_path_and_reopens_on_a_new_manifest(pretrained, episodes):
+    obs = probe_obs()
+    in_process = LibraryPolicies(pretrained.root, library=pretrained)
+    assert in_process("push").model is pretrained.model  # the caller's tensors, not a copy
+    assert np.array_equal(
+        _actions(in_process("push"), obs), rollout_actions(pretrained, "push", obs)
+    )
+    clone = pickle.loads(pickle.dumps(in_process))  # what an evaluation worker gets
+    assert clone.__dict__ == {
+        "path": str(pretrained.root.resolve()),
+        "device": "cpu",
+        "_library": None,
+    }
+    first = clone("push").model
+    assert pickle.loads(pickle.dumps(clone))("push").model is first  # opened once per process
+    assert (
+        np.abs(_actions(clone("push"), obs) - rollout_actions(pretrained, "push", obs)).max()
+        <= 1e-5
+    )
+    with pytest.raises(UnknownSkillError):
+        clone("wipe")
+    time.sleep(0.01)  # a manifest written later has a later mtime
+    pretrained.learn("wipe", "wipe the table", episodes(2.0, seed=2), train=FAST, progress=False)
+    assert clone("wipe").model is not first  # the library changed on disk: opened again
 
 
 def test_manifest_records_files_and_skills(pretrained):
@@ -311,6 +340,26 @@ def test_interrupted_commit_rolls_back_or_forward(pretrained, episodes):
     reopened = SkillLibrary.open(root, device="cpu")
     assert reopened.info("push").description == "push it harder"
     assert not (root / store.PENDING).exists()
+
+
+@pytest.mark.parametrize(
+    "content",
+    [b"not json", b"[1, 2]", b'{"state_mean": [0.0]}', b"state of another model"],
+    ids=["not-json", "a-list", "a-field-missing", "wrong-sizes"],
+)
+def test_stats_that_do_not_fit_the_model_name_the_file(pretrained, content):
+    import hashlib
+
+    from colada.policies.normalize import NormStats
+
+    root = pretrained.root
+    if content == b"state of another model":  # intact JSON, sizes of a 5-d state
+        content = json.dumps(NormStats.identity(5, 3).to_json()).encode()
+    manifest = pretrained.manifest
+    manifest["skills"][1]["stats"]["sha256"] = hashlib.sha256(content).hexdigest()
+    store.commit(root, {"skills/push/stats.json": content}, manifest)  # checksums agree
+    with pytest.raises(LibraryError, match=r"push/stats\.json: not the stats of skill 'push'"):
+        SkillLibrary.open(root, device="cpu")
 
 
 def test_create_refuses_a_non_empty_folder(tmp_path, spec):

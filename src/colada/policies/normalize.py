@@ -1,8 +1,8 @@
 """Per-skill normalization statistics: z-score of state and actions, std clipped at 1e-2.
 
 A state entry that never varied in a skill's demonstrations (the spatula's butter in every
-add-ham demo: none; a resting slice's tilt, beyond jitter) is stored with std 0 and normalizes to 0 whatever its value: the skill's
-policy learned nothing about it, so it must not react to it. Dividing by the 1e-2 floor instead
+add-ham demo: none; a resting slice's tilt, beyond jitter) is stored with std 0 and normalizes
+to 0 whatever its value: the skill's policy learned nothing about it, so it must not react to it. Dividing by the 1e-2 floor instead
 turned a spatula left buttered by a failed spread into a 100-sigma input, and every later step's
 first action into a joint jump the safety monitor stopped. Stats written before this rule have
 no zero std and behave as they did.
@@ -25,6 +25,7 @@ STD_MIN = 1e-2
 CONSTANT_STD = 1e-3
 IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
 IMAGENET_STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
+FIELDS = ("state_mean", "state_std", "action_mean", "action_std")
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,12 @@ class NormStats:
     action_mean: np.ndarray
     action_std: np.ndarray
 
+    def __post_init__(self) -> None:
+        # float32 throughout, so normalizing a float32 batch (training, in torch) and a float32
+        # observation (acting, in numpy) are the same float32 operations.
+        for name in FIELDS:
+            object.__setattr__(self, name, np.asarray(getattr(self, name), dtype=np.float32))
+
     @classmethod
     def from_arrays(cls, states: Sequence[np.ndarray], actions: Sequence[np.ndarray]) -> NormStats:
         s = np.concatenate([np.asarray(x, dtype=np.float64) for x in states], axis=0)
@@ -45,6 +52,13 @@ class NormStats:
             state_std=_state_std(s.std(0)),
             action_mean=a.mean(0).astype(np.float32),
             action_std=np.maximum(a.std(0), STD_MIN).astype(np.float32),
+        )
+
+    @classmethod
+    def identity(cls, state_dim: int, action_dim: int) -> NormStats:
+        """Stats that leave state and actions as they are (mean 0, std 1)."""
+        return cls(
+            np.zeros(state_dim), np.ones(state_dim), np.zeros(action_dim), np.ones(action_dim)
         )
 
     def normalize_state(self, state: np.ndarray) -> np.ndarray:
@@ -65,20 +79,12 @@ class NormStats:
         return np.flatnonzero(self.state_std == 0)
 
     def to_json(self) -> dict[str, list[float]]:
-        return {
-            k: getattr(self, k).tolist()
-            for k in ("state_mean", "state_std", "action_mean", "action_std")
-        }
+        return {k: getattr(self, k).tolist() for k in FIELDS}
 
     @classmethod
     def from_json(cls, obj: dict[str, list[float]]) -> NormStats:
         try:
-            return cls(
-                **{
-                    k: np.asarray(obj[k], dtype=np.float32)
-                    for k in ("state_mean", "state_std", "action_mean", "action_std")
-                }
-            )
+            return cls(**{k: np.asarray(obj[k], dtype=np.float32) for k in FIELDS})
         except KeyError as e:
             raise ConfigError(f"normalization stats lack '{e.args[0]}'") from None
 

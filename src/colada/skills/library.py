@@ -9,6 +9,7 @@
     lib.learn(name, description, episodes)      # a new adapter only; the base is frozen
     policy = lib.policy(name); policy.reset(); action = policy.act(obs)
     base = lib.base_policy(stats_of=name)       # the base alone, no adapter (a baseline)
+    factory = LibraryPolicies(path)             # picklable: factory(name) -> lib.policy(name)
 
 Learning changes only the new skill's files; every write goes through a journaled commit, so a
 crash, kill -9 or Ctrl-C leaves the previous library intact.
@@ -38,8 +39,9 @@ from colada.errors import (
     ShapeMismatchError,
     UnknownSkillError,
 )
-from colada.policies.base import Runner, SkillModel, policy_class
+from colada.policies.base import SkillModel, policy_class
 from colada.policies.normalize import NormStats
+from colada.protocols import Policy
 from colada.skills import store
 from colada.train.features import cache_features
 from colada.train.trainer import Progress, TrainConfig, Trainer, TrainResult, resolve_device
@@ -143,7 +145,6 @@ class SkillLibrary:
         self._manifest = manifest
         self.model = model
         self.device = device
-        self._stats: dict[str, NormStats] = {}
 
     # -- construction ---------------------------------------------------------------------
     @classmethod
@@ -196,7 +197,14 @@ class SkillLibrary:
         model.load_base_state_dict(cls._load_tensors(root / manifest["base"]["file"]))
         lib = cls(root, spec, manifest, model, dev)
         for entry in manifest["skills"]:
-            model.add_skill(entry["name"], entry.get("description", ""))
+            path = root / entry["stats"]["file"]
+            try:
+                stats = NormStats.from_json(json.loads(path.read_text()))
+                model.add_skill(entry["name"], entry.get("description", ""), stats)
+            except (ValueError, TypeError) as e:  # not JSON, a missing field, a wrong size
+                raise LibraryError(
+                    f"{path}: not the stats of skill '{entry['name']}' ({e})"
+                ) from None
             if entry.get("adapter"):
                 model.load_adapter_state_dict(
                     entry["name"], cls._load_tensors(root / entry["adapter"]["file"])
@@ -260,26 +268,23 @@ class SkillLibrary:
         return DEFAULT_RECIPES.get(self.spec.recipe, DEFAULT_RECIPES["default"])[mode]
 
     def stats(self, name: str) -> NormStats:
-        if name not in self._stats:
-            entry = self.info(name)
-            self._stats[name] = NormStats.from_json(
-                json.loads((self.root / entry.stats["file"]).read_text())
-            )
-        return self._stats[name]
+        """Skill `name`'s normalization stats (the model's, saved in its stats.json)."""
+        self.info(name)
+        return self.model.stats(name)
 
-    def policy(self, name: str) -> Runner:
+    def policy(self, name: str) -> Policy:
         """An executor of skill `name`: `reset()`, then `act(obs) -> float32 [A]` each step."""
         self.info(name)
-        return self.model.runner(name, self.stats(name), self.device)
+        return self.model.runner(name, self.device)
 
-    def base_policy(self, stats_of: str, description: str = "") -> Runner:
+    def base_policy(self, stats_of: str, description: str = "") -> Policy:
         """An executor of the shared base with no skill's adapter: what the library does on a
         task before any adapter was learned for it (the baseline a new skill's rate is shown
         beside). The base has no normalization of its own, so it uses skill `stats_of`'s;
         GMM-LoRA's base conditions on `description` (ACT's reads no language). Running it
         changes nothing: every skill's policy acts as before."""
         self.info(stats_of)
-        return self.model.base_runner(self.stats(stats_of), self.device, description)
+        return self.model.base_runner(stats_of, self.device, description)
 
     def parameter_share(self) -> dict[str, float]:
         counts = self.model.parameter_counts()
@@ -310,11 +315,10 @@ class SkillLibrary:
                         f"skill '{name}' demo_{i}: no '{cam}' images (the library's policy reads {', '.join(self.cameras)})"
                     )
 
-    def _dataset(self, name: str, episodes: Sequence[Episode], stats: NormStats) -> SkillDataset:
+    def _dataset(self, name: str, episodes: Sequence[Episode]) -> SkillDataset:
         return SkillDataset(
             name,
             episodes,
-            stats,
             self.model.chunk_size,
             cameras=self.cameras,
             image_size=self.model.image_size if self.cameras else None,
@@ -344,14 +348,10 @@ class SkillLibrary:
             self._check_episodes(name, episodes)
         cfg = train or self.recipe("pretrain")
         torch.manual_seed(cfg.seed)
-        stats = {
-            n: NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
-            for n, (_, eps) in skills.items()
-        }
-        datasets = {n: self._dataset(n, eps, stats[n]) for n, (_, eps) in skills.items()}
+        datasets = {n: self._dataset(n, eps) for n, (_, eps) in skills.items()}
         try:
-            for name, (description, _) in skills.items():
-                self.model.add_skill(name, description)
+            for name, (description, episodes) in skills.items():
+                self.model.add_skill(name, description, _stats_of(episodes))
             self.model.to(self.device)
             groups = self.model.trainable_parameters("pretrain")
             cache_features(self.model, datasets.values(), self.device)
@@ -368,7 +368,7 @@ class SkillLibrary:
             **dict(source or {}),
         }
         for name, (description, episodes) in skills.items():
-            self._add_entry(name, description, episodes, stats[name], result, cfg, pretrained=True)
+            self._add_entry(name, description, episodes, result, cfg, pretrained=True)
         self._commit(base=True, skills=list(skills))
         return result
 
@@ -394,12 +394,9 @@ class SkillLibrary:
             self.remove(name)
         cfg = train or self.recipe("learn")
         torch.manual_seed(cfg.seed)
-        stats = NormStats.from_arrays(
-            [e.obs["state"] for e in episodes], [e.actions for e in episodes]
-        )
-        dataset = self._dataset(name, episodes, stats)
+        dataset = self._dataset(name, episodes)
         try:
-            self.model.add_skill(name, description)
+            self.model.add_skill(name, description, _stats_of(episodes))
             self.model.to(self.device)
             groups = self.model.trainable_parameters("learn", name)
             cache_features(self.model, [dataset], self.device)
@@ -410,7 +407,7 @@ class SkillLibrary:
             self._reload()
             raise
         self.model.eval()
-        self._add_entry(name, description, episodes, stats, result, cfg, pretrained=False)
+        self._add_entry(name, description, episodes, result, cfg, pretrained=False)
         self._commit(base=not self.model.uses_adapters, skills=[name])
         return result
 
@@ -420,7 +417,6 @@ class SkillLibrary:
         self._manifest["skills"] = [e for e in self._manifest["skills"] if e["name"] != name]
         self._commit()
         self.model.remove_skill(name)
-        self._stats.pop(name, None)
         folder = self.root / Path(entry.stats["file"]).parent
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -439,13 +435,11 @@ class SkillLibrary:
         name: str,
         description: str,
         episodes: Sequence[Episode],
-        stats: NormStats,
         result: TrainResult,
         cfg: TrainConfig,
         pretrained: bool,
     ) -> None:
         slug = slugify(name)
-        self._stats[name] = stats
         self._manifest["skills"].append(
             SkillInfo(
                 name=name,
@@ -480,7 +474,7 @@ class SkillLibrary:
             if entry["adapter"] is not None:
                 files[entry["adapter"]["file"]] = save(self.model.adapter_state_dict(entry["name"]))
             files[entry["stats"]["file"]] = (
-                json.dumps(self._stats[entry["name"]].to_json()) + "\n"
+                json.dumps(self.model.stats(entry["name"]).to_json()) + "\n"
             ).encode()
         for rel, data in files.items():
             digest = hashlib.sha256(data).hexdigest()
@@ -496,7 +490,12 @@ class SkillLibrary:
     def _reload(self) -> None:
         """After a failed or interrupted training run, put the in-memory model back as on disk."""
         fresh = SkillLibrary.open(self.root, device=str(self.device))
-        self.model, self._manifest, self._stats = fresh.model, fresh._manifest, {}
+        self.model, self._manifest = fresh.model, fresh._manifest
+
+
+def _stats_of(episodes: Sequence[Episode]) -> NormStats:
+    """A skill's normalization stats: over every timestep of its demonstrations."""
+    return NormStats.from_arrays([e.obs["state"] for e in episodes], [e.actions for e in episodes])
 
 
 def episodes_state_action(episodes: Sequence[Episode]) -> tuple[int, int, list[str]]:
@@ -528,21 +527,43 @@ def recipe_name(preset: str, config: Any) -> str:
     return "cpu-vision" if config.cameras and config.train_backbone else "cpu"
 
 
+class LibraryPolicies:
+    """The policy factory of a library folder: `factory(skill)` -> that skill's executor (a
+    `colada.protocols.PolicyFactory`, what `envs.rollout.evaluate` takes).
+
+    It pickles as its path and device, so evaluation worker processes can rebuild it; there the
+    library is opened once per process (and again if its manifest changed). Given the caller's
+    open `library`, it runs that one (in this process; it is not pickled): the same tensors as
+    the caller's, so the same actions to the last bit. A library opened afresh acts the same to
+    float32 rounding only (its frozen network may take other MKL kernel paths, which depend on
+    buffer alignment; tests/skills/test_library.py).
+    """
+
+    def __init__(
+        self, path: str | Path, device: str = "cpu", library: SkillLibrary | None = None
+    ) -> None:
+        self.path = str(Path(path).resolve())
+        self.device = device
+        self._library = library
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"path": self.path, "device": self.device, "_library": None}
+
+    def __call__(self, skill: str) -> Policy:
+        if self._library is not None:
+            return self._library.policy(skill)
+        return _opened(self.path, self.device).policy(skill)
+
+
 _OPEN: dict[tuple[str, str], tuple[float, SkillLibrary]] = {}
 
 
-def open_policy(path: str, skill: str, device: str = "cpu") -> Runner:
-    """A skill's executor from a library folder; the library is opened once per process (and
-    again if its manifest changed). Module-level, so `functools.partial` of it pickles for
-    evaluation worker processes."""
-    key = (str(Path(path).resolve()), device)
-    mtime = (
-        (Path(path) / store.MANIFEST).stat().st_mtime
-        if (Path(path) / store.MANIFEST).exists()
-        else 0.0
-    )
-    cached = _OPEN.get(key)
+def _opened(path: str, device: str) -> SkillLibrary:
+    """The library at `path`, opened once per process (and again if its manifest changed)."""
+    manifest = Path(path) / store.MANIFEST
+    mtime = manifest.stat().st_mtime if manifest.exists() else 0.0
+    cached = _OPEN.get((path, device))
     if cached is None or cached[0] != mtime:
         cached = (mtime, SkillLibrary.open(path, device=device))
-        _OPEN[key] = cached
-    return cached[1].policy(skill)
+        _OPEN[(path, device)] = cached
+    return cached[1]
