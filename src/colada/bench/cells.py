@@ -9,6 +9,23 @@ from colada.bench.presets import BenchPreset
 from colada.envs import get_suite
 from colada.errors import ConfigError
 
+# Suites with more than one action space (EnvOptions.control), their default first.
+CONTROLS: dict[str, tuple[str, ...]] = {"kitchen": ("joint", "ee")}
+
+
+def check_control(suite: str, control: str | None) -> None:
+    """ConfigError unless `control` is None or one of the suite's action spaces."""
+    if control is None or control in CONTROLS.get(suite, ()):
+        return
+    if suite not in CONTROLS:
+        known = "; ".join(f"{s}: {', '.join(c)}" for s, c in CONTROLS.items())
+        raise ConfigError(
+            f"suite '{suite}' has one action space; a control mode applies to {known}"
+        )
+    raise ConfigError(
+        f"suite '{suite}' has no control mode '{control}' (known: {', '.join(CONTROLS[suite])})"
+    )
+
 
 def suite_folds(suite: str) -> list[tuple[str, ...]]:
     """The suite's folds; a suite without folds (cw10) gets 5 folds of every 5th task."""
@@ -42,6 +59,7 @@ def plan_cells(suite: str, preset: BenchPreset, policies: Sequence[str]) -> list
             raise ConfigError(
                 f"unknown policy '{p}' for the benchmark (known: {', '.join(preset.recipes)})"
             )
+    check_control(suite, preset.control)
     spec = get_suite(suite)
     folds = suite_folds(suite)
     chosen = preset.folds or tuple(range(1, len(folds) + 1))

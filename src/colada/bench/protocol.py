@@ -77,6 +77,7 @@ def _env_options(preset: BenchPreset) -> EnvOptions:
         seed=preset.seed,
         object_state=preset.object_state,
         goal=preset.goal,
+        control=preset.control,
     )
 
 
@@ -107,8 +108,10 @@ def _evaluate(
     tasks: Sequence[str],
     preset: BenchPreset,
     seeds: dict[str, list[int]],
+    static: bool = False,
 ) -> dict[str, float]:
-    """Success per task; the layout seeds each task was evaluated on go into `seeds`."""
+    """Success per task; the layout seeds each task was evaluated on go into `seeds`.
+    `static`: every rollout from the task's first evaluation layout (the seed's static starts)."""
     factory = LibraryPolicies(
         path, str(library.device), library if preset.eval_workers == 1 else None
     )
@@ -121,6 +124,7 @@ def _evaluate(
         workers=preset.eval_workers,
         seed=preset.seed,
         max_steps=preset.max_steps,
+        static=static,
     )
     seeds.update({t: list(s["seeds"]) for t, s in res["skills"].items()})
     return {t: float(s["success_rate"]) for t, s in res["skills"].items()}
@@ -178,7 +182,8 @@ def _run_cell(
         lib = SkillLibrary.create(pre_path, spec, device=preset.device, overwrite=True)
         say(f"{cell.name}: pretraining on {len(cell.pretrain_tasks)} tasks")
         t = time.perf_counter()
-        train = replace(recipe.pretrain, seed=preset.seed)
+        frames = sum(len(e.actions) for eps in pre_demos.values() for e in eps)
+        train = replace(preset.train_config(recipe, "pretrain", frames), seed=preset.seed)
         result = lib.pretrain(
             {k: (descriptions[k], v) for k, v in pre_demos.items()}, train=train, progress=False
         )
@@ -191,6 +196,7 @@ def _run_cell(
             "after_pretrain": after,
             "eval_seeds": eval_seeds,
             "pretrain_loss": result.final_loss,
+            "pretrain_steps": train.steps,
             "seconds": {"pretrain_train": train_s, "pretrain_eval": time.perf_counter() - t},
             "parameter_share": lib.parameter_share(),
         }
@@ -219,6 +225,7 @@ def _run_cell(
         "held_out": list(cell.held_out),
         "after_pretrain": stage["after_pretrain"],
         "pretrain_loss": stage["pretrain_loss"],
+        "pretrain_steps": stage.get("pretrain_steps"),
         "parameter_share": stage["parameter_share"],
         "regimes": regimes,
         "eval_seeds": {
@@ -250,22 +257,27 @@ def _run_regime(
     steps: list[dict[str, float]] = []
     learn_s = eval_s = 0.0
     losses = {}
+    learn_steps: dict[str, int] = {}
     seeds: dict[str, list[int]] = {}
     for t, task in enumerate(cell.held_out):
         say(f"{cell.name}: learning {task} from {r} demos ({t + 1}/{len(cell.held_out)})")
         t0 = time.perf_counter()
+        demos = held_demos[task][:r]
+        train = preset.train_config(recipe, "learn", sum(len(e.actions) for e in demos), r)
         result = lib.learn(
             task,
             descriptions[task],
-            held_demos[task][:r],
-            train=replace(recipe.learn, seed=preset.seed + t),
+            demos,
+            train=replace(train, seed=preset.seed + t),
             progress=False,
         )
         learn_s += time.perf_counter() - t0
         losses[task] = result.final_loss
+        learn_steps[task] = train.steps
         t0 = time.perf_counter()
+        static = preset.starts(r) == "static"
         steps.append(
-            _evaluate(lib, path, cell, cell.held_out[: t + 1], preset, seeds)
+            _evaluate(lib, path, cell, cell.held_out[: t + 1], preset, seeds, static)
         )  # row t of c_{k,t}
         eval_s += time.perf_counter() - t0
     say(f"{cell.name}: evaluating the pretrained skills after learning from {r} demos")
@@ -276,6 +288,8 @@ def _run_regime(
         "steps": steps,
         "final": final,
         "learn_loss": losses,
+        "learn_steps": learn_steps,
+        "starts": preset.starts(r),
         "eval_seeds": seeds,
         "seconds": {"learn": learn_s, "eval": eval_s},
     }

@@ -25,7 +25,7 @@ from typing import Any
 
 from colada.bench import metrics, plots, tables
 from colada.bench.cells import Cell, plan_cells
-from colada.bench.presets import POLICIES, BenchPreset, get_preset
+from colada.bench.presets import POLICIES, PRESETS, BenchPreset, get_preset
 from colada.bench.protocol import cell_demos, run_cell
 from colada.envs import get_suite
 from colada.errors import ColadaError, ConfigError
@@ -94,6 +94,7 @@ def run_bench(
 
     cells = plan_cells(suite, cfg, policies)
     started = time.perf_counter()
+    load_start = _machine()["load_average"]
     demo_s = _record_demos(cells, cfg, root, say)
     pending = [c for c in cells if not (root / "cells" / f"{c.name}.json").exists()]
     if len(pending) < len(cells):
@@ -115,8 +116,11 @@ def run_bench(
     cell_results = [json.loads((root / "cells" / f"{c.name}.json").read_text()) for c in cells]
     res = metrics.results(suite, cfg.to_json(), cell_results, get_suite(suite).task_names)
     res["run"] = {
+        "command": command_line(suite, cfg, policies),
+        "machine": _machine(),
         "workers": n,
         "threads_per_cell": threads,
+        "load_average_start": load_start,
         "demos_seconds": round(demo_s, 2),
         "seconds_this_invocation": round(time.perf_counter() - started, 2),
         "cells": [c.name for c in cells],
@@ -172,6 +176,38 @@ def _run_ray(
             ray.shutdown()
 
 
+def command_line(suite: str, preset: BenchPreset, policies: Sequence[str]) -> str:
+    """The `colada bench` command that runs this preset: its name plus the override flags that
+    make it differ from the named preset (`--out` and the process flags aside)."""
+    parts = ["colada bench", "--suite", suite, "--preset", preset.name]
+    base = PRESETS.get(preset.name)
+    if base is not None:
+        if preset.pretrain_demos != base.pretrain_demos:
+            parts += ["--demos", str(preset.pretrain_demos)]
+        if preset.regimes != base.regimes:
+            parts += ["--regimes", *map(str, preset.regimes)]
+        if preset.rollouts != base.rollouts:
+            parts += ["--rollouts", str(preset.rollouts)]
+        if preset.control != base.control:
+            parts += ["--control", str(preset.control)]
+    if tuple(policies) != POLICIES:
+        parts += ["--policies", *policies]
+    return " ".join(parts)
+
+
+def _machine() -> dict[str, Any]:
+    load = os.getloadavg() if hasattr(os, "getloadavg") else None
+    return {
+        "system": f"{platform.system()} {platform.release()}",
+        "cpu": platform.processor() or platform.machine(),
+        "cores": os.cpu_count(),
+        "python": sys.version.split()[0],
+        # The 1/5/15-minute load average when the results were written: above the core count,
+        # other jobs shared the machine and wall times are pessimistic.
+        "load_average": None if load is None else [round(x, 2) for x in load],
+    }
+
+
 def _readme(res: dict[str, Any], policies: Sequence[str]) -> str:
     cfg = res["config"]
     run = res["run"]
@@ -181,7 +217,19 @@ def _readme(res: dict[str, Any], policies: Sequence[str]) -> str:
         if cfg["max_pretrain_tasks"] is None
         else f" (at most {cfg['max_pretrain_tasks']} pretraining tasks)"
     )
-    cmd = f"colada bench --suite {res['suite']} --preset {res['preset']} --policies {' '.join(policies)}"
+    cmd = run["command"]
+    epochs = (
+        "steps as in config.json's recipes"
+        if cfg.get("pretrain_epochs") is None and cfg.get("learn_epochs") is None
+        else f"pretraining {cfg.get('pretrain_epochs') or 'recipe steps'} epochs; per regime "
+        f"{cfg.get('learn_epochs') or 'recipe steps'} epochs"
+    )
+    static = cfg.get("static_regimes") or []
+    starts = (
+        f"static (one fixed unseen layout) for the new skills of regimes {static}, randomized elsewhere"
+        if static
+        else "randomized: every rollout from its own unseen layout"
+    )
     lines = [
         f"# Benchmark output: {res['suite']}, preset {res['preset']}",
         "",
@@ -191,9 +239,14 @@ def _readme(res: dict[str, Any], policies: Sequence[str]) -> str:
         "",
         f"- folds: {cfg['folds'] or 'all'}; pretraining demonstrations per task: {cfg['pretrain_demos']}{limit}",
         f"- regimes (demonstrations per new skill): {cfg['regimes']}; rollouts per skill: {cfg['rollouts']}",
-        f"- observations: {_observations(cfg)}",
+        f"- observations: {_observations(cfg)}"
+        + (f"; control: {cfg['control']}" if cfg.get("control") else ""),
+        f"- training length: {epochs}",
+        f"- evaluation starts: {starts}",
         f"- cells run in {run['workers']} process(es), {run['threads_per_cell']} torch thread(s) each; "
-        f"{run['resumed_cells']} cell(s) reused from an earlier invocation",
+        f"{run['resumed_cells']} cell(s) reused from an earlier invocation; this invocation took "
+        f"{run['seconds_this_invocation']:.0f} s (demonstrations {run['demos_seconds']:.0f} s); "
+        f"load average when it ended: {run['machine']['load_average']}",
         "",
         "Files: `results.json` (all metrics, per-fold timings under `policies.*.seconds`), `tables.md`, "
         "`success.png`, `forgetting.png`, `config.json` (the exact settings), `cells/` (one JSON per "

@@ -17,8 +17,24 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--preset",
         default="quick",
         choices=sorted(PRESETS),
-        help="quick: 2-core CPU, state only, <= 20 min; quick-vision: quick seeing through two cameras; "
-        "paper: the full protocol with images (GPU); tiny: a seconds-long smoke test",
+        help="standard: every fold, state, 20 rollouts, <= 60 min on a 2-core CPU; quick: fold 1, "
+        "<= 20 min; quick-vision: quick seeing through two cameras; paper: the seed's protocol "
+        "with images (GPU); tiny: a seconds-long smoke test",
+    )
+    p.add_argument(
+        "--demos", type=int, metavar="N", help="demonstrations per pretraining task (preset's)"
+    )
+    p.add_argument(
+        "--regimes",
+        type=int,
+        nargs="+",
+        metavar="N",
+        help="demonstrations per new skill, one regime each (preset's)",
+    )
+    p.add_argument("--rollouts", type=int, metavar="N", help="rollouts per skill and evaluation")
+    p.add_argument(
+        "--control",
+        help="the suite's action space where it has several (kitchen: joint, the default, or ee)",
     )
     p.add_argument(
         "--policies",
@@ -45,18 +61,26 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from colada.bench import run_bench
+    from colada.bench import get_preset, run_bench
+    from colada.bench.presets import with_overrides
     from colada.bench.tables import summary_table
 
     console = Console(stderr=True)
     from colada.envs.base import get_suite
 
     get_suite(args.suite)  # an unknown suite fails before the output folder is made
+    preset = with_overrides(
+        get_preset(args.preset, args.suite),
+        demos=args.demos,
+        regimes=None if args.regimes is None else tuple(args.regimes),
+        rollouts=args.rollouts,
+        control=args.control,
+    )
     out = args.out or f"bench-{args.suite}-{args.preset}"
     check_destination(out, "--out", "folder")
     res = run_bench(
         args.suite,
-        args.preset,
+        preset,
         out,
         policies=args.policies,
         workers=args.workers,

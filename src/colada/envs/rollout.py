@@ -111,6 +111,7 @@ class _Job:
     video_camera: str | None
     video_episodes: int
     video_size: int
+    static: bool = False
 
 
 def _run_job(policy_factory: PolicyFactory, job: _Job) -> list[dict[str, Any]]:
@@ -128,7 +129,7 @@ def _run_job(policy_factory: PolicyFactory, job: _Job) -> list[dict[str, Any]]:
             res = rollout_episode(
                 env,
                 policy,
-                layout_seed("evaluate", job.seed, i, task=job.task),
+                layout_seed("evaluate", job.seed, 0 if job.static else i, task=job.task),
                 max_steps=job.max_steps,
                 video_camera=job.video_camera if want_video else None,
                 video_size=job.video_size,
@@ -178,8 +179,12 @@ def evaluate(
     video_episodes: int | None = None,
     video_size: int = 256,
     progress: Callable[[int, int], None] | None = None,
+    static: bool = False,
 ) -> dict[str, Any]:
     """Roll out `policy_factory(skill)` on each task for `episodes` seeded episodes.
+
+    `static` starts every episode of a task from its first evaluation layout (a fixed start, as
+    the seed evaluates skills learned from 5 demonstrations) instead of one layout per episode.
 
     A task's skill name is the task name. `max_steps` can only shorten a task's own limit.
     `video_dir` saves one MP4 (GIF without imageio-ffmpeg) per episode, for the first
@@ -226,6 +231,7 @@ def evaluate(
             camera,
             n_video,
             int(video_size),
+            bool(static),
         )
         for name in names
         for chunk in _split(range(episodes), workers)
