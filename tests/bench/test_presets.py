@@ -49,6 +49,10 @@ def test_overrides_follow_the_seeds_epoch_rule_and_reject_bad_values():
     standard = with_overrides(PRESETS["standard"], regimes=(5, 20), rollouts=3)
     assert standard.learn_epochs == (40, 10) and standard.rollouts == 3
     assert with_overrides(PRESETS["quick"]) is PRESETS["quick"]
+    two = with_overrides(PRESETS["standard"], folds=(2, 4))
+    assert [c.fold for c in plan_cells("mw-rlb15", two, ["act"])] == [2, 4]
+    assert "--folds 2 4" in command_line("mw-rlb15", two, ("act",))
+    assert PRESETS["kitchen"].demo_noise == 0.7 and PRESETS["standard"].demo_noise == 0.0
     for bad in ({"regimes": (5, 5)}, {"regimes": (0,)}, {"regimes": ()}, {"demos": 0}):
         with pytest.raises(ConfigError):
             with_overrides(PRESETS["standard"], **bad)
@@ -60,6 +64,18 @@ def test_overrides_follow_the_seeds_epoch_rule_and_reject_bad_values():
         command_line("mw-rlb15", standard, ("act-lora", "act", "gmm-lora"))
         == "colada bench --suite mw-rlb15 --preset standard --regimes 5 20 --rollouts 3"
     )
+
+
+def test_a_folder_from_before_a_preset_field_existed_resumes_while_the_field_is_default(tmp_path):
+    out = tmp_path / "b"
+    run_bench("mw-rlb15", "tiny", out, policies=["act"], workers=1, threads=1)
+    config = json.loads((out / "config.json").read_text())
+    del config["preset"]["demo_noise"]  # as written before the field existed
+    (out / "config.json").write_text(json.dumps(config))
+    assert run_bench("mw-rlb15", "tiny", out, policies=["act"], workers=1)["run"]["resumed_cells"]
+    noisy = replace(PRESETS["tiny"], demo_noise=0.1)
+    with pytest.raises(ConfigError, match="other settings"):
+        run_bench("mw-rlb15", noisy, out, policies=["act"], workers=1)
 
 
 def test_standard_covers_every_fold_and_evaluates_only_unseen_layouts():

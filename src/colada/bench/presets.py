@@ -47,7 +47,9 @@ class BenchPreset:
     evaluated from one fixed layout (the seed's static evaluation for 5 demonstrations): every
     rollout starts from the task's first evaluation layout, still one no demonstration was
     recorded from; every other evaluation draws a new layout per rollout. `control` picks a
-    suite's action space where it has several (the kitchen: "joint" or "ee").
+    suite's action space where it has several (the kitchen: "joint" or "ee"). `demo_noise` is
+    the DART noise of the pretraining demonstrations (the executed action perturbed, the
+    expert's clean one recorded); the new skills' demonstrations are always noise-free.
     """
 
     name: str
@@ -71,6 +73,7 @@ class BenchPreset:
     learn_epochs: tuple[float, ...] | None = None  # per regime; None: the recipes' learning steps
     static_regimes: tuple[int, ...] = ()  # regimes whose new skills start from one fixed layout
     control: str | None = None  # the suite's action space (None: its default)
+    demo_noise: float = 0.0  # DART noise while recording the pretraining demonstrations
 
     def __post_init__(self) -> None:
         if self.pretrain_demos < 1 or self.rollouts < 1:
@@ -78,6 +81,10 @@ class BenchPreset:
         if not self.regimes or min(self.regimes) < 1:
             raise ConfigError(
                 f"preset '{self.name}': regimes must be positive demonstration counts, got {self.regimes}"
+            )
+        if self.demo_noise < 0:
+            raise ConfigError(
+                f"preset '{self.name}': demo_noise must be >= 0, got {self.demo_noise}"
             )
         if len(set(self.regimes)) != len(self.regimes):
             raise ConfigError(f"preset '{self.name}': regimes repeat a count: {self.regimes}")
@@ -151,6 +158,7 @@ class BenchPreset:
             "learn_epochs": None if self.learn_epochs is None else list(self.learn_epochs),
             "static_regimes": list(self.static_regimes),
             "control": self.control,
+            "demo_noise": self.demo_noise,
             "recipes": {
                 k: {
                     "model_preset": r.model_preset,
@@ -252,6 +260,28 @@ PRESETS: dict[str, BenchPreset] = {
             TrainConfig(steps=1200, batch_size=32, lr=3e-4, warmup_steps=50),
             TrainConfig(steps=400, batch_size=32, lr=1e-3),
             TrainConfig(steps=400, batch_size=32, lr=3e-4),
+            {"act": "cpu", "gmm": "cpu"},
+            _QUICK_ACT,
+            _QUICK_GMM,
+        ),
+    ),
+    # `standard` for the kitchen (`--suite kitchen`, `--control joint|ee`): its 4 folds of 2
+    # skills, the 6 other skills pretrained from 20 demonstrations recorded with the demo's DART
+    # noise (agents/demo.py PRETRAIN_NOISE: without it the experts never show a recovery), the
+    # fold's skills learned from 5 noise-free demonstrations, 20 rollouts from unseen layouts.
+    "kitchen": BenchPreset(
+        name="kitchen",
+        pretrain_demos=20,
+        regimes=(5,),
+        rollouts=20,
+        device="cpu",
+        pretrain_epochs=6,
+        learn_epochs=(40,),
+        demo_noise=0.7,
+        recipes=_recipes(
+            TrainConfig(batch_size=32, lr=3e-4, warmup_steps=50),
+            TrainConfig(batch_size=32, lr=1e-3),
+            TrainConfig(batch_size=32, lr=3e-4),
             {"act": "cpu", "gmm": "cpu"},
             _QUICK_ACT,
             _QUICK_GMM,
@@ -364,9 +394,10 @@ def with_overrides(
     regimes: tuple[int, ...] | None = None,
     rollouts: int | None = None,
     control: str | None = None,
+    folds: tuple[int, ...] | None = None,
 ) -> BenchPreset:
-    """The preset with `--demos` (per pretraining task), `--regimes`, `--rollouts` and `--control`
-    applied; None keeps the preset's value.
+    """The preset with `--demos` (per pretraining task), `--regimes`, `--rollouts`, `--control`
+    and `--folds` applied; None keeps the preset's value.
 
     With epochs per regime, a regime the preset does not list gets the epochs that keep the
     trajectories seen (demos x epochs) of the nearest listed regime, capped at the largest
@@ -381,6 +412,8 @@ def with_overrides(
         changes["rollouts"] = int(rollouts)
     if control is not None:
         changes["control"] = control
+    if folds is not None:
+        changes["folds"] = tuple(int(k) for k in folds)
     if regimes is not None:
         regimes = tuple(int(r) for r in regimes)
         changes["regimes"] = regimes

@@ -88,7 +88,13 @@ def cell_demos(
     opts = _env_options(preset)
     pre = {
         t: demonstrations(
-            cell.suite, t, preset.pretrain_demos, opts, seed=preset.seed, demo_cache=demo_cache
+            cell.suite,
+            t,
+            preset.pretrain_demos,
+            opts,
+            seed=preset.seed,
+            noise=preset.demo_noise,
+            demo_cache=demo_cache,
         )
         for t in cell.pretrain_tasks
     }

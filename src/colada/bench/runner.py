@@ -11,6 +11,7 @@ rerun skips finished cells; then results.json, tables.md, plots and a README.
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import json
 import multiprocessing
@@ -85,7 +86,7 @@ def run_bench(
     config = {"suite": suite, "policies": list(policies), "preset": cfg.to_json()}
     if config_path.exists():
         previous = json.loads(config_path.read_text())
-        if previous != config:
+        if not _same_settings(previous, config):
             raise ConfigError(
                 f"{config_path}: this folder holds a run with other settings; use another --out"
             )
@@ -131,6 +132,20 @@ def run_bench(
     plots.write_plots(res, root)
     write_bytes_atomic(root / "README.md", _readme(res, policies).encode())
     return res
+
+
+def _same_settings(previous: dict[str, Any], config: dict[str, Any]) -> bool:
+    """Whether a folder's config.json describes this run. A preset field the folder's run did
+    not have yet counts as unchanged while it holds its default (the run behaved that way)."""
+    defaults = {
+        f.name: list(f.default) if isinstance(f.default, tuple) else f.default
+        for f in dataclasses.fields(BenchPreset)
+    }
+    mine = dict(config["preset"])
+    for key in set(mine) - set(previous.get("preset", {})):
+        if key in defaults and mine[key] == defaults[key]:
+            del mine[key]
+    return previous == {**config, "preset": mine}
 
 
 def _run_processes(
@@ -190,6 +205,8 @@ def command_line(suite: str, preset: BenchPreset, policies: Sequence[str]) -> st
             parts += ["--rollouts", str(preset.rollouts)]
         if preset.control != base.control:
             parts += ["--control", str(preset.control)]
+        if preset.folds != base.folds:
+            parts += ["--folds", *map(str, preset.folds or ())]
     if tuple(policies) != POLICIES:
         parts += ["--policies", *policies]
     return " ".join(parts)

@@ -18,7 +18,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default="quick",
         choices=sorted(PRESETS),
         help="standard: every fold, state, 20 rollouts, <= 60 min on a 2-core CPU; quick: fold 1, "
-        "<= 20 min; quick-vision: quick seeing through two cameras; paper: the seed's protocol "
+        "<= 20 min; kitchen: standard for the kitchen suite (DART pretraining demos); quick-vision: quick seeing through two cameras; paper: the seed's protocol "
         "with images (GPU); tiny: a seconds-long smoke test",
     )
     p.add_argument(
@@ -32,6 +32,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="demonstrations per new skill, one regime each (preset's)",
     )
     p.add_argument("--rollouts", type=int, metavar="N", help="rollouts per skill and evaluation")
+    p.add_argument(
+        "--folds", type=int, nargs="+", metavar="K", help="run these folds only (1-based)"
+    )
     p.add_argument(
         "--control",
         help="the suite's action space where it has several (kitchen: joint, the default, or ee)",
@@ -75,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
         regimes=None if args.regimes is None else tuple(args.regimes),
         rollouts=args.rollouts,
         control=args.control,
+        folds=None if args.folds is None else tuple(args.folds),
     )
     out = args.out or f"bench-{args.suite}-{args.preset}"
     check_destination(out, "--out", "folder")
