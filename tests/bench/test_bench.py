@@ -247,3 +247,23 @@ def test_ray_runs_cells_on_a_local_instance(tmp_path):
         ray.shutdown()
     assert (tmp_path / "r" / "cells" / "act-lora_fold1.json").exists()
     assert res["policies"]["act-lora"]["forgetting"]["mean"] == 0.0
+
+
+def test_control_table_sets_each_policy_beside_itself_under_each_control_mode():
+    from colada.bench.tables import control_table
+
+    def res(pre, fine):
+        stat = lambda m: {"mean": m, "se": 0.01}  # noqa: E731
+        entry = {
+            "pretrained": stat(pre),
+            "finetuned": {"5": stat(fine)},
+            "overall": {"5": stat((pre + fine) / 2)},
+            "forgetting": stat(0.0),
+        }
+        return {"policies": {"gmm-lora": entry}}
+
+    table = control_table({"joint": res(0.1, 0.0), "ee": res(0.6, 0.4)}).splitlines()
+    assert table[0] == "| Model | Metric | joint | ee |"
+    assert table[2] == "| GMM-LoRA | Pre-trained skills | 10.00 ± 1.00 | 60.00 ± 1.00 |"
+    assert table[3] == "| GMM-LoRA | Fine-tune skills (5/5 traj.) | 0.00 ± 1.00 | 40.00 ± 1.00 |"
+    assert len(table) == 2 + 4

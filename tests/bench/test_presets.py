@@ -158,3 +158,17 @@ def test_cells_in_parallel_processes_give_the_serial_results(tmp_path):
         assert a["regimes"]["2"]["starts"] == "static"
         assert all(len(set(static[t])) == 1 for t in a["held_out"])
         assert len(set(a["regimes"]["1"]["eval_seeds"]["door-close"])) == 1  # tiny: 1 rollout
+
+
+@pytest.mark.slow
+def test_the_kitchen_runs_as_a_bench_suite_under_end_effector_control(tmp_path):
+    from colada.envs.kitchen import EE_ACTION_DIM
+    from colada.skills import SkillLibrary
+
+    ee = replace(PRESETS["tiny"], control="ee")
+    res = run_bench("kitchen", ee, tmp_path / "k", policies=["gmm-lora"], workers=1, threads=1)
+    assert res["config"]["control"] == "ee" and res["policies"]["gmm-lora"]["folds"] == [1]
+    lib = SkillLibrary.open(tmp_path / "k" / "work" / "gmm-lora_fold1" / "regime2", device="cpu")
+    # The policies learned end-effector deltas [dx, dy, dz, gripper], not joint targets.
+    assert lib.spec.config.action_dim == EE_ACTION_DIM
+    assert set(lib.names) == {"place-bottom-bread", "add-ham", "cut-sandwich"}

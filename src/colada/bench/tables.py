@@ -107,3 +107,30 @@ def markdown(res: dict[str, Any]) -> str:
         )
         + "\n"
     )
+
+
+def control_table(runs: dict[str, dict[str, Any]]) -> str:
+    """The seed's open question as one table: each policy's Table 7 figures under each control
+    mode (`runs`: control mode -> that run's results.json), largest regime of each run."""
+    modes = list(runs)
+    head = ["Model", "Metric", *modes]
+    lines = [_row(head), _row(["---"] * len(head))]
+    policies = list(dict.fromkeys(p for res in runs.values() for p in res["policies"]))
+
+    def regime(res: dict[str, Any]) -> str:
+        return max((r for p in res["policies"].values() for r in p["finetuned"]), key=int)
+
+    metrics = [
+        ("Pre-trained skills", lambda p, r: p["pretrained"]),
+        ("Fine-tune skills ({r} traj.)", lambda p, r: p["finetuned"].get(r)),
+        ("Overall ({r} traj.)", lambda p, r: p["overall"].get(r)),
+        ("Forgetting", lambda p, r: p["forgetting"]),
+    ]
+    for name in policies:
+        for title, pick in metrics:
+            row = [NAMES.get(name, name), title.format(r="/".join(regime(runs[m]) for m in modes))]
+            for m in modes:
+                p = runs[m]["policies"].get(name)
+                row.append(_pct(pick(p, regime(runs[m]))) if p else "-")
+            lines.append(_row(row))
+    return "\n".join(lines)
