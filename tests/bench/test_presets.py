@@ -137,7 +137,12 @@ def test_cli_overrides_reach_the_run(tmp_path, capsys):
 
 
 def _without_timing(cell: dict) -> dict:
-    return {k: v for k, v in cell.items() if k not in ("seconds", "pid", "threads")}
+    timing = ("seconds", "cpu_seconds_this_invocation", "pid", "threads")
+    out = {k: v for k, v in cell.items() if k not in timing}
+    out["regimes"] = {
+        r: {k: v for k, v in res.items() if k != "seconds"} for r, res in cell["regimes"].items()
+    }
+    return out
 
 
 def test_cells_in_parallel_processes_give_the_serial_results(tmp_path):

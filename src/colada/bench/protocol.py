@@ -165,6 +165,7 @@ def _run_cell(
     recipe = preset.recipes[cell.policy]
     work.mkdir(parents=True, exist_ok=True)
     seconds: dict[str, float] = {}
+    cpu0 = time.process_time()  # this process's CPU time: the cell's cost on a quiet core
     t0 = time.perf_counter()
     pre_demos, held_demos = cell_demos(cell, preset, demo_cache)
     seconds["demos"] = time.perf_counter() - t0
@@ -239,6 +240,7 @@ def _run_cell(
             **{k: v for r in regimes.values() for k, v in r.get("eval_seeds", {}).items()},
         },
         "seconds": {k: round(v, 2) for k, v in seconds.items()},
+        "cpu_seconds_this_invocation": round(time.process_time() - cpu0, 2),
         "threads": torch.get_num_threads(),
         "pid": os.getpid(),
     }
