@@ -266,16 +266,18 @@ PRESETS: dict[str, BenchPreset] = {
         ),
     ),
     # `standard` for the kitchen (`--suite kitchen`, `--control joint|ee`): its 4 folds of 2
-    # skills, the 6 other skills pretrained from 20 demonstrations recorded with the demo's DART
-    # noise (agents/demo.py PRETRAIN_NOISE: without it the experts never show a recovery), the
-    # fold's skills learned from 5 noise-free demonstrations, 20 rollouts from unseen layouts.
+    # skills, the 6 other skills pretrained for 5 epochs from 50 demonstrations recorded with the
+    # demo's DART noise (agents/demo.py: 50 DART demos and ~5 epochs are the recipe
+    # docs/kitchen.md measured at 60-100 % per pretrained skill; with 20 demos for 6 epochs
+    # ACT-LoRA's pretrained skills succeeded 0-30 %, docs/benchmark-kitchen.md), the fold's
+    # skills learned from 5 noise-free demonstrations, 20 rollouts from unseen layouts.
     "kitchen": BenchPreset(
         name="kitchen",
-        pretrain_demos=20,
+        pretrain_demos=50,
         regimes=(5,),
         rollouts=20,
         device="cpu",
-        pretrain_epochs=6,
+        pretrain_epochs=5,
         learn_epochs=(40,),
         demo_noise=0.7,
         recipes=_recipes(
