@@ -220,13 +220,12 @@ def _recipes(
 
 
 PRESETS: dict[str, BenchPreset] = {
-    # Every fold on a 2-core CPU in <= 60 minutes (quiet machine; docs/benchmark-standard.md
-    # has the measured stage times and the budget): state observations, 20 rollouts per skill
+    # Every fold on a 2-core CPU in <= 60 minutes (quiet machine; docs/benchmark-standard.md:
+    # ~28 min estimated from the run's CPU time): state observations, 20 rollouts per skill
     # from unseen layouts, the fold's 3 tasks learned from 5 demonstrations each after
     # pretraining on the 6 tasks outside the fold with the shortest step limits (20
-    # demonstrations each, 6 epochs), quick's model sizes. `--regimes 5 20` adds a second regime
-    # (about 1.6x the time); evaluation, 20 rollouts of every skill after each stage, is most
-    # of the cost, so all 12 pretraining tasks do not fit the hour.
+    # demonstrations each, 6 epochs), quick's model sizes. Evaluation, 20 rollouts of every
+    # skill after each stage, is most of a cell's cost; `--regimes 5 20` adds a second regime.
     "standard": BenchPreset(
         name="standard",
         pretrain_demos=20,
