@@ -55,6 +55,7 @@ def _env_options(preset: BenchPreset) -> EnvOptions:
         seed=preset.seed,
         object_state=preset.object_state,
         goal=preset.goal,
+        control=preset.control,
     )
 
 
@@ -65,7 +66,13 @@ def cell_demos(
     opts = _env_options(preset)
     pre = {
         t: demonstrations(
-            cell.suite, t, preset.pretrain_demos, opts, seed=preset.seed, demo_cache=demo_cache
+            cell.suite,
+            t,
+            preset.pretrain_demos,
+            opts,
+            seed=preset.seed,
+            noise=preset.demo_noise,
+            demo_cache=demo_cache,
         )
         for t in cell.pretrain_tasks
     }
@@ -85,8 +92,10 @@ def _evaluate(
     tasks: Sequence[str],
     preset: BenchPreset,
     seeds: dict[str, list[int]],
+    static: bool = False,
 ) -> dict[str, float]:
-    """Success per task; the layout seeds each task was evaluated on go into `seeds`."""
+    """Success per task; the layout seeds each task was evaluated on go into `seeds`.
+    `static`: every rollout from the task's first evaluation layout (the seed's static starts)."""
     factory = LibraryPolicies(
         path, str(library.device), library if preset.eval_workers == 1 else None
     )
@@ -99,6 +108,7 @@ def _evaluate(
         workers=preset.eval_workers,
         seed=preset.seed,
         max_steps=preset.max_steps,
+        static=static,
     )
     seeds.update({t: list(s["seeds"]) for t, s in res["skills"].items()})
     return {t: float(s["success_rate"]) for t, s in res["skills"].items()}
@@ -133,6 +143,7 @@ def _run_cell(
     recipe = preset.recipes[cell.policy]
     work.mkdir(parents=True, exist_ok=True)
     seconds: dict[str, float] = {}
+    cpu0 = time.process_time()  # this process's CPU time: the cell's cost on a quiet core
     t0 = time.perf_counter()
     pre_demos, held_demos = cell_demos(cell, preset, demo_cache)
     seconds["demos"] = time.perf_counter() - t0
@@ -156,7 +167,8 @@ def _run_cell(
         lib = SkillLibrary.create(pre_path, spec, device=preset.device, overwrite=True)
         say(f"{cell.name}: pretraining on {len(cell.pretrain_tasks)} tasks")
         t = time.perf_counter()
-        train = replace(recipe.pretrain, seed=preset.seed)
+        frames = sum(len(e.actions) for eps in pre_demos.values() for e in eps)
+        train = replace(preset.train_config(recipe, "pretrain", frames), seed=preset.seed)
         result = lib.pretrain(
             {k: (descriptions[k], v) for k, v in pre_demos.items()}, train=train, progress=False
         )
@@ -169,6 +181,7 @@ def _run_cell(
             "after_pretrain": after,
             "eval_seeds": eval_seeds,
             "pretrain_loss": result.final_loss,
+            "pretrain_steps": train.steps,
             "seconds": {"pretrain_train": train_s, "pretrain_eval": time.perf_counter() - t},
             "parameter_share": lib.parameter_share(),
         }
@@ -197,6 +210,7 @@ def _run_cell(
         "held_out": list(cell.held_out),
         "after_pretrain": stage["after_pretrain"],
         "pretrain_loss": stage["pretrain_loss"],
+        "pretrain_steps": stage.get("pretrain_steps"),
         "parameter_share": stage["parameter_share"],
         "regimes": regimes,
         "eval_seeds": {
@@ -204,6 +218,7 @@ def _run_cell(
             **{k: v for r in regimes.values() for k, v in r.get("eval_seeds", {}).items()},
         },
         "seconds": {k: round(v, 2) for k, v in seconds.items()},
+        "cpu_seconds_this_invocation": round(time.process_time() - cpu0, 2),
         "threads": torch.get_num_threads(),
         "pid": os.getpid(),
     }
@@ -228,22 +243,27 @@ def _run_regime(
     steps: list[dict[str, float]] = []
     learn_s = eval_s = 0.0
     losses = {}
+    learn_steps: dict[str, int] = {}
     seeds: dict[str, list[int]] = {}
     for t, task in enumerate(cell.held_out):
         say(f"{cell.name}: learning {task} from {r} demos ({t + 1}/{len(cell.held_out)})")
         t0 = time.perf_counter()
+        demos = held_demos[task][:r]
+        train = preset.train_config(recipe, "learn", sum(len(e.actions) for e in demos), r)
         result = lib.learn(
             task,
             descriptions[task],
-            held_demos[task][:r],
-            train=replace(recipe.learn, seed=preset.seed + t),
+            demos,
+            train=replace(train, seed=preset.seed + t),
             progress=False,
         )
         learn_s += time.perf_counter() - t0
         losses[task] = result.final_loss
+        learn_steps[task] = train.steps
         t0 = time.perf_counter()
+        static = preset.starts(r) == "static"
         steps.append(
-            _evaluate(lib, path, cell, cell.held_out[: t + 1], preset, seeds)
+            _evaluate(lib, path, cell, cell.held_out[: t + 1], preset, seeds, static)
         )  # row t of c_{k,t}
         eval_s += time.perf_counter() - t0
     say(f"{cell.name}: evaluating the pretrained skills after learning from {r} demos")
@@ -254,6 +274,8 @@ def _run_regime(
         "steps": steps,
         "final": final,
         "learn_loss": losses,
+        "learn_steps": learn_steps,
+        "starts": preset.starts(r),
         "eval_seeds": seeds,
         "seconds": {"learn": learn_s, "eval": eval_s},
     }
