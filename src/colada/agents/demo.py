@@ -116,9 +116,7 @@ def pretrained_library(
     """The demo's pretrained library: in the cache, else copied from the shipped ones, else built."""
     kind = f"vision{VISION_VERSION}-" if vision else ""
     version = VISION_LIBRARY_VERSION if vision else LIBRARY_VERSION
-    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{version}" + (
-        f"-s{steps}" if steps else ""
-    )
+    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{version}" + (f"-s{steps}" if steps else "")
     name += f"-seed{seed}" if seed else ""
     path = cache / "libraries" / name
     shipped = SHIPPED_LIBRARIES / name
