@@ -219,6 +219,17 @@ def _recipes(
     }
 
 
+# `standard`'s and `kitchen`'s recipes: quick's sizes and rates, their lengths set by the
+# presets' epochs (`BenchPreset.train_config`).
+_EPOCH_RECIPES = _recipes(
+    TrainConfig(batch_size=32, lr=3e-4, warmup_steps=50),
+    TrainConfig(batch_size=32, lr=1e-3),
+    TrainConfig(batch_size=32, lr=3e-4),
+    {"act": "cpu", "gmm": "cpu"},
+    _QUICK_ACT,
+    _QUICK_GMM,
+)
+
 PRESETS: dict[str, BenchPreset] = {
     # Every fold on a 2-core CPU in <= 60 minutes (quiet machine; docs/benchmark-standard.md:
     # ~28 min estimated from the run's CPU time): state observations, 20 rollouts per skill
@@ -235,14 +246,7 @@ PRESETS: dict[str, BenchPreset] = {
         device="cpu",
         pretrain_epochs=6,
         learn_epochs=(40,),
-        recipes=_recipes(
-            TrainConfig(batch_size=32, lr=3e-4, warmup_steps=50),
-            TrainConfig(batch_size=32, lr=1e-3),
-            TrainConfig(batch_size=32, lr=3e-4),
-            {"act": "cpu", "gmm": "cpu"},
-            _QUICK_ACT,
-            _QUICK_GMM,
-        ),
+        recipes=_EPOCH_RECIPES,
     ),
     # 2-core CPU, state observations, <= 20 minutes on mw-rlb15: fold 1 only, its 3 tasks learned
     # from 5 and 20 demonstrations, 3 pretrained tasks (those of the other folds with the
@@ -279,14 +283,7 @@ PRESETS: dict[str, BenchPreset] = {
         pretrain_epochs=5,
         learn_epochs=(40,),
         demo_noise=0.7,
-        recipes=_recipes(
-            TrainConfig(batch_size=32, lr=3e-4, warmup_steps=50),
-            TrainConfig(batch_size=32, lr=1e-3),
-            TrainConfig(batch_size=32, lr=3e-4),
-            {"act": "cpu", "gmm": "cpu"},
-            _QUICK_ACT,
-            _QUICK_GMM,
-        ),
+        recipes=_EPOCH_RECIPES,
     ),
     # `quick` seeing: the same cells with the corner and gripper cameras at 64 px and the hand's
     # own position and gripper only (no object or goal poses), the policy's CNN trained with the
