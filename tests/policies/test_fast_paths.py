@@ -1,15 +1,16 @@
 """The fast paths compute what the plain ones do: merged adapters at inference, the hand-written
-frozen-base LoRA backward, the cached decoder prefix, the CLS-only last CVAE layer, and the
-cheap dropout."""
+frozen-base LoRA backward, the cached decoder prefix, the CLS-only last CVAE layer, cached
+latents while a skill learns, and the cheap dropout."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 import torch.nn.functional as F
 
 from colada.policies.act import ACTConfig
-from colada.policies.act_lora import ACTLoRA
+from colada.policies.act_lora import ACTFull, ACTLoRA, one_thread
 from colada.policies.lora import BY_HAND_MIN, AdaptedLinear, _FrozenBaseLoRA
 from colada.policies.normalize import NormStats
 from colada.policies.transformer import Encoder, dropout
@@ -100,6 +101,54 @@ def two_skill_model(**overrides) -> ACTLoRA:
     return model
 
 
+def test_a_cached_latent_gives_the_loss_and_gradient_of_the_encoder_it_replaces():
+    model = two_skill_model()
+    torch.manual_seed(1)
+    batch = {
+        "skill": "a",
+        "state": torch.randn(5, 6),
+        "actions": torch.randn(5, SIZE["chunk_size"], 3),
+        "is_pad": torch.rand(5, SIZE["chunk_size"]) < 0.2,
+    }
+    assert not model.latent_frozen  # nothing chosen yet: every parameter trains
+    model.trainable_parameters("pretrain")
+    assert not model.latent_frozen
+    groups = model.trainable_parameters("learn", "a")
+    assert model.latent_frozen
+    trained = {id(p) for g in groups for p in g["params"]}
+    for n, p in model.named_parameters():
+        assert (id(p) in trained) == (
+            ".lora_" in n and n.endswith(".skill_a") and "vae_encoder" not in n
+        )
+    model.eval()  # no dropout at this size either way; eval keeps the comparison exact
+    with torch.no_grad():
+        latent = model.encode_latents(batch)
+    assert latent.shape == (5, 2 * model.config.latent_dim)
+    losses, grads = [], []
+    for b in (batch, {**batch, "latent": latent}):
+        model.zero_grad()
+        torch.manual_seed(7)  # the same z sample
+        loss, info = model.compute_loss(b)
+        loss.backward()
+        losses.append((loss.detach(), info))
+        grads.append([p.grad.clone() for g in groups for p in g["params"]])
+    (full, full_info), (cached, cached_info) = losses
+    # The same L1 and KL; the cached path leaves out the KL, a constant of a frozen encoder.
+    assert abs(full_info["l1"] - cached_info["l1"]) < 1e-6
+    assert abs(full_info["kl"] - cached_info["kl"]) < 1e-6
+    assert torch.allclose(full, cached + model.config.kl_weight * cached_info["kl"], atol=1e-5)
+    assert torch.allclose(cached, torch.tensor(cached_info["l1"]), atol=1e-6)
+    for g0, g1 in zip(*grads):
+        assert torch.allclose(g0, g1, atol=1e-6)
+
+
+def test_the_full_fine_tuning_baseline_trains_its_cvae():
+    model = ACTFull(ACTConfig.from_preset("cpu", 6, 3, **SIZE))
+    model.add_skill("a", "", NormStats.identity(6, 3))
+    model.trainable_parameters("learn", "a")
+    assert not model.latent_frozen
+
+
 @pytest.mark.parametrize("pre_norm", [False, True])
 def test_cached_decoder_prefix_gives_the_uncached_chunk(pre_norm):
     model = two_skill_model(pre_norm=pre_norm)
@@ -170,3 +219,23 @@ def test_a_runners_frozen_network_acts_as_the_eager_one_and_follows_learning(cam
     with torch.inference_mode():
         after = runners["a"].predict_chunk(state, images)
     assert not torch.allclose(before, after) and torch.allclose(after, eager("a"), atol=1e-5)
+
+
+def test_a_small_network_acts_on_one_thread_and_gives_the_caller_its_threads_back():
+    model = two_skill_model()
+    model.eval()
+    runner = model.runner("a", torch.device("cpu"))
+    assert runner._one_thread  # 0.1M parameters
+    seen = []
+    threads = torch.get_num_threads()
+    try:
+        torch.set_num_threads(2)
+        with one_thread(True):
+            seen.append(torch.get_num_threads())
+        with one_thread(False):
+            seen.append(torch.get_num_threads())
+        runner.act({"state": np.zeros(6, np.float32)})
+        seen.append(torch.get_num_threads())
+    finally:
+        torch.set_num_threads(threads)
+    assert seen == [1, 2, 2]

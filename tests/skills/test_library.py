@@ -105,6 +105,32 @@ def test_learning_a_skill_forgets_nothing(tmp_path, spec, episodes, cameras):
         assert np.array_equal(rollout_actions(reopened, s, obs), before[s])
 
 
+def test_a_learned_skill_trains_no_cvae_adapter_and_reads_each_samples_latent_once(
+    pretrained, episodes
+):
+    model = pretrained.model
+    calls = []
+    hook = model.net.vae_encoder.register_forward_hook(lambda *_: calls.append(1))
+    try:
+        pretrained.learn(
+            "close", "close the door", episodes(-1.0, seed=2), train=FAST, progress=False
+        )
+    finally:
+        hook.remove()
+    # One encoder pass per 256 samples while caching, none in the 30 training steps.
+    assert 0 < len(calls) < FAST.steps
+    adapter = model.adapter_state_dict("close")
+    cvae = {k: v for k, v in adapter.items() if k.startswith("vae_encoder.")}
+    assert cvae and all(not v.any() for k, v in cvae.items() if ".lora_B" in k)
+    assert any(v.any() for k, v in adapter.items() if ".lora_B" in k and k.startswith("decoder."))
+    # The pretrained skills' CVAE adapters did train with the base.
+    assert any(
+        v.any()
+        for k, v in model.adapter_state_dict("reach").items()
+        if k.startswith("vae_encoder.") and ".lora_B" in k
+    )
+
+
 def _gmm_spec():
     from colada.skills.build import policy_spec
 

@@ -55,6 +55,7 @@ class SkillDataset:
         self.t_of = torch.from_numpy(np.concatenate([np.arange(n) for n in lengths]))
         self.images: torch.Tensor | None = None  # uint8 [N, cams, 3, H, W]
         self.features: torch.Tensor | None = None  # [N, cams, C, h, w], set by feature caching
+        self.latents: torch.Tensor | None = None  # [N, 2 * latent], set by latent caching
         if self.cameras:
             self.images = _stack_images(episodes, self.cameras, image_size, skill)
 
@@ -91,6 +92,8 @@ class SkillDataset:
             "actions": actions,
             "is_pad": is_pad,
         }
+        if self.latents is not None:
+            out["latent"] = self.latents[idx]
         if self.features is not None:
             out["features"] = self.features[frames].float()
         elif self.images is not None:

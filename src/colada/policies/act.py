@@ -3,7 +3,8 @@
 Training: a CVAE encoder (4 layers) reads [CLS, state, action chunk] and gives a 32-d latent z.
 Main path: a state encoder (4 layers) reads [z, state, image tokens]; a decoder with chunk_size
 learned queries cross-attends to it through all of its layers; a linear head gives the chunk.
-At inference z = 0. Loss: L1 over valid (unpadded) steps + kl_weight * KL.
+At inference z = 0. Loss: L1 over valid (unpadded) steps + kl_weight * KL; with a latent cached
+from a frozen encoder (an ACT-LoRA skill learned after pretraining), L1 alone.
 
 Presets:
 - `libero`: d_model 256, 8 heads, feed-forward 1024, 4/4/4 layers (CVAE/state/decoder), chunk 100.
@@ -265,10 +266,18 @@ class ACT(nn.Module):
         features: torch.Tensor | None = None,
         actions: torch.Tensor | None = None,
         is_pad: torch.Tensor | None = None,
+        latent: torch.Tensor | None = None,
     ) -> tuple[torch.Tensor, torch.Tensor | None, torch.Tensor | None]:
-        """Predict a normalized action chunk [B, K, A]; with `actions`, also (mu, logvar)."""
+        """Predict a normalized action chunk [B, K, A]; with `actions`, also (mu, logvar).
+
+        `latent` [B, 2 * latent_dim] is (mu, logvar) of those actions computed before (by
+        `encode_latent`, while the CVAE encoder does not train): z is sampled from it and the
+        encoder does not run."""
         B = state.shape[0]
-        if actions is not None:
+        if latent is not None:
+            mu, logvar = latent.chunk(2, dim=-1)
+            z = mu + torch.randn_like(mu) * (0.5 * logvar).exp()
+        elif actions is not None:
             if is_pad is None:
                 is_pad = torch.zeros(actions.shape[:2], dtype=torch.bool, device=state.device)
             mu, logvar = self.encode_latent(state, actions, is_pad)
@@ -317,13 +326,16 @@ class ACT(nn.Module):
         features: torch.Tensor | None,
         actions: torch.Tensor,
         is_pad: torch.Tensor,
+        latent: torch.Tensor | None = None,
     ) -> tuple[torch.Tensor, dict[str, float]]:
-        pred, mu, logvar = self(state, features, actions, is_pad)
+        pred, mu, logvar = self(state, features, actions, is_pad, latent)
         assert mu is not None and logvar is not None
         valid = (~is_pad).unsqueeze(-1).to(pred.dtype)
         l1 = (F.l1_loss(pred, actions, reduction="none") * valid).sum() / (
             valid.sum() * pred.shape[-1]
         ).clamp(min=1)
         kl = (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp())).sum(-1).mean()
-        total = l1 + self.cfg.kl_weight * kl
+        # A cached latent comes from an encoder that does not train: its KL is a constant with no
+        # gradient, left out so the loss a learned skill reports is what learning can lower.
+        total = l1 if latent is not None else l1 + self.cfg.kl_weight * kl
         return total, {"l1": float(l1.detach()), "kl": float(kl.detach())}

@@ -3,15 +3,17 @@ baseline, behind the `SkillModel` contract.
 
 Adapters (`colada.policies.lora`) sit on our transformer's named linears (`LORA_TARGETS`):
 attention q/k/v/out and feed-forward of the CVAE encoder, the state encoder and the decoder.
-Learning a skill trains only that skill's adapter; the base and every other adapter are not in
-the optimizer and have requires_grad off, so their tensors - and the other skills' actions -
-stay bitwise identical. Each skill's normalization stats are registered with it
+Learning a skill trains only that skill's adapter (on the state encoder and decoder; see
+`ACTLoRA`); the base and every other adapter are not in the optimizer and have requires_grad
+off, so their tensors - and the other skills' actions - stay bitwise identical. Each skill's normalization stats are registered with it
 (`add_skill`) and applied here, in `compute_loss` and in `ACTRunner`.
 """
 
 from __future__ import annotations
 
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -56,7 +58,26 @@ class _ACTFamily(SkillModel):
                     )
                 features = self.image_features(images)
         state, actions = self.normalized(batch)
-        return self.net.loss(state, features, actions, batch["is_pad"])
+        return self.net.loss(state, features, actions, batch["is_pad"], batch.get("latent"))
+
+    # The CVAE encoder's parameters: it reads the action chunk in training, never at inference.
+    _CVAE = ("vae_encoder.", "cls_embed", "vae_state_proj.", "vae_action_proj.", "latent_proj.")
+
+    @property
+    def latent_frozen(self) -> bool:
+        """True when no CVAE-encoder weight trains now (after `trainable_parameters(mode)`: an
+        ACT-LoRA skill learns with the base's encoder), so each sample's latent distribution
+        can be computed once (`encode_latents`) and cached."""
+        return not any(
+            p.requires_grad for n, p in self.net.named_parameters() if n.startswith(self._CVAE)
+        )
+
+    def encode_latents(self, batch: Batch) -> torch.Tensor:
+        """(mu, logvar) [B, 2 * latent_dim] of a batch's action chunks, as training reads them
+        (`batch["latent"]`), from the CVAE encoder through the batch's skill."""
+        self.set_skill(batch["skill"])
+        state, actions = self.normalized(batch)
+        return torch.cat(self.net.encode_latent(state, actions, batch["is_pad"]), dim=-1)
 
     # -- weights --------------------------------------------------------------------------
     def base_state_dict(self) -> dict[str, torch.Tensor]:
@@ -88,9 +109,20 @@ class _ACTFamily(SkillModel):
 
 @register_policy("act-lora")
 class ACTLoRA(AdapterSkills, _ACTFamily):
-    """ACT with one LoRA adapter per skill on every attention and feed-forward linear."""
+    """ACT with one LoRA adapter per skill on every attention and feed-forward linear.
+
+    Pretraining trains every adapter, the CVAE encoder's included. A skill learned later trains
+    its adapter on the state encoder and the decoder only: its CVAE-encoder adapter stays at its
+    start (B = 0, the base's encoder), so each sample's latent is computed once and cached
+    (`latent_frozen`) instead of running the encoder forward and backward every step. In the
+    kitchen libraries the CVAE's posterior has collapsed to the prior (KL 1e-4 to 2e-3 nats per
+    sample on new demonstrations before learning, 2e-7 to 4e-7 after learning add-tomato and
+    spread-butter through an adapted encoder), so that encoder gave learning nothing but cost: it
+    reads 102 of a step's ~200 tokens at chunk 100 (docs/performance.md).
+    """
 
     uses_adapters = True
+    learn_frozen = ("vae_encoder.",)
 
     def __init__(self, config: ACTConfig) -> None:
         super().__init__(config)
@@ -169,6 +201,7 @@ class ACTRunner:
         )
         self._queue = ChunkQueue(cfg.action_steps) if cfg.execution == "chunk" else None
         self._frozen: torch.jit.ScriptModule | None = None
+        self._one_thread = sum(p.numel() for p in model.parameters()) < ONE_THREAD_BELOW
 
     def reset(self) -> None:
         if self._ensembler is not None:
@@ -191,7 +224,8 @@ class ACTRunner:
             return self.model.predict_chunk(self.skill, state, images)
         if self._frozen is None:
             self._frozen = _frozen_network(self.model, self.skill, state, images)
-        return self._frozen(state) if images is None else self._frozen(state, images)
+        with one_thread(self._one_thread):
+            return self._frozen(state) if images is None else self._frozen(state, images)
 
     def _chunk(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         cfg = self.model.config
@@ -220,6 +254,26 @@ class ACTRunner:
 
 
 FROZEN_KEPT = 4  # frozen networks kept per model (the most recently made)
+
+# A network this small predicts its chunk on one intra-op thread: its ~100 tiny ops gain nothing
+# from a second thread and pay for waking it every op. Chunk prediction, one core vs two
+# (benchmarks/bench_act.py's machine): cpu preset 0.42 vs 0.57 ms, cpu + conv cameras 1.26 vs
+# 1.44 ms (0.4M parameters each); libero state-only 16.3 vs 12.8 ms (11M): threads pay there.
+ONE_THREAD_BELOW = 2_000_000
+
+
+@contextmanager
+def one_thread(on: bool) -> Iterator[None]:
+    """Run the block on one intra-op thread (when `on`), then restore the caller's count."""
+    if not on or torch.get_num_threads() == 1:
+        yield
+        return
+    n = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(n)
 
 
 class _Predict(torch.nn.Module):

@@ -67,6 +67,17 @@ class SkillModel(nn.Module, abc.ABC):
         return not any(p.requires_grad for p in backbone.parameters())
 
     @property
+    def latent_frozen(self) -> bool:
+        """True when the model reads a per-sample latent (`batch["latent"]`) from a part that does
+        not train now, so `encode_latents` can compute it once per sample (ACT's CVAE encoder
+        while an ACT-LoRA skill learns). Families without one: False."""
+        return False
+
+    def encode_latents(self, batch: Batch) -> torch.Tensor:
+        """The latents `batch["latent"]` carries, for a batch without them (see `latent_frozen`)."""
+        raise ConfigError(f"policy '{self.kind}' reads no cached latents")
+
+    @property
     def backbone_weights(self) -> str:
         """Where the image backbone's weights come from: "none" (no cameras), "imagenet",
         "random" (frozen at initialization) or "<init>, trained in pretraining"."""

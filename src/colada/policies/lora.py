@@ -166,6 +166,9 @@ class AdapterSkills:
 
     net: nn.Module
     config: Any
+    # Modules of `net` (name prefixes) whose adapters do not train when a skill is learned
+    # after pretraining: they stay at their start (B = 0), i.e. the base.
+    learn_frozen: tuple[str, ...] = ()
     skills: list[str]
     _active: str | None
     _layers: list[AdaptedLinear]
@@ -206,7 +209,7 @@ class AdapterSkills:
 
     def trainable_parameters(self, mode: str, skill: str | None = None) -> list[dict[str, Any]]:
         """ "pretrain": the base (the backbone only if it trains) and every adapter; "learn": the
-        one skill's A and B tensors, nothing else."""
+        one skill's A and B tensors outside `learn_frozen`, nothing else."""
         self.requires_grad_(False)  # type: ignore[attr-defined]
         named = list(self.named_parameters())  # type: ignore[attr-defined]
         if mode == "pretrain":
@@ -220,7 +223,12 @@ class AdapterSkills:
                 raise ConfigError("learning needs the skill whose adapter to train")
             self._require(skill)
             name = adapter_name(skill)
-            chosen = [(n, p) for n, p in named if ".lora_" in n and n.rsplit(".", 1)[-1] == name]
+            frozen = tuple(f"net.{m}" for m in self.learn_frozen)
+            chosen = [
+                (n, p)
+                for n, p in named
+                if ".lora_" in n and n.rsplit(".", 1)[-1] == name and not n.startswith(frozen)
+            ]
         else:
             raise ConfigError(f"unknown training mode '{mode}'")
         for _, p in chosen:

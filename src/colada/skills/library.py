@@ -43,7 +43,7 @@ from colada.policies.base import SkillModel, policy_class
 from colada.policies.normalize import NormStats
 from colada.protocols import Policy
 from colada.skills import store
-from colada.train.features import cache_features
+from colada.train.features import cache_features, cache_latents
 from colada.train.trainer import Progress, TrainConfig, Trainer, TrainResult, resolve_device
 
 SCHEMA_VERSION = 1
@@ -355,6 +355,7 @@ class SkillLibrary:
             self.model.to(self.device)
             groups = self.model.trainable_parameters("pretrain")
             cache_features(self.model, datasets.values(), self.device)
+            cache_latents(self.model, datasets.values(), self.device)
             result = Trainer(cfg, self.device, progress=progress, description="pretraining").fit(
                 self.model, groups, SkillSampler(datasets, cfg.batch_size)
             )
@@ -400,6 +401,7 @@ class SkillLibrary:
             self.model.to(self.device)
             groups = self.model.trainable_parameters("learn", name)
             cache_features(self.model, [dataset], self.device)
+            cache_latents(self.model, [dataset], self.device)
             result = Trainer(
                 cfg, self.device, progress=progress, description=f"learning {name}"
             ).fit(self.model, groups, SkillSampler({name: dataset}, cfg.batch_size))
