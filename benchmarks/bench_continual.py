@@ -31,6 +31,7 @@ def main() -> None:
     from colada.policies.base import policy_class
     from colada.policies.normalize import NormStats
     from colada.skills.build import policy_spec
+    from colada.train import cache_latents
 
     preset = get_preset(args.preset, "mw-rlb15")
     rng = np.random.default_rng(0)
@@ -54,6 +55,8 @@ def main() -> None:
         figures = {}
         for mode in ("pretrain", "learn"):
             groups = model.trainable_parameters(mode, "a" if mode == "learn" else None)
+            ds.latents = None
+            cache_latents(model, [ds], torch.device("cpu"))  # as SkillLibrary.learn does
             params = [p for g in groups for p in g["params"]]
             opt = torch.optim.AdamW(params, lr=1e-4)
             model.train()

@@ -21,6 +21,7 @@ and its own joints and gripper, no object poses, and a CNN trained with the base
     python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0] [--vision]
         [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d50-v8]   # skip pretraining
         [--steps N --learn-steps N]                                          # N small: a smoke run
+        [--learned-only]                                  # only the learned skills' own rows
 
 Prints a table of successes per skill with the training times, and per sandwich the success of
 each step and of the whole sandwich.
@@ -83,6 +84,37 @@ def nearest_sibling(lib: SkillLibrary, description: str, among: list[str]) -> tu
     sims = matcher.similarities([description])[0]
     best = int(sims.argmax())
     return list(matcher.skills)[best], float(sims[best])
+
+
+def before_demos(
+    lib: SkillLibrary,
+    skill: str,
+    description: str,
+    sibling: str,
+    similarity: float,
+    args: argparse.Namespace,
+    seen: EnvOptions,
+    rows: list[tuple[str, str, tuple[int, int], str]],
+) -> None:
+    """What the robot did on `skill`'s layouts before its demos: the base with no adapter, and
+    the nearest sibling's adapter."""
+    base = successes(
+        lambda _task: lib.base_policy(sibling, description), skill, args.episodes, args.seed, seen
+    )
+    near = successes(lambda _task: lib.policy(sibling), skill, args.episodes, args.seed, seen)
+    rows.append((skill, "before its demos: the base, no adapter", base, f"stats of {sibling}"))
+    rows.append(
+        (
+            skill,
+            f"before its demos: {sibling}'s adapter",
+            near,
+            f"nearest sibling, similarity {similarity:.2f}",
+        )
+    )
+    print(
+        f"{skill} before its demos: base {format_rate(*base)}, {sibling} {format_rate(*near)}",
+        flush=True,
+    )
 
 
 def make_sandwiches(
@@ -165,6 +197,12 @@ def main() -> None:
         help="skills left out of pretraining and learned from --teach demonstrations "
         "(default: the demo scenarios' unknown skills)",
     )
+    ap.add_argument(
+        "--learned-only",
+        action="store_true",
+        help="roll out the learned skills alone: the pretrained skills and the before-demos rows "
+        "are the library's, so a change in how a skill learns leaves them as they were",
+    )
     args = ap.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
@@ -204,7 +242,7 @@ def main() -> None:
         )
     suite = get_suite(SUITE)
     rows: list[tuple[str, str, tuple[int, int], str]] = []
-    for skill in tasks:
+    for skill in [] if args.learned_only else tasks:
         k, n = successes(own_policy(lib), skill, args.episodes, args.seed, seen)
         rows.append((skill, f"pretrained ({args.demos} demos)", (k, n), ""))
         print(f"{skill}: {format_rate(k, n)}", flush=True)
@@ -213,29 +251,8 @@ def main() -> None:
         description = suite.task(skill).description
         # Before the demos, on the very layouts the learned skill is measured on.
         sibling, similarity = nearest_sibling(lib, description, tasks)  # a pretrained skill
-        base = successes(
-            lambda _task, s=sibling, d=description: lib.base_policy(s, d),
-            skill,
-            args.episodes,
-            args.seed,
-            seen,
-        )
-        near = successes(
-            lambda _task, s=sibling: lib.policy(s), skill, args.episodes, args.seed, seen
-        )
-        rows.append((skill, "before its demos: the base, no adapter", base, f"stats of {sibling}"))
-        rows.append(
-            (
-                skill,
-                f"before its demos: {sibling}'s adapter",
-                near,
-                f"nearest sibling, similarity {similarity:.2f}",
-            )
-        )
-        print(
-            f"{skill} before its demos: base {format_rate(*base)}, {sibling} {format_rate(*near)}",
-            flush=True,
-        )
+        if not args.learned_only:
+            before_demos(lib, skill, description, sibling, similarity, args, seen, rows)
         demos, take = [], 0
         while len(demos) < args.teach:
             demo = scripted_demonstration(

@@ -166,6 +166,9 @@ def colada_side(a: argparse.Namespace) -> tuple[Callable[[], Any], torch.nn.Modu
             batch["features"] = model.image_features(x["images"])
     elif cams:
         batch["images"] = x["images"]
+    if learn and getattr(model, "latent_frozen", False):
+        with torch.no_grad():  # and on latents cached once (a checkout older than that: none)
+            batch["latent"] = model.encode_latents(batch)
     model.train()
     return (
         (lambda: train_step(model, batch, optimizer, trainable, 10.0)),
