@@ -20,105 +20,18 @@ Presets:
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import torch
 import torch.nn.functional as F
 from torch import nn
 
 from colada.errors import ConfigError
-from colada.policies.backbone import (
-    ConvBackbone,
-    ResNetBackbone,
-    SpatialSoftmax,
-    check_backbone,
-    make_backbone,
-)
+from colada.policies.backbone import ConvBackbone, ResNetBackbone, SpatialSoftmax, make_backbone
+from colada.policies.config import PolicyConfig
 from colada.policies.lora import AdaptedLinear, stamp
 from colada.policies.transformer import Decoder, Encoder, sinusoid_1d, sinusoid_2d
-
-
-@dataclass(frozen=True)
-class ACTConfig:
-    """Architecture and recipe of one ACT model; serialized into the library manifest."""
-
-    state_dim: int
-    action_dim: int
-    cameras: tuple[str, ...] = ()
-    image_size: int = 96
-    chunk_size: int = 100
-    d_model: int = 512
-    n_heads: int = 8
-    ff_dim: int = 3200
-    n_vae_layers: int = 4
-    n_encoder_layers: int = 4
-    n_decoder_layers: int = 6
-    latent_dim: int = 32
-    dropout: float = 0.1
-    kl_weight: float = 10.0
-    pre_norm: bool = False
-    backbone: str = "resnet18"  # an image backbone of policies.backbone.BACKBONES
-    keypoints: int = 32  # spatial-softmax keypoints per camera (the conv backbone's tokens)
-    image_shift: int = 0  # pixels of random shift augmentation while the backbone trains
-    pretrained_backbone: bool = True
-    train_backbone: bool = False  # in pretraining; ACT-LoRA's learning never changes the base
-    lora_rank: int = 8
-    lora_alpha: float = 16.0
-    execution: str = "ensemble"  # "ensemble" (temporal ensembling) or "chunk" (n_action_steps)
-    ensemble_m: float = 0.01
-    n_action_steps: int = 0  # 0 means chunk_size
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "cameras", tuple(self.cameras))
-        if self.state_dim <= 0 or self.action_dim <= 0:
-            raise ConfigError(
-                f"state_dim and action_dim must be positive, got {self.state_dim}, {self.action_dim}"
-            )
-        if self.d_model % self.n_heads:
-            raise ConfigError(f"d_model {self.d_model} is not divisible by n_heads {self.n_heads}")
-        if self.chunk_size < 1:
-            raise ConfigError(f"chunk_size must be >= 1, got {self.chunk_size}")
-        if self.execution not in ("ensemble", "chunk"):
-            raise ConfigError(f"execution must be 'ensemble' or 'chunk', got '{self.execution}'")
-        if not 0 <= self.n_action_steps <= self.chunk_size:
-            raise ConfigError(
-                f"n_action_steps must be in [0, chunk_size={self.chunk_size}], got {self.n_action_steps}"
-            )
-        if self.lora_rank < 1:
-            raise ConfigError(f"lora_rank must be >= 1, got {self.lora_rank}")
-        if len(set(self.cameras)) != len(self.cameras):
-            raise ConfigError(f"cameras must be distinct, got {self.cameras}")
-        check_backbone(self.backbone)
-        if self.keypoints < 1:
-            raise ConfigError(f"keypoints must be >= 1, got {self.keypoints}")
-
-    @property
-    def action_steps(self) -> int:
-        return self.n_action_steps or self.chunk_size
-
-    def to_json(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["cameras"] = list(self.cameras)
-        return d
-
-    @classmethod
-    def from_preset(
-        cls, preset: str, state_dim: int, action_dim: int, **overrides: Any
-    ) -> ACTConfig:
-        """The config of a named size (`PRESETS`), with field overrides."""
-        if preset not in PRESETS:
-            raise ConfigError(f"unknown ACT preset '{preset}' (known: {', '.join(PRESETS)})")
-        return cls(state_dim=state_dim, action_dim=action_dim, **{**PRESETS[preset], **overrides})
-
-    @classmethod
-    def from_json(cls, obj: dict[str, Any]) -> ACTConfig:
-        known = {f.name for f in fields(cls)}
-        unknown = set(obj) - known
-        if unknown:
-            raise ConfigError(f"ACT config has unknown fields: {sorted(unknown)}")
-        return cls(**obj)
-
 
 PRESETS: dict[str, dict[str, Any]] = {
     # No dropout at this size: on two cores torch's CPU dropout took 44 % of a training step's
@@ -158,6 +71,59 @@ PRESETS: dict[str, dict[str, Any]] = {
         train_backbone=True,
     ),
 }
+
+
+@dataclass(frozen=True)
+class ACTConfig(PolicyConfig):
+    """Architecture and recipe of one ACT model; serialized into the library manifest."""
+
+    family: ClassVar[str] = "ACT"
+    presets: ClassVar[dict[str, dict[str, Any]]] = PRESETS
+
+    state_dim: int
+    action_dim: int
+    cameras: tuple[str, ...] = ()
+    image_size: int = 96
+    chunk_size: int = 100
+    d_model: int = 512
+    n_heads: int = 8
+    ff_dim: int = 3200
+    n_vae_layers: int = 4
+    n_encoder_layers: int = 4
+    n_decoder_layers: int = 6
+    latent_dim: int = 32
+    dropout: float = 0.1
+    kl_weight: float = 10.0
+    pre_norm: bool = False
+    backbone: str = "resnet18"  # an image backbone of policies.backbone.BACKBONES
+    keypoints: int = 32  # spatial-softmax keypoints per camera (the conv backbone's tokens)
+    image_shift: int = 0  # pixels of random shift augmentation while the backbone trains
+    pretrained_backbone: bool = True
+    train_backbone: bool = False  # in pretraining; ACT-LoRA's learning never changes the base
+    lora_rank: int = 8
+    lora_alpha: float = 16.0
+    execution: str = "ensemble"  # "ensemble" (temporal ensembling) or "chunk" (n_action_steps)
+    ensemble_m: float = 0.01
+    n_action_steps: int = 0  # 0 means chunk_size
+
+    def __post_init__(self) -> None:
+        self._check_common()
+        if self.chunk_size < 1:
+            raise ConfigError(f"chunk_size must be >= 1, got {self.chunk_size}")
+        if self.execution not in ("ensemble", "chunk"):
+            raise ConfigError(f"execution must be 'ensemble' or 'chunk', got '{self.execution}'")
+        if not 0 <= self.n_action_steps <= self.chunk_size:
+            raise ConfigError(
+                f"n_action_steps must be in [0, chunk_size={self.chunk_size}], got {self.n_action_steps}"
+            )
+        if self.lora_rank < 1:
+            raise ConfigError(f"lora_rank must be >= 1, got {self.lora_rank}")
+        if self.keypoints < 1:
+            raise ConfigError(f"keypoints must be >= 1, got {self.keypoints}")
+
+    @property
+    def action_steps(self) -> int:
+        return self.n_action_steps or self.chunk_size
 
 
 class ACT(nn.Module):

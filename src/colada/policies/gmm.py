@@ -29,8 +29,8 @@ Normalized actions are z-scores, not LIBERO's [-1, 1]; the tanh means are scaled
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 import torch
@@ -44,11 +44,11 @@ from colada.policies.backbone import (
     ConvBackbone,
     ResNetBackbone,
     SpatialSoftmax,
-    check_backbone,
     make_backbone,
     random_shift,
 )
 from colada.policies.base import Batch, SkillModel, register_policy
+from colada.policies.config import PolicyConfig
 from colada.policies.lora import AdapterSkills
 from colada.policies.normalize import NormStats
 from colada.policies.text_encoder import sentence_model
@@ -59,9 +59,23 @@ LANGUAGE_KEY = "language_embedding"
 MIN_STD = 1e-4
 
 
+PRESETS: dict[str, dict[str, Any]] = {
+    "cpu": dict(d_model=64, n_heads=4, ff_dim=256, n_layers=4, head_hidden=256, image_size=96),
+    "libero": dict(
+        d_model=288, n_heads=6, ff_dim=1024, n_layers=8, head_hidden=1024, image_size=128
+    ),
+    "rlbench": dict(
+        d_model=384, n_heads=8, ff_dim=2048, n_layers=10, head_hidden=1024, image_size=128
+    ),
+}
+
+
 @dataclass(frozen=True)
-class GMMConfig:
+class GMMConfig(PolicyConfig):
     """Architecture of one GMM-LoRA model; serialized into the library manifest."""
+
+    family: ClassVar[str] = "GMM"
+    presets: ClassVar[dict[str, dict[str, Any]]] = PRESETS
 
     state_dim: int
     action_dim: int
@@ -88,13 +102,7 @@ class GMMConfig:
     execution: str = "sample"  # "sample" (the seed) or "mode" (deterministic)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "cameras", tuple(self.cameras))
-        if self.state_dim <= 0 or self.action_dim <= 0:
-            raise ConfigError(
-                f"state_dim and action_dim must be positive, got {self.state_dim}, {self.action_dim}"
-            )
-        if self.d_model % self.n_heads:
-            raise ConfigError(f"d_model {self.d_model} is not divisible by n_heads {self.n_heads}")
+        self._check_common()
         for name in (
             "chunk_size",
             "history",
@@ -110,41 +118,6 @@ class GMMConfig:
                 )
         if self.execution not in ("sample", "mode"):
             raise ConfigError(f"execution must be 'sample' or 'mode', got '{self.execution}'")
-        if len(set(self.cameras)) != len(self.cameras):
-            raise ConfigError(f"cameras must be distinct, got {self.cameras}")
-        check_backbone(self.backbone)
-
-    def to_json(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["cameras"] = list(self.cameras)
-        return d
-
-    @classmethod
-    def from_preset(
-        cls, preset: str, state_dim: int, action_dim: int, **overrides: Any
-    ) -> GMMConfig:
-        """The config of a named size (`PRESETS`), with field overrides."""
-        if preset not in PRESETS:
-            raise ConfigError(f"unknown GMM preset '{preset}' (known: {', '.join(PRESETS)})")
-        return cls(state_dim=state_dim, action_dim=action_dim, **{**PRESETS[preset], **overrides})
-
-    @classmethod
-    def from_json(cls, obj: dict[str, Any]) -> GMMConfig:
-        unknown = set(obj) - {f.name for f in fields(cls)}
-        if unknown:
-            raise ConfigError(f"GMM config has unknown fields: {sorted(unknown)}")
-        return cls(**obj)
-
-
-PRESETS: dict[str, dict[str, Any]] = {
-    "cpu": dict(d_model=64, n_heads=4, ff_dim=256, n_layers=4, head_hidden=256, image_size=96),
-    "libero": dict(
-        d_model=288, n_heads=6, ff_dim=1024, n_layers=8, head_hidden=1024, image_size=128
-    ),
-    "rlbench": dict(
-        d_model=384, n_heads=8, ff_dim=2048, n_layers=10, head_hidden=1024, image_size=128
-    ),
-}
 
 
 # -- the frozen sentence encoder ------------------------------------------------------------
