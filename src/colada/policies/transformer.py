@@ -99,20 +99,37 @@ class FeedForward(nn.Module):
         return self.ff2(dropout(F.relu(self.ff1(x)), self.p, self.training))
 
 
-class EncoderLayer(nn.Module):
+class _Layer(nn.Module):
+    """What encoder and decoder layers share: their attention modules (`_add_attention`), a
+    feed-forward block, one LayerNorm per sub-layer, residual dropout, pre- or post-norm."""
+
+    norms: int  # LayerNorms, one per sub-layer: norm1, norm2, ...
+    norm1: nn.LayerNorm
+    norm2: nn.LayerNorm
+
     def __init__(
         self, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
     ) -> None:
         super().__init__()
-        self.attn = Attention(d_model, n_heads, dropout)
+        self._add_attention(d_model, n_heads, dropout)  # first: initialization draws in order
         self.ff = FeedForward(d_model, ff_dim, dropout)
-        self.norm1 = nn.LayerNorm(d_model)
-        self.norm2 = nn.LayerNorm(d_model)
+        for i in range(1, self.norms + 1):
+            self.add_module(f"norm{i}", nn.LayerNorm(d_model))
         self.p = dropout
         self.pre_norm = pre_norm
 
+    def _add_attention(self, d_model: int, n_heads: int, dropout: float) -> None:
+        raise NotImplementedError
+
     def drop(self, x: torch.Tensor) -> torch.Tensor:
         return dropout(x, self.p, self.training)
+
+
+class EncoderLayer(_Layer):
+    norms = 2
+
+    def _add_attention(self, d_model: int, n_heads: int, dropout: float) -> None:
+        self.attn = Attention(d_model, n_heads, dropout)
 
     def forward(
         self, x: torch.Tensor, key_padding: torch.Tensor | None = None, first_only: bool = False
@@ -128,22 +145,13 @@ class EncoderLayer(nn.Module):
         return self.norm2(q + self.drop(self.ff(q)))
 
 
-class DecoderLayer(nn.Module):
-    def __init__(
-        self, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
-    ) -> None:
-        super().__init__()
+class DecoderLayer(_Layer):
+    norms = 3
+    norm3: nn.LayerNorm
+
+    def _add_attention(self, d_model: int, n_heads: int, dropout: float) -> None:
         self.self_attn = Attention(d_model, n_heads, dropout)
         self.cross_attn = Attention(d_model, n_heads, dropout)
-        self.ff = FeedForward(d_model, ff_dim, dropout)
-        self.norm1 = nn.LayerNorm(d_model)
-        self.norm2 = nn.LayerNorm(d_model)
-        self.norm3 = nn.LayerNorm(d_model)
-        self.p = dropout
-        self.pre_norm = pre_norm
-
-    def drop(self, x: torch.Tensor) -> torch.Tensor:
-        return dropout(x, self.p, self.training)
 
     def prefix(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """What this layer computes before it reads the memory: x after self-attention, and the
@@ -177,15 +185,29 @@ class DecoderLayer(nn.Module):
         return self.norm3(x + self.drop(self.ff(x)))
 
 
-class Encoder(nn.Module):
+class _Stack(nn.Module):
+    """n layers of one kind, then a final norm (`_final_norm`)."""
+
+    layer_class: type[_Layer]
+
     def __init__(
         self, n_layers: int, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
     ) -> None:
         super().__init__()
         self.layers = nn.ModuleList(
-            EncoderLayer(d_model, n_heads, ff_dim, dropout, pre_norm) for _ in range(n_layers)
+            self.layer_class(d_model, n_heads, ff_dim, dropout, pre_norm) for _ in range(n_layers)
         )
-        self.norm = nn.LayerNorm(d_model) if pre_norm else nn.Identity()
+        self.norm = self._final_norm(d_model, pre_norm)
+
+    def _final_norm(self, d_model: int, pre_norm: bool) -> nn.Module:
+        return nn.LayerNorm(d_model)
+
+
+class Encoder(_Stack):
+    layer_class = EncoderLayer
+
+    def _final_norm(self, d_model: int, pre_norm: bool) -> nn.Module:
+        return nn.LayerNorm(d_model) if pre_norm else nn.Identity()
 
     def forward(
         self, x: torch.Tensor, key_padding: torch.Tensor | None = None, first_only: bool = False
@@ -197,17 +219,10 @@ class Encoder(nn.Module):
         return self.norm(x)
 
 
-class Decoder(nn.Module):
+class Decoder(_Stack):
     """Every layer's output feeds the next and the last one is used (ACT kept only the first)."""
 
-    def __init__(
-        self, n_layers: int, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
-    ) -> None:
-        super().__init__()
-        self.layers = nn.ModuleList(
-            DecoderLayer(d_model, n_heads, ff_dim, dropout, pre_norm) for _ in range(n_layers)
-        )
-        self.norm = nn.LayerNorm(d_model)
+    layer_class = DecoderLayer
 
     def forward(
         self,
