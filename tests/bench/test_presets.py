@@ -16,6 +16,7 @@ from colada.envs import get_suite
 from colada.envs.rollout import evaluate, expert_policy
 from colada.envs.seeds import layout_seeds, purpose_of
 from colada.errors import ConfigError
+from colada.skills.library import DEFAULT_RECIPES
 
 
 def test_step_presets_keep_their_recipes_and_epoch_presets_turn_epochs_into_steps():
@@ -53,6 +54,13 @@ def test_overrides_follow_the_seeds_epoch_rule_and_reject_bad_values():
     assert [c.fold for c in plan_cells("mw-rlb15", two, ["act"])] == [2, 4]
     assert "--folds 2 4" in command_line("mw-rlb15", two, ("act",))
     assert PRESETS["kitchen"].demo_noise == 0.7 and PRESETS["standard"].demo_noise == 0.0
+    # The kitchen trains ACT-LoRA as the demo does (the recipe its skills were measured with).
+    kitchen = PRESETS["kitchen"].recipes["act-lora"]
+    assert (kitchen.pretrain, kitchen.learn) == (
+        DEFAULT_RECIPES["cpu"]["pretrain"],
+        DEFAULT_RECIPES["cpu"]["learn"],
+    )
+    assert PRESETS["kitchen"].pretrain_epochs is None and PRESETS["kitchen"].learn_epochs is None
     for bad in ({"regimes": (5, 5)}, {"regimes": (0,)}, {"regimes": ()}, {"demos": 0}):
         with pytest.raises(ConfigError):
             with_overrides(PRESETS["standard"], **bad)

@@ -22,6 +22,7 @@ from typing import Any, Literal
 
 from colada.envs import get_suite
 from colada.errors import ConfigError
+from colada.skills.library import DEFAULT_RECIPES
 from colada.train.trainer import TrainConfig
 
 POLICIES = ("act-lora", "act", "gmm-lora")
@@ -230,6 +231,20 @@ _EPOCH_RECIPES = _recipes(
     _QUICK_GMM,
 )
 
+# The kitchen's: the demo's recipe for ACT-LoRA; full fine-tuning of `act` at the lower rate
+# (as `_recipes` explains); GMM-LoRA pretrains at standard's 3e-4, its NLL loss's rate here.
+_KITCHEN_RECIPES = _recipes(
+    DEFAULT_RECIPES["cpu"]["pretrain"],
+    DEFAULT_RECIPES["cpu"]["learn"],
+    replace(DEFAULT_RECIPES["cpu"]["learn"], lr=3e-4),
+    {"act": "cpu", "gmm": "cpu"},
+    _QUICK_ACT,
+    _QUICK_GMM,
+)
+_KITCHEN_RECIPES["gmm-lora"] = replace(
+    _KITCHEN_RECIPES["gmm-lora"], pretrain=replace(DEFAULT_RECIPES["cpu"]["pretrain"], lr=3e-4)
+)
+
 PRESETS: dict[str, BenchPreset] = {
     # Every fold on a 2-core CPU in <= 60 minutes (quiet machine; docs/benchmark-standard.md:
     # ~28 min estimated from the run's CPU time): state observations, 20 rollouts per skill
@@ -269,21 +284,21 @@ PRESETS: dict[str, BenchPreset] = {
         ),
     ),
     # `standard` for the kitchen (`--suite kitchen`, `--control joint|ee`): its 4 folds of 2
-    # skills, the 6 other skills pretrained for 5 epochs from 50 demonstrations recorded with the
-    # demo's DART noise (agents/demo.py: 50 DART demos and ~5 epochs are the recipe
-    # docs/kitchen.md measured at 60-100 % per pretrained skill; with 20 demos for 6 epochs
-    # ACT-LoRA's pretrained skills succeeded 0-30 %, docs/benchmark-kitchen.md), the fold's
-    # skills learned from 5 noise-free demonstrations, 20 rollouts from unseen layouts.
+    # skills, the 6 other skills pretrained from 50 demonstrations recorded with the demo's DART
+    # noise, the fold's skills learned from 5 noise-free demonstrations, 20 rollouts from unseen
+    # layouts. It trains with the demo's own recipe (`skills.library.DEFAULT_RECIPES["cpu"]`:
+    # 6000 steps of batch 128 at lr 1e-3, 2000 per new skill), the one docs/kitchen.md measured
+    # at 65-100 % per pretrained skill; at standard's batch 32 and lr 3e-4 for 5 epochs (~8400
+    # steps, a third of the samples) ACT-LoRA's pretrained skills succeeded 0-85 %, four of six
+    # at 0 (docs/benchmark-kitchen.md).
     "kitchen": BenchPreset(
         name="kitchen",
         pretrain_demos=50,
         regimes=(5,),
         rollouts=20,
         device="cpu",
-        pretrain_epochs=5,
-        learn_epochs=(40,),
         demo_noise=0.7,
-        recipes=_EPOCH_RECIPES,
+        recipes=_KITCHEN_RECIPES,
     ),
     # `quick` seeing: the same cells with the corner and gripper cameras at 64 px and the hand's
     # own position and gripper only (no object or goal poses), the policy's CNN trained with the
