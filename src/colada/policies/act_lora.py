@@ -5,8 +5,9 @@ Adapters (`colada.policies.lora`) sit on our transformer's named linears (`LORA_
 attention q/k/v/out and feed-forward of the CVAE encoder, the state encoder and the decoder.
 Learning a skill trains only that skill's adapter (on the state encoder and decoder; see
 `ACTLoRA`); the base and every other adapter are not in the optimizer and have requires_grad
-off, so their tensors - and the other skills' actions - stay bitwise identical. Each skill's normalization stats are registered with it
-(`add_skill`) and applied here, in `compute_loss` and in `ACTRunner`.
+off, so their tensors - and the other skills' actions - stay bitwise identical. Each skill's
+normalization stats are registered with it (`add_skill`) and applied here, in `compute_loss`
+and in `ACTRunner`.
 """
 
 from __future__ import annotations
@@ -256,9 +257,10 @@ class ACTRunner:
 FROZEN_KEPT = 4  # frozen networks kept per model (the most recently made)
 
 # A network this small predicts its chunk on one intra-op thread: its ~100 tiny ops gain nothing
-# from a second thread and pay for waking it every op. Chunk prediction, one core vs two
-# (benchmarks/bench_act.py's machine): cpu preset 0.42 vs 0.57 ms, cpu + conv cameras 1.26 vs
-# 1.44 ms (0.4M parameters each); libero state-only 16.3 vs 12.8 ms (11M): threads pay there.
+# from a second thread and pay for waking it every op. The cpu preset's act() on two threads:
+# 1.64 ms before, 0.78 ms with this (benchmarks/bench_act.py --presets cpu, quiet machine; the
+# conv-camera network, 0.4M parameters too, gains as well). libero's state-only network (11M)
+# predicts faster on two threads (12.8 vs 16.3 ms), so it keeps them.
 ONE_THREAD_BELOW = 2_000_000
 
 
