@@ -240,13 +240,13 @@ class ACT(nn.Module):
         `encode_latent`, while the CVAE encoder does not train): z is sampled from it and the
         encoder does not run."""
         B = state.shape[0]
-        if latent is not None:
-            mu, logvar = latent.chunk(2, dim=-1)
-            z = mu + torch.randn_like(mu) * (0.5 * logvar).exp()
-        elif actions is not None:
-            if is_pad is None:
-                is_pad = torch.zeros(actions.shape[:2], dtype=torch.bool, device=state.device)
-            mu, logvar = self.encode_latent(state, actions, is_pad)
+        if latent is not None or actions is not None:
+            if latent is not None:
+                mu, logvar = latent.chunk(2, dim=-1)
+            else:
+                if is_pad is None:
+                    is_pad = torch.zeros(actions.shape[:2], dtype=torch.bool, device=state.device)
+                mu, logvar = self.encode_latent(state, actions, is_pad)
             z = mu + torch.randn_like(mu) * (0.5 * logvar).exp()
         else:
             mu = logvar = None

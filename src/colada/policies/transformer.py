@@ -100,9 +100,11 @@ class FeedForward(nn.Module):
 
 
 class _Layer(nn.Module):
-    """What encoder and decoder layers share: their attention modules (`_add_attention`), a
-    feed-forward block, one LayerNorm per sub-layer, residual dropout, pre- or post-norm."""
+    """What encoder and decoder layers share: their attention modules (named by `attention`), a
+    feed-forward block, one LayerNorm per sub-layer (`norms`), residual dropout, pre- or
+    post-norm."""
 
+    attention: tuple[str, ...]  # the layer's Attention modules, in order
     norms: int  # LayerNorms, one per sub-layer: norm1, norm2, ...
     norm1: nn.LayerNorm
     norm2: nn.LayerNorm
@@ -111,25 +113,22 @@ class _Layer(nn.Module):
         self, d_model: int, n_heads: int, ff_dim: int, dropout: float, pre_norm: bool
     ) -> None:
         super().__init__()
-        self._add_attention(d_model, n_heads, dropout)  # first: initialization draws in order
+        for name in self.attention:  # first: initialization draws parameters in this order
+            self.add_module(name, Attention(d_model, n_heads, dropout))
         self.ff = FeedForward(d_model, ff_dim, dropout)
         for i in range(1, self.norms + 1):
             self.add_module(f"norm{i}", nn.LayerNorm(d_model))
         self.p = dropout
         self.pre_norm = pre_norm
 
-    def _add_attention(self, d_model: int, n_heads: int, dropout: float) -> None:
-        raise NotImplementedError
-
     def drop(self, x: torch.Tensor) -> torch.Tensor:
         return dropout(x, self.p, self.training)
 
 
 class EncoderLayer(_Layer):
+    attention = ("attn",)
     norms = 2
-
-    def _add_attention(self, d_model: int, n_heads: int, dropout: float) -> None:
-        self.attn = Attention(d_model, n_heads, dropout)
+    attn: Attention
 
     def forward(
         self, x: torch.Tensor, key_padding: torch.Tensor | None = None, first_only: bool = False
@@ -146,12 +145,11 @@ class EncoderLayer(_Layer):
 
 
 class DecoderLayer(_Layer):
+    attention = ("self_attn", "cross_attn")
     norms = 3
+    self_attn: Attention
+    cross_attn: Attention
     norm3: nn.LayerNorm
-
-    def _add_attention(self, d_model: int, n_heads: int, dropout: float) -> None:
-        self.self_attn = Attention(d_model, n_heads, dropout)
-        self.cross_attn = Attention(d_model, n_heads, dropout)
 
     def prefix(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """What this layer computes before it reads the memory: x after self-attention, and the
