@@ -258,9 +258,10 @@ FROZEN_KEPT = 4  # frozen networks kept per model (the most recently made)
 
 # A network this small predicts its chunk on one intra-op thread: its ~100 tiny ops gain nothing
 # from a second thread and pay for waking it every op. The cpu preset's act() on two threads:
-# 1.64 ms before, 0.78 ms with this (benchmarks/bench_act.py --presets cpu, quiet machine; the
-# conv-camera network, 0.4M parameters too, gains as well). libero's state-only network (11M)
-# predicts faster on two threads (12.8 vs 16.3 ms), so it keeps them.
+# 1.64 ms before, 0.78 ms with this (benchmarks/bench_act.py --presets cpu, quiet machine). The
+# frozen chunk network alone, one thread vs two (quiet): cpu preset 0.38 vs 0.50-0.64 ms, with
+# two 64 px conv cameras (0.4M parameters too) 1.08 vs 1.48 ms; libero's state-only network
+# (11M) 13.3 vs 9.7 ms, so it keeps its threads.
 ONE_THREAD_BELOW = 2_000_000
 
 
