@@ -17,6 +17,7 @@ import torch
 
 from colada.data.dataset import SkillDataset
 from colada.policies.base import SkillModel
+from colada.train.trainer import to_device
 
 
 def _encode_all(
@@ -79,9 +80,6 @@ def cache_latents(
     if not model.latent_frozen:
         return 0
 
-    def on_device(batch: dict[str, object]) -> dict[str, object]:
-        return {k: v.to(device) if torch.is_tensor(v) else v for k, v in batch.items()}
-
     encoded = 0
     for ds in datasets:
         if ds.latents is not None:
@@ -90,7 +88,7 @@ def cache_latents(
             model,
             ds,
             batch_size,
-            lambda idx, ds=ds: model.encode_latents(on_device(ds.batch(idx))),
+            lambda idx, ds=ds: model.encode_latents(to_device(ds.batch(idx), device)),
             torch.float32,
         )
         encoded += len(ds)

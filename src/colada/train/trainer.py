@@ -120,7 +120,8 @@ def train_step(
     return loss.detach()
 
 
-def _to_device(batch: dict[str, Any], device: torch.device) -> dict[str, Any]:
+def to_device(batch: dict[str, Any], device: torch.device) -> dict[str, Any]:
+    """A batch's tensors on `device` (other values as they are)."""
     return {
         k: v.to(device, non_blocking=True) if isinstance(v, torch.Tensor) else v
         for k, v in batch.items()
@@ -187,7 +188,7 @@ class Trainer:
             for step in range(start, cfg.steps):
                 for g in optimizer.param_groups:
                     g["lr"] = g["base_lr"] * cfg.lr_factor(step)
-                batch = _to_device(sampler.sample(rng), self.device)
+                batch = to_device(sampler.sample(rng), self.device)
                 try:
                     loss = train_step(model, batch, optimizer, trainable, cfg.grad_clip)
                 except ConfigError as e:
@@ -240,7 +241,7 @@ class Trainer:
         losses = []
         with torch.no_grad():
             for _ in range(self.config.val_batches):
-                loss, _ = model.compute_loss(_to_device(sampler.sample(rng), self.device))
+                loss, _ = model.compute_loss(to_device(sampler.sample(rng), self.device))
                 losses.append(float(loss))
         torch.set_rng_state(state)
         model.train(True)
