@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from colada.data.episodes import EpisodeFile, read_episodes, write_episodes
-from colada.envs.base import make_env
+from colada.envs.base import EnvOptions, make_env
 from colada.errors import ConfigError
 from colada.teleop import (
     KeyboardTeleop,
@@ -30,7 +30,7 @@ def env():
 
 
 def test_scripted_teleop_records_a_successful_demo(env, tmp_path):
-    teleop = ScriptedTeleop(env, seed=3)
+    teleop = ScriptedTeleop(env)
     ep = record_teleop_demo(env, teleop, max_steps=200, seed=5, tail_steps=2)
     assert ep.success and 10 < len(ep) < 200
     assert ep.obs["state"].shape == (len(ep), env.observation_space["state"].shape[0])
@@ -43,17 +43,24 @@ def test_scripted_teleop_records_a_successful_demo(env, tmp_path):
     np.testing.assert_array_equal(back.episodes[0].actions, ep.actions)
 
 
-def test_scripted_noise_is_seeded(env):
-    a = record_teleop_demo(env, ScriptedTeleop(env, noise=0.2, seed=1), 30, seed=0)
-    b = record_teleop_demo(env, ScriptedTeleop(env, noise=0.2, seed=1), 30, seed=0)
-    c = record_teleop_demo(env, ScriptedTeleop(env, noise=0.2, seed=2), 30, seed=0)
-    np.testing.assert_array_equal(a.actions, b.actions)
-    assert not np.array_equal(a.actions, c.actions)
+def test_scripted_noise_is_the_envs_executed_and_not_recorded(env):
+    # One noise semantics for every scripted demonstration (DART): the env perturbs what it
+    # executes, the recorder keeps the clean action the teleoperator sent.
+    noisy = make_env("kitchen", SKILL, EnvOptions(action_noise=0.5))
+    a = record_teleop_demo(noisy, ScriptedTeleop(noisy), 30, seed=0)
+    b = record_teleop_demo(noisy, ScriptedTeleop(noisy), 30, seed=0)
+    clean = record_teleop_demo(env, ScriptedTeleop(env), 30, seed=0)
+    targets = []
+    for e in (env, noisy):  # the same first action, executed by each
+        e.reset(seed=0)
+        e.step(a.actions[0])
+        targets.append(e.scene.joint_targets())
+    noisy.close()
+    np.testing.assert_array_equal(a.actions, b.actions)  # seeded by the take
+    np.testing.assert_array_equal(a.actions[0], clean.actions[0])  # the expert's, unperturbed
+    assert np.abs(targets[0] - targets[1]).max() > 1e-4  # executed perturbed
     assert np.all(np.abs(a.actions[:, -1]) <= 1.0)  # the gripper command stays in range
-    clean = record_teleop_demo(env, ScriptedTeleop(env, seed=1), 30, seed=0)
-    assert (
-        0.0 < np.abs(a.actions[:, :7] - clean.actions[:, :7]).max() < 0.1
-    )  # a shaky hand, not chaos
+    assert 0.0 < np.abs(a.actions[:, :7] - clean.actions[:, :7]).max() < 0.1  # a shaky hand
 
 
 def test_spacemouse_replay_moves_the_kitchen_hand():

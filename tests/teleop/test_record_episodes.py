@@ -11,8 +11,8 @@ from colada.teleop.record import record_teleop_episodes
 
 
 def test_takes_are_recorded_until_enough_succeed():
-    env = make_env("kitchen", "add-cheese", EnvOptions())
-    teleop = ScriptedTeleop(env, noise=0.05, seed=1)
+    env = make_env("kitchen", "add-cheese", EnvOptions(action_noise=0.05))
+    teleop = ScriptedTeleop(env)
     takes = []
     episodes = record_teleop_episodes(
         env, teleop, 2, env.task.max_steps, seed=10, on_take=lambda kept, ok: takes.append(ok)
@@ -46,7 +46,7 @@ def test_a_teleoperator_that_never_succeeds_is_reported():
     from colada.errors import ColadaError
 
     env = make_env("kitchen", "add-cheese", EnvOptions())
-    teleop = ScriptedTeleop(env.scene, skill="add-ham", noise=0.0, seed=1)  # does the wrong step
+    teleop = ScriptedTeleop(env.scene, skill="add-ham")  # does the wrong step
     with pytest.raises(ColadaError, match="takes succeeded"):
         record_teleop_episodes(env, teleop, 1, 40, seed=3, max_attempts=2)
     env.close()

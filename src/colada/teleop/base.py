@@ -137,12 +137,12 @@ class ScriptedTeleop:
     """The scripted expert as a teleoperator (the simulated user's demonstrations).
 
     `source` is a `SkillEnv` (its `expert_action()`) or a `KitchenScene` (its
-    `expert_action(skill)`). Gaussian noise of std `noise` (seeded) is added to the expert's
-    action, which is then clipped to [-1, 1]; a source with `perturb(action, noise)` (the
-    kitchen, whose actions are joint targets) applies the noise to the commanded hand itself.
-    A teleoperator's action is both executed and recorded, so this noise is in the recording; the
-    simulated users' and the benchmark's demonstrations come from `envs.record.record_demos`
-    instead, which executes noise and records the clean expert action (DART).
+    `expert_action(skill)`); the expert's action is sent as it is. Every scripted demonstration
+    has one noise semantics, the env's: make the env with `EnvOptions(action_noise=s)` and it
+    executes each action perturbed (Meta-World all four components, the kitchen the commanded
+    hand's horizontal position) while the recorder keeps the clean action the teleoperator sent
+    (DART: the demonstrations show recoveries from perturbed states), exactly as
+    `envs.record.record_demos` and the simulated users' takes do.
     It never releases a deadman; the recorder stops it at success or at its step limit.
     `time_cost_s` estimates what the last demonstration would have cost a person driving at
     `control_hz` with `setup_s` of preparation.
@@ -153,28 +153,21 @@ class ScriptedTeleop:
         source: object,
         *,
         skill: str | None = None,
-        noise: float = 0.0,
-        seed: int = 0,
         control_hz: float = 10.0,
         setup_s: float = 20.0,
     ) -> None:
         if not callable(getattr(source, "expert_action", None)):
             raise TeleopError(f"{type(source).__name__} has no expert_action() to teleoperate with")
-        if noise < 0:
-            raise ConfigError(f"scripted teleop: noise must be >= 0, got {noise}")
         if control_hz <= 0 or setup_s < 0:
             raise ConfigError(
                 f"scripted teleop: control_hz must be > 0 and setup_s >= 0, got {control_hz}, {setup_s}"
             )
         self.source = source
         self.skill = skill
-        self.noise = float(noise)
-        self.seed = int(seed)
         self.control_hz = float(control_hz)
         self.setup_s = float(setup_s)
         self.done = False
         self.steps = 0
-        self._rng = np.random.default_rng(self.seed)
 
     def start(self) -> None:
         self.done = False
@@ -184,14 +177,7 @@ class ScriptedTeleop:
         expert = self.source.expert_action  # type: ignore[attr-defined]
         a = np.asarray(expert(self.skill) if self.skill else expert(), dtype=np.float64).ravel()
         self.steps += 1
-        perturb = getattr(getattr(self.source, "scene", self.source), "perturb", None)
-        if callable(perturb):  # joint-position actions: the noise moves the commanded hand
-            if self.noise > 0:
-                a = perturb(a, self._rng.normal(0.0, self.noise, 4))
-            return np.asarray(a, dtype=np.float32)
-        if self.noise > 0:
-            a = a + self._rng.normal(0.0, self.noise, a.shape)
-        return np.clip(a, -1.0, 1.0).astype(np.float32)
+        return a.astype(np.float32)
 
     def stop(self) -> None:
         self.done = True
