@@ -106,9 +106,7 @@ def test_teleoperated_takes_start_from_recording_layouts():
 
     env = make_env("mw-rlb15", "door-close", EnvOptions())
     try:
-        takes = record_teleop_episodes(
-            env, ScriptedTeleop(env), 2, env.task.max_steps, seed=0
-        )
+        takes = record_teleop_episodes(env, ScriptedTeleop(env), 2, env.task.max_steps, seed=0)
     finally:
         env.close()
     seeds = [ep.seed for ep in takes]
