@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from colada.cli import main
-from colada.data.episodes import Episode, EpisodeFile, read_episodes, write_episodes
+from colada.data.episodes import Episode, EpisodeFile, read_episodes, slug, write_episodes
 from colada.errors import EpisodeError
 
 
@@ -148,3 +148,10 @@ def test_cli_reports_bad_file_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2
     assert err.count("\n") == 1 and "Traceback" not in err and "demo_1/actions" in err
+
+
+def test_one_slug_rule_names_skills_from_every_format():
+    # LeRobot task texts, LIBERO instructions and skill names all become names this way.
+    assert slug("Put the Bowl on the plate!") == "put-the-bowl-on-the-plate"
+    assert slug("  pick_up  the café mug ") == "pick-up-the-caf-mug"
+    assert slug("?!") == ""

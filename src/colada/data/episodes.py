@@ -12,7 +12,8 @@ Every read is validated; each defect is an `EpisodeError` naming the file, the d
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+import re
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -69,11 +70,27 @@ class EpisodeFile:
         return self.episodes[0].cameras
 
 
+def slug(text: str) -> str:
+    """`text` as a skill or task name: lowercase ASCII letters and digits, runs of anything else
+    one hyphen ("Add the tomato!" -> "add-the-tomato"); "" when it has no letter or digit."""
+    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")
+
+
 def _demo_key(name: str) -> int:
     try:
         return int(name.split("_", 1)[1])
     except (IndexError, ValueError):
         return 1 << 30
+
+
+def demo_groups(path: Path, data: h5py.Group) -> Iterator[tuple[str, h5py.Group]]:
+    """The `demo_<i>` groups of a robomimic-layout /data group, in index order, each checked to
+    hold its actions (an `EpisodeError` naming the file and demo otherwise)."""
+    for name in sorted((k for k in data if k.startswith("demo_")), key=_demo_key):
+        g = data[name]
+        if "actions" not in g:
+            raise EpisodeError(path, "has no actions", name, "actions")
+        yield name, g
 
 
 def validate_episodes(episodes: Sequence[Episode], source: object = "<memory>") -> None:
@@ -211,12 +228,8 @@ def read_episodes(
             raise EpisodeError(
                 path, f"schema_version {version} is newer than this COLADA ({SCHEMA_VERSION})"
             )
-        names = sorted((k for k in data if k.startswith("demo_")), key=_demo_key)
         episodes: list[Episode] = []
-        for name in names:
-            g = data[name]
-            if "actions" not in g:
-                raise EpisodeError(path, "has no actions", name, "actions")
+        for name, g in demo_groups(path, data):
             if "obs" not in g or "state" not in g["obs"]:
                 raise EpisodeError(path, "has no obs/state", name, "obs/state")
             obs_group = g["obs"]

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from colada.data.episodes import Episode, EpisodeFile, validate_episodes
+from colada.data.episodes import Episode, EpisodeFile, slug, validate_episodes
 from colada.errors import ColadaError, EpisodeError
 from colada.io import atomic_folder
 
@@ -668,12 +668,12 @@ def read_lerobot(
     validate_episodes(episodes, root)
     text = distinct[0] if distinct else ""
     if not colada_meta:
-        slug = "-".join("".join(c if c.isalnum() else " " for c in text.lower()).split())
+        name = slug(text)
         return EpisodeFile(
             episodes=episodes,
             suite="lerobot",
-            task=slug,
-            skill=slug,
+            task=name,
+            skill=name,
             description=text,
             control="unknown",
             fps=fps,

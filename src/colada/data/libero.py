@@ -24,7 +24,14 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from colada.data.episodes import Episode, EpisodeFile, _demo_key, open_h5, validate_episodes
+from colada.data.episodes import (
+    Episode,
+    EpisodeFile,
+    demo_groups,
+    open_h5,
+    slug,
+    validate_episodes,
+)
 from colada.errors import EpisodeError
 
 # LIBERO's image keys already read as cameras `agentview` and `eye_in_hand` in our schema.
@@ -91,12 +98,8 @@ def read_libero(path: str | os.PathLike[str], *, load_images: bool = True) -> Ep
             raise EpisodeError(path, "has no /data group (not a LIBERO demonstration file)")
         problem = _json_attr(data.attrs, "problem_info")
         env_args = _json_attr(data.attrs, "env_args")
-        names = sorted((k for k in data if k.startswith("demo_")), key=_demo_key)
         episodes: list[Episode] = []
-        for name in names:
-            g = data[name]
-            if "actions" not in g:
-                raise EpisodeError(path, "has no actions", name, "actions")
+        for name, g in demo_groups(path, data):
             if "obs" not in g:
                 raise EpisodeError(path, "has no obs group", name, "obs")
             obs_group = g["obs"]
@@ -139,14 +142,14 @@ def read_libero(path: str | os.PathLike[str], *, load_images: bool = True) -> Ep
     instruction = str(problem.get("language_instruction", "")).strip()
     if not instruction:
         instruction = _name_from_file(path).replace("_", " ")
-    slug = re.sub(r"[^a-z0-9]+", "-", instruction.lower()).strip("-")
+    name = slug(instruction)
     env_kwargs = env_args.get("env_kwargs")
     fps = env_kwargs.get("control_freq", LIBERO_FPS) if isinstance(env_kwargs, dict) else LIBERO_FPS
     return EpisodeFile(
         episodes=episodes,
         suite="libero",
-        task=slug,
-        skill=slug,
+        task=name,
+        skill=name,
         description=instruction,
         control="osc_pose_delta",
         fps=float(fps),

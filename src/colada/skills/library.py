@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import datetime as dt
 import json
-import re
 import shutil
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
@@ -31,7 +30,7 @@ from safetensors.torch import load_file, save
 
 from colada import __version__
 from colada.data.dataset import SkillDataset, SkillSampler
-from colada.data.episodes import Episode
+from colada.data.episodes import Episode, slug
 from colada.errors import (
     ConfigError,
     IntegrityError,
@@ -119,10 +118,11 @@ class SkillInfo:
 
 
 def slugify(name: str) -> str:
-    slug = re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
-    if not slug:
+    """A skill's name (`data.episodes.slug`); a `ConfigError` when it has no letter or digit."""
+    out = slug(name)
+    if not out:
         raise ConfigError(f"skill name '{name}' has no letters or digits")
-    return slug
+    return out
 
 
 def _now() -> str:
