@@ -19,7 +19,7 @@ interval.
 and its own joints and gripper, no object poses, and a CNN trained with the base.
 
     python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0] [--vision]
-        [--library ~/.cache/colada/libraries/kitchen-act-lora-cpu-d50-v8]   # skip pretraining
+        [--library src/colada/agents/libraries/kitchen-act-lora-cpu-d50-v9]    # skip pretraining
         [--steps N --learn-steps N]                                          # N small: a smoke run
         [--learned-only]                                  # only the learned skills' own rows
 
@@ -198,6 +198,11 @@ def main() -> None:
         "(default: the demo scenarios' unknown skills)",
     )
     ap.add_argument(
+        "--no-object-tokens",
+        action="store_true",
+        help="the whole state as one token, as before object tokens (SuiteSpec.state_objects)",
+    )
+    ap.add_argument(
         "--learned-only",
         action="store_true",
         help="roll out the learned skills alone: the pretrained skills and the before-demos rows "
@@ -231,6 +236,7 @@ def main() -> None:
             cameras=seen.cameras,
             image_size=seen.image_size if args.vision else None,
             object_state=seen.object_state,
+            object_tokens=not args.no_object_tokens,
             backbone=VISION_BACKBONE if args.vision else None,
             demo_cache=args.cache or work / "demos",
         )

@@ -11,12 +11,14 @@ import pytest
 from colada.envs import EnvOptions, get_suite, make_env
 from colada.envs.kitchen import (
     ACTION_DIM,
+    FOOD,
     PROPRIO_DIM,
     SANDWICHES,
     SKILL_NAMES,
     STATE_DIM,
     STATE_LAYOUT,
     TABLE_Z,
+    TOOLS,
     WORKSPACE,
     KitchenScene,
     sandwich_layers,
@@ -25,6 +27,7 @@ from colada.envs.kitchen import (
 from colada.envs.kitchen.experts import run_sandwich, run_scripted, run_skill
 from colada.envs.kitchen.scene import HOME, MAX_EE_STEP, MAX_JOINT_STEP
 from colada.errors import EnvError, UnknownNameError
+from colada.skills.build import state_overrides
 
 
 def ee(scene: KitchenScene, dx: float, dy: float, dz: float, grip: float) -> np.ndarray:
@@ -86,6 +89,18 @@ def test_the_state_does_not_depend_on_the_running_skill(scene: KitchenScene) -> 
     np.testing.assert_allclose(
         states[0][tomato : tomato + 3], scene.food_pos("tomato") - scene.tcp(), atol=1e-6
     )
+
+
+def test_the_suite_tells_a_policy_where_each_object_block_lies() -> None:
+    off, count, width = get_suite("kitchen").state_objects
+    names = (*FOOD, *TOOLS)
+    assert count == len(names) and width == 7
+    for i, name in enumerate(names):
+        block = STATE_LAYOUT[off + i * width : off + (i + 1) * width]
+        assert block == tuple(f"{name}_{a}" for a in ("x", "y", "z", "qw", "qx", "qy", "qz"))
+    # ACT gives each block a token; GMM-LoRA has no such field and gets nothing.
+    assert state_overrides("act-lora", (off, count, width)) == {"state_objects": (off, count, 7)}
+    assert state_overrides("gmm-lora", (off, count, width)) == {}
 
 
 def test_joint_targets_move_the_arm_within_the_step_limit(scene: KitchenScene) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 import torch
@@ -45,6 +47,51 @@ def test_act_overfits_a_tiny_dataset(cameras, episodes):
         log_every=10,
     ).fit(model, model.trainable_parameters("pretrain"), SkillSampler({"s": ds}, 24))
     assert result.losses[-1] < result.losses[0] / 10, result.losses
+
+
+def test_act_with_object_tokens_overfits_a_tiny_dataset(episodes):
+    torch.manual_seed(0)
+    eps = episodes(0.3, n=2, T=12)
+    stats = NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
+    model = ACTLoRA(act_config("cpu", 6, 3, state_objects=(1, 2, 2), **TINY))
+    model.add_skill("s", "", stats)
+    ds = SkillDataset("s", eps, chunk_size=4)
+    result = Trainer(
+        TrainConfig(steps=300, batch_size=24, lr=2e-3, schedule="constant"),
+        progress=False,
+        log_every=10,
+    ).fit(model, model.trainable_parameters("pretrain"), SkillSampler({"s": ds}, 24))
+    assert result.losses[-1] < result.losses[0] / 10, result.losses
+
+
+def test_each_object_token_reads_its_own_block_through_one_shared_projection():
+    torch.manual_seed(0)
+    # state: 2 entries, 3 objects x 2 entries, 1 entry
+    net = ACT(act_config("cpu", 9, 3, state_objects=(2, 3, 2), **TINY)).eval()
+    z = torch.zeros(1, net.cfg.latent_dim)
+    s = torch.randn(1, 9)
+    with torch.no_grad():
+        base = net._state_tokens(z, s)
+        assert base.shape == (1, 2 + 3, 32)
+
+        def changed(entry: int) -> list[int]:
+            s2 = s.clone()
+            s2[0, entry] += 1.0
+            diff = (net._state_tokens(z, s2) - base).abs().amax(-1)[0]
+            return [i for i, d in enumerate(diff.tolist()) if d > 0]
+
+        assert changed(0) == [1] and changed(8) == [1]  # the rest of the state: its one token
+        assert changed(4) == [3] and changed(5) == [3]  # object 1's block: token 2 + 1
+        assert changed(7) == [4]
+        # One projection for every object: equal blocks differ by their identities alone.
+        s[0, 2:4] = s[0, 6:8]
+        t = net._state_tokens(z, s)
+        embed = net.object_embed[0]
+        assert torch.allclose(t[0, 2] - embed[0], t[0, 4] - embed[2], atol=1e-6)
+        # and the chunk reads the objects
+        s2 = s.clone()
+        s2[0, 4] += 1.0
+        assert not torch.allclose(net(s)[0], net(s2)[0])
 
 
 def test_every_decoder_layer_shapes_the_output():
@@ -117,6 +164,12 @@ def test_presets_and_validation():
         act_config("huge", 3, 2)
     cfg = act_config("cpu", 5, 2, cameras=("a",))
     assert ACTConfig.from_json(cfg.to_json()) == cfg
+    cfg = act_config("cpu", 9, 2, state_objects=(2, 3, 2))
+    assert ACTConfig.from_json(json.loads(json.dumps(cfg.to_json()))) == cfg
+    with pytest.raises(ConfigError, match="does not fit"):
+        act_config("cpu", 9, 2, state_objects=(2, 3, 3))
+    with pytest.raises(ConfigError, match="offset, count, width"):
+        act_config("cpu", 9, 2, state_objects=(2, 3))
 
 
 def test_adapter_share_at_the_papers_sizes():

@@ -43,8 +43,9 @@ PRETRAIN_DEMOS = 50  # per pretrained skill: layouts enough for the honest state
 PRETRAIN_NOISE = 0.7
 # Bump when the demo's pretraining recipe changes, to rebuild caches (6: FR3 kitchen v7, seed
 # ranges; 7: DART noise, kitchen v8; 8: the state robot's stats ignore entries that never varied,
-# policies/normalize.py - its network is version 7's, its stats recomputed from the same demos).
-LIBRARY_VERSION = 8
+# policies/normalize.py - its network is version 7's, its stats recomputed from the same demos;
+# 9: one token per object of the state, `SuiteSpec.state_objects`).
+LIBRARY_VERSION = 9
 VISION_LIBRARY_VERSION = 7  # the vision robot's library, whose stats are as they were
 # `colada demo --vision`: the robot sees the kitchen only through its three cameras (64 px) and
 # its own joints; a small CNN learns to see with the base in pretraining (policies/backbone.py).

@@ -12,7 +12,7 @@ from pathlib import Path
 from colada.envs import EnvOptions, get_suite
 from colada.envs.record import demonstrations
 from colada.errors import ConfigError
-from colada.skills.build import image_overrides, policy_spec, train_config
+from colada.skills.build import image_overrides, policy_spec, state_overrides, train_config
 from colada.skills.library import SkillLibrary
 from colada.train.trainer import Progress, TrainResult
 
@@ -44,6 +44,7 @@ def pretrain_suite(
     cameras: tuple[str, ...] = (),
     image_size: int | None = None,
     object_state: bool = True,
+    object_tokens: bool = True,
     backbone: str | None = None,
     steps: int | None = None,
     seed: int = 0,
@@ -58,7 +59,9 @@ def pretrain_suite(
     """A new library pretrained on a suite's tasks (all, or those outside `fold`).
 
     `object_state=False` leaves the suite's object poses out of the state (proprioception only;
-    with `cameras`, the policy sees the objects only in its images). `backbone` names an image
+    with `cameras`, the policy sees the objects only in its images); with it, `object_tokens`
+    gives each object block of the suite's state (`SuiteSpec.state_objects`) its own token in
+    policies that can (`state_overrides`). `backbone` names an image
     backbone (`policies.backbone.BACKBONES`); "conv" trains with the base. The manifest's
     `base.pretraining` records where the episodes came from, the seed, and `command` (the
     command line that built the library, when a command did)."""
@@ -90,6 +93,7 @@ def pretrain_suite(
         first.actions.shape[1],
         cameras=tuple(cameras),
         **image_overrides(tuple(cameras), size, backbone),
+        **state_overrides(kind, spec_suite.state_objects if object_state and object_tokens else ()),
     )
     lib = SkillLibrary.create(library, spec, device=device, overwrite=overwrite)
     if status:

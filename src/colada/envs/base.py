@@ -62,6 +62,9 @@ class SuiteSpec:
     cameras: tuple[str, ...] = ()
     factory: EnvFactory | None = field(default=None, compare=False, repr=False)
     version: int = 1  # bump when observations or experts change (recordings are keyed by it)
+    # Where the state (with object_state) lists its objects, one block each: (offset, count,
+    # width), or () where it does not. A policy may give each block its own token.
+    state_objects: tuple[int, ...] = ()
 
     def task(self, name: str) -> TaskSpec:
         for t in self.tasks:

@@ -105,6 +105,11 @@ class ACTConfig(PolicyConfig):
     execution: str = "ensemble"  # "ensemble" (temporal ensembling) or "chunk" (n_action_steps)
     ensemble_m: float = 0.01
     n_action_steps: int = 0  # 0 means chunk_size
+    # (offset, count, width): state[offset : offset + count * width] holds `count` objects of
+    # `width` entries each, in a fixed order. Each becomes its own token through one projection
+    # shared by all of them, plus a learned identity; the rest of the state is one token. ()
+    # keeps the whole state one token.
+    state_objects: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         self._check_common()
@@ -120,6 +125,17 @@ class ACTConfig(PolicyConfig):
             raise ConfigError(f"lora_rank must be >= 1, got {self.lora_rank}")
         if self.keypoints < 1:
             raise ConfigError(f"keypoints must be >= 1, got {self.keypoints}")
+        object.__setattr__(self, "state_objects", tuple(int(v) for v in self.state_objects))
+        if self.state_objects:
+            if len(self.state_objects) != 3:
+                raise ConfigError(
+                    f"state_objects must be (offset, count, width), got {self.state_objects}"
+                )
+            off, count, width = self.state_objects
+            if off < 0 or count < 1 or width < 1 or off + count * width > self.state_dim:
+                raise ConfigError(
+                    f"state_objects {self.state_objects} does not fit a state of {self.state_dim}"
+                )
 
     @property
     def action_steps(self) -> int:
@@ -150,7 +166,13 @@ class ACT(nn.Module):
         self.register_buffer("vae_pos", sinusoid_1d(cfg.chunk_size + 2, d)[None], persistent=False)
         # Main path.
         self.latent_out_proj = nn.Linear(cfg.latent_dim, d)
-        self.state_proj = nn.Linear(cfg.state_dim, d)
+        rest = cfg.state_dim
+        if cfg.state_objects:
+            _, count, width = cfg.state_objects
+            rest -= count * width
+            self.object_proj = nn.Sequential(nn.Linear(width, d), nn.GELU(), nn.Linear(d, d))
+            self.object_embed = nn.Parameter(torch.zeros(1, count, d))
+        self.state_proj = nn.Linear(max(rest, 1), d)
         self.token_pos = nn.Parameter(torch.zeros(1, 2, d))  # learned positions of [z, state]
         self.backbone: ResNetBackbone | ConvBackbone | None = None
         self.keypoints: SpatialSoftmax | None = None
@@ -187,6 +209,8 @@ class ACT(nn.Module):
         nn.init.normal_(self.cls_embed, std=0.02)
         nn.init.normal_(self.queries, std=0.02)
         nn.init.normal_(self.token_pos, std=0.02)
+        if self.cfg.state_objects:
+            nn.init.normal_(self.object_embed, std=0.02)
         if self.cfg.cameras:
             nn.init.normal_(self.camera_embed, std=0.02)
 
@@ -251,9 +275,7 @@ class ACT(nn.Module):
         else:
             mu = logvar = None
             z = torch.zeros(B, self.cfg.latent_dim, device=state.device, dtype=state.dtype)
-        tokens = (
-            torch.stack([self.latent_out_proj(z), self.state_proj(state)], dim=1) + self.token_pos
-        )
+        tokens = self._state_tokens(z, state)
         if self.cfg.cameras:
             if features is None:
                 raise ConfigError("this ACT model uses cameras but got no image features")
@@ -262,6 +284,20 @@ class ACT(nn.Module):
         prefix = None if self.training or torch.is_grad_enabled() else self._query_prefix()
         out = self.decoder(self.queries, memory, prefix)
         return self.action_head(out), mu, logvar
+
+    def _state_tokens(self, z: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
+        """[z, state] tokens, and one token per object where the config has `state_objects`."""
+        if not self.cfg.state_objects:
+            rest = self.state_proj(state)
+            return torch.stack([self.latent_out_proj(z), rest], dim=1) + self.token_pos
+        off, count, width = self.cfg.state_objects
+        end = off + count * width
+        others = torch.cat([state[:, :off], state[:, end:]], dim=1)
+        if others.shape[1] == 0:  # every entry belongs to an object
+            others = state.new_zeros(state.shape[0], 1)
+        head = torch.stack([self.latent_out_proj(z), self.state_proj(others)], dim=1)
+        objects = self.object_proj(state[:, off:end].unflatten(1, (count, width)))
+        return torch.cat([head + self.token_pos, objects + self.object_embed], dim=1)
 
     def _query_prefix(self) -> tuple[torch.Tensor, torch.Tensor]:
         """The decoder's first layer up to the memory: the queries' self-attention and their

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 from colada.data.formats import load_episode_file
 from colada.errors import ConfigError
+from colada.policies.base import policy_class
 from colada.skills.library import SkillLibrary, policy_spec
 from colada.train.trainer import Progress, TrainConfig, TrainResult
 
@@ -26,6 +28,16 @@ def image_overrides(
     if backbone == "conv":
         out.update(train_backbone=True, image_shift=4)
     return out
+
+
+def state_overrides(kind: str, state_objects: tuple[int, ...]) -> dict[str, Any]:
+    """Model-config fields for a state that lists objects in blocks (`SuiteSpec.state_objects`):
+    one token per object for a policy family whose config has `state_objects` (ACT), nothing
+    for the others."""
+    if not state_objects:
+        return {}
+    names = {f.name for f in fields(policy_class(kind).config_class)}
+    return {"state_objects": tuple(state_objects)} if "state_objects" in names else {}
 
 
 def train_config(

@@ -22,6 +22,7 @@ from colada.envs.kitchen.scene import (
     PROPRIO_DIM,
     STATE_DIM,
     STATE_LAYOUT,
+    STATE_OBJECTS,
     TABLE_Z,
     TOOLS,
     WORKSPACE,
@@ -57,6 +58,7 @@ SUITE = register_suite(
         # 8: experts record the joint targets the arm executes, preconditions' layers up to
         # 12 mm off centre, action noise horizontal only
         version=8,
+        state_objects=STATE_OBJECTS,
     )
 )
 
@@ -73,6 +75,7 @@ __all__ = [
     "SKILL_NAMES",
     "STATE_DIM",
     "STATE_LAYOUT",
+    "STATE_OBJECTS",
     "SUITE",
     "TABLE_Z",
     "TOOLS",

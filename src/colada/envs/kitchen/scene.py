@@ -987,4 +987,7 @@ STATE_LAYOUT: tuple[str, ...] = (
     *(f"spread_cell_{i}" for i in range(SPREAD_GRID * SPREAD_GRID)),
 )
 STATE_DIM = len(STATE_LAYOUT)
+# The posed things' blocks (position relative to the hand, orientation) in the state:
+# (offset, count, width), what `SuiteSpec.state_objects` tells a policy.
+STATE_OBJECTS = (STATE_LAYOUT.index(f"{_POSED[0]}_x"), len(_POSED), 7)
 PROPRIO_DIM = ARM_DOF + 1  # what is left when object_state is off
