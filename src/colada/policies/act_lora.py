@@ -19,15 +19,15 @@ from typing import Any
 
 import numpy as np
 import torch
-import torch.nn.functional as F
 
-from colada.errors import ConfigError, ShapeMismatchError
+from colada.errors import ConfigError
 from colada.policies.act import ACT, ACTConfig
 from colada.policies.backbone import random_shift
 from colada.policies.base import Batch, SkillModel, register_policy
 from colada.policies.execution import ChunkQueue, TemporalEnsembler
 from colada.policies.lora import AdapterSkills, base_tensors, load_base_tensors, param_groups, stamp
 from colada.policies.normalize import NormStats
+from colada.policies.observation import images_to_tensor, state_of
 
 
 class _ACTFamily(SkillModel):
@@ -230,11 +230,7 @@ class ACTRunner:
 
     def _chunk(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         cfg = self.model.config
-        state = np.asarray(obs.get("state"), dtype=np.float32)
-        if state.shape != (cfg.state_dim,):
-            raise ShapeMismatchError(
-                f"{self._where}: obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)"
-            )
+        state = state_of(obs, cfg.state_dim, self._where)
         s = torch.from_numpy(self.stats.normalize_state(state))[None].to(self.device)
         images = None
         if cfg.cameras:
@@ -315,32 +311,3 @@ def _frozen_network(
     while len(cache) > FROZEN_KEPT:  # each holds a copy of the weights
         del cache[next(iter(cache))]
     return frozen
-
-
-def images_to_tensor(
-    obs: dict[str, np.ndarray],
-    cameras: tuple[str, ...],
-    size: int,
-    device: torch.device,
-    where: str,
-) -> torch.Tensor:
-    """uint8 [H, W, 3] per camera -> float [1, N, 3, size, size] in [0, 1]."""
-    frames = []
-    for cam in cameras:
-        key = f"{cam}_rgb"
-        if key not in obs:
-            raise ShapeMismatchError(
-                f"{where}: observation lacks '{key}' (cameras: {', '.join(cameras)})"
-            )
-        img = np.asarray(obs[key])
-        if img.ndim != 3 or img.shape[-1] != 3 or img.dtype != np.uint8:
-            raise ShapeMismatchError(
-                f"{where}: obs['{key}'] must be uint8 [H, W, 3], got {img.dtype} {img.shape}"
-            )
-        frames.append(torch.from_numpy(np.ascontiguousarray(img)).permute(2, 0, 1))
-    x = torch.stack(frames)[None].to(device=device, dtype=torch.float32) / 255.0
-    if x.shape[-1] != size or x.shape[-2] != size:
-        x = F.interpolate(
-            x.flatten(0, 1), size=(size, size), mode="bilinear", align_corners=False
-        ).view(1, len(cameras), 3, size, size)
-    return x

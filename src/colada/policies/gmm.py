@@ -38,8 +38,7 @@ import torch.nn.functional as F
 from torch import nn
 from torch.distributions import Categorical, Independent, MixtureSameFamily, Normal
 
-from colada.errors import ConfigError, ShapeMismatchError
-from colada.policies.act_lora import images_to_tensor
+from colada.errors import ConfigError
 from colada.policies.backbone import (
     ConvBackbone,
     ResNetBackbone,
@@ -51,6 +50,7 @@ from colada.policies.base import Batch, SkillModel, register_policy
 from colada.policies.config import PolicyConfig
 from colada.policies.lora import AdapterSkills
 from colada.policies.normalize import NormStats
+from colada.policies.observation import images_to_tensor, state_of
 from colada.policies.text_encoder import sentence_model
 from colada.policies.transformer import Encoder, sinusoid_1d
 
@@ -374,11 +374,7 @@ class GMMRunner:
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         cfg = self.model.config
-        state = np.asarray(obs.get("state"), dtype=np.float32)
-        if state.shape != (cfg.state_dim,):
-            raise ShapeMismatchError(
-                f"{self._where}: obs['state'] has shape {state.shape}, expected ({cfg.state_dim},)"
-            )
+        state = state_of(obs, cfg.state_dim, self._where)
         with torch.inference_mode():
             self._states.append(torch.from_numpy(self.stats.normalize_state(state)).to(self.device))
             features = None
