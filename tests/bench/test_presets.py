@@ -185,3 +185,23 @@ def test_the_kitchen_runs_as_a_bench_suite_under_end_effector_control(tmp_path):
     # The policies learned end-effector deltas [dx, dy, dz, gripper], not joint targets.
     assert lib.spec.config.action_dim == EE_ACTION_DIM
     assert set(lib.names) == {"place-bottom-bread", "add-ham", "cut-sandwich"}
+
+
+def test_kitchen_cells_give_act_one_token_per_object_as_the_demo_does():
+    from colada.bench.protocol import cell_spec
+    from colada.envs.kitchen import ACTION_DIM, STATE_DIM, STATE_OBJECTS
+
+    preset = PRESETS["kitchen"]
+    assert preset.object_tokens
+    cells = {c.policy: c for c in plan_cells("kitchen", preset, ["act-lora", "act", "gmm-lora"])}
+    for policy in ("act-lora", "act"):
+        spec = cell_spec(cells[policy], preset, STATE_DIM, ACTION_DIM)
+        assert spec.config.state_objects == STATE_OBJECTS
+    assert not hasattr(
+        cell_spec(cells["gmm-lora"], preset, STATE_DIM, ACTION_DIM).config, "state_objects"
+    )
+    off = cell_spec(cells["act-lora"], replace(preset, object_tokens=False), STATE_DIM, ACTION_DIM)
+    assert off.config.state_objects == ()
+    # A suite whose state lists no objects (Meta-World) keeps one state token.
+    mw = plan_cells("mw-rlb15", PRESETS["quick"], ["act-lora"])[0]
+    assert cell_spec(mw, PRESETS["quick"], 39, 4).config.state_objects == ()

@@ -51,6 +51,8 @@ class BenchPreset:
     suite's action space where it has several (the kitchen: "joint" or "ee"). `demo_noise` is
     the DART noise of the pretraining demonstrations (the executed action perturbed, the
     expert's clean one recorded); the new skills' demonstrations are always noise-free.
+    `object_tokens` gives each object block of a suite's state (`SuiteSpec.state_objects`, the
+    kitchen's) its own token in the policies that can, as `colada demo`'s library does.
     """
 
     name: str
@@ -75,6 +77,7 @@ class BenchPreset:
     static_regimes: tuple[int, ...] = ()  # regimes whose new skills start from one fixed layout
     control: str | None = None  # the suite's action space (None: its default)
     demo_noise: float = 0.0  # DART noise while recording the pretraining demonstrations
+    object_tokens: bool = True  # one token per object where the suite's state lists them
 
     def __post_init__(self) -> None:
         if self.pretrain_demos < 1 or self.rollouts < 1:

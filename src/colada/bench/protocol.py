@@ -42,8 +42,8 @@ from colada.envs import EnvOptions, get_suite
 from colada.envs.record import demonstrations
 from colada.envs.rollout import evaluate
 from colada.io import write_json_atomic
-from colada.skills.build import image_overrides, policy_spec
-from colada.skills.library import LibraryPolicies, SkillLibrary
+from colada.skills.build import image_overrides, policy_spec, state_overrides
+from colada.skills.library import LibraryPolicies, PolicySpec, SkillLibrary
 
 Status = Callable[[str], None]
 
@@ -136,6 +136,23 @@ def run_cell(
         torch.set_num_threads(previous)  # an inline cell leaves the caller's setting as it was
 
 
+def cell_spec(cell: Cell, preset: BenchPreset, state_dim: int, action_dim: int) -> PolicySpec:
+    """The policy a cell pretrains: its family at the recipe's size, with the preset's cameras
+    and, where the suite's state lists objects and the preset wants it, one token per object."""
+    recipe = preset.recipes[cell.policy]
+    images = image_overrides(tuple(preset.cameras), preset.image_size, preset.backbone)
+    objects = get_suite(cell.suite).state_objects if preset.object_state else ()
+    tokens = state_overrides(cell.policy, objects if preset.object_tokens else ())
+    return policy_spec(
+        cell.policy,
+        recipe.model_preset,
+        int(state_dim),
+        int(action_dim),
+        cameras=tuple(preset.cameras),
+        **{**recipe.overrides, **images, **tokens},
+    )
+
+
 def _run_cell(
     cell: Cell, preset: BenchPreset, work: Path, demo_cache: Path, status: Status | None
 ) -> dict[str, Any]:
@@ -155,15 +172,7 @@ def _run_cell(
         lib = SkillLibrary.open(pre_path, device=preset.device)
     else:
         first = next(iter(pre_demos.values()))[0]
-        images = image_overrides(tuple(preset.cameras), preset.image_size, preset.backbone)
-        spec = policy_spec(
-            cell.policy,
-            recipe.model_preset,
-            int(first.obs["state"].shape[1]),
-            int(first.actions.shape[1]),
-            cameras=tuple(preset.cameras),
-            **{**recipe.overrides, **images},
-        )
+        spec = cell_spec(cell, preset, first.obs["state"].shape[1], first.actions.shape[1])
         lib = SkillLibrary.create(pre_path, spec, device=preset.device, overwrite=True)
         say(f"{cell.name}: pretraining on {len(cell.pretrain_tasks)} tasks")
         t = time.perf_counter()
