@@ -1,8 +1,10 @@
 """ACT: the Action Chunking Transformer (Zhao et al. 2023) as the COLADA seed describes it.
 
 Training: a CVAE encoder (4 layers) reads [CLS, state, action chunk] and gives a 32-d latent z.
-Main path: a state encoder (4 layers) reads [z, state, image tokens]; a decoder with chunk_size
-learned queries cross-attends to it through all of its layers; a linear head gives the chunk.
+Main path: a state encoder (4 layers) reads [z, state, image tokens], the state as one token or,
+with `state_objects`, one token per object of it plus one for the rest; a decoder with
+chunk_size learned queries cross-attends to it through all of its layers; a linear head gives
+the chunk.
 At inference z = 0. Loss: L1 over valid (unpadded) steps + kl_weight * KL; with a latent cached
 from a frozen encoder (an ACT-LoRA skill learned after pretraining), L1 alone.
 
