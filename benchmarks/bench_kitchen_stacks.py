@@ -46,7 +46,6 @@ def main() -> None:
     torch.set_num_threads(args.threads)
     lib = SkillLibrary.open(args.library, device="cpu")
     limit = get_suite("kitchen").task(args.skill).max_steps
-    tables = layout_seeds("session", args.seed, args.tables, task=args.skill)
     others = [f for f in FILLINGS if f != args.skill]
     print(f"| {args.skill} after a person's stack of | success [95% Wilson] (k/n) |")
     print("|---|---|")
@@ -55,14 +54,14 @@ def main() -> None:
         for k in args.fillings:
             for combo in itertools.combinations(others, k):
                 ok = 0
-                for table in tables:
+                for table in layout_seeds("session", args.seed, args.tables, task=args.skill):
                     scene.reset(seed=table)
                     monitor = SafetyMonitor.watching(scene, kitchen_limits())
                     for step in ("place-bottom-bread", *combo):
                         scene.apply_by_person(step)
                     ok += run_step(scene, lib.policy(args.skill), args.skill, monitor, limit)[0]
                 names = ", ".join(c.removeprefix("add-") for c in combo)
-                print(f"| {names} | {format_rate(ok, len(tables))} |", flush=True)
+                print(f"| {names} | {format_rate(ok, args.tables)} |", flush=True)
     finally:
         scene.close()
 
