@@ -31,31 +31,19 @@ TINY = dict(
 )
 
 
-@pytest.mark.parametrize("cameras", [(), ("front", "wrist")])
-def test_act_overfits_a_tiny_dataset(cameras, episodes):
+@pytest.mark.parametrize("cameras, objects", [((), ()), (("front", "wrist"), ()), ((), (1, 2, 2))])
+def test_act_overfits_a_tiny_dataset(cameras, objects, episodes):
     torch.manual_seed(0)
     eps = episodes(0.3, n=2, T=12, cameras=cameras)
     stats = NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
-    model = ACTLoRA(act_config("cpu", 6, 3, cameras=cameras, pretrained_backbone=False, **TINY))
+    config = act_config(
+        "cpu", 6, 3, cameras=cameras, pretrained_backbone=False, state_objects=objects, **TINY
+    )
+    model = ACTLoRA(config)
     model.add_skill("s", "", stats)
     ds = SkillDataset("s", eps, chunk_size=4, cameras=cameras, image_size=32)
     cache_features(model, [ds], torch.device("cpu"))
     assert (ds.features is not None) == bool(cameras)
-    result = Trainer(
-        TrainConfig(steps=300, batch_size=24, lr=2e-3, schedule="constant"),
-        progress=False,
-        log_every=10,
-    ).fit(model, model.trainable_parameters("pretrain"), SkillSampler({"s": ds}, 24))
-    assert result.losses[-1] < result.losses[0] / 10, result.losses
-
-
-def test_act_with_object_tokens_overfits_a_tiny_dataset(episodes):
-    torch.manual_seed(0)
-    eps = episodes(0.3, n=2, T=12)
-    stats = NormStats.from_arrays([e.obs["state"] for e in eps], [e.actions for e in eps])
-    model = ACTLoRA(act_config("cpu", 6, 3, state_objects=(1, 2, 2), **TINY))
-    model.add_skill("s", "", stats)
-    ds = SkillDataset("s", eps, chunk_size=4)
     result = Trainer(
         TrainConfig(steps=300, batch_size=24, lr=2e-3, schedule="constant"),
         progress=False,
