@@ -104,6 +104,43 @@ def test_shop_order_words_and_unknown_operations():
     ]
 
 
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a verb of two words, the first a noun, is still an action: kept, never dropped
+        (SHOP, "Spot weld the corners, then drill a hole.", ["?spot weld the corners", "drill-hole"]),
+        (SHOP, "Cut the bar, then sand blast it.", ["cut-metal", "?sand blast it"]),
+        (KITCHEN, "Bread, then vacuum seal the ham, then bread.",
+         ["place-bottom-bread", "?vacuum seal the ham", "place-top-bread"]),
+        # asking a favour is no step, and it does not swallow the step joined to it by "and"
+        (SHOP, "Would you do me a favour and bend the part?", ["bend-sheet"]),
+        (KITCHEN, "Do me a favor and put the bread on the plate, then add ham.",
+         ["place-bottom-bread", "add-ham"]),
+        # a connective alone is no step; an order word alone still orders the step after it
+        (SHOP, "Deburr the edges; first, however, cut the plate.", ["cut-metal", "deburr-edges"]),
+        (KITCHEN, "bread, ham, anyway, cheese, bread",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # ...but a thing the tagger calls an adverb alone is a step in a list
+        (KITCHEN, "bread, jelly, bread", ["place-bottom-bread", "?add jelly", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_compound_verbs_favours_and_connectives(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
+def test_the_machinists_words_for_known_operations():
+    # a burr is what deburring removes, whatever the verb; "get rid of" here is no negation
+    assert labels(SHOP, "Trim the bar and smooth the rough edges.") == ["cut-metal", "deburr-edges"]
+    assert labels(SHOP, "Get rid of any burrs, then bolt it to the frame.") == [
+        "deburr-edges",
+        "fasten-screws",
+    ]
+    assert labels(SHOP, "Make three holes in the plate and secure it with two bolts.") == [
+        "drill-hole",
+        "fasten-screws",
+    ]
+
+
 def near(domain, text):
     steps, _ = parse_steps(domain, text)
     return [(s.domain_skill or "?" + s.text, s.near_skill) for s in steps]

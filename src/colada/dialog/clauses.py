@@ -61,6 +61,7 @@ def clear_cache() -> None:
     compares.cache_clear()
     verb_at.cache_clear()
     is_remark.cache_clear()
+    is_discourse_marker.cache_clear()
 
 
 @lru_cache(maxsize=8192)
@@ -70,6 +71,8 @@ def starts_with_action(text: str) -> bool:
     for tok in doc:
         if tok.pos_ in ("ADV", "INTJ", "PUNCT") or tok.dep_ in ("advmod", "intj"):
             continue  # "then drizzle", "just sprinkle"
+        if _compound_verb(doc, tok.i):
+            return True
         if tok.pos_ != "VERB" or tok.tag_ == "VBG" or len(doc) < 2:
             return False  # one word alone ("avocado") is too ambiguous to call a verb
         if tok.tag_ in ("VBD", "VBN"):
@@ -79,6 +82,25 @@ def starts_with_action(text: str) -> bool:
             return nxt is not None and nxt.pos_ in ("DET", "PRON", "NUM")
         return True
     return False
+
+
+def _compound_verb(doc, i: int) -> bool:
+    """ "heat treat the steel", "powder coat it", "spot weld the corners": a verb made of two
+    words, the first a noun. The tagger reads the pair as a noun phrase or a subject and its
+    verb; a bare noun, then a verb or noun, then an article or a pronoun is neither in an
+    instruction ("tomato slices on it" goes on with a preposition, "the heat treats" has an
+    article), so the pair is the action."""
+    if i + 2 >= len(doc):
+        return False
+    noun, verb, obj = doc[i], doc[i + 1], doc[i + 2]
+    return (
+        noun.pos_ == "NOUN"
+        and noun.tag_ == "NN"
+        and verb.pos_ in ("VERB", "NOUN")
+        and verb.tag_ in ("VB", "VBP", "VBN", "NN")
+        and obj.pos_ in ("DET", "PRON")
+        and obj.lower_ not in ("that", "which", "what")
+    )
 
 
 @lru_cache(maxsize=8192)
@@ -120,6 +142,8 @@ def is_remark(text: str) -> bool:
     if not roots or roots[0].pos_ != "VERB":
         return False
     root = roots[0]
+    if _favour(root):
+        return True
     args = [c for c in root.children if c.dep_ not in ("advmod", "punct", "intj", "aux", "neg")]
     pronouns = [c for c in args if c.pos_ == "PRON"]
     # "make it bigger" asks for a change (a comparative): a step, not a remark.
@@ -132,6 +156,24 @@ def is_remark(text: str) -> bool:
     if others or not (pronouns or how):
         return False
     return bool(how) or all(c.lower_ in _PERSONS for c in pronouns) or root.lower_ in ("do", "does")
+
+
+@lru_cache(maxsize=8192)
+def is_discourse_marker(text: str) -> bool:
+    """True for a connective standing alone ("though", "however", "anyway"): every word a
+    function word (spaCy's stop list) tagged adverb or conjunction, so it names neither an
+    action nor a thing. The stop list guards the tag: alone, "jelly" is tagged an adverb."""
+    doc = _parse(text)
+    return len(doc) <= 3 and all(
+        t.pos_ == "PUNCT" or (t.is_stop and t.pos_ in ("ADV", "SCONJ", "CCONJ")) for t in doc
+    )
+
+
+def _favour(root) -> bool:
+    """ "do me a favor": "do" for a person (its dative) asks the listener, it acts on nothing."""
+    return root.lower_ in ("do", "does") and any(
+        c.dep_ == "dative" and c.lower_ in _PERSONS for c in root.children
+    )
 
 
 @lru_cache(maxsize=8192)

@@ -585,6 +585,12 @@ def _drop_request(domain: Domain, segment: str) -> str:
     lo = bounds[-1] if bounds else 0
     nxt = re.search(r",|\b(?:and then|then)\b", segment[found.end() :])
     hi = found.end() + nxt.start() if nxt else len(segment)
+    # "do me a favor and deburr the part": the noun's own conjunct is the clause when it acts.
+    for conj in reversed(list(re.finditer(r"\band\b", segment[lo : found.start()]))):
+        rest = segment[lo + conj.end() : hi].strip(" ,")
+        if rest and (rest.split()[0] in domain.verbs or clauses.starts_with_action(rest)):
+            lo += conj.end()
+            break
     clause = segment[lo:hi]
     if any(sp.start <= found.start() - lo < sp.end for sp in _find_spans(domain, clause)):
         return segment  # "cut the sandwich", "screw the parts together": a skill names it
@@ -688,6 +694,13 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if re.fullmatch(r"(?:and )?(?:finally|lastly|last)", piece):
                     pending_rank = 1
                     continue
+                if re.fullmatch(
+                    r"(?:and )?(?:first(?:ly)?|first of all|to (?:start|begin))", piece
+                ):
+                    pending_rank = -1  # "first, though, bend it": the order word stands alone
+                    continue
+                if clauses.is_discourse_marker(piece):
+                    continue  # "though", "however": how the person goes on, no step
                 rank = -1 if _FIRST.search(piece) else 1 if _LAST.search(piece) else pending_rank
                 pending_rank = 0
                 if _SOCIAL.match(piece):

@@ -236,3 +236,90 @@ cases:
   - {kind: mixed, domain: machine_shop, text: "Drill a hole in the part, then clean off the oil.", expect: [DRILL, "?clean oil"]}
   - {kind: mixed, domain: machine_shop, text: "cut it to a 50 mm circle then deburr then bend to 20 degrees", expect: [CUT, DEBURR, BEND]}
   - {kind: mixed, domain: machine_shop, text: "Tighten the screws after drilling the holes.", expect: [DRILL, FASTEN]}
+  # --- machine shop, second batch: written 2026-12-18, before any run on them, because the
+  # held-out half had 5 unknown flags (one false flag moved its precision by 0.2) ------------
+  - {kind: plain, domain: machine_shop, text: "Cut the aluminum sheet and bend it to 60 degrees.", expect: [CUT, BEND]}
+  - {kind: plain, domain: machine_shop, text: "drill a 5 mm hole, then deburr the edges", expect: [DRILL, DEBURR]}
+  - {kind: plain, domain: machine_shop, text: "Cut the copper bar, drill two holes and fasten the screws.", expect: [CUT, DRILL, FASTEN]}
+  - {kind: paraphrase, domain: machine_shop, text: "Saw off a 300 mm piece of steel and smooth the sharp edges.", expect: [CUT, DEBURR]}
+  - {kind: paraphrase, domain: machine_shop, text: "Put a 90 degree bend in the sheet.", expect: [BEND]}
+  - {kind: paraphrase, domain: machine_shop, text: "Make a hole in the bracket with the drill, then screw it down.", expect: [DRILL, FASTEN]}
+  - {kind: paraphrase, domain: machine_shop, text: "Could you trim the brass to a triangle and then knock the burrs off?", expect: [CUT, DEBURR]}
+  - {kind: paraphrase, domain: machine_shop, text: "Tighten up all the bolts on the bracket.", expect: [FASTEN]}
+  - {kind: paraphrase, domain: machine_shop, text: "Take the sharp burrs off the edges and drill a hole.", expect: [DEBURR, DRILL]}
+  - {kind: short, domain: machine_shop, text: "bend, fasten", expect: [BEND, FASTEN]}
+  - {kind: short, domain: machine_shop, text: "Drill it.", expect: [DRILL]}
+  - {kind: short, domain: machine_shop, text: "saw and deburr", expect: [CUT, DEBURR]}
+  - {kind: long, domain: machine_shop, text: "Alright, here's what I need: take the brass stock, cut it into a 120 mm circle, drill six 4 mm holes around the edge, then deburr everything and we're done.", expect: [CUT, DRILL, DEBURR]}
+  - {kind: long, domain: machine_shop, text: "So the customer wants a small bracket. Please cut an 80 mm square of steel, fold it to 90 degrees, drill two 6 mm holes in it and tighten the screws at the end.", expect: [CUT, BEND, DRILL, FASTEN]}
+  - {kind: typo, domain: machine_shop, text: "cutt the alumnium and drll two holes", expect: [CUT, DRILL]}
+  - {kind: typo, domain: machine_shop, text: "deburr the edgs then bend teh sheet", expect: [DEBURR, BEND]}
+  - {kind: typo, domain: machine_shop, text: "fasen the screws", expect: [FASTEN]}
+  - {kind: oov, domain: machine_shop, text: "Cut the sheet, then laser engrave the logo.", expect: [CUT, "?engrave logo"]}
+  - {kind: oov, domain: machine_shop, text: "Drill a hole and chamfer the edge.", expect: [DRILL, "?chamfer"]}
+  - {kind: oov, domain: machine_shop, text: "bend the plate, then powder coat it", expect: [BEND, "?powder coat"]}
+  - {kind: oov, domain: machine_shop, text: "Heat treat the steel, then drill it.", expect: ["?heat treat", DRILL]}
+  - {kind: oov, domain: machine_shop, text: "Cut the bar and thread the end.", expect: [CUT, "?thread end"]}
+  - {kind: oov, domain: machine_shop, text: "Drill the holes, then glue the rubber feet on.", expect: [DRILL, "?glue rubber feet"]}
+  - {kind: oov, domain: machine_shop, text: "cut the aluminum, then clean it with alcohol, then bend it", expect: [CUT, "?clean alcohol", BEND]}
+  - {kind: oov, domain: machine_shop, text: "Weld the corners and grind them flat.", expect: ["?weld corners", "?grind flat"]}
+  - {kind: oov, domain: machine_shop, text: "Cut the plate, then polish it to a mirror finish.", expect: [CUT, "?polish"]}
+  - {kind: request, domain: machine_shop, text: "Hey robot, I've got a quick job. Drill a hole in the plate.", expect: [DRILL]}
+  - {kind: request, domain: machine_shop, text: "Could you do me a favor and deburr the part, then fasten the screws?", expect: [DEBURR, FASTEN]}
+  - {kind: request, domain: machine_shop, text: "I'd like a bracket, please: cut the steel and bend it.", expect: [CUT, BEND]}
+  - {kind: selfanswer, domain: machine_shop, text: "Bend it? Yes, bend it to 45 degrees, then fasten the screws.", expect: [BEND, FASTEN]}
+  - {kind: selfanswer, domain: machine_shop, text: "Deburr it too? No, just cut and drill.", expect: [CUT, DRILL]}
+  - {kind: selfcorrect, domain: machine_shop, text: "Bend the sheet, no wait, deburr it first, then bend it.", expect: [DEBURR, BEND]}
+  - {kind: selfcorrect, domain: machine_shop, text: "Fasten the screws, sorry, drill the holes first, then fasten.", expect: [DRILL, FASTEN]}
+  - {kind: order, domain: machine_shop, text: "After deburring, bend the sheet to 90 degrees.", expect: [DEBURR, BEND]}
+  - {kind: order, domain: machine_shop, text: "Drill the holes before you cut the plate.", expect: [DRILL, CUT]}
+  - {kind: order, domain: machine_shop, text: "Finally fasten the screws; first, though, bend the bracket.", expect: [BEND, FASTEN]}
+  - {kind: order, domain: machine_shop, text: "Cut the steel, and deburr it before drilling.", expect: [CUT, DEBURR, DRILL]}
+  - {kind: mixed, domain: machine_shop, text: "Cut a hexagon from the brass, then stamp the part number on it, then deburr.", expect: [CUT, "?stamp number", DEBURR]}
+  - {kind: mixed, domain: machine_shop, text: "Thanks! Now drill two holes and after that inspect them.", expect: [DRILL, "?inspect"]}
+  - {kind: mixed, domain: machine_shop, text: "bend the sheet to 15 degrees, then bend it again to 30", expect: [BEND, BEND]}
+  # --- machine shop, third batch: written 2026-12-18 after the second batch's held-out half
+  # scored 32/39 (its failures unread), before any run on them; only their development half
+  # may be tuned on -------------------------------------------------------------------------
+  - {kind: paraphrase, domain: machine_shop, text: "Trim the steel sheet to 150 mm and clean up the edges.", expect: [CUT, DEBURR]}
+  - {kind: paraphrase, domain: machine_shop, text: "Put two holes in the bracket.", expect: [DRILL]}
+  - {kind: paraphrase, domain: machine_shop, text: "Shear the aluminum sheet, then fold it in half.", expect: [CUT, BEND]}
+  - {kind: paraphrase, domain: machine_shop, text: "Bolt the bracket to the plate.", expect: [FASTEN]}
+  - {kind: paraphrase, domain: machine_shop, text: "Break the sharp edges and put the screws in.", expect: [DEBURR, FASTEN]}
+  - {kind: paraphrase, domain: machine_shop, text: "Cut the bar to length, then bore a 10 mm hole through it.", expect: [CUT, DRILL]}
+  - {kind: paraphrase, domain: machine_shop, text: "Secure the cover with four screws.", expect: [FASTEN]}
+  - {kind: paraphrase, domain: machine_shop, text: "Get rid of the burrs, then bend the tab up 90 degrees.", expect: [DEBURR, BEND]}
+  - {kind: plain, domain: machine_shop, text: "Deburr the part and bend it to 120 degrees.", expect: [DEBURR, BEND]}
+  - {kind: plain, domain: machine_shop, text: "Drill three holes and deburr them.", expect: [DRILL, DEBURR]}
+  - {kind: plain, domain: machine_shop, text: "Cut the brass plate into a rectangle.", expect: [CUT]}
+  - {kind: short, domain: machine_shop, text: "drill, bend, fasten", expect: [DRILL, BEND, FASTEN]}
+  - {kind: short, domain: machine_shop, text: "cut it", expect: [CUT]}
+  - {kind: short, domain: machine_shop, text: "Fasten them.", expect: [FASTEN]}
+  - {kind: long, domain: machine_shop, text: "Right, so here's the plan for the enclosure: saw the aluminum sheet down to 250 mm, drill the four mounting holes, file down the edges so nobody gets cut, bend both flanges to 90 degrees, and screw the lid on at the end.", expect: [CUT, DRILL, DEBURR, BEND, FASTEN]}
+  - {kind: long, domain: machine_shop, text: "Today I need a simple spacer: cut a 40 mm circle out of the brass and drill one 8 mm hole in the middle, that's all.", expect: [CUT, DRILL]}
+  - {kind: typo, domain: machine_shop, text: "dril the hole and deburr the edjes", expect: [DRILL, DEBURR]}
+  - {kind: typo, domain: machine_shop, text: "bennd the sheet to 90 and tigthen the screws", expect: [BEND, FASTEN]}
+  - {kind: typo, domain: machine_shop, text: "cut teh steel", expect: [CUT]}
+  - {kind: oov, domain: machine_shop, text: "Cut the tube, then flare the end.", expect: [CUT, "?flare end"]}
+  - {kind: oov, domain: machine_shop, text: "Drill the holes and press in the bearings.", expect: [DRILL, "?press bearings"]}
+  - {kind: oov, domain: machine_shop, text: "Bend the sheet and spray it with primer.", expect: [BEND, "?spray primer"]}
+  - {kind: oov, domain: machine_shop, text: "Anneal the copper, then bend it.", expect: ["?anneal", BEND]}
+  - {kind: oov, domain: machine_shop, text: "Deburr the edges, then wrap the part in foil.", expect: [DEBURR, "?wrap foil"]}
+  - {kind: oov, domain: machine_shop, text: "Cut the plate and label it with a marker.", expect: [CUT, "?label marker"]}
+  - {kind: oov, domain: machine_shop, text: "Solder the wires, then fasten the cover.", expect: ["?solder wires", FASTEN]}
+  - {kind: oov, domain: machine_shop, text: "Drill a hole, then ream it to size.", expect: [DRILL, "?ream"]}
+  - {kind: request, domain: machine_shop, text: "Hi there, I have a part that needs work. Drill it and deburr it.", expect: [DRILL, DEBURR]}
+  - {kind: request, domain: machine_shop, text: "Can you make me a bracket? Cut the steel, then bend it.", expect: [CUT, BEND]}
+  - {kind: request, domain: machine_shop, text: "I need some help in the shop today: just fasten the screws on this part.", expect: [FASTEN]}
+  - {kind: selfanswer, domain: machine_shop, text: "Should I cut it first? Yes. Cut it, then drill it.", expect: [CUT, DRILL]}
+  - {kind: selfanswer, domain: machine_shop, text: "Bend it now? No, deburr it and then bend it.", expect: [DEBURR, BEND]}
+  - {kind: selfcorrect, domain: machine_shop, text: "Drill two holes, no, three holes, then deburr.", expect: [DRILL, DEBURR]}
+  - {kind: selfcorrect, domain: machine_shop, text: "Bend the sheet, actually no, cut the sheet.", expect: [CUT]}
+  - {kind: order, domain: machine_shop, text: "Before fastening the screws, deburr the edges.", expect: [DEBURR, FASTEN]}
+  - {kind: order, domain: machine_shop, text: "Bend the sheet once you have drilled the holes.", expect: [DRILL, BEND]}
+  - {kind: order, domain: machine_shop, text: "Start by cutting the steel; drill it afterwards.", expect: [CUT, DRILL]}
+  - {kind: order, domain: machine_shop, text: "Deburr last, but first cut the plate and drill it.", expect: [CUT, DRILL, DEBURR]}
+  - {kind: mixed, domain: machine_shop, text: "Cut the sheet, then check it with calipers, then bend it.", expect: [CUT, "?check calipers", BEND]}
+  - {kind: mixed, domain: machine_shop, text: "Drill the holes and let me know when you're done.", expect: [DRILL]}
+  - {kind: mixed, domain: machine_shop, text: "Fold the tab, careful not to crack it, and fasten the screws.", expect: [BEND, FASTEN]}
+  - {kind: mixed, domain: machine_shop, text: "Cut the steel, then weld it, then paint it.", expect: [CUT, "?weld", "?paint"]}

@@ -19,7 +19,8 @@ phrases:
 vocabulary:
   # What people call the task itself: "I have a job for you" is no step.
   task_nouns: [job, part, bracket]
-  verbs: [cut, saw, drill, bore, deburr, file, bend, fold, fasten, tighten, screw, do, make,
+  verbs: [cut, saw, trim, shear, chop, drill, bore, deburr, file, bend, fold, fasten, tighten,
+          screw, bolt, secure, put, do, make,
           weld, paint, polish, measure, glue, tap, sand, grind, mill, punch, rivet]
   nouns: [metal, steel, aluminum, aluminium, brass, copper, plate, sheet, bar, part, hole,
           holes, edge, edges, screw, screws, stock, piece, bracket]
@@ -35,19 +36,29 @@ groups: {}
 skills:
   cut-metal:
     description: cut the metal stock to shape
-    terms: ['cut', 'saw']
+    # Besides cut and saw, what a machinist says for parting stock: trim, shear, chop.
+    terms: ['cut', 'saw', 'trim', 'shear', 'chop']
   drill-hole:
     description: drill a hole in the part
-    terms: ['drill', 'bore']
+    terms: ['drill', 'bore',
+            '(?:put|make) (?:a |an |one |two |three |four |five |six |\d+ )?(?:[a-z0-9-]+ )?holes? (?:in|into|through)']
   deburr-edges:
     description: deburr the edges of the part
-    terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges', 'remove (?:the )?burrs?']
+    # A burr is what deburring removes, whatever the verb ("knock the burrs off"); breaking or
+    # smoothing the sharp edges is the machinist's name for the same job.
+    terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges',
+            '(?:remove|get rid of|knock|take) (?:off )?(?:the |any |all (?:the )?)?(?:sharp )?burrs?(?: off)?',
+            'burrs?',
+            '(?:break|smooth|clean up) (?:the |all the )?(?:sharp |rough )?edges']
   bend-sheet:
     description: bend the sheet metal to an angle
     terms: ['bend', 'fold']
   fasten-screws:
     description: fasten the screws
-    terms: ['fasten', 'tighten', 'screw (?:it|them|the parts|the part|the bracket)']
+    terms: ['fasten', 'tighten', 'bolt', 'screw (?:it|them|the parts|the part|the bracket)',
+            'screw (?:the |a )?[a-z]+ (?:on|in|down|together|shut)',
+            'secure (?:[a-z]+ ){0,3}?with (?:the |a |an |\d+ |two |three |four |six )?(?:[a-z]+ )?(?:screws?|bolts?)',
+            'put (?:the |in the )?(?:screws|bolts)(?: in)?']
 tasks:
   cut-metal:
     slots:
