@@ -19,7 +19,7 @@ interval.
 and its own joints and gripper, no object poses, and a CNN trained with the base.
 
     python benchmarks/bench_kitchen_skills.py [--episodes 20] [--sandwiches 10] [--threads 0] [--seed 0] [--vision]
-        [--library src/colada/agents/libraries/kitchen-act-lora-cpu-d50-v9]    # skip pretraining
+        [--library src/colada/agents/libraries/kitchen-act-lora-cpu-d100-v10]    # skip pretraining
         [--steps N --learn-steps N]                                          # N small: a smoke run
         [--learned-only]                                  # only the learned skills' own rows
 
@@ -42,7 +42,9 @@ from colada.agents.agent import go_home, run_step
 from colada.agents.demo import (
     PRETRAIN_DEMOS,
     PRETRAIN_NOISE,
+    PRETRAIN_STEPS,
     VISION_BACKBONE,
+    VISION_PRETRAIN_DEMOS,
     kitchen_limits,
     observation,
 )
@@ -162,7 +164,10 @@ def main() -> None:
         "--seed", type=int, default=0, help="run seed: fixes every layout and the pretraining"
     )
     ap.add_argument(
-        "--demos", type=int, default=PRETRAIN_DEMOS, help="demonstrations per pretrained skill"
+        "--demos",
+        type=int,
+        help="demonstrations per pretrained skill (default: the demo's, PRETRAIN_DEMOS, or "
+        "VISION_PRETRAIN_DEMOS with --vision)",
     )
     ap.add_argument(
         "--noise",
@@ -171,7 +176,12 @@ def main() -> None:
         help="DART action noise of the pretraining demonstrations (the demo's default)",
     )
     ap.add_argument("--teach", type=int, default=5, help="demonstrations per unknown skill")
-    ap.add_argument("--steps", type=int, help="pretraining steps (default: the cpu recipe)")
+    ap.add_argument(
+        "--steps",
+        type=int,
+        help="pretraining steps (default: the demo's, PRETRAIN_STEPS, or the cpu-vision "
+        "recipe's with --vision)",
+    )
     ap.add_argument(
         "--learn-steps", type=int, help="steps per learned skill (default: the cpu recipe)"
     )
@@ -209,6 +219,10 @@ def main() -> None:
         "are the library's, so a change in how a skill learns leaves them as they were",
     )
     args = ap.parse_args()
+    if args.demos is None:
+        args.demos = VISION_PRETRAIN_DEMOS if args.vision else PRETRAIN_DEMOS
+    if args.steps is None and not args.vision:
+        args.steps = PRETRAIN_STEPS
     if args.threads:
         torch.set_num_threads(args.threads)
     work = Path(tempfile.mkdtemp(prefix="colada-bench-kitchen-"))

@@ -4,7 +4,7 @@ robot's imprecision taken out), then the skill's policy runs the way a session r
 home, the skill, every action through the safety monitor). Tables come from the session range
 of layout seeds (envs/seeds.py), the same tables for every combination.
 
-    python benchmarks/bench_kitchen_stacks.py --library src/colada/agents/libraries/kitchen-act-lora-cpu-d50-v9
+    python benchmarks/bench_kitchen_stacks.py --library src/colada/agents/libraries/kitchen-act-lora-cpu-d100-v10
         [--skill place-top-bread] [--tables 6] [--fillings 2 3] [--threads 1] [--seed 0]
 
 Prints one row per combination: its success with n and the 95% Wilson interval.

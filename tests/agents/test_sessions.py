@@ -151,14 +151,25 @@ def test_colada_makes_the_whole_sandwich_with_the_demo_recipe(tmp_path):
 
 
 def test_the_shipped_libraries_stand_in_for_the_first_pretraining(tmp_path):
-    from colada.agents.demo import SHIPPED_LIBRARIES, pretrained_library
+    from colada.agents.demo import (
+        PRETRAIN_DEMOS,
+        SHIPPED_LIBRARIES,
+        VISION_PRETRAIN_DEMOS,
+        pretrained_library,
+    )
     from colada.envs.kitchen import CAMERAS, PROPRIO_DIM, STATE_DIM
     from colada.skills import SkillLibrary
 
     said: list[str] = []
     for vision in (False, True):
         path = pretrained_library(
-            tmp_path, steps=None, demos=50, seed=0, device="cpu", status=said.append, vision=vision
+            tmp_path,
+            steps=None,
+            demos=VISION_PRETRAIN_DEMOS if vision else PRETRAIN_DEMOS,
+            seed=0,
+            device="cpu",
+            status=said.append,
+            vision=vision,
         )
         assert (SHIPPED_LIBRARIES / path.name).is_dir() and "ships with COLADA" in said[-1]
         lib = SkillLibrary.open(path, device="cpu")  # every file checked against its sha256

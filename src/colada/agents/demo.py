@@ -34,7 +34,12 @@ from colada.io import write_json_atomic
 from colada.skills.library import SkillLibrary
 
 DEMO_SUITE = "kitchen"
-PRETRAIN_DEMOS = 50  # per pretrained skill: layouts enough for the honest state to generalize
+# Per pretrained skill, and the pretraining's steps (batch 128). 100 demonstrations and 12000
+# steps lifted the pretrained skills on 20 unseen layouts each from 98/120 (50 and 6000) to
+# 113/120, where 50 and 12000 gave 100/120: the layouts, not the steps (docs/kitchen.md).
+PRETRAIN_DEMOS = 100
+PRETRAIN_STEPS = 12000
+VISION_PRETRAIN_DEMOS = 50  # the vision robot's (its steps: the cpu-vision recipe's)
 # Pretraining demonstrations are recorded DART-style: the executed hand is pushed off the
 # expert's course by this much (x 1 cm per step, horizontally; `KitchenSkillEnv`) while the
 # expert's clean action from each state is what is recorded, so the demonstrations show the
@@ -44,8 +49,9 @@ PRETRAIN_NOISE = 0.7
 # Bump when the demo's pretraining recipe changes, to rebuild caches (6: FR3 kitchen v7, seed
 # ranges; 7: DART noise, kitchen v8; 8: the state robot's stats ignore entries that never varied,
 # policies/normalize.py - its network is version 7's, its stats recomputed from the same demos;
-# 9: one token per object of the state, `SuiteSpec.state_objects`).
-LIBRARY_VERSION = 9
+# 9: one token per object of the state, `SuiteSpec.state_objects`; 10: PRETRAIN_DEMOS 100 and
+# PRETRAIN_STEPS 12000).
+LIBRARY_VERSION = 10
 VISION_LIBRARY_VERSION = 7  # the vision robot's library, whose stats are as they were
 # `colada demo --vision`: the robot sees the kitchen only through its three cameras (64 px) and
 # its own joints; a small CNN learns to see with the base in pretraining (policies/backbone.py).
@@ -53,7 +59,7 @@ VISION_IMAGE_SIZE = 64
 VISION_BACKBONE = "conv"
 VISION_VERSION = 1  # bump when the vision library's recipe changes
 # The default libraries (default --pretrain-steps, --pretrain-demos and seed) ship inside the
-# package, so a first `colada demo` need not pretrain (state: 5.5 min on two cores; vision: 22
+# package, so a first `colada demo` need not pretrain (state: ~17 min on one core; vision: 22
 # min). Each was built by `pretrained_library` itself; its manifest's `base.pretraining` (vision)
 # and its skills' `train` entries say how. A name no shipped folder has is built on first use.
 SHIPPED_LIBRARIES = Path(__file__).parent / "libraries"
@@ -71,7 +77,7 @@ class DemoOptions:
     pretrain_seed: int = 0  # the pretrained library's demonstrations and training
     demos: int = 5
     pretrain_steps: int | None = None
-    pretrain_demos: int = PRETRAIN_DEMOS
+    pretrain_demos: int | None = None  # None: PRETRAIN_DEMOS, or VISION_PRETRAIN_DEMOS
     learn_steps: int | None = None
     device: str = "auto"
     video: Path | None = None
@@ -117,7 +123,11 @@ def pretrained_library(
     """The demo's pretrained library: in the cache, else copied from the shipped ones, else built."""
     kind = f"vision{VISION_VERSION}-" if vision else ""
     version = VISION_LIBRARY_VERSION if vision else LIBRARY_VERSION
-    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{version}" + (f"-s{steps}" if steps else "")
+    if steps is None and not vision:
+        steps = PRETRAIN_STEPS
+    default_steps = PRETRAIN_STEPS if not vision else None
+    name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{version}"
+    name += f"-s{steps}" if steps and steps != default_steps else ""
     name += f"-seed{seed}" if seed else ""
     path = cache / "libraries" / name
     shipped = SHIPPED_LIBRARIES / name
@@ -199,7 +209,8 @@ def run_demo(
     base = pretrained_library(
         cache,
         steps=options.pretrain_steps,
-        demos=options.pretrain_demos,
+        demos=options.pretrain_demos
+        or (VISION_PRETRAIN_DEMOS if options.vision else PRETRAIN_DEMOS),
         seed=options.pretrain_seed,
         device=options.device,
         status=status,

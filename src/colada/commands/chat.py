@@ -45,7 +45,8 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--pretrain-demos",
         type=int,
-        help="demonstrations per skill for that pretraining (default: the demo's, 50)",
+        help="demonstrations per skill for that pretraining (default: the demo's, 100; 50 "
+        "with --vision)",
     )
     p.add_argument(
         "--speech", action="store_true", help="talk instead of typing (microphone, or --speech-in)"
@@ -135,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _agent_chat(args: argparse.Namespace, channel) -> int:
-    from colada.agents.demo import DEMO_SUITE, PRETRAIN_DEMOS, DemoOptions, run_demo
+    from colada.agents.demo import DEMO_SUITE, DemoOptions, run_demo
     from colada.agents.user import TerminalUser, terminal_demonstrations
 
     if args.teleop == "keyboard":
@@ -163,7 +164,7 @@ def _agent_chat(args: argparse.Namespace, channel) -> int:
         cache=args.cache,
         device=args.device,
         pretrain_steps=args.pretrain_steps,
-        pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS,
+        pretrain_demos=args.pretrain_demos,
     )
     try:
         record = run_demo(

@@ -26,12 +26,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--learn-steps", type=int, help="training steps for a new skill (default: the recipe's)"
     )
     p.add_argument(
-        "--pretrain-steps", type=int, help="training steps for the first run's pretraining"
+        "--pretrain-steps",
+        type=int,
+        help="training steps for the first run's pretraining (default: the demo's, 12000; "
+        "with --vision the recipe's)",
     )
     p.add_argument(
         "--pretrain-demos",
         type=int,
-        help="demonstrations per skill for pretraining (default: the demo's, 50)",
+        help="demonstrations per skill for pretraining (default: the demo's, 100; 50 with "
+        "--vision)",
     )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="write the session record here")
@@ -62,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    from colada.agents.demo import PRETRAIN_DEMOS, DemoOptions, run_demo
+    from colada.agents.demo import DemoOptions, run_demo
     from colada.io import write_json_atomic
 
     check_destination(args.json, "--json")
@@ -79,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         demos=args.demos,
         learn_steps=args.learn_steps,
         pretrain_steps=args.pretrain_steps,
-        pretrain_demos=args.pretrain_demos or PRETRAIN_DEMOS,
+        pretrain_demos=args.pretrain_demos,
         device=args.device,
         video=args.video,
         cache=args.cache,
