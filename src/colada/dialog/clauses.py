@@ -162,7 +162,12 @@ def is_remark(text: str) -> bool:
 def is_discourse_marker(text: str) -> bool:
     """True for a connective standing alone ("though", "however", "anyway"): every word a
     function word (spaCy's stop list) tagged adverb or conjunction, so it names neither an
-    action nor a thing. The stop list guards the tag: alone, "jelly" is tagged an adverb."""
+    action nor a thing. The stop list guards the tag: alone, "jelly" is tagged an adverb. It is
+    read before parsing, so a piece with any other word costs no parse."""
+    stop = _nlp().Defaults.stop_words
+    words = text.replace(",", " ").split()
+    if not words or len(words) > 3 or any(w.lower() not in stop for w in words):
+        return False
     doc = _parse(text)
     return len(doc) <= 3 and all(
         t.pos_ == "PUNCT" or (t.is_stop and t.pos_ in ("ADV", "SCONJ", "CCONJ")) for t in doc

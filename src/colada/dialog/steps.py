@@ -699,8 +699,6 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 ):
                     pending_rank = -1  # "first, though, bend it": the order word stands alone
                     continue
-                if clauses.is_discourse_marker(piece):
-                    continue  # "though", "however": how the person goes on, no step
                 rank = -1 if _FIRST.search(piece) else 1 if _LAST.search(piece) else pending_rank
                 pending_rank = 0
                 if _SOCIAL.match(piece):
@@ -718,6 +716,9 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 )
                 if (_WH.match(piece) and len(piece.split()) <= 2) or _SOCIAL.match(piece):
                     continue
+                if clauses.is_discourse_marker(piece):
+                    pending_rank = rank  # "first, though, bend it": the order goes on
+                    continue  # "though", "however": how the person goes on, no step
                 if not piece or request.match(piece):
                     if take_back:
                         items.append(_Item("", take_back=True, sentence=si))
