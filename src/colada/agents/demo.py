@@ -36,7 +36,7 @@ from colada.skills.library import SkillLibrary
 DEMO_SUITE = "kitchen"
 # Per pretrained skill, and the pretraining's steps (batch 128). 100 demonstrations and 12000
 # steps lifted the pretrained skills on 20 unseen layouts each from 98/120 (50 and 6000) to
-# 113/120, where 50 and 12000 gave 100/120: the layouts, not the steps (docs/kitchen.md).
+# 114/120, where 50 and 12000 gave 100/120: the layouts, not the steps (docs/kitchen.md).
 PRETRAIN_DEMOS = 100
 PRETRAIN_STEPS = 12000
 VISION_PRETRAIN_DEMOS = 50  # the vision robot's (its steps: the cpu-vision recipe's)
@@ -59,8 +59,8 @@ VISION_IMAGE_SIZE = 64
 VISION_BACKBONE = "conv"
 VISION_VERSION = 1  # bump when the vision library's recipe changes
 # The default libraries (default --pretrain-steps, --pretrain-demos and seed) ship inside the
-# package, so a first `colada demo` need not pretrain (state: ~17 min on one core; vision: 22
-# min). Each was built by `pretrained_library` itself; its manifest's `base.pretraining` (vision)
+# package, so a first `colada demo` need not pretrain (state: 16 min on one core from cached
+# demonstrations, ~24 with recording them; vision: 22 min). Each was built by `pretrained_library` itself; its manifest's `base.pretraining` (vision)
 # and its skills' `train` entries say how. A name no shipped folder has is built on first use.
 SHIPPED_LIBRARIES = Path(__file__).parent / "libraries"
 
