@@ -60,8 +60,9 @@ VISION_BACKBONE = "conv"
 VISION_VERSION = 1  # bump when the vision library's recipe changes
 # The default libraries (default --pretrain-steps, --pretrain-demos and seed) ship inside the
 # package, so a first `colada demo` need not pretrain (state: 16 min on one core from cached
-# demonstrations, ~24 with recording them; vision: 22 min). Each was built by `pretrained_library` itself; its manifest's `base.pretraining` (vision)
-# and its skills' `train` entries say how. A name no shipped folder has is built on first use.
+# demonstrations, ~24 with recording them; vision: 22 min). Each was built by
+# `pretrained_library` itself; its manifest's `base.pretraining` and its skills' `train` entries
+# say how. A name no shipped folder has is built on first use.
 SHIPPED_LIBRARIES = Path(__file__).parent / "libraries"
 
 Status = Callable[[str], None]
