@@ -45,6 +45,7 @@ from colada.agents.demo import (
     PRETRAIN_STEPS,
     VISION_BACKBONE,
     VISION_PRETRAIN_DEMOS,
+    VISION_PRETRAIN_STEPS,
     kitchen_limits,
     observation,
 )
@@ -179,8 +180,8 @@ def main() -> None:
     ap.add_argument(
         "--steps",
         type=int,
-        help="pretraining steps (default: the demo's, PRETRAIN_STEPS, or the cpu-vision "
-        "recipe's with --vision)",
+        help="pretraining steps (default: the demo's, PRETRAIN_STEPS, or "
+        "VISION_PRETRAIN_STEPS with --vision)",
     )
     ap.add_argument(
         "--learn-steps", type=int, help="steps per learned skill (default: the cpu recipe)"
@@ -221,8 +222,8 @@ def main() -> None:
     args = ap.parse_args()
     if args.demos is None:
         args.demos = VISION_PRETRAIN_DEMOS if args.vision else PRETRAIN_DEMOS
-    if args.steps is None and not args.vision:
-        args.steps = PRETRAIN_STEPS
+    if args.steps is None:
+        args.steps = VISION_PRETRAIN_STEPS if args.vision else PRETRAIN_STEPS
     if args.threads:
         torch.set_num_threads(args.threads)
     work = Path(tempfile.mkdtemp(prefix="colada-bench-kitchen-"))

@@ -39,7 +39,11 @@ DEMO_SUITE = "kitchen"
 # 114/120, where 50 and 12000 gave 100/120: the layouts, not the steps (docs/kitchen.md).
 PRETRAIN_DEMOS = 100
 PRETRAIN_STEPS = 12000
-VISION_PRETRAIN_DEMOS = 50  # the vision robot's (its steps: the cpu-vision recipe's)
+# The vision robot's: 100 demonstrations and 8000 steps (batch 64) lifted its pretrained skills
+# on 20 unseen layouts each from 84/120 (50 and 4000) to 98/120; 100 and 4000 gave 67/120
+# (docs/vision.md).
+VISION_PRETRAIN_DEMOS = 100
+VISION_PRETRAIN_STEPS = 8000
 # Pretraining demonstrations are recorded DART-style: the executed hand is pushed off the
 # expert's course by this much (x 1 cm per step, horizontally; `KitchenSkillEnv`) while the
 # expert's clean action from each state is what is recorded, so the demonstrations show the
@@ -52,7 +56,9 @@ PRETRAIN_NOISE = 0.7
 # 9: one token per object of the state, `SuiteSpec.state_objects`; 10: PRETRAIN_DEMOS 100 and
 # PRETRAIN_STEPS 12000).
 LIBRARY_VERSION = 10
-VISION_LIBRARY_VERSION = 7  # the vision robot's library, whose stats are as they were
+# The vision robot's library (7: its stats as they were; 8: VISION_PRETRAIN_DEMOS 100 and
+# VISION_PRETRAIN_STEPS 8000).
+VISION_LIBRARY_VERSION = 8
 # `colada demo --vision`: the robot sees the kitchen only through its three cameras (64 px) and
 # its own joints; a small CNN learns to see with the base in pretraining (policies/backbone.py).
 VISION_IMAGE_SIZE = 64
@@ -124,9 +130,8 @@ def pretrained_library(
     """The demo's pretrained library: in the cache, else copied from the shipped ones, else built."""
     kind = f"vision{VISION_VERSION}-" if vision else ""
     version = VISION_LIBRARY_VERSION if vision else LIBRARY_VERSION
-    if steps is None and not vision:
-        steps = PRETRAIN_STEPS
-    default_steps = PRETRAIN_STEPS if not vision else None
+    default_steps = VISION_PRETRAIN_STEPS if vision else PRETRAIN_STEPS
+    steps = default_steps if steps is None else steps
     name = f"{DEMO_SUITE}-act-lora-cpu-{kind}d{demos}-v{version}"
     name += f"-s{steps}" if steps and steps != default_steps else ""
     name += f"-seed{seed}" if seed else ""

@@ -45,8 +45,7 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--pretrain-demos",
         type=int,
-        help="demonstrations per skill for that pretraining (default: the demo's, 100; 50 "
-        "with --vision)",
+        help="demonstrations per skill for that pretraining (default: the demo's, 100)",
     )
     p.add_argument(
         "--speech", action="store_true", help="talk instead of typing (microphone, or --speech-in)"

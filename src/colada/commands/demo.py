@@ -29,13 +29,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--pretrain-steps",
         type=int,
         help="training steps for the first run's pretraining (default: the demo's, 12000; "
-        "with --vision the recipe's)",
+        "8000 with --vision)",
     )
     p.add_argument(
         "--pretrain-demos",
         type=int,
-        help="demonstrations per skill for pretraining (default: the demo's, 100; 50 with "
-        "--vision)",
+        help="demonstrations per skill for pretraining (default: the demo's, 100)",
     )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="write the session record here")
