@@ -73,15 +73,21 @@ def main(argv: list[str] | None = None) -> int:
                         help="also list held-out failures (for the final report, never for tuning)")  # fmt: skip
     parser.add_argument("--half", choices=("dev", "heldout", "both"), default="both",
                         help="which half to score (tune with --half dev: held-out figures unseen)")  # fmt: skip
+    parser.add_argument("--batch", type=int, default=None,
+                        help="score only the cases written in this batch (planner_eval.yaml)")  # fmt: skip
     parser.add_argument("--no-latency", action="store_true", help="skip the latency runs")
     args = parser.parse_args(argv)
     if args.make_asr:
         make_asr()
         return 0
     cases = load_eval_set()
+    if args.batch is not None:
+        cases = [c for c in cases if c["batch"] == args.batch]
     for half in ("dev", "heldout") if args.half == "both" else (args.half,):
         for domain in ("kitchen", "machine_shop"):
             subset = [c for c in cases if c["split"] == half and c["domain"] == domain]
+            if not subset:
+                continue
             accuracy, results = evaluate(subset, RulesPlanner)
             flagged, right, expected, dropped = unknown_flag_counts(results)
             precision = right / flagged if flagged else 1.0

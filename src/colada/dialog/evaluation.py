@@ -100,8 +100,9 @@ def split_of(text: str) -> str:
 
 def load_eval_set() -> list[dict[str, Any]]:
     """The planner evaluation set: typed and transcribed utterances, aliases expanded, with
-    `split` ("dev" or "heldout"). A transcript's half is that of the sentence that was spoken,
-    so two voices saying one sentence never straddle the halves."""
+    `split` ("dev" or "heldout") and `batch` (the batch a case was written in; 0 for those
+    written before batches were numbered). A transcript's half is that of the sentence that
+    was spoken, so two voices saying one sentence never straddle the halves."""
     folder = resources.files("colada.dialog") / "data"
     raw = yaml.safe_load((folder / "planner_eval.yaml").read_text("utf-8"))
     aliases = raw.get("aliases") or {}
@@ -122,6 +123,7 @@ def load_eval_set() -> list[dict[str, Any]]:
                 "turns": [case["text"]],
                 "expect": expect,
                 "split": split_of(case.get("spoken", case["text"])),
+                "batch": int(case.get("batch", 0)),
             }
         )
     return cases

@@ -323,3 +323,81 @@ cases:
   - {kind: mixed, domain: machine_shop, text: "Drill the holes and let me know when you're done.", expect: [DRILL]}
   - {kind: mixed, domain: machine_shop, text: "Fold the tab, careful not to crack it, and fasten the screws.", expect: [BEND, FASTEN]}
   - {kind: mixed, domain: machine_shop, text: "Cut the steel, then weld it, then paint it.", expect: [CUT, "?weld", "?paint"]}
+  # --- batch 4: written 2026-12-24 before any run on them, after the held-out half of the
+  # machine shop scored 49/56 with its unknown-step flags 14/18 precise; most cases probe what
+  # those failures were (remarks and requests around the steps, purpose clauses, tools named
+  # with a step). Only their development half may be tuned on; `bench_planner.py --batch 4`
+  # scores them alone. ------------------------------------------------------------------------
+  - {batch: 4, kind: plain, domain: machine_shop, text: "Cut the steel plate and deburr it.", expect: [CUT, DEBURR]}
+  - {batch: 4, kind: plain, domain: machine_shop, text: "Bend the aluminum sheet to 45 degrees, then fasten the screws.", expect: [BEND, FASTEN]}
+  - {batch: 4, kind: plain, domain: machine_shop, text: "Drill four holes in the bracket.", expect: [DRILL]}
+  - {batch: 4, kind: plain, domain: machine_shop, text: "cut the copper, drill it, deburr it, bend it", expect: [CUT, DRILL, DEBURR, BEND]}
+  - {batch: 4, kind: paraphrase, domain: machine_shop, text: "Saw the bar in two and file the edges smooth.", expect: [CUT, DEBURR]}
+  - {batch: 4, kind: paraphrase, domain: machine_shop, text: "Bore a hole through the middle of the plate.", expect: [DRILL]}
+  - {batch: 4, kind: paraphrase, domain: machine_shop, text: "Fold the sheet up at a right angle and screw the cover on.", expect: [BEND, FASTEN]}
+  - {batch: 4, kind: paraphrase, domain: machine_shop, text: "Chop the brass rod to 75 mm and knock off any burrs.", expect: [CUT, DEBURR]}
+  - {batch: 4, kind: paraphrase, domain: machine_shop, text: "Tighten every screw on the housing.", expect: [FASTEN]}
+  - {batch: 4, kind: paraphrase, domain: machine_shop, text: "Trim the sheet down to size and put a hole in it.", expect: [CUT, DRILL]}
+  - {batch: 4, kind: short, domain: machine_shop, text: "deburr", expect: [DEBURR]}
+  - {batch: 4, kind: short, domain: machine_shop, text: "Cut, then drill.", expect: [CUT, DRILL]}
+  - {batch: 4, kind: short, domain: machine_shop, text: "bend it please", expect: [BEND]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "Good morning! I brought some aluminum. Cut it into a square.", expect: [CUT]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "I've got a rush order for you. Drill the plate and deburr it.", expect: [DRILL, DEBURR]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "Here is the steel bar I mentioned. Saw it to 200 mm.", expect: [CUT]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "Could you help me out with this bracket? Bend it to 90 degrees and fasten the screws.", expect: [BEND, FASTEN]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "Take a look at this part for me: it needs two holes drilled.", expect: [DRILL]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "We're building a shelf today. Cut the sheet and bend the lip.", expect: [CUT, BEND]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "Grab the copper plate and drill a hole in it.", expect: [DRILL]}
+  - {batch: 4, kind: request, domain: machine_shop, text: "Pick up the bracket and tighten the bolts.", expect: [FASTEN]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Cut the steel, and tell me when it's ready.", expect: [CUT]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Drill the hole. Take your time, there's no rush.", expect: [DRILL]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Deburr the edges, that's it for today.", expect: [DEBURR]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Bend the sheet to 30 degrees, I'll be back in a minute.", expect: [BEND]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Fasten the screws and then you're finished, thanks a lot.", expect: [FASTEN]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Cut the aluminum, be careful, it's thin.", expect: [CUT]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Drill two holes; I think that should do it.", expect: [DRILL]}
+  - {batch: 4, kind: remark, domain: machine_shop, text: "Saw the pipe to length, you know how.", expect: [CUT]}
+  - {batch: 4, kind: purpose, domain: machine_shop, text: "Deburr the edges so they don't cut anyone.", expect: [DEBURR]}
+  - {batch: 4, kind: purpose, domain: machine_shop, text: "Drill a hole so the cable can pass through.", expect: [DRILL]}
+  - {batch: 4, kind: purpose, domain: machine_shop, text: "Bend the tab up to make room for the screw.", expect: [BEND]}
+  - {batch: 4, kind: purpose, domain: machine_shop, text: "Cut the bar short enough to fit in the box, then deburr it.", expect: [CUT, DEBURR]}
+  - {batch: 4, kind: tool, domain: machine_shop, text: "Cut the sheet with the shears and drill it with the drill press.", expect: [CUT, DRILL]}
+  - {batch: 4, kind: tool, domain: machine_shop, text: "Use the hacksaw to cut the rod.", expect: [CUT]}
+  - {batch: 4, kind: tool, domain: machine_shop, text: "Deburr the hole with a countersink bit.", expect: [DEBURR]}
+  - {batch: 4, kind: tool, domain: machine_shop, text: "Fasten the screws with the electric screwdriver.", expect: [FASTEN]}
+  - {batch: 4, kind: oov, domain: machine_shop, text: "Cut the plate, then sandblast it.", expect: [CUT, "?sandblast"]}
+  - {batch: 4, kind: oov, domain: machine_shop, text: "Drill the holes and tap them for M6.", expect: [DRILL, "?tap"]}
+  - {batch: 4, kind: oov, domain: machine_shop, text: "Galvanize the bracket, then bolt it on.", expect: ["?galvanize", FASTEN]}
+  - {batch: 4, kind: oov, domain: machine_shop, text: "Bend the sheet and rivet the corners.", expect: [BEND, "?rivet corners"]}
+  - {batch: 4, kind: oov, domain: machine_shop, text: "Measure the part, then cut it.", expect: ["?measure", CUT]}
+  - {batch: 4, kind: oov, domain: machine_shop, text: "Deburr it and oil the surface.", expect: [DEBURR, "?oil surface"]}
+  - {batch: 4, kind: selfanswer, domain: machine_shop, text: "Do I want it bent? Yes, bend it to 60 degrees.", expect: [BEND]}
+  - {batch: 4, kind: selfanswer, domain: machine_shop, text: "Holes? Just one. Drill one hole, then fasten the screws.", expect: [DRILL, FASTEN]}
+  - {batch: 4, kind: selfcorrect, domain: machine_shop, text: "Cut the brass, I mean the copper, and deburr it.", expect: [CUT, DEBURR]}
+  - {batch: 4, kind: selfcorrect, domain: machine_shop, text: "Fasten the screws, scratch that, bend it first and then fasten them.", expect: [BEND, FASTEN]}
+  - {batch: 4, kind: order, domain: machine_shop, text: "Deburr the part after you drill it.", expect: [DRILL, DEBURR]}
+  - {batch: 4, kind: order, domain: machine_shop, text: "Before anything else, cut the steel to 100 mm. Then bend it.", expect: [CUT, BEND]}
+  - {batch: 4, kind: order, domain: machine_shop, text: "Screw the lid down once the holes are drilled.", expect: [DRILL, FASTEN]}
+  - {batch: 4, kind: typo, domain: machine_shop, text: "debur the edges and bnd the plate", expect: [DEBURR, BEND]}
+  - {batch: 4, kind: typo, domain: machine_shop, text: "faston the screws after drilling", expect: [DRILL, FASTEN]}
+  - {batch: 4, kind: long, domain: machine_shop, text: "Okay, this one's for the new control box. Cut the aluminum to 300 by 200, drill the six holes for the mounts, deburr everything carefully, and fasten the cover once that's done. Let me know if anything goes wrong.", expect: [CUT, DRILL, DEBURR, FASTEN]}
+  - {batch: 4, kind: plain, domain: kitchen, text: "Put bread down, add lettuce and ham, then bread.", expect: [B, L, H, T]}
+  - {batch: 4, kind: paraphrase, domain: kitchen, text: "Start with a slice of bread, pile on the cheese, and top it off with another slice.", expect: [B, C, T]}
+  - {batch: 4, kind: paraphrase, domain: kitchen, text: "Put a slice on the plate, butter it up, lay some tomato on, and close it with bread.", expect: [B, U, O, T]}
+  - {batch: 4, kind: short, domain: kitchen, text: "bread, ham, bread", expect: [B, H, T]}
+  - {batch: 4, kind: request, domain: kitchen, text: "I'm starving. Make me a cheese sandwich: bread, cheese, bread.", expect: [B, C, T]}
+  - {batch: 4, kind: request, domain: kitchen, text: "Grab the bread and put a slice on the plate, then add ham and the top slice.", expect: [B, H, T]}
+  - {batch: 4, kind: remark, domain: kitchen, text: "Bread, then tomato, then bread, and let me know when it's ready.", expect: [B, O, T]}
+  - {batch: 4, kind: remark, domain: kitchen, text: "Place the bottom bread and add cheese, take your time. Then the top bread.", expect: [B, C, T]}
+  - {batch: 4, kind: purpose, domain: kitchen, text: "Butter the bread so it doesn't get soggy, then add lettuce, then the top slice.", expect: [U, L, T]}
+  - {batch: 4, kind: tool, domain: kitchen, text: "Place a slice of bread, spread butter on it with the spatula, add ham, top bread, and cut it with the knife.", expect: [B, U, H, T, X]}
+  - {batch: 4, kind: oov, domain: kitchen, text: "Bread, ham, then sprinkle some pepper, then bread.", expect: [B, H, "?sprinkle pepper", T]}
+  - {batch: 4, kind: oov, domain: kitchen, text: "Put the bread on the plate, add pickles and cheese, and close it.", expect: [B, "?pickles", C, T]}
+  - {batch: 4, kind: oov, domain: kitchen, text: "Toast the bread first, then add ham, then the other slice.", expect: ["?toast bread", H, T]}
+  - {batch: 4, kind: slice, domain: kitchen, text: "Bottom slice, cheese, top slice, and slice it down the middle.", expect: [B, C, T, X]}
+  - {batch: 4, kind: order, domain: kitchen, text: "Add the lettuce after the tomato: bread, tomato, lettuce, bread.", expect: [B, O, L, T]}
+  - {batch: 4, kind: order, domain: kitchen, text: "Cut the sandwich at the end. Bread, ham, cheese, bread.", expect: [B, H, C, T, X]}
+  - {batch: 4, kind: selfanswer, domain: kitchen, text: "Tomato? No tomato today. Bread, lettuce, bread.", expect: [B, L, T]}
+  - {batch: 4, kind: selfcorrect, domain: kitchen, text: "Add ham, no, cheese, on the bread, then the top slice.", expect: [C, T]}
+  - {batch: 4, kind: typo, domain: kitchen, text: "bred on the plate, add letuce, add chese, top bred", expect: [B, L, C, T]}
+  - {batch: 4, kind: long, domain: kitchen, text: "Alright, lunch time. I'd like you to put a slice of bread on the plate, spread butter over it, add some ham, then a slice of cheese, then a few lettuce leaves, put the other slice on top, and finally cut the whole thing in half. Thanks!", expect: [B, U, H, C, L, T, X]}
