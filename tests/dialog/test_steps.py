@@ -358,3 +358,43 @@ def test_a_truthful_person_answers_the_robots_questions():
     answered, asked, yes = answer_questions(expected, steps)
     assert answered == ("place-bottom-bread", "add-cheese", "?add bacon", "?add red")
     assert (asked, yes) == (3, 1)
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a tool a step is done with is no step, even when its name holds a skill's word
+        (SHOP, "Bore the plate with a cordless drill, then file the edges with the file.",
+         ["drill-hole", "deburr-edges"]),
+        (SHOP, "Grab the hacksaw and cut the tube, then bend it.", ["cut-metal", "bend-sheet"]),
+        (KITCHEN, "Bread, smear butter on it using the spatula, bread.",
+         ["place-bottom-bread", "spread-butter", "place-top-bread"]),
+        # ...but "with" a thing that is no tool still names a step ("bread with pesto")
+        (KITCHEN, "bread with pesto, then bread",
+         ["place-bottom-bread", "?add pesto", "place-top-bread"]),
+        # why a step is done is no step, and its "don't" or "cut" negate or add nothing
+        (SHOP, "File the edges so that nobody cuts a finger, then bend it.",
+         ["deburr-edges", "bend-sheet"]),
+        (KITCHEN, "Bread, cheese so it doesn't slide, bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # asking to be told, or for care, is no step
+        (SHOP, "Cut the bar and tell me when it is finished.", ["cut-metal"]),
+        (SHOP, "Bend it, keep me posted.", ["bend-sheet"]),
+        (KITCHEN, "Bread, ham, bread. Take your time, no hurry.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # "scratch that" takes back the step before it
+        (SHOP, "Drill it, scratch that, bend it.", ["bend-sheet"]),
+        # what needs doing, said of the part, is the step
+        (SHOP, "The edges need deburring and the sheet has to be bent.",
+         ["deburr-edges", "bend-sheet"]),
+        # taking a thing up leads into the step done with it...
+        (SHOP, "Take the steel bar and saw it in half.", ["cut-metal"]),
+        (KITCHEN, "Get the bread and put one slice on the plate, then ham, then bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # ...unless it is the thing's only step
+        (KITCHEN, "Grab a slice of bread, put ham on it, then the other slice.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_tools_purposes_news_and_fetching_are_no_steps(domain, text, expected):
+    assert labels(domain, text) == expected

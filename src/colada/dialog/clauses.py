@@ -142,7 +142,7 @@ def is_remark(text: str) -> bool:
     if not roots or roots[0].pos_ != "VERB":
         return False
     root = roots[0]
-    if _favour(root):
+    if _favour(root) or _keeps_informed(root):
         return True
     args = [c for c in root.children if c.dep_ not in ("advmod", "punct", "intj", "aux", "neg")]
     pronouns = [c for c in args if c.pos_ == "PRON"]
@@ -172,6 +172,22 @@ def is_discourse_marker(text: str) -> bool:
     return len(doc) <= 3 and all(
         t.pos_ == "PUNCT" or (t.is_stop and t.pos_ in ("ADV", "SCONJ", "CCONJ")) for t in doc
     )
+
+
+# Verbs that ask to be told ("let me know when you're done", "tell me if it jams", "keep me
+# posted"): with the person as who hears, the clause asks for news, not for work on a thing.
+_TELL = frozenset(["let", "tell", "keep", "call", "ping", "notify", "inform", "alert", "remind",
+                   "update", "text"])  # fmt: skip
+
+
+def _keeps_informed(root) -> bool:
+    """ "let me know ...", "tell me when ...", "keep me posted": the person hears the news (an
+    imperative is the verb's base form, so its own word is checked: the pipeline has no
+    lemmatizer)."""
+    if root.lower_ not in _TELL:
+        return False
+    near = [c for c in root.children] + [g for c in root.children for g in c.children]
+    return any(t.lower_ in ("me", "us") and t.dep_ in ("dobj", "dative", "nsubj") for t in near)
 
 
 def _favour(root) -> bool:

@@ -199,6 +199,9 @@ class Domain:
     source: str = ""
     # Words for the task itself ("sandwich", "job"): a request for it is not a step.
     task_nouns: tuple[str, ...] = ()
+    # Tools a step is done with ("with the spatula", "use the hacksaw to cut"): naming one
+    # says how a step is done, it is no step of its own.
+    instruments: tuple[str, ...] = ()
     # The order skills must happen in whatever the words' order (bottom bread before fillings):
     # skill -> key, others `default_stack`; empty when only order words decide.
     stack_order: Mapping[str, float] = field(default_factory=dict)
@@ -290,7 +293,7 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
             sequence,
         )
     vocab = raw.get("vocabulary") or {}
-    for key in ("verbs", "nouns", "fillers"):
+    for key in ("verbs", "nouns", "fillers", "instruments"):
         bad = [w for w in vocab.get(key, ()) if not isinstance(w, str)]
         if bad:
             # YAML reads bare on/off/yes/no as booleans: quote such words in the file.
@@ -321,6 +324,7 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
         closing_skills=closing,
         source=source,
         task_nouns=tuple(str(w) for w in vocab.get("task_nouns", ())),
+        instruments=tuple(str(w) for w in vocab.get("instruments", ())),
         stack_order=stack,
         default_stack=float((raw.get("stack_order") or {}).get("default", 1.0)),
     )

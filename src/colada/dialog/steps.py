@@ -85,7 +85,7 @@ _FILLERS = re.compile(
 # A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
 _TAKE_BACK = re.compile(
     r"^(?:(?:no wait|no(?=\s*$)|nope(?=\s*$)|wait|sorry|oops|i mean|i meant|actually|make that|"
-    r"or rather|rather)\b[ ,]*)+"
+    r"or rather|rather|scratch that|strike that|cancel that|forget that)\b[ ,]*)+"
 )
 # Greetings, thanks and closings: said around the steps, never a step.
 _SOCIAL = re.compile(
@@ -96,7 +96,9 @@ _SOCIAL = re.compile(
     r"nothing (?:else|fancy|more)|simple as that|no rush|make it quick|done|"
     r"here(?: is|'s) (?:the recipe|what i want|how)|make sure (?:it'?s|it is|that)\b.*|"
     r"(?:alright |ok |okay |hey |hi )?(?:team|guys|folks|everyone|buddy|mate)|"
-    r"(?:quickly|carefully|gently|slowly|neatly)(?: please)?)$"
+    r"(?:quickly|carefully|gently|slowly|neatly)(?: please)?|"
+    r"take (?:your|my|our) time\b.*|(?:take|have) a (?:quick |good |close )?look\b.*|"
+    r"be careful\b.*|(?:there'?s )?no (?:hurry|rush)\b.*)$"
 )
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
 _ANSWER = re.compile(
@@ -122,6 +124,58 @@ _SUBJECT = re.compile(r"^(?:you(?:'ve| have| 've)?|we|i)\s+")
 _PRONOUN = re.compile(r"\b(?:it|them)\b")
 # Words a typo is corrected towards besides the domain's own.
 _STRUCTURE_WORDS = ("then", "and", "the", "top", "bottom", "plate", "another", "first", "finally")
+
+
+@lru_cache(maxsize=16)
+def _instrument_res(instruments: tuple[str, ...]) -> tuple[re.Pattern[str], re.Pattern[str]]:
+    """ "with the spatula" after a step, and "use the hacksaw to" before one: how a step is
+    done, no step of its own (a tool's name may hold a skill's word: "the drill press")."""
+    tools = "|".join(sorted(map(re.escape, instruments), key=len, reverse=True)) or "(?!x)x"
+    tool = rf"(?:the |a |an |my |your |our |this |that )?(?:[a-z-]+ ){{0,2}}?(?:{tools})s?\b"
+    after = re.compile(rf"\s*\b(?:with|using) {tool}")
+    before = re.compile(rf"^(?:use|using|take|grab|get) {tool}(?:,? (?:to |and )|$)")
+    return after, before
+
+
+# A purpose clause says why, not what: "so it doesn't get soggy", "so that nobody gets cut".
+# It runs to the next comma or sequencing word; its words ("cut", "don't") are no step.
+_PURPOSE = re.compile(
+    r"\s+(?:so(?: that)?\s+(?:it|they|he|she|we|you|i|nobody|no one|nothing|everyone|"
+    r"everything|there|the [a-z]+)\b|(?:in order|so as) to\b)(?:(?!,|\bthen\b|\band\b).)*"
+)
+
+
+# "it needs two holes drilled", "the edges need deburring", "it has to be bent": the work is
+# named by a participle or a gerund after what needs it.
+_NEEDS = re.compile(
+    r"^(?P<subj>it|this|that|they|these|those|(?:the|this|that|these|those) [a-z]+)"
+    r" (?:also |still )?(?:needs?|wants?|requires?|has to be|have to be|must be|should be)"
+    r"(?: to be)?(?: (?P<obj>.*?))? (?P<verb>[a-z]+(?:ed|ing)|cut|bent)$"
+)
+_IRREGULAR = {"bent": "bend", "cut": "cut"}
+
+
+def _needs_done(domain: Domain, piece: str) -> str:
+    """ "it needs two holes drilled" as the instruction it is: "drill two holes"."""
+    m = _NEEDS.match(piece)
+    if not m:
+        return piece
+    word = m["verb"]
+    stems = [_IRREGULAR.get(word, "")]
+    stems += [word[:-2], word[:-1], word[:-3]] if word.endswith("ed") else []
+    stems += [word[:-3], word[:-3] + "e", word[:-4]] if word.endswith("ing") else []
+    base = next((w for w in stems if w and w in domain.verbs), None)
+    if base is None:
+        return piece
+    return f"{base} {m['obj'] or m['subj']}"
+
+
+def _strip_hows(domain: Domain, sentence: str) -> str:
+    """The sentence without what only says how or why a step is done."""
+    after, before = _instrument_res(domain.instruments)
+    parts = re.split(r"(,|\band then\b|\bthen\b|\band\b)", sentence)
+    parts = [before.sub("", p.strip()) if i % 2 == 0 else p for i, p in enumerate(parts)]
+    return re.sub(r"\s+", " ", _PURPOSE.sub("", after.sub("", " ".join(parts)))).strip()
 
 
 @lru_cache(maxsize=16)
@@ -686,7 +740,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         verb = ""
         before_previous = False
         pending_rank = 0
-        for chunk in _ordered_chunks(domain, request_clause.sub("", sent)):
+        sent = _strip_hows(domain, request_clause.sub("", sent))
+        for chunk in _ordered_chunks(domain, sent):
             for piece in _with_split(domain, _SPLIT.split(chunk)):
                 piece = (piece or "").strip(" ,")
                 if not piece:
@@ -711,6 +766,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     before_previous = True
                     piece = _BEFORE_THAT.sub("", piece)
                 piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
+                piece = _needs_done(domain, piece)
                 piece = re.sub(
                     r"\s+(?:at the (?:start|end)|first|last|in the end|to finish)$", "", piece
                 )
@@ -756,7 +812,33 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     )
                 )
                 before_previous = False
-    return items
+    return _without_fetching(items)
+
+
+# Taking a thing up is part of the step done with it next ("grab the copper plate and drill a
+# hole in it", "take the bread and put a slice on the plate"), not a step of its own.
+_FETCH = frozenset(["grab", "take", "get", "fetch", "bring", "pick"])
+
+
+def _without_fetching(items: list[_Item]) -> list[_Item]:
+    """Items without a fetch that only leads into the next step of its sentence: one naming no
+    skill, or only what that step names too. "Grab a slice of bread, pile ham on it" keeps the
+    grab: it is the bread's only step."""
+    out = []
+    for i, item in enumerate(items):
+        nxt = items[i + 1] if i + 1 < len(items) else None
+        if (
+            nxt is not None
+            and item.text.partition(" ")[0] in _FETCH
+            and nxt.sentence == item.sentence
+            and (nxt.spans or nxt.action)
+            and not item.negated
+            and not item.take_back
+            and {sp.target for sp in item.spans} <= {sp.target for sp in nxt.spans}
+        ):
+            continue
+        out.append(item)
+    return out
 
 
 def _undescribed(item: str, spans: Sequence[_Span], leftover: Sequence[str]) -> list[str]:

@@ -20,6 +20,8 @@ phrases:
 vocabulary:
   # What people call the task itself: "I'd like a ham sandwich" asks for it, it is no step.
   task_nouns: [sandwich, lunch, snack, blt]
+  # Tools a step is done with: "spread the butter with the spatula" is one step.
+  instruments: [spatula, knife, spoon, fork, tongs, hand, hands, fingers, gripper, tool, board]
   verbs: [add, put, place, lay, pile, set, layer, stack, spread, smear, apply, cut, slice, halve,
           top, cover, finish, start, begin, use, get, take, grab, include, throw, pop, drop]
   nouns: [bread, sandwich, plate, slice, piece, bun, toast, loaf]

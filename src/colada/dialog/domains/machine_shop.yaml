@@ -19,6 +19,11 @@ phrases:
 vocabulary:
   # What people call the task itself: "I have a job for you" is no step.
   task_nouns: [job, part, bracket]
+  # Tools a step is done with: "drill it with the drill press" is one step.
+  instruments: [drill, drill press, press, saw, hacksaw, bandsaw, band saw, shears, snips,
+                file, countersink, bit, screwdriver, driver, wrench, spanner, brake, press brake,
+                grinder, tool, vise, clamp, pliers, hammer, mallet, jig, lathe, mill, router,
+                cutter, torch, machine]
   verbs: [cut, saw, trim, shear, chop, drill, bore, deburr, file, bend, fold, fasten, tighten,
           screw, bolt, secure, put, do, make,
           weld, paint, polish, measure, glue, tap, sand, grind, mill, punch, rivet]
