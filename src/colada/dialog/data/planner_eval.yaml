@@ -401,3 +401,98 @@ cases:
   - {batch: 4, kind: selfcorrect, domain: kitchen, text: "Add ham, no, cheese, on the bread, then the top slice.", expect: [C, T]}
   - {batch: 4, kind: typo, domain: kitchen, text: "bred on the plate, add letuce, add chese, top bred", expect: [B, L, C, T]}
   - {batch: 4, kind: long, domain: kitchen, text: "Alright, lunch time. I'd like you to put a slice of bread on the plate, spread butter over it, add some ham, then a slice of cheese, then a few lettuce leaves, put the other slice on top, and finally cut the whole thing in half. Thanks!", expect: [B, U, H, C, L, T, X]}
+  # --- batch 5: written 2026-12-24 before any run on them, after batch 4's held-out half was
+  # scored once (its failures not read): every kind again, in new words, so that the rules tuned
+  # on batch 4's development half meet phrasing they were not fitted to. `--batch 5` scores
+  # them alone. -------------------------------------------------------------------------------
+  - {batch: 5, kind: plain, domain: kitchen, text: "Bread on the plate, then cheese, then lettuce, then bread on top.", expect: [B, C, L, T]}
+  - {batch: 5, kind: plain, domain: kitchen, text: "Put down a slice, add the tomato and the ham, and finish with a slice.", expect: [B, O, H, T]}
+  - {batch: 5, kind: paraphrase, domain: kitchen, text: "Begin with a piece of bread. Layer on some cheddar. Cover it with the other piece.", expect: [B, C, T]}
+  - {batch: 5, kind: paraphrase, domain: kitchen, text: "First the bread, then a generous amount of butter, then the ham, and the lid.", expect: [B, U, H, T]}
+  - {batch: 5, kind: paraphrase, domain: kitchen, text: "Slap some ham on a slice of bread and put another slice on it.", expect: [B, H, T]}
+  - {batch: 5, kind: paraphrase, domain: kitchen, text: "Could you lay out a slice of bread, cover it in lettuce, and close it up with more bread?", expect: [B, L, T]}
+  - {batch: 5, kind: paraphrase, domain: kitchen, text: "A slice of bread, then tomatoes, then cheese, then bread, please.", expect: [B, O, C, T]}
+  - {batch: 5, kind: paraphrase, domain: kitchen, text: "Sandwich time: bottom bread, lettuce, tomato, top bread.", expect: [B, L, O, T]}
+  - {batch: 5, kind: paraphrase, domain: kitchen, text: "Get one slice of bread on the plate and put some cheese on top of it, then the second slice.", expect: [B, C, T]}
+  - {batch: 5, kind: short, domain: kitchen, text: "bread butter bread", expect: [B, U, T]}
+  - {batch: 5, kind: short, domain: kitchen, text: "bread, lettuce, tomato, bread, cut", expect: [B, L, O, T, X]}
+  - {batch: 5, kind: request, domain: kitchen, text: "Hey robot, I'm in the mood for something simple. Bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 5, kind: request, domain: kitchen, text: "Lunch please! Put a slice of bread down, add cheese, and put the top on.", expect: [B, C, T]}
+  - {batch: 5, kind: request, domain: kitchen, text: "My daughter wants a sandwich. Bread, butter, cheese, bread, and cut it in half.", expect: [B, U, C, T, X]}
+  - {batch: 5, kind: request, domain: kitchen, text: "Can I get a BLT without the bacon? Bread, lettuce, tomato, bread.", expect: [B, L, O, T]}
+  - {batch: 5, kind: request, domain: kitchen, text: "Good afternoon. I'll have bread, tomato, cheese and bread, please.", expect: [B, O, C, T]}
+  - {batch: 5, kind: remark, domain: kitchen, text: "Bread, ham, cheese, bread. That's all, thank you!", expect: [B, H, C, T]}
+  - {batch: 5, kind: remark, domain: kitchen, text: "Put the bread down and add tomato. I'll be right back. Then the top slice.", expect: [B, O, T]}
+  - {batch: 5, kind: remark, domain: kitchen, text: "Bread, lettuce, bread, and don't worry if it's not perfect.", expect: [B, L, T]}
+  - {batch: 5, kind: remark, domain: kitchen, text: "Place a slice of bread, add ham, then the other slice. Let me know if you get stuck.", expect: [B, H, T]}
+  - {batch: 5, kind: purpose, domain: kitchen, text: "Put a slice of bread down, then butter it so the cheese sticks, then cheese and the top slice.", expect: [B, U, C, T]}
+  - {batch: 5, kind: purpose, domain: kitchen, text: "Add lettuce on top of the ham to keep it fresh: bread, ham, lettuce, bread.", expect: [B, H, L, T]}
+  - {batch: 5, kind: tool, domain: kitchen, text: "Use the knife to cut the sandwich once the top bread is on: bread, cheese, bread.", expect: [B, C, T, X]}
+  - {batch: 5, kind: tool, domain: kitchen, text: "Put a slice down, take the spatula and spread butter, then ham, then bread.", expect: [B, U, H, T]}
+  - {batch: 5, kind: oov, domain: kitchen, text: "Bread, cheese, then drizzle olive oil, then bread.", expect: [B, C, "?drizzle olive oil", T]}
+  - {batch: 5, kind: oov, domain: kitchen, text: "Put bread down, add turkey, add lettuce, top bread.", expect: [B, "?turkey", L, T]}
+  - {batch: 5, kind: oov, domain: kitchen, text: "Bread, then ham, then some cucumber slices, then bread.", expect: [B, H, "?cucumber", T]}
+  - {batch: 5, kind: oov, domain: kitchen, text: "Place a slice of bread, add avocado, and salt it, then the other slice.", expect: [B, "?avocado", "?salt", T]}
+  - {batch: 5, kind: oov, domain: kitchen, text: "Warm up the ham, put it on a slice of bread, and add the top slice.", expect: ["?warm", B, H, T]}
+  - {batch: 5, kind: oov, domain: kitchen, text: "Bread, ketchup, cheese, bread.", expect: [B, "?ketchup", C, T]}
+  - {batch: 5, kind: mixed, domain: kitchen, text: "Bread, ham, mustard, pickles, bread.", expect: [B, H, "?mustard", "?pickles", T]}
+  - {batch: 5, kind: slice, domain: kitchen, text: "Make it with one slice on the bottom, ham, and one slice on top, then slice it.", expect: [B, H, T, X]}
+  - {batch: 5, kind: slice, domain: kitchen, text: "Bread, tomato slices, cheese, bread.", expect: [B, O, C, T]}
+  - {batch: 5, kind: slice, domain: kitchen, text: "Two slices of bread with lettuce in between, cut diagonally.", expect: [B, L, T, X]}
+  - {batch: 5, kind: order, domain: kitchen, text: "Before you add the cheese, put the ham on. Bread first, bread last.", expect: [B, H, C, T]}
+  - {batch: 5, kind: order, domain: kitchen, text: "Put the top slice on last. Start with bread, then tomato and lettuce.", expect: [B, O, L, T]}
+  - {batch: 5, kind: order, domain: kitchen, text: "Finally, cut it. But first bread, butter, ham, bread.", expect: [B, U, H, T, X]}
+  - {batch: 5, kind: order, domain: kitchen, text: "Add the cheese after the lettuce. Bread, lettuce, cheese, bread.", expect: [B, L, C, T]}
+  - {batch: 5, kind: selfanswer, domain: kitchen, text: "Ham? Yes please. Bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 5, kind: selfanswer, domain: kitchen, text: "Should we cut it? Nah. Bread, cheese, tomato, bread.", expect: [B, C, O, T]}
+  - {batch: 5, kind: selfanswer, domain: kitchen, text: "Bread, then... butter? Sure, butter, then ham, then bread.", expect: [B, U, H, T]}
+  - {batch: 5, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, oh wait, ham instead, then bread.", expect: [B, H, T]}
+  - {batch: 5, kind: selfcorrect, domain: kitchen, text: "Bread, tomato, sorry, lettuce, bread.", expect: [B, L, T]}
+  - {batch: 5, kind: selfcorrect, domain: kitchen, text: "Add cheese, actually make that ham, and then bread on top. Start with bread of course.", expect: [B, H, T]}
+  - {batch: 5, kind: typo, domain: kitchen, text: "bread, chease, tomatoe, bread", expect: [B, C, O, T]}
+  - {batch: 5, kind: typo, domain: kitchen, text: "put the bred down, add hamm, then the top slise", expect: [B, H, T]}
+  - {batch: 5, kind: typo, domain: kitchen, text: "Place the bottom bread, ad lettuce, place the top bred, cutt it", expect: [B, L, T, X]}
+  - {batch: 5, kind: long, domain: kitchen, text: "Okay so here's what I want: start with one slice of bread on the plate, butter it, put a couple of slices of tomato on, then some lettuce, then the cheese, then the other slice of bread, and cut it in two at the end.", expect: [B, U, O, L, C, T, X]}
+  - {batch: 5, kind: long, domain: kitchen, text: "For my lunch today, please put a slice of bread on the plate, then add some ham and a bit of cheese, and after that put on the top slice. No need to cut it.", expect: [B, H, C, T]}
+  - {batch: 5, kind: plain, domain: machine_shop, text: "Drill the bracket, then deburr it.", expect: [DRILL, DEBURR]}
+  - {batch: 5, kind: plain, domain: machine_shop, text: "Cut the tube, bend it, and fasten it to the frame.", expect: [CUT, BEND, FASTEN]}
+  - {batch: 5, kind: paraphrase, domain: machine_shop, text: "Make a hole in the panel and smooth out the edges.", expect: [DRILL, DEBURR]}
+  - {batch: 5, kind: paraphrase, domain: machine_shop, text: "Chop the rod down to size, then put a 90 degree bend in it.", expect: [CUT, BEND]}
+  - {batch: 5, kind: paraphrase, domain: machine_shop, text: "Screw the hinge on after you've bent the sheet.", expect: [BEND, FASTEN]}
+  - {batch: 5, kind: paraphrase, domain: machine_shop, text: "Trim the plate, bore two holes, and bolt it to the base.", expect: [CUT, DRILL, FASTEN]}
+  - {batch: 5, kind: paraphrase, domain: machine_shop, text: "Fold the aluminum sheet along the line.", expect: [BEND]}
+  - {batch: 5, kind: paraphrase, domain: machine_shop, text: "Remove the burrs and screw on the cover.", expect: [DEBURR, FASTEN]}
+  - {batch: 5, kind: short, domain: machine_shop, text: "saw it, drill it, file it", expect: [CUT, DRILL, DEBURR]}
+  - {batch: 5, kind: short, domain: machine_shop, text: "just bend it", expect: [BEND]}
+  - {batch: 5, kind: request, domain: machine_shop, text: "Hi there, I need a bracket made. Cut the steel and bend it into an L.", expect: [CUT, BEND]}
+  - {batch: 5, kind: request, domain: machine_shop, text: "Morning. Could you drill the holes in this plate for me?", expect: [DRILL]}
+  - {batch: 5, kind: request, domain: machine_shop, text: "I have a job for you. Deburr the part and then fasten the screws.", expect: [DEBURR, FASTEN]}
+  - {batch: 5, kind: request, domain: machine_shop, text: "This is the enclosure I told you about. Drill it and screw the lid on.", expect: [DRILL, FASTEN]}
+  - {batch: 5, kind: remark, domain: machine_shop, text: "Cut the sheet. Thanks, you're a star.", expect: [CUT]}
+  - {batch: 5, kind: remark, domain: machine_shop, text: "Bend the strip to 45 degrees, it doesn't have to be exact.", expect: [BEND]}
+  - {batch: 5, kind: remark, domain: machine_shop, text: "Drill the holes, and call me if the bit breaks.", expect: [DRILL]}
+  - {batch: 5, kind: remark, domain: machine_shop, text: "Deburr everything, safety first.", expect: [DEBURR]}
+  - {batch: 5, kind: purpose, domain: machine_shop, text: "Cut the tube shorter so it fits the rack.", expect: [CUT]}
+  - {batch: 5, kind: purpose, domain: machine_shop, text: "Drill a pilot hole so the screw goes in straight, then fasten it.", expect: [DRILL, FASTEN]}
+  - {batch: 5, kind: purpose, domain: machine_shop, text: "Bend the edge over to make it stiffer.", expect: [BEND]}
+  - {batch: 5, kind: tool, domain: machine_shop, text: "Using the band saw, cut the block in two, then file the edges.", expect: [CUT, DEBURR]}
+  - {batch: 5, kind: tool, domain: machine_shop, text: "Take the drill and make three holes.", expect: [DRILL]}
+  - {batch: 5, kind: tool, domain: machine_shop, text: "Tighten the bolts with the torque wrench.", expect: [FASTEN]}
+  - {batch: 5, kind: tool, domain: machine_shop, text: "Bend the sheet in the press brake and deburr it with a file.", expect: [BEND, DEBURR]}
+  - {batch: 5, kind: oov, domain: machine_shop, text: "Cut the plate and paint it.", expect: [CUT, "?paint"]}
+  - {batch: 5, kind: oov, domain: machine_shop, text: "Weld the two pieces together, then deburr the edges.", expect: ["?weld", DEBURR]}
+  - {batch: 5, kind: oov, domain: machine_shop, text: "Drill the hole and then polish the surface.", expect: [DRILL, "?polish"]}
+  - {batch: 5, kind: oov, domain: machine_shop, text: "Anodize the part after deburring it.", expect: [DEBURR, "?anodize"]}
+  - {batch: 5, kind: oov, domain: machine_shop, text: "Mark the centre, then drill it.", expect: ["?mark", DRILL]}
+  - {batch: 5, kind: oov, domain: machine_shop, text: "Bend the bracket and glue the rubber pad on.", expect: [BEND, "?glue"]}
+  - {batch: 5, kind: selfanswer, domain: machine_shop, text: "Should I deburr it? Yes. Cut it first, then deburr.", expect: [CUT, DEBURR]}
+  - {batch: 5, kind: selfanswer, domain: machine_shop, text: "Screws? Not yet. Just drill and bend it.", expect: [DRILL, BEND]}
+  - {batch: 5, kind: selfcorrect, domain: machine_shop, text: "Drill three holes, no, four holes, then fasten the plate.", expect: [DRILL, FASTEN]}
+  - {batch: 5, kind: selfcorrect, domain: machine_shop, text: "Bend it, wait, no, cut it first and then bend it.", expect: [CUT, BEND]}
+  - {batch: 5, kind: order, domain: machine_shop, text: "Deburr the bar once you've cut it.", expect: [CUT, DEBURR]}
+  - {batch: 5, kind: order, domain: machine_shop, text: "Fasten the screws last. First bend the sheet, then drill it.", expect: [BEND, DRILL, FASTEN]}
+  - {batch: 5, kind: order, domain: machine_shop, text: "Before you bend the plate, drill the holes.", expect: [DRILL, BEND]}
+  - {batch: 5, kind: typo, domain: machine_shop, text: "cutt the pipe and debur it", expect: [CUT, DEBURR]}
+  - {batch: 5, kind: typo, domain: machine_shop, text: "dril two holse then fastn the screws", expect: [DRILL, FASTEN]}
+  - {batch: 5, kind: long, domain: machine_shop, text: "Right, the mounting plate for the pump: cut a 150 mm square from the steel sheet, drill the four corner holes, take the sharp edges off, bend the tab on one side up to 90 degrees, and then bolt the pump onto it.", expect: [CUT, DRILL, DEBURR, BEND, FASTEN]}
+  - {batch: 5, kind: long, domain: machine_shop, text: "So we're going to do the bracket in three steps: first cut it, second bend it, and third drill the holes. Don't worry about deburring, I'll do that myself.", expect: [CUT, BEND, DRILL]}
