@@ -398,3 +398,40 @@ def test_a_truthful_person_answers_the_robots_questions():
 )  # fmt: skip
 def test_tools_purposes_news_and_fetching_are_no_steps(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a rule about a step the list names too orders it and adds no second step
+        (KITCHEN, "Add the cheese after the lettuce. Bread, lettuce, cheese, bread.",
+         ["place-bottom-bread", "add-lettuce", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, cheese, lettuce, bread. Add the cheese after the lettuce.",
+         ["place-bottom-bread", "add-lettuce", "add-cheese", "place-top-bread"]),
+        # ...while a step the rule alone names is still added
+        (KITCHEN, "Bread, cheese, bread. Put ham on before the cheese.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # what the list is about, before a colon, is no step
+        (SHOP, "Right, the mounting plate for the pump: cut the sheet and bolt the pump on.",
+         ["cut-metal", "fasten-screws"]),
+        (KITCHEN, "Sandwich time: bottom bread, lettuce, top bread.",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread"]),
+        # ...but a request before one keeps the unknown step it names after it
+        (KITCHEN, "I'd like a sandwich with ham and mustard: bread, ham, mustard, bread.",
+         ["place-bottom-bread", "add-ham", "?add mustard", "place-top-bread"]),
+        # a verb of the domain is never half of a run-apart word ("file it" is no "fold")
+        (SHOP, "saw it, drill it, file it", ["cut-metal", "drill-hole", "deburr-edges"]),
+        (SHOP, "Screw the hinge on after you've bent the sheet.", ["bend-sheet", "fasten-screws"]),
+        (SHOP, "Remove the burrs and screw on the cover.", ["deburr-edges", "fasten-screws"]),
+        (SHOP, "Take the edge off the plate and bend it.", ["deburr-edges", "bend-sheet"]),
+        # the bread after the bottom bread is the top one
+        (KITCHEN, "bottom bread, lettuce, bread",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread"]),
+        (KITCHEN, "top bread last, bread, ham", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a greeting or a motto alone is no step
+        (SHOP, "Morning. Could you drill the holes in this plate for me?", ["drill-hole"]),
+        (SHOP, "Deburr everything, safety first.", ["deburr-edges"]),
+    ],
+)  # fmt: skip
+def test_rules_titles_and_machinists_words(domain, text, expected):
+    assert labels(domain, text) == expected

@@ -90,7 +90,7 @@ _TAKE_BACK = re.compile(
 # Greetings, thanks and closings: said around the steps, never a step.
 _SOCIAL = re.compile(
     r"^(?:that'?s (?:all|it|everything)|that is (?:all|it)|thanks?(?: you)?(?: so much| very much)?|"
-    r"thanks for [a-z ]+|good (?:morning|afternoon|evening)|hello|hi|hey|how are you|"
+    r"thanks for [a-z ]+|(?:good )?(?:morning|afternoon|evening)|hello|hi|hey|how are you|"
     r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple|"
     r"thanks a lot|that(?:'?s| is| would be| will be) (?:great|perfect|fine|lovely|it)|"
     r"nothing (?:else|fancy|more)|simple as that|no rush|make it quick|done|"
@@ -98,7 +98,7 @@ _SOCIAL = re.compile(
     r"(?:alright |ok |okay |hey |hi )?(?:team|guys|folks|everyone|buddy|mate)|"
     r"(?:quickly|carefully|gently|slowly|neatly)(?: please)?|"
     r"take (?:your|my|our) time\b.*|(?:take|have) a (?:quick |good |close )?look\b.*|"
-    r"be careful\b.*|(?:there'?s )?no (?:hurry|rush)\b.*)$"
+    r"be careful\b.*|(?:there'?s )?no (?:hurry|rush)\b.*|safety first)$"
 )
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
 _ANSWER = re.compile(
@@ -516,6 +516,8 @@ def hear_again(domain: Domain, text: str) -> str:
             continue
         if jellyfish.metaphone(joined) not in keys or a in naming or b in naming:
             continue
+        if a in domain.verbs:  # "file it" is filing, not a run-apart "fold"
+            continue
         if joined in english or _find_spans(domain, text[m1.start() : m2.end()]):
             continue
         after = re.match(r" ([a-z]+)", text[m2.end() :])
@@ -729,11 +731,23 @@ def _with_split(domain: Domain, pieces: Sequence[str | None]) -> list[str]:
     return out
 
 
+def _is_title(domain: Domain, segment: str) -> bool:
+    """ "Right, the mounting plate for the pump: cut ...": what comes before a colon with no
+    verb and nothing a skill names is what the list is about, no step."""
+    return not _find_spans(domain, segment) and not any(
+        pos == "AUX" or (pos == "VERB" and dep == "ROOT")
+        for _, pos, dep in clauses.word_tags(segment)
+    )
+
+
 def _split(domain: Domain, text: str) -> list[_Item]:
     """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
     items: list[_Item] = []
     sentences = _sentences(text)
-    segments = [seg for sent in sentences for seg in sent.split(":")]
+    segments = []
+    for sent in sentences:
+        *heads, last = sent.split(":")
+        segments += [seg for seg in heads if not _is_title(domain, seg)] + [last]
     kept = [d for d in (_drop_request(domain, seg) for seg in segments) if d.strip(" ,")]
     request, request_clause = _request_res(domain.task_nouns)
     for si, sent in enumerate(kept):
@@ -1087,6 +1101,13 @@ def parse_steps(
                     counts[group] = counts.get(group, 0) + 1
                 else:
                     skill = span.target
+                    member_of = _group_of(domain, skill)
+                    if member_of is not None:
+                        # "bottom bread, lettuce, bread": the next bread is the one after it
+                        used = counts.get(member_of, 0)
+                        sequence = domain.groups[member_of].sequence
+                        if used < len(sequence) and sequence[used] == skill:
+                            counts[member_of] = used + 1
                 if new and new[-1].domain_skill == skill:
                     continue
                 step = StepIntent(domain.skills[skill].description, skill, {}, item.text)
@@ -1158,6 +1179,12 @@ def _order(
         if where not in ("after", "before"):
             continue
         targets = _targets(domain, anchor)
+        twins = [s for s in steps if s is not step and s.domain_skill == step.domain_skill]
+        if step.domain_skill is not None and twins:
+            # "add the cheese after the lettuce. Bread, lettuce, cheese, bread": a rule about a
+            # step said elsewhere, no second step; that one is put in its place.
+            steps.remove(step)
+            step = twins[0]
         at = [i for i, s in enumerate(steps) if s.domain_skill in targets and s is not step]
         if not at:
             # "put the ham on after the cheese" with no cheese yet: the cheese is a step too.

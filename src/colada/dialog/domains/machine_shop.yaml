@@ -51,17 +51,19 @@ skills:
     description: deburr the edges of the part
     # A burr is what deburring removes, whatever the verb ("knock the burrs off"); breaking or
     # smoothing the sharp edges is the machinist's name for the same job.
-    terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges',
+    terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges', 'file (?:it|them)(?: down)?',
             '(?:remove|get rid of|knock|take) (?:off )?(?:the |any |all (?:the )?)?(?:sharp )?burrs?(?: off)?',
             'burrs?',
-            '(?:break|smooth|clean up) (?:the |all the )?(?:sharp |rough )?edges']
+            '(?:break|smooth|clean up) (?:the |all the )?(?:sharp |rough )?edges',
+            '(?:take|knock) (?:off )?(?:the |all the )?(?:sharp |rough )?edges?(?: off)?']
   bend-sheet:
     description: bend the sheet metal to an angle
-    terms: ['bend', 'fold']
+    terms: ['bend', 'bent', 'fold']  # "bent": the past the regular endings miss
   fasten-screws:
     description: fasten the screws
     terms: ['fasten', 'tighten', 'bolt', 'screw (?:it|them|the parts|the part|the bracket)',
             'screw (?:the |a )?[a-z]+ (?:on|in|down|together|shut)',
+            'screw (?:on|in|down) (?:the |a )?[a-z]+',
             'secure (?:[a-z]+ ){0,3}?with (?:the |a |an |\d+ |two |three |four |six )?(?:[a-z]+ )?(?:screws?|bolts?)',
             'put (?:the |in the )?(?:screws|bolts)(?: in)?']
 tasks:
