@@ -496,3 +496,73 @@ cases:
   - {batch: 5, kind: typo, domain: machine_shop, text: "dril two holse then fastn the screws", expect: [DRILL, FASTEN]}
   - {batch: 5, kind: long, domain: machine_shop, text: "Right, the mounting plate for the pump: cut a 150 mm square from the steel sheet, drill the four corner holes, take the sharp edges off, bend the tab on one side up to 90 degrees, and then bolt the pump onto it.", expect: [CUT, DRILL, DEBURR, BEND, FASTEN]}
   - {batch: 5, kind: long, domain: machine_shop, text: "So we're going to do the bracket in three steps: first cut it, second bend it, and third drill the holes. Don't worry about deburring, I'll do that myself.", expect: [CUT, BEND, DRILL]}
+  # --- batch 6: written 2026-12-24 before any run on them, after batch 5's held-out half was
+  # scored (its failures not read): more kitchen cases, since the kitchen's held-out half is the
+  # weaker; things left out ("hold the tomato", "no butter today"), numbers, ingredients whose
+  # names hold a skill's word ("peanut butter"). `--batch 6` scores them alone. ---------------
+  - {batch: 6, kind: mixed, domain: kitchen, text: "Bread, then cheese, hold the tomato, then bread.", expect: [B, C, T]}
+  - {batch: 6, kind: mixed, domain: kitchen, text: "No butter today. Just bread, ham and bread.", expect: [B, H, T]}
+  - {batch: 6, kind: mixed, domain: kitchen, text: "Skip the lettuce: bread, tomato, cheese, bread.", expect: [B, O, C, T]}
+  - {batch: 6, kind: request, domain: kitchen, text: "I'd like extra cheese. Bread, cheese, bread.", expect: [B, C, T]}
+  - {batch: 6, kind: request, domain: kitchen, text: "Could you make me a sandwich? Start with bread, then ham, then lettuce, and bread to finish.", expect: [B, H, L, T]}
+  - {batch: 6, kind: request, domain: kitchen, text: "Okay robot, listen carefully. Bread first. Then butter. Then tomato. Then bread.", expect: [B, U, O, T]}
+  - {batch: 6, kind: request, domain: kitchen, text: "It's for my son, he's picky. Just bread, cheese and bread.", expect: [B, C, T]}
+  - {batch: 6, kind: request, domain: kitchen, text: "Make the usual for me: bread, ham, lettuce, bread.", expect: [B, H, L, T]}
+  - {batch: 6, kind: paraphrase, domain: kitchen, text: "Put one slice of bread on the plate. Now put the ham on it. Now the other slice.", expect: [B, H, T]}
+  - {batch: 6, kind: paraphrase, domain: kitchen, text: "Bread on the bottom, then some lettuce leaves, and another slice of bread to close it.", expect: [B, L, T]}
+  - {batch: 6, kind: paraphrase, domain: kitchen, text: "Lay down some bread, spread butter across it, and add two slices of cheese before closing it with bread.", expect: [B, U, C, T]}
+  - {batch: 6, kind: paraphrase, domain: kitchen, text: "Ham and lettuce between two slices of bread, please.", expect: [B, H, L, T]}
+  - {batch: 6, kind: paraphrase, domain: kitchen, text: "Cheese on bread, with a slice of bread on top.", expect: [B, C, T]}
+  - {batch: 6, kind: short, domain: kitchen, text: "bread cheese ham bread", expect: [B, C, H, T]}
+  - {batch: 6, kind: short, domain: kitchen, text: "tomato and cheese, bread on both sides", expect: [B, O, C, T]}
+  - {batch: 6, kind: plain, domain: kitchen, text: "Put the bread down, add the ham, add the cheese, add the tomato, add the lettuce, put the bread on top, and cut it.", expect: [B, H, C, O, L, T, X]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Bread, hummus, lettuce, bread.", expect: [B, "?hummus", L, T]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Put bread down, then add some roasted peppers, then the top slice.", expect: [B, "?roasted peppers", T]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Bread, ham, a fried egg, bread.", expect: [B, H, "?fried egg", T]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Place the bread, add cheese, then grate some parmesan over it, then the top slice.", expect: [B, C, "?grate parmesan", T]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Bread, jam, bread.", expect: [B, "?jam", T]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Put a slice of bread down, spread peanut butter on it, add banana, and close it.", expect: [B, "?peanut butter", "?banana", T]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Bread, lettuce, then season it with salt, then bread.", expect: [B, L, "?season", T]}
+  - {batch: 6, kind: slice, domain: kitchen, text: "Bread, cheese, bread, and slice the whole thing in two.", expect: [B, C, T, X]}
+  - {batch: 6, kind: slice, domain: kitchen, text: "Put a slice of bread down, then a slice of ham, then a slice of cheese, then another slice of bread.", expect: [B, H, C, T]}
+  - {batch: 6, kind: slice, domain: kitchen, text: "Halve it once the top bread is on: bread, tomato, bread.", expect: [B, O, T, X]}
+  - {batch: 6, kind: order, domain: kitchen, text: "Put the tomato on before the cheese. Bread, tomato, cheese, bread.", expect: [B, O, C, T]}
+  - {batch: 6, kind: order, domain: kitchen, text: "Once the bread is down, add the ham, then the top slice.", expect: [B, H, T]}
+  - {batch: 6, kind: order, domain: kitchen, text: "After the cheese goes on, add the lettuce. First the bread and cheese though. Bread at the end.", expect: [B, C, L, T]}
+  - {batch: 6, kind: selfanswer, domain: kitchen, text: "Bread. Butter? Hmm, no. Ham. Bread.", expect: [B, H, T]}
+  - {batch: 6, kind: selfanswer, domain: kitchen, text: "Do you want me to... no wait, I'll just tell you: bread, cheese, bread.", expect: [B, C, T]}
+  - {batch: 6, kind: selfanswer, domain: kitchen, text: "What kind? Ham and cheese. So bread, ham, cheese, bread.", expect: [B, H, C, T]}
+  - {batch: 6, kind: selfcorrect, domain: kitchen, text: "Bread, lettuce, bread. No wait, tomato, not lettuce.", expect: [B, O, T]}
+  - {batch: 6, kind: selfcorrect, domain: kitchen, text: "Add ham. Actually no, forget the ham. Add cheese. Bread on both sides.", expect: [B, C, T]}
+  - {batch: 6, kind: selfcorrect, domain: kitchen, text: "Put the cheese, sorry, the bread down first, then the cheese, then bread.", expect: [B, C, T]}
+  - {batch: 6, kind: typo, domain: kitchen, text: "braed, hm, chesse, braed", expect: [B, H, C, T]}
+  - {batch: 6, kind: typo, domain: kitchen, text: "put bread, add tomatos and lettice, put bread", expect: [B, O, L, T]}
+  - {batch: 6, kind: typo, domain: kitchen, text: "bread then buter then ham then bread", expect: [B, U, H, T]}
+  - {batch: 6, kind: remark, domain: kitchen, text: "Bread, tomato, bread. Nice and easy.", expect: [B, O, T]}
+  - {batch: 6, kind: remark, domain: kitchen, text: "Bread, cheese, lettuce, bread, and you can relax after that.", expect: [B, C, L, T]}
+  - {batch: 6, kind: remark, domain: kitchen, text: "Place the bread and the ham, then the top bread. I'm so hungry.", expect: [B, H, T]}
+  - {batch: 6, kind: tool, domain: kitchen, text: "With the spatula, spread butter on the bread after you put it down, then add ham and bread.", expect: [B, U, H, T]}
+  - {batch: 6, kind: tool, domain: kitchen, text: "Use the knife to halve it at the end: bread, lettuce, bread.", expect: [B, L, T, X]}
+  - {batch: 6, kind: long, domain: kitchen, text: "Alright, here's the plan for lunch: one slice of bread on the plate, a thin layer of butter, two slices of cheese, a few leaves of lettuce, some tomato, the second slice of bread on top, and then cut it diagonally so it's easier to eat.", expect: [B, U, C, L, O, T, X]}
+  - {batch: 6, kind: plain, domain: machine_shop, text: "Cut the angle iron to length and drill it.", expect: [CUT, DRILL]}
+  - {batch: 6, kind: paraphrase, domain: machine_shop, text: "Give the edges a quick deburr, then bend the flange.", expect: [DEBURR, BEND]}
+  - {batch: 6, kind: paraphrase, domain: machine_shop, text: "I need three holes in this plate, then screw it to the frame.", expect: [DRILL, FASTEN]}
+  - {batch: 6, kind: paraphrase, domain: machine_shop, text: "Part the bar off at 80 mm.", expect: [CUT]}
+  - {batch: 6, kind: plain, domain: machine_shop, text: "Saw the tube, clean up the edges, and fasten the clamp.", expect: [CUT, DEBURR, FASTEN]}
+  - {batch: 6, kind: request, domain: machine_shop, text: "Could you bend the sheet and then bolt it down?", expect: [BEND, FASTEN]}
+  - {batch: 6, kind: request, domain: machine_shop, text: "Hey, quick one for you. Bend this bracket to 90 degrees.", expect: [BEND]}
+  - {batch: 6, kind: oov, domain: machine_shop, text: "Drill the holes, then thread them.", expect: [DRILL, "?thread"]}
+  - {batch: 6, kind: oov, domain: machine_shop, text: "Cut the sheet and powder coat it.", expect: [CUT, "?powder coat"]}
+  - {batch: 6, kind: oov, domain: machine_shop, text: "Heat the bar, then bend it.", expect: ["?heat", BEND]}
+  - {batch: 6, kind: oov, domain: machine_shop, text: "Bend the tab and spot weld it.", expect: [BEND, "?spot weld"]}
+  - {batch: 6, kind: short, domain: machine_shop, text: "drill and tap", expect: [DRILL, "?tap"]}
+  - {batch: 6, kind: selfanswer, domain: machine_shop, text: "Do we need to deburr? No. Cut it and drill it.", expect: [CUT, DRILL]}
+  - {batch: 6, kind: selfcorrect, domain: machine_shop, text: "Drill two holes, I mean three, and deburr them.", expect: [DRILL, DEBURR]}
+  - {batch: 6, kind: order, domain: machine_shop, text: "Before you fasten anything, bend the sheet.", expect: [BEND, FASTEN]}
+  - {batch: 6, kind: order, domain: machine_shop, text: "Deburr it last; first cut, then drill.", expect: [CUT, DRILL, DEBURR]}
+  - {batch: 6, kind: remark, domain: machine_shop, text: "Cut the rod, and don't forget your safety glasses.", expect: [CUT]}
+  - {batch: 6, kind: remark, domain: machine_shop, text: "Drill the plate. I'll check on you later.", expect: [DRILL]}
+  - {batch: 6, kind: purpose, domain: machine_shop, text: "Deburr the holes so the wires don't chafe.", expect: [DEBURR]}
+  - {batch: 6, kind: tool, domain: machine_shop, text: "Cut the sheet using the guillotine, then bend it on the brake.", expect: [CUT, BEND]}
+  - {batch: 6, kind: typo, domain: machine_shop, text: "bnd the sheet and fastn it", expect: [BEND, FASTEN]}
+  - {batch: 6, kind: long, domain: machine_shop, text: "Okay, for the shelf bracket: cut two pieces from the flat bar, drill a hole near each end, knock the burrs off, bend them into an L shape, and screw them to the wall plate.", expect: [CUT, DRILL, DEBURR, BEND, FASTEN]}
