@@ -428,6 +428,14 @@ def test_tools_purposes_news_and_fetching_are_no_steps(domain, text, expected):
         (KITCHEN, "bottom bread, lettuce, bread",
          ["place-bottom-bread", "add-lettuce", "place-top-bread"]),
         (KITCHEN, "top bread last, bread, ham", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # telling the robot to listen, or what it may do once done, is no step...
+        (KITCHEN, "Okay robot, listen carefully. Bread first. Then butter. Then bread.",
+         ["place-bottom-bread", "spread-butter", "place-top-bread"]),
+        (KITCHEN, "Bread, cheese, bread, and you can relax after that.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # ...but what it may do to a thing is one
+        (KITCHEN, "Bread, ham, and you can toast it.", ["place-bottom-bread", "add-ham", "?toast it"]),
+        (SHOP, "Drill it, then you can bend it.", ["drill-hole", "bend-sheet"]),
         # a greeting or a motto alone is no step
         (SHOP, "Morning. Could you drill the holes in this plate for me?", ["drill-hole"]),
         (SHOP, "Deburr everything, safety first.", ["deburr-edges"]),

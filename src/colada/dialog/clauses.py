@@ -159,6 +159,23 @@ def is_remark(text: str) -> bool:
 
 
 @lru_cache(maxsize=8192)
+def frees_the_robot(text: str) -> bool:
+    """True for "you can relax after that", "you may go now": the robot told what it may do
+    with nothing to act on (no object, no thing after a preposition). "You can add the ham" is
+    a step."""
+    roots = [t for t in _parse(text) if t.dep_ == "ROOT"]
+    if not roots or roots[0].pos_ != "VERB":
+        return False
+    for c in roots[0].children:
+        if c.dep_ in ("nsubj", "aux", "advmod", "punct", "cc", "neg", "prt"):
+            continue
+        if c.dep_ == "prep" and all(g.pos_ in ("PRON", "DET") for g in c.children):
+            continue  # "after that"
+        return False
+    return True
+
+
+@lru_cache(maxsize=8192)
 def is_discourse_marker(text: str) -> bool:
     """True for a connective standing alone ("though", "however", "anyway"): every word a
     function word (spaCy's stop list) tagged adverb or conjunction, so it names neither an

@@ -98,8 +98,11 @@ _SOCIAL = re.compile(
     r"(?:alright |ok |okay |hey |hi )?(?:team|guys|folks|everyone|buddy|mate)|"
     r"(?:quickly|carefully|gently|slowly|neatly)(?: please)?|"
     r"take (?:your|my|our) time\b.*|(?:take|have) a (?:quick |good |close )?look\b.*|"
-    r"be careful\b.*|(?:there'?s )?no (?:hurry|rush)\b.*|safety first)$"
+    r"be careful\b.*|(?:there'?s )?no (?:hurry|rush)\b.*|safety first|"
+    r"(?:now |so )?(?:listen|pay attention)(?: up| carefully| closely| to me| now)?)$"
 )
+# "and you can relax after that": what the robot may do once done (clauses.frees_the_robot).
+_MAY = re.compile(r"^(?:and |so |then )?you (?:can|could|may|might)\b")
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
 _ANSWER = re.compile(
     r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
@@ -770,7 +773,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     continue
                 rank = -1 if _FIRST.search(piece) else 1 if _LAST.search(piece) else pending_rank
                 pending_rank = 0
-                if _SOCIAL.match(piece):
+                if _SOCIAL.match(piece) or (_MAY.match(piece) and clauses.frees_the_robot(piece)):
                     continue
                 take_back = bool(_TAKE_BACK.match(piece))
                 piece = _TAKE_BACK.sub("", piece)
