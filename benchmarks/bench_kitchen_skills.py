@@ -178,6 +178,13 @@ def main() -> None:
     )
     ap.add_argument("--teach", type=int, default=5, help="demonstrations per unknown skill")
     ap.add_argument(
+        "--teach-noise",
+        type=float,
+        default=0.1,
+        help="action noise of the teaching demonstrations (the simulated teleoperator's, 0.1; "
+        "--noise's DART semantics)",
+    )
+    ap.add_argument(
         "--steps",
         type=int,
         help="pretraining steps (default: the demo's, PRETRAIN_STEPS, or "
@@ -277,7 +284,7 @@ def main() -> None:
         demos, take = [], 0
         while len(demos) < args.teach:
             demo = scripted_demonstration(
-                SUITE, skill, 50_000 + 1_000 * args.seed + take, options=seen
+                SUITE, skill, 50_000 + 1_000 * args.seed + take, args.teach_noise, options=seen
             )
             take += 1
             if demo is not None:
