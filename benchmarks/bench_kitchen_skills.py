@@ -55,7 +55,7 @@ from colada.agents.scenarios import DEMO_UNKNOWN, SCENARIOS
 from colada.bench.metrics import format_rate
 from colada.envs import EnvOptions, get_suite
 from colada.envs.kitchen import KitchenScene, get_sandwich, sandwich_success
-from colada.envs.record import scripted_demonstration
+from colada.envs.record import TELEOP_NOISE, scripted_demonstration
 from colada.envs.rollout import PolicyFactory, evaluate
 from colada.envs.seeds import layout_seeds
 from colada.skills.library import LibraryPolicies, SkillLibrary
@@ -180,9 +180,9 @@ def main() -> None:
     ap.add_argument(
         "--teach-noise",
         type=float,
-        default=0.1,
-        help="action noise of the teaching demonstrations (the simulated teleoperator's, 0.1; "
-        "--noise's DART semantics)",
+        default=TELEOP_NOISE,
+        help="action noise of the teaching demonstrations (default: the simulated "
+        "teleoperator's, envs.record.TELEOP_NOISE; --noise's DART semantics)",
     )
     ap.add_argument(
         "--steps",

@@ -17,7 +17,7 @@ from colada.agents.session import SessionClock
 from colada.data.episodes import Episode
 from colada.dialog.utterance import Utterance
 from colada.envs import EnvOptions, get_suite
-from colada.envs.record import scripted_demonstration
+from colada.envs.record import TELEOP_NOISE, scripted_demonstration
 from colada.teleop.base import Teleoperator
 from colada.teleop.record import record_teleop_take
 
@@ -69,7 +69,7 @@ class SimulatedUser:
         suite: str,
         do_step: Callable[[str], None],
         timing: UserTiming | None = None,
-        demo_noise: float = 0.1,
+        demo_noise: float = TELEOP_NOISE,
         seed: int = 0,
         willing_to_teach: bool = True,
         observe: EnvOptions | None = None,

@@ -23,13 +23,20 @@ from colada.envs.base import EnvOptions, get_suite, make_env
 from colada.envs.seeds import SCHEME_VERSION, layout_seed
 from colada.errors import ColadaError, ConfigError, EnvError, EpisodeError
 
+# The simulated teleoperator's action noise: a person's hand is never the expert's exactly.
+TELEOP_NOISE = 0.1
+
 
 class TooFewDemosError(EnvError):
     """The expert did not succeed often enough within the allowed attempts."""
 
 
 def scripted_demonstration(
-    suite: str, skill: str, seed: int, noise: float = 0.1, options: EnvOptions | None = None
+    suite: str,
+    skill: str,
+    seed: int,
+    noise: float = TELEOP_NOISE,
+    options: EnvOptions | None = None,
 ) -> Episode | None:
     """A simulated teleoperator's take: `record_demos` of one episode (the scripted expert with
     its noise semantics) from a fresh start of the step, observed as `options` say (default:
