@@ -203,7 +203,7 @@ def _keeps_informed(root) -> bool:
     lemmatizer)."""
     if root.lower_ not in _TELL:
         return False
-    near = [c for c in root.children] + [g for c in root.children for g in c.children]
+    near = list(root.children) + [g for c in root.children for g in c.children]
     return any(t.lower_ in ("me", "us") and t.dep_ in ("dobj", "dative", "nsubj") for t in near)
 
 

@@ -129,6 +129,11 @@ _PRONOUN = re.compile(r"\b(?:it|them)\b")
 _STRUCTURE_WORDS = ("then", "and", "the", "top", "bottom", "plate", "another", "first", "finally")
 
 
+# Taking a thing up is part of the step done with it next ("grab the copper plate and drill a
+# hole in it", "take the bread and put a slice on the plate"), not a step of its own.
+_FETCH = frozenset(["grab", "take", "get", "fetch", "bring", "pick"])
+
+
 @lru_cache(maxsize=16)
 def _instrument_res(instruments: tuple[str, ...]) -> tuple[re.Pattern[str], re.Pattern[str]]:
     """ "with the spatula" after a step, and "use the hacksaw to" before one: how a step is
@@ -136,7 +141,8 @@ def _instrument_res(instruments: tuple[str, ...]) -> tuple[re.Pattern[str], re.P
     tools = "|".join(sorted(map(re.escape, instruments), key=len, reverse=True)) or "(?!x)x"
     tool = rf"(?:the |a |an |my |your |our |this |that )?(?:[a-z-]+ ){{0,2}}?(?:{tools})s?\b"
     after = re.compile(rf"\s*\b(?:with|using) {tool}")
-    before = re.compile(rf"^(?:use|using|take|grab|get) {tool}(?:,? (?:to |and )|$)")
+    takes = "|".join(("use", "using", *sorted(_FETCH)))
+    before = re.compile(rf"^(?:{takes}) {tool}(?:,? (?:to |and )|$)")
     return after, before
 
 
@@ -830,11 +836,6 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 )
                 before_previous = False
     return _without_fetching(items)
-
-
-# Taking a thing up is part of the step done with it next ("grab the copper plate and drill a
-# hole in it", "take the bread and put a slice on the plate"), not a step of its own.
-_FETCH = frozenset(["grab", "take", "get", "fetch", "bring", "pick"])
 
 
 def _without_fetching(items: list[_Item]) -> list[_Item]:
