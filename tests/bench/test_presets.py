@@ -53,6 +53,9 @@ def test_overrides_follow_the_seeds_epoch_rule_and_reject_bad_values():
     two = with_overrides(PRESETS["standard"], folds=(2, 4))
     assert [c.fold for c in plan_cells("mw-rlb15", two, ["act"])] == [2, 4]
     assert "--folds 2 4" in command_line("mw-rlb15", two, ("act",))
+    blind = with_overrides(PRESETS["standard"], goal=False)
+    assert not blind.goal and blind.object_state
+    assert command_line("mw-rlb15", blind, ("act",)).endswith("--no-goal --policies act")
     assert PRESETS["kitchen"].demo_noise == 0.7 and PRESETS["standard"].demo_noise == 0.0
     # The kitchen trains ACT-LoRA as the demo does (the recipe its skills were measured with).
     kitchen = PRESETS["kitchen"].recipes["act-lora"]

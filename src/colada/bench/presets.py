@@ -411,9 +411,10 @@ def with_overrides(
     rollouts: int | None = None,
     control: str | None = None,
     folds: tuple[int, ...] | None = None,
+    goal: bool | None = None,
 ) -> BenchPreset:
-    """The preset with `--demos` (per pretraining task), `--regimes`, `--rollouts`, `--control`
-    and `--folds` applied; None keeps the preset's value.
+    """The preset with `--demos` (per pretraining task), `--regimes`, `--rollouts`, `--control`,
+    `--folds` and `--no-goal` (`goal=False`) applied; None keeps the preset's value.
 
     With epochs per regime, a regime the preset does not list gets the epochs that keep the
     trajectories seen (demos x epochs) of the nearest listed regime, capped at the largest
@@ -430,6 +431,8 @@ def with_overrides(
         changes["control"] = control
     if folds is not None:
         changes["folds"] = tuple(int(k) for k in folds)
+    if goal is not None:
+        changes["goal"] = bool(goal)
     if regimes is not None:
         regimes = tuple(int(r) for r in regimes)
         changes["regimes"] = regimes

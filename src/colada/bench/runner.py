@@ -207,6 +207,8 @@ def command_line(suite: str, preset: BenchPreset, policies: Sequence[str]) -> st
             parts += ["--control", str(preset.control)]
         if preset.folds != base.folds:
             parts += ["--folds", *map(str, preset.folds or ())]
+        if base.goal and not preset.goal:
+            parts.append("--no-goal")
     if tuple(policies) != POLICIES:
         parts += ["--policies", *policies]
     return " ".join(parts)

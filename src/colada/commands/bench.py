@@ -40,6 +40,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="the suite's action space where it has several (kitchen: joint, the default, or ee)",
     )
     p.add_argument(
+        "--no-goal",
+        action="store_true",
+        help="no goal position in the state (Meta-World's target: a place the cameras may not "
+        "show); the preset's otherwise",
+    )
+    p.add_argument(
         "--policies",
         nargs="+",
         default=["act-lora", "act", "gmm-lora"],
@@ -79,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
         rollouts=args.rollouts,
         control=args.control,
         folds=None if args.folds is None else tuple(args.folds),
+        goal=False if args.no_goal else None,
     )
     out = args.out or f"bench-{args.suite}-{args.preset}"
     check_destination(out, "--out", "folder")
