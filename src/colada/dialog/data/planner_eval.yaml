@@ -566,3 +566,72 @@ cases:
   - {batch: 6, kind: tool, domain: machine_shop, text: "Cut the sheet using the guillotine, then bend it on the brake.", expect: [CUT, BEND]}
   - {batch: 6, kind: typo, domain: machine_shop, text: "bnd the sheet and fastn it", expect: [BEND, FASTEN]}
   - {batch: 6, kind: long, domain: machine_shop, text: "Okay, for the shelf bracket: cut two pieces from the flat bar, drill a hole near each end, knock the burrs off, bend them into an L shape, and screw them to the wall plate.", expect: [CUT, DRILL, DEBURR, BEND, FASTEN]}
+  # --- batch 7: written 2026-12-24 (session 12) before any run on them: numbered steps, fillers,
+  # the passive voice, adjectives on ingredients, ingredients and actions outside the domains
+  # (turkey, mustard, countersink, rivet), "cut the crusts off" beside cutting the sandwich.
+  # `--batch 7` scores them alone. -------------------------------------------------------------
+  - {batch: 7, kind: request, domain: kitchen, text: "Hi there! I'd love a sandwich. Bread on the plate, then ham, then cheese, then bread on top. Thanks!", expect: [B, H, C, T]}
+  - {batch: 7, kind: numbered, domain: kitchen, text: "1. bread 2. lettuce 3. tomato 4. bread", expect: [B, L, O, T]}
+  - {batch: 7, kind: numbered, domain: kitchen, text: "Step one, put the bread down. Step two, butter it. Step three, add the ham. Step four, top slice.", expect: [B, U, H, T]}
+  - {batch: 7, kind: filler, domain: kitchen, text: "um, so, bread first, uh, then some cheese, and, like, bread again", expect: [B, C, T]}
+  - {batch: 7, kind: passive, domain: kitchen, text: "The bread should be placed on the plate first, and then the ham should be added, followed by the top slice.", expect: [B, H, T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Bread, turkey, cheese, bread.", expect: [B, "?turkey", C, T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Bread, ham, a squirt of mustard, bread.", expect: [B, H, "?mustard", T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Put the bread down, add avocado and tomato, then the top bread.", expect: [B, "?avocado", O, T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Put the bread down, drizzle some olive oil on it, add the tomato, and close it.", expect: [B, "?olive oil", O, T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Bread, cheese, sprinkle a little pepper, bread.", expect: [B, C, "?pepper", T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Make it bread, ham, bread, and wrap it in foil.", expect: [B, H, T, "?wrap foil"]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Bread, cucumber slices, cheese, bread.", expect: [B, "?cucumber", C, T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Spread mayo on the bottom slice once it's down, then ham, then bread.", expect: [B, "?mayo", H, T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Bread, ham, pickles, bread.", expect: [B, H, "?pickles", T]}
+  - {batch: 7, kind: oov, domain: kitchen, text: "Bread, cheese, bread, then heat it up in the microwave.", expect: [B, C, T, "?microwave"]}
+  - {batch: 7, kind: slice, domain: kitchen, text: "Bread, ham, bread, then cut it into triangles.", expect: [B, H, T, X]}
+  - {batch: 7, kind: slice, domain: kitchen, text: "Place a slice of bread, put two slices of tomato on it, and then the other slice of bread.", expect: [B, O, T]}
+  - {batch: 7, kind: slice, domain: kitchen, text: "Cut the crusts off at the end: bread, cheese, bread.", expect: [B, C, T, "?crusts"]}
+  - {batch: 7, kind: slice, domain: kitchen, text: "Take the knife and slice the sandwich down the middle after you put bread, ham and bread.", expect: [B, H, T, X]}
+  - {batch: 7, kind: order, domain: kitchen, text: "Before you put the top slice on, add some lettuce. Bread, ham, top slice.", expect: [B, H, L, T]}
+  - {batch: 7, kind: order, domain: kitchen, text: "Ham goes on last before the lid. Bread, cheese, ham, bread.", expect: [B, C, H, T]}
+  - {batch: 7, kind: order, domain: kitchen, text: "Finally, cut it. But first: bread, butter, cheese, bread.", expect: [B, U, C, T, X]}
+  - {batch: 7, kind: order, domain: kitchen, text: "Add the cheese, but only after the tomato. Bread, tomato, cheese, bread.", expect: [B, O, C, T]}
+  - {batch: 7, kind: selfcorrect, domain: kitchen, text: "Bread, ham, no, turkey, bread.", expect: [B, "?turkey", T]}
+  - {batch: 7, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, lettuce, bread. Oh, and actually put the tomato in instead of the lettuce.", expect: [B, C, O, T]}
+  - {batch: 7, kind: selfcorrect, domain: kitchen, text: "Put the ham on, wait, the bread comes first. Bread, then ham, then bread.", expect: [B, H, T]}
+  - {batch: 7, kind: selfanswer, domain: kitchen, text: "Tomato or lettuce? Let's go with lettuce. Bread, lettuce, bread.", expect: [B, L, T]}
+  - {batch: 7, kind: selfanswer, domain: kitchen, text: "Should we cut it? Yes, cut it. Bread, cheese, bread first.", expect: [B, C, T, X]}
+  - {batch: 7, kind: typo, domain: kitchen, text: "bred, chease, tommato, bred", expect: [B, C, O, T]}
+  - {batch: 7, kind: typo, domain: kitchen, text: "put the bred on the plat, add hamm, then the top bred", expect: [B, H, T]}
+  - {batch: 7, kind: typo, domain: kitchen, text: "bread, letuce, butter, bread", expect: [B, L, U, T]}
+  - {batch: 7, kind: remark, domain: kitchen, text: "Bread, ham, cheese, bread. You're doing great, by the way.", expect: [B, H, C, T]}
+  - {batch: 7, kind: remark, domain: kitchen, text: "Thanks so much! Bread, lettuce, bread.", expect: [B, L, T]}
+  - {batch: 7, kind: remark, domain: kitchen, text: "Bread, tomato, cheese, bread. I really appreciate it.", expect: [B, O, C, T]}
+  - {batch: 7, kind: tool, domain: kitchen, text: "Put the bottom slice down, then grab the spatula and butter it, then ham and the top slice.", expect: [B, U, H, T]}
+  - {batch: 7, kind: short, domain: kitchen, text: "bread / ham / bread", expect: [B, H, T]}
+  - {batch: 7, kind: short, domain: kitchen, text: "bread-cheese-tomato-bread", expect: [B, C, O, T]}
+  - {batch: 7, kind: paraphrase, domain: kitchen, text: "Bread, smoked ham, sharp cheddar, crisp lettuce, bread.", expect: [B, H, C, L, T]}
+  - {batch: 7, kind: paraphrase, domain: kitchen, text: "Bread, a double layer of cheese, bread.", expect: [B, C, T]}
+  - {batch: 7, kind: request, domain: kitchen, text: "Bread, lettuce, tomato, bread. Can you do that?", expect: [B, L, O, T]}
+  - {batch: 7, kind: plain, domain: kitchen, text: "Put bread on the plate, put cheese on the bread, put tomato on the cheese, put bread on the tomato.", expect: [B, C, O, T]}
+  - {batch: 7, kind: mixed, domain: kitchen, text: "Bread, ham, bread, but without any butter.", expect: [B, H, T]}
+  - {batch: 7, kind: paraphrase, domain: kitchen, text: "Start with the bread, add lettuce, and top it off with another slice.", expect: [B, L, T]}
+  - {batch: 7, kind: long, domain: kitchen, text: "So what I'd like is pretty simple, really: start with a slice of bread on the plate, then put a good amount of butter on it with the spatula, then lay down the ham, and then the cheese, and then you can put the other slice of bread on top, and finish by cutting it in half.", expect: [B, U, H, C, T, X]}
+  - {batch: 7, kind: plain, domain: machine_shop, text: "Saw the bar to 200 mm, then drill a hole in the middle.", expect: [CUT, DRILL]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Drill the holes and then countersink them.", expect: [DRILL, "?countersink"]}
+  - {batch: 7, kind: short, domain: machine_shop, text: "Cut it, bend it, bolt it.", expect: [CUT, BEND, FASTEN]}
+  - {batch: 7, kind: order, domain: machine_shop, text: "Please file the edges smooth after you cut the plate.", expect: [CUT, DEBURR]}
+  - {batch: 7, kind: order, domain: machine_shop, text: "First bend the sheet, then drill it, and finally screw it to the base.", expect: [BEND, DRILL, FASTEN]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Weld the two pieces together, then grind the seam flat.", expect: ["?weld", "?grind"]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Cut the tube, then paint it.", expect: [CUT, "?paint"]}
+  - {batch: 7, kind: selfcorrect, domain: machine_shop, text: "Drill a pilot hole. Actually, no, just bend it.", expect: [BEND]}
+  - {batch: 7, kind: request, domain: machine_shop, text: "Could you please deburr the part? Thanks.", expect: [DEBURR]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Measure 50 mm from the end, mark it, and cut there.", expect: ["?measure", "?mark", CUT]}
+  - {batch: 7, kind: filler, domain: machine_shop, text: "Bend the plate, um, to about 45 degrees, and then fasten it.", expect: [BEND, FASTEN]}
+  - {batch: 7, kind: typo, domain: machine_shop, text: "drll two holes and debur them", expect: [DRILL, DEBURR]}
+  - {batch: 7, kind: order, domain: machine_shop, text: "After drilling, clean up the burrs. Drill first, obviously.", expect: [DRILL, DEBURR]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Polish the surface, then bolt the cover on.", expect: ["?polish", FASTEN]}
+  - {batch: 7, kind: selfanswer, domain: machine_shop, text: "Bend it twice? No, once is fine. Bend it.", expect: [BEND]}
+  - {batch: 7, kind: plain, domain: machine_shop, text: "Shear the sheet, deburr it, bend it, and screw the hinge on.", expect: [CUT, DEBURR, BEND, FASTEN]}
+  - {batch: 7, kind: tool, domain: machine_shop, text: "Use the drill press to bore a 6 mm hole.", expect: [DRILL]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Cut the flat bar, then stamp the part number on it.", expect: [CUT, "?stamp"]}
+  - {batch: 7, kind: request, domain: machine_shop, text: "Hi! For this job, just fasten the bracket to the frame, that's all.", expect: [FASTEN]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Cut three pieces, drill each one, and then pack them in the box.", expect: [CUT, DRILL, "?pack"]}
+  - {batch: 7, kind: oov, domain: machine_shop, text: "Rivet the panel to the frame after bending it.", expect: [BEND, "?rivet"]}
