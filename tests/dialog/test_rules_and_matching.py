@@ -100,6 +100,10 @@ def test_domains_load_and_fail_clearly(tmp_path):
     booly.write_text("name: x\nskills: {}\nvocabulary: {fillers: [on]}\n")
     with pytest.raises(ConfigError, match="quote it"):
         load_domain(booly)
+    twice = tmp_path / "twice.yaml"
+    twice.write_text("name: x\nonce: [cut]\nskills: {a: {description: a, terms: [a]}}\n")
+    with pytest.raises(ConfigError, match=r"twice\.yaml once: 'cut' is not a skill"):
+        load_domain(twice)
 
 
 def test_slot_validators():

@@ -443,3 +443,46 @@ def test_tools_purposes_news_and_fetching_are_no_steps(domain, text, expected):
 )  # fmt: skip
 def test_rules_titles_and_machinists_words(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # a temporal clause's step said again elsewhere only says where the other step goes
+        ("Before you close it, add some cheese. Bread, ham, top slice.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        ("After you put the bread down, butter it. Bread, ham, bread.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "place-top-bread"]),
+        # ...and is a step when it is said nowhere else
+        ("Before you put the top slice on, add tomato.", ["add-tomato", "place-top-bread"]),
+        # a skill a plan does once said twice is one step
+        ("Bread, ham, bread, bread on top.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        ("Bread, lettuce, bread, and cut it, and cut it.",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread", "cut-sandwich"]),
+        # the sandwich's cut, however it is cut
+        ("Bread, ham, bread, then cut it into triangles.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "cut-sandwich"]),
+    ],
+)  # fmt: skip
+def test_clause_references_and_steps_done_once(text, expected):
+    assert labels(KITCHEN, text) == expected
+
+
+def test_another_object_for_the_cut_and_a_list_item_that_sounds_like_a_step_are_asked_about():
+    # "cut the crusts off" is no cut of the sandwich: an unknown step, asked about
+    steps, _ = parse_steps(KITCHEN, "Cut the crusts off at the end: bread, cheese, bread.")
+    assert [s.domain_skill for s in steps] == [
+        "place-bottom-bread",
+        "add-cheese",
+        "place-top-bread",
+        None,
+    ]
+    assert (steps[-1].text, steps[-1].near_skill) == ("cut the crusts off", "cut-sandwich")
+    # "the top bred" in a list is not dropped: asked about as the top slice
+    steps, ignored = parse_steps(KITCHEN, "bread, cheese, then the top bred")
+    assert ignored == []
+    assert [(s.domain_skill, s.near_skill) for s in steps] == [
+        ("place-bottom-bread", None),
+        ("add-cheese", None),
+        (None, "place-top-bread"),
+    ]

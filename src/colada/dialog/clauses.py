@@ -257,10 +257,13 @@ def descriptive_words(text: str) -> tuple[tuple[str, int], ...]:
 
 @dataclass(frozen=True)
 class Ordered:
-    """A clause cut at a temporal subordinate clause: `first` happens before `then`."""
+    """A clause cut at a temporal subordinate clause: `first` happens before `then`.
+    `clause_first`: the subordinate clause is `first` ("after you place it") rather than
+    `then` ("before you close it")."""
 
     first: str
     then: str
+    clause_first: bool = True
 
 
 @lru_cache(maxsize=8192)
@@ -303,7 +306,7 @@ def temporal_parts(text: str) -> Ordered | None:
             return None
         if mark.lower_ in _BEFORE_MAIN:
             return Ordered(clause, main)
-        return Ordered(main, clause)
+        return Ordered(main, clause, clause_first=False)
     return None
 
 

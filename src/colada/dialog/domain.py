@@ -170,6 +170,10 @@ class DomainSkill:
     terms: tuple[str, ...]
     slots: tuple[Slot, ...] = ()
     acts_on: tuple[str, ...] = ()  # groups whose mention in the same words is placed first
+    # What the skill's verb may act on, when only that ("cut": the sandwich): another thing
+    # named as its object ("cut the crusts off") makes the step one no skill covers. Empty:
+    # any object ("cut the angle iron").
+    objects: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -197,6 +201,9 @@ class Domain:
     default_verb: str
     closing_skills: tuple[str, ...]
     source: str = ""
+    # Skills one plan does once (one bottom slice, one top slice, one cut): saying one again
+    # is the same step said twice.
+    once: tuple[str, ...] = ()
     # Words for the task itself ("sandwich", "job"): a request for it is not a step.
     task_nouns: tuple[str, ...] = ()
     # Tools a step is done with ("with the spatula", "use the hacksaw to cut"): naming one
@@ -269,6 +276,7 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
             _compile_terms(_require(spec, "terms", where, list), where),
             tuple(slots),
             tuple(spec.get("acts_on") or ()),
+            tuple(str(w) for w in spec.get("objects") or ()),
         )
     for sname, skill in skills.items():
         for g in skill.acts_on:
@@ -304,6 +312,10 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
     for c in closing:
         if c not in skills:
             raise ConfigError(f"{source} closing_skills: {c!r} is not a skill of the domain")
+    once = tuple(raw.get("once") or ())
+    for c in once:
+        if c not in skills:
+            raise ConfigError(f"{source} once: {c!r} is not a skill of the domain")
     stack: dict[str, float] = {}
     for sname, key in ((raw.get("stack_order") or {}).get("skills") or {}).items():
         if sname not in skills:
@@ -323,6 +335,7 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
         default_verb=str(raw.get("default_verb", "do")),
         closing_skills=closing,
         source=source,
+        once=once,
         task_nouns=tuple(str(w) for w in vocab.get("task_nouns", ())),
         instruments=tuple(str(w) for w in vocab.get("instruments", ())),
         stack_order=stack,

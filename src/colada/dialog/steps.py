@@ -18,7 +18,7 @@ the domain's words ("chese" -> "cheese").
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from itertools import pairwise
@@ -389,6 +389,8 @@ class _Item:
     action: bool = False  # the parser reads it as an instruction (starts with a verb)
     relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
     restated: bool = False  # "maybe some tomato, yeah tomato": said again, not again added
+    # (sentence, pair, part) in a temporal clause pair (_ordered_chunks); part "" for none
+    clause: tuple[int, int, str] = (-1, -1, "")
 
 
 def analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
@@ -680,10 +682,14 @@ def _drop_request(domain: Domain, segment: str) -> str:
     return (segment[:lo] + " " + segment[end:]).strip(" ,")
 
 
-def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
-    """A sentence's chunks in the order they happen ("butter it after you place it" reversed)."""
+def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]:
+    """A sentence's chunks in the order they happen ("butter it after you place it" reversed),
+    each with its part in a temporal clause pair: "" (none), "sub" (the subordinate clause, a
+    step that may only be the reference: "before you put the top slice on, add lettuce" says
+    where the lettuce goes), or "after"/"before" (the main clause, and where it goes against
+    the subordinate clause's step), and the pair's number in the sentence."""
     chunks = re.split(r",?\s*\b(?=(?:and then|then|after that|next)\b)", sentence)
-    out: list[str] = []
+    out: list[tuple[str, str, int]] = []
     for chunk in chunks:
         chunk = chunk.strip(" ,")
         if not chunk:
@@ -694,7 +700,7 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
             else None
         )
         if parts is None:
-            out.append(chunk)
+            out.append((chunk, "", -1))
             continue
         first, then = (_SUBJECT.sub("", p.strip(" ,")) for p in (parts.first, parts.then))
         # "after you place it": "it" is what the main clause acts on ("the bread").
@@ -718,7 +724,11 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[str]:
                     obj = acted[0] if acted else clauses.main_object(b)
                 if obj and not _PRONOUN.search(obj) and len(obj.split()) <= 3:
                     pair[k] = _PRONOUN.sub(obj, a, count=1)
-        out += pair
+        n = len(out)
+        if parts.clause_first:
+            out += [(pair[0], "sub", n), (pair[1], "after", n)]
+        else:
+            out += [(pair[0], "before", n), (pair[1], "sub", n)]
     return out
 
 
@@ -764,7 +774,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         before_previous = False
         pending_rank = 0
         sent = _strip_hows(domain, request_clause.sub("", sent))
-        for chunk in _ordered_chunks(domain, sent):
+        for chunk, part, pair in _ordered_chunks(domain, sent):
             for piece in _with_split(domain, _SPLIT.split(chunk)):
                 piece = (piece or "").strip(" ,")
                 if not piece:
@@ -832,6 +842,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         action=bool(leftover) and clauses.starts_with_action(piece),
                         relation=relation,
                         restated=restated,
+                        clause=(si, pair, part),
                     )
                 )
                 before_previous = False
@@ -987,6 +998,17 @@ def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
     return has_steps and len(item.leftover) <= 3
 
 
+def _foreign_object(domain: Domain, item: _Item, skill: str) -> bool:
+    """True when a skill whose verb acts on one thing (`DomainSkill.objects`: the kitchen's
+    cut, the sandwich) is given a thing the domain does not know as its object ("cut the
+    crusts off"); "cut it into triangles" and "slice the whole thing" are that skill."""
+    objects = domain.skills[skill].objects
+    if not objects or not item.leftover:
+        return False
+    after = [w for w in words(item.text)[1:] if w not in DETERMINERS]
+    return bool(after) and after[0] in item.leftover and after[0] not in objects
+
+
 def _where_spans(item: _Item) -> set[int]:
     """Indices of spans that say where a step goes ("ham on the cheese": the cheese)."""
     return {
@@ -1041,6 +1063,7 @@ def parse_steps(
     found: list[tuple[StepIntent, int, tuple[str, str]]] = []
     ignored: list[str] = []
     planned = {s.domain_skill for s in prior}
+    clause_of: dict[int, tuple[int, int, str]] = {}  # id(step) -> its item's clause
     take_back = False
     for item in items:
         if item.take_back and not item.text:
@@ -1072,7 +1095,8 @@ def parse_steps(
             and not first_span.target.startswith("group:")
             and item.text.split()[0] in domain.verbs
         )
-        if item.spans and (not item.leftover or led_by_skill):
+        foreign = led_by_skill and _foreign_object(domain, item, item.spans[0].target)
+        if item.spans and (not item.leftover or led_by_skill) and not foreign:
             where = _where_spans(item)
             located: list[StepIntent] = []
             closing: list[StepIntent] = []
@@ -1123,8 +1147,13 @@ def parse_steps(
                 new = located + new
             new = _objects_first(domain, new) + closing
         elif item.leftover or item.spans:
-            step_like = _in_domain(domain, item, item.sentence in stepped | dictated)
-            near = _near_target(domain, item) if step_like else None
+            in_list = item.sentence in stepped | dictated
+            step_like = _in_domain(domain, item, in_list)
+            near = _near_target(domain, item) if step_like or in_list else None
+            if foreign:  # "cut the crusts off": asked whether the sandwich's cut is meant
+                near = item.spans[0].target
+            # "add ham, then the top bred": a list item that sounds like a step is one
+            step_like = step_like or near is not None
             # Words to the robot or about the result ("surprise me", "make it tasty") are no
             # step, unless they sound like one ("red": bread).
             if step_like and (near is not None or item.spans or not clauses.is_remark(item.text)):
@@ -1144,6 +1173,8 @@ def parse_steps(
             continue
         else:
             ignored.append(item.text)
+        for s in new:
+            clause_of[id(s)] = item.clause
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
         if item.relation[0] == "instead":
@@ -1160,8 +1191,49 @@ def parse_steps(
             found[-1:-1] = entries
         else:
             found += entries
-    steps = _order(domain, found)
+    steps = _said_once(domain, _order(domain, _references_dropped(found, clause_of)))
     return [fill_slots(domain, s) for s in steps], ignored
+
+
+def _said_once(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
+    """A skill a plan does once (`Domain.once`: the top slice) said twice is one step: "the
+    bread comes first. Bread, then ham, then bread." A closing skill stays where it is said
+    last (after what goes under it), any other where it is said first."""
+    drop: set[int] = set()
+    for skill in domain.once:
+        at = [i for i, s in enumerate(steps) if s.domain_skill == skill]
+        drop.update(at[:-1] if skill in domain.closing_skills else at[1:])
+    return [s for i, s in enumerate(steps) if i not in drop]
+
+
+def _references_dropped(
+    found: list[tuple[StepIntent, int, tuple[str, str]]],
+    clause_of: Mapping[int, tuple[int, int, str]],
+) -> list[tuple[StepIntent, int, tuple[str, str]]]:
+    """A temporal clause's step said again elsewhere is only a reference: "Before you put the
+    top slice on, add some lettuce. Bread, ham, top slice." has one top slice, and the lettuce
+    goes right before it. The clause's step is dropped and its main clause's steps are placed
+    against the step said elsewhere."""
+    out = list(found)
+    for step, _, _ in found:
+        sentence, pair, part = clause_of.get(id(step), (-1, -1, ""))
+        if part != "sub" or step.domain_skill is None:
+            continue
+        twins = [
+            s
+            for s, _, _ in out
+            if s is not step
+            and s.domain_skill == step.domain_skill
+            and clause_of.get(id(s), (-1, -1, ""))[:2] != (sentence, pair)
+        ]
+        if not twins:
+            continue
+        out = [e for e in out if e[0] is not step]
+        for i, (s, rank, relation) in enumerate(out):
+            c = clause_of.get(id(s), (-1, -1, ""))
+            if c[:2] == (sentence, pair) and c[2] in ("after", "before") and not relation[0]:
+                out[i] = (s, rank, (c[2], "skill:" + step.domain_skill))
+    return out
 
 
 def _order(
@@ -1182,7 +1254,7 @@ def _order(
     for step, _, (where, anchor) in found:
         if where not in ("after", "before"):
             continue
-        targets = _targets(domain, anchor)
+        targets = {anchor[6:]} if anchor.startswith("skill:") else _targets(domain, anchor)
         twins = [s for s in steps if s is not step and s.domain_skill == step.domain_skill]
         if step.domain_skill is not None and twins:
             # "add the cheese after the lettuce. Bread, lettuce, cheese, bread": a rule about a
@@ -1190,6 +1262,8 @@ def _order(
             steps.remove(step)
             step = twins[0]
         at = [i for i, s in enumerate(steps) if s.domain_skill in targets and s is not step]
+        if not at and anchor.startswith("skill:"):
+            continue
         if not at:
             # "put the ham on after the cheese" with no cheese yet: the cheese is a step too.
             anchor_steps, _ = parse_steps(domain, anchor)

@@ -32,7 +32,7 @@ vocabulary:
             halves, fresh, sliced, thin, thick, nice, little, lot, lots, good, amount, them,
             of, for, you, i, we, can, could, would, will, should, like, want, need, let, us,
             just, again, right, side, middle, center, all, way, bunch, generous, well, is, end,
-            by, start, begin, finish, go, goes, after, before, are, be,
+            by, start, begin, finish, go, goes, come, comes, after, before, are, be,
             add, put, place, lay, set, stack, apply, use, get, take, grab, include, throw, pop,
             drop, cover, close, out, 'off', pile, lay, onto, topped, cap, lid, stick, toss, very,
             whole, thing, at, goes, together, layered, slather, between, two,
@@ -45,6 +45,8 @@ stack_order:
   skills: {place-bottom-bread: 0, place-top-bread: 2, cut-sandwich: 3}
 # Steps added later ("also add lettuce") go before these when they end the plan.
 closing_skills: [place-top-bread, cut-sandwich]
+# One bottom slice, one top slice, one cut: a plan holds each once.
+once: [place-bottom-bread, place-top-bread, cut-sandwich]
 groups:
   bread:
     terms: ['(?:slice|piece)s? of bread', 'bread', 'buns?',
@@ -81,6 +83,7 @@ skills:
             'butter (?:on|onto) (?:the |it)?(?:bread|toast|slice)?', 'butter']
   cut-sandwich:
     description: cut the sandwich in half
+    objects: [sandwich]  # "cut the crusts off" is another skill
     terms: ['(?:cut|slice|split|halve) (?:the |it |sandwich |the sandwich )?(?:sandwich )?(?:in|into) (?:half|halves|two)',
             '(?:cut|halve|split) (?:the |it|)(?:sandwich)?', 'halve', 'in half', 'cut',
             # "slice the sandwich" cuts it; "a slice of bread" is bread (the verb has an object)
