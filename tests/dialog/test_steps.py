@@ -468,6 +468,33 @@ def test_clause_references_and_steps_done_once(text, expected):
     assert labels(KITCHEN, text) == expected
 
 
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # why a step is done, as an infinitive, is no step
+        (SHOP, "Bend the tab to fit the frame, then drill it.", ["bend-sheet", "drill-hole"]),
+        # the place a step goes on, named as a step elsewhere too, is that step
+        (KITCHEN, "Put the cheese on top of the ham to keep it warm. Bread, ham, cheese, bread.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Put the ham on the cheese. Bread, cheese, ham, bread.",
+         ["place-bottom-bread", "add-cheese", "add-ham", "place-top-bread"]),
+        # a reminder is the step it reminds of, never a negated one
+        (KITCHEN, "Bread, cheese, and don't forget to butter it first, then bread.",
+         ["place-bottom-bread", "spread-butter", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, and remember to add ham, then bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Drill it and don't forget to deburr it.", ["drill-hole", "deburr-edges"]),
+        # what comes before a colon and the list after it names again is said once
+        (KITCHEN, "Don't forget the tomato: bread, tomato, bread.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        (KITCHEN, "Cut it at the end: bread, cheese, bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread", "cut-sandwich"]),
+    ],
+)  # fmt: skip
+def test_purposes_places_reminders_and_previews(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
 def test_another_object_for_the_cut_and_a_list_item_that_sounds_like_a_step_are_asked_about():
     # "cut the crusts off" is no cut of the sandwich: an unknown step, asked about
     steps, _ = parse_steps(KITCHEN, "Cut the crusts off at the end: bread, cheese, bread.")

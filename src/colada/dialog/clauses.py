@@ -229,6 +229,23 @@ def compares(text: str) -> bool:
 
 
 @lru_cache(maxsize=8192)
+def purpose_infinitives(text: str) -> tuple[tuple[int, int, str], ...]:
+    """(start, end, verb) of each infinitive that says why the main clause is done: "add
+    lettuce on the ham *to keep it fresh*", "bend it *to fit the frame*" (an adverbial clause
+    led by "to"). A complement stays: "remember to add ham", "use the knife to cut it"."""
+    out = []
+    for tok in _parse(text):
+        if tok.dep_ != "advcl" or tok.pos_ != "VERB" or tok.head.i > tok.i:
+            continue
+        to = next((c for c in tok.children if c.dep_ == "aux" and c.lower_ == "to"), None)
+        if to is None or to.i > tok.i:
+            continue
+        sub = sorted(tok.subtree, key=lambda t: t.i)
+        out.append((sub[0].idx, sub[-1].idx + len(sub[-1].text), tok.lemma_.lower()))
+    return tuple(out)
+
+
+@lru_cache(maxsize=8192)
 def verb_at(text: str, offset: int) -> bool:
     """True when the word starting at character `offset` is a verb or an auxiliary."""
     return any(t.idx == offset and t.pos_ in ("VERB", "AUX") for t in _parse(text))

@@ -69,7 +69,8 @@ LEAD_STRIP = re.compile(
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
-    r"make sure (?:to|you)|i think|maybe|just|how about|what about|the robot should|"
+    r"make sure (?:to|you)|remember to|be sure to|(?:don'?t|do not|never) forget(?: to)?|"
+    r"i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
 )
@@ -184,7 +185,11 @@ def _strip_hows(domain: Domain, sentence: str) -> str:
     after, before = _instrument_res(domain.instruments)
     parts = re.split(r"(,|\band then\b|\bthen\b|\band\b)", sentence)
     parts = [before.sub("", p.strip()) if i % 2 == 0 else p for i, p in enumerate(parts)]
-    return re.sub(r"\s+", " ", _PURPOSE.sub("", after.sub("", " ".join(parts)))).strip()
+    text = re.sub(r"\s+", " ", _PURPOSE.sub("", after.sub("", " ".join(parts)))).strip()
+    for start, end, verb in reversed(clauses.purpose_infinitives(text)):
+        if verb not in domain.verbs:  # "... to keep it fresh": why, not what
+            text = (text[:start] + text[end:]).strip()
+    return re.sub(r"\s+", " ", text)
 
 
 @lru_cache(maxsize=16)
@@ -759,6 +764,15 @@ def _is_title(domain: Domain, segment: str) -> bool:
     )
 
 
+def _previews(domain: Domain, segment: str, rest: str) -> bool:
+    """ "Don't forget the tomato: bread, tomato, bread.": what comes before a colon names only
+    steps the list after it names too, so it says nothing the list does not."""
+    head = LEAD_STRIP.sub("", segment.strip(" ,"))
+    spans, leftover = analyse(domain, head)
+    named = _targets(domain, head)
+    return bool(spans) and not leftover and bool(named) and named <= _targets(domain, rest)
+
+
 def _split(domain: Domain, text: str) -> list[_Item]:
     """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
     items: list[_Item] = []
@@ -766,7 +780,9 @@ def _split(domain: Domain, text: str) -> list[_Item]:
     segments = []
     for sent in sentences:
         *heads, last = sent.split(":")
-        segments += [seg for seg in heads if not _is_title(domain, seg)] + [last]
+        segments += [
+            seg for seg in heads if not _is_title(domain, seg) and not _previews(domain, seg, last)
+        ] + [last]
     kept = [d for d in (_drop_request(domain, seg) for seg in segments) if d.strip(" ,")]
     request, request_clause = _request_res(domain.task_nouns)
     for si, sent in enumerate(kept):
@@ -1141,6 +1157,14 @@ def parse_steps(
                 step = StepIntent(domain.skills[skill].description, skill, {}, item.text)
                 # "ham on a slice of bread": the place goes down before what goes on it.
                 (located if i in where else new).append(step)
+            if located and new and not item.clause[2]:
+                # "add lettuce on top of the ham": the ham is the place, a reference when the
+                # person names it as a step elsewhere too (_references_dropped)
+                pair = (-2, len(found), "")
+                for st in located:
+                    clause_of[id(st)] = (*pair[:2], "sub")
+                for st in new:
+                    clause_of[id(st)] = (*pair[:2], "after")
             if place_objects:
                 new = _object_placed(domain, located + new, counts)
             else:
@@ -1174,7 +1198,7 @@ def parse_steps(
         else:
             ignored.append(item.text)
         for s in new:
-            clause_of[id(s)] = item.clause
+            clause_of.setdefault(id(s), item.clause)
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
         if item.relation[0] == "instead":
