@@ -394,7 +394,8 @@ class _Item:
     action: bool = False  # the parser reads it as an instruction (starts with a verb)
     relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
     restated: bool = False  # "maybe some tomato, yeah tomato": said again, not again added
-    # (sentence, pair, part) in a temporal clause pair (_ordered_chunks); part "" for none
+    # (sentence, pair, part) in a temporal clause pair (_ordered_chunks); part "" for none.
+    # parse_steps keys a place and what goes on it the same way: (-2, n, "sub" | "after").
     clause: tuple[int, int, str] = (-1, -1, "")
 
 
@@ -1160,11 +1161,10 @@ def parse_steps(
             if located and new and not item.clause[2]:
                 # "add lettuce on top of the ham": the ham is the place, a reference when the
                 # person names it as a step elsewhere too (_references_dropped)
-                pair = (-2, len(found), "")
                 for st in located:
-                    clause_of[id(st)] = (*pair[:2], "sub")
+                    clause_of[id(st)] = (-2, len(found), "sub")
                 for st in new:
-                    clause_of[id(st)] = (*pair[:2], "after")
+                    clause_of[id(st)] = (-2, len(found), "after")
             if place_objects:
                 new = _object_placed(domain, located + new, counts)
             else:
