@@ -489,6 +489,12 @@ def test_clause_references_and_steps_done_once(text, expected):
          ["place-bottom-bread", "add-tomato", "place-top-bread"]),
         (KITCHEN, "Cut it at the end: bread, cheese, bread.",
          ["place-bottom-bread", "add-cheese", "place-top-bread", "cut-sandwich"]),
+        # the place an unknown step happens on goes down first when the plan lacks it
+        (KITCHEN, "Drizzle honey on a slice of bread, then add ham and the top slice.",
+         ["place-bottom-bread", "?add drizzle honey on a slice of bread", "add-ham",
+          "place-top-bread"]),
+        (KITCHEN, "Put bread on the plate, drizzle some honey on it, then add the top bread.",
+         ["place-bottom-bread", "?drizzle some honey on it", "place-top-bread"]),
     ],
 )  # fmt: skip
 def test_purposes_places_reminders_and_previews(domain, text, expected):

@@ -1026,6 +1026,27 @@ def _foreign_object(domain: Domain, item: _Item, skill: str) -> bool:
     return bool(after) and after[0] in item.leftover and after[0] not in objects
 
 
+def _places(
+    domain: Domain, item: _Item, counts: dict[str, int], planned: set[str | None]
+) -> list[StepIntent]:
+    """The steps that put down the place an unknown step happens on when the plan lacks it
+    ("drizzle honey on a slice of bread": the bottom bread)."""
+    out = []
+    for span in item.spans:
+        if not _WHERE.search(item.text[: span.start]):
+            continue
+        target = span.target
+        group = target[len("group:") :] if target.startswith("group:") else None
+        members = set(domain.groups[group].sequence) if group else {target}
+        if members & planned:
+            continue
+        skill = _group_member(domain, group, item.text, counts) if group else target
+        if group:
+            counts[group] = counts.get(group, 0) + 1
+        out.append(StepIntent(domain.skills[skill].description, skill, {}, item.text))
+    return out
+
+
 def _where_spans(item: _Item) -> set[int]:
     """Indices of spans that say where a step goes ("ham on the cheese": the cheese)."""
     return {
@@ -1185,6 +1206,9 @@ def parse_steps(
                     group = near[len("group:") :]
                     near = _group_member(domain, group, item.text, counts)
                     counts[group] = counts.get(group, 0) + 1
+                # "slap some ham on a slice of bread": the place goes down first, as it does
+                # under a step a skill names
+                new += _places(domain, item, counts, planned)
                 new.append(
                     StepIntent(_unknown_text(domain, item), None, {}, item.text, near_skill=near)
                 )
