@@ -635,3 +635,63 @@ cases:
   - {batch: 7, kind: request, domain: machine_shop, text: "Hi! For this job, just fasten the bracket to the frame, that's all.", expect: [FASTEN]}
   - {batch: 7, kind: oov, domain: machine_shop, text: "Cut three pieces, drill each one, and then pack them in the box.", expect: [CUT, DRILL, "?pack"]}
   - {batch: 7, kind: oov, domain: machine_shop, text: "Rivet the panel to the frame after bending it.", expect: [BEND, "?rivet"]}
+  # --- batch 8: written 2026-12-24 (session 12) after batch 7's held-out half was scored (its
+  # failures not read), before any run on them: run-on speech without punctuation, British and
+  # casual words ("chuck", "pop", "easy peasy"), reminders and afterthoughts, answers to the
+  # person's own questions, places named with "between" and "topped with". `--batch 8`. --------
+  - {batch: 8, kind: filler, domain: kitchen, text: "ok so first the bread then ham then cheese then bread again", expect: [B, H, C, T]}
+  - {batch: 8, kind: request, domain: kitchen, text: "Right, can we do bread, lettuce, tomato and then the other slice of bread?", expect: [B, L, O, T]}
+  - {batch: 8, kind: request, domain: kitchen, text: "I'd go bread, butter, cheese, bread, if that's alright.", expect: [B, U, C, T]}
+  - {batch: 8, kind: paraphrase, domain: kitchen, text: "Lay a slice of bread flat on the plate. Cover it with ham. Close it up.", expect: [B, H, T]}
+  - {batch: 8, kind: paraphrase, domain: kitchen, text: "Bread on the plate please, and then a bit of lettuce, and a slice of bread over the top.", expect: [B, L, T]}
+  - {batch: 8, kind: slice, domain: kitchen, text: "Start with a slice of bread. Put some sliced tomato on it. Then top it with the second slice and cut it diagonally.", expect: [B, O, T, X]}
+  - {batch: 8, kind: oov, domain: kitchen, text: "Bread, ham, and some coleslaw, then bread.", expect: [B, H, "?coleslaw", T]}
+  - {batch: 8, kind: oov, domain: kitchen, text: "Put the bread down and add a fried egg on it, then the top slice.", expect: [B, "?fried egg", T]}
+  - {batch: 8, kind: oov, domain: kitchen, text: "Bread, salami, cheese, bread.", expect: [B, "?salami", C, T]}
+  - {batch: 8, kind: oov, domain: kitchen, text: "Toast two slices of bread, then put cheese between them.", expect: ["?toast", B, C, T]}
+  - {batch: 8, kind: oov, domain: kitchen, text: "Bread, cheese, bread, and then wrap it up in paper for me.", expect: [B, C, T, "?wrap"]}
+  - {batch: 8, kind: oov, domain: kitchen, text: "Bread, ham, a little salt, bread.", expect: [B, H, "?salt", T]}
+  - {batch: 8, kind: selfcorrect, domain: kitchen, text: "Bread, then cheese, then tomato, no, lettuce, then bread.", expect: [B, C, L, T]}
+  - {batch: 8, kind: selfcorrect, domain: kitchen, text: "Bread, tomato, bread. Wait, put cheese in too, after the tomato.", expect: [B, O, C, T]}
+  - {batch: 8, kind: selfcorrect, domain: kitchen, text: "Bread, ham, cheese, bread. Actually, skip the cheese.", expect: [B, H, T]}
+  - {batch: 8, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, bread, and actually, make it ham instead of cheese.", expect: [B, H, T]}
+  - {batch: 8, kind: selfanswer, domain: kitchen, text: "Do I want tomato? Sure, why not. Bread, tomato, bread.", expect: [B, O, T]}
+  - {batch: 8, kind: selfanswer, domain: kitchen, text: "Butter? Yes please. So bread, butter, ham, bread.", expect: [B, U, H, T]}
+  - {batch: 8, kind: order, domain: kitchen, text: "Put the lettuce on after the ham: bread, ham, lettuce, bread.", expect: [B, H, L, T]}
+  - {batch: 8, kind: order, domain: kitchen, text: "Before the ham goes on, butter the bread. Bread, ham, bread.", expect: [B, U, H, T]}
+  - {batch: 8, kind: order, domain: kitchen, text: "Once the cheese is on, put the lettuce on, then close it. Bread and cheese first.", expect: [B, C, L, T]}
+  - {batch: 8, kind: slice, domain: kitchen, text: "Slice the sandwich in quarters once it's done: bread, ham, bread.", expect: [B, H, T, X]}
+  - {batch: 8, kind: paraphrase, domain: kitchen, text: "Use two slices of bread with ham in the middle.", expect: [B, H, T]}
+  - {batch: 8, kind: paraphrase, domain: kitchen, text: "Give me some bread, ham, and lettuce, and put the top slice on at the end.", expect: [B, H, L, T]}
+  - {batch: 8, kind: typo, domain: kitchen, text: "bread chese bread", expect: [B, C, T]}
+  - {batch: 8, kind: typo, domain: kitchen, text: "bread, lettuse, tomatoe, bread", expect: [B, L, O, T]}
+  - {batch: 8, kind: typo, domain: kitchen, text: "Plaec the bread, add the ahm, put the top slice.", expect: [B, H, T]}
+  - {batch: 8, kind: remark, domain: kitchen, text: "Bread, tomato, bread. That's it, thanks!", expect: [B, O, T]}
+  - {batch: 8, kind: remark, domain: kitchen, text: "Bread, ham, bread. Take your time, no pressure.", expect: [B, H, T]}
+  - {batch: 8, kind: remark, domain: kitchen, text: "Bread first, then ham, then bread. Easy peasy.", expect: [B, H, T]}
+  - {batch: 8, kind: tool, domain: kitchen, text: "With the knife, cut the sandwich in half after the top slice goes on. Bread, cheese, bread.", expect: [B, C, T, X]}
+  - {batch: 8, kind: tool, domain: kitchen, text: "Using the spatula, spread some butter on the bottom slice once it's on the plate, then ham, then bread.", expect: [B, U, H, T]}
+  - {batch: 8, kind: paraphrase, domain: kitchen, text: "Lettuce and tomato on bread, topped with bread.", expect: [B, L, O, T]}
+  - {batch: 8, kind: request, domain: kitchen, text: "The usual: bread, cheese, bread.", expect: [B, C, T]}
+  - {batch: 8, kind: slice, domain: kitchen, text: "Bread, butter, bread, and slice it.", expect: [B, U, T, X]}
+  - {batch: 8, kind: oov, domain: kitchen, text: "Bread, ham, bread, and peel the crust off.", expect: [B, H, T, "?crust"]}
+  - {batch: 8, kind: request, domain: kitchen, text: "I'd like it with ham and cheese on bread, please, with a top slice.", expect: [B, H, C, T]}
+  - {batch: 8, kind: paraphrase, domain: kitchen, text: "Pop a slice of bread down, chuck some ham on, then a slice on top.", expect: [B, H, T]}
+  - {batch: 8, kind: filler, domain: kitchen, text: "Okay, um, bread, and, uh, tomato, and, you know, bread.", expect: [B, O, T]}
+  - {batch: 8, kind: plain, domain: kitchen, text: "Place bread, place lettuce, place cheese, place bread.", expect: [B, L, C, T]}
+  - {batch: 8, kind: plain, domain: machine_shop, text: "Cut the rod into two pieces and deburr both ends.", expect: [CUT, DEBURR]}
+  - {batch: 8, kind: plain, domain: machine_shop, text: "Drill four holes, then bolt the plate to the bench.", expect: [DRILL, FASTEN]}
+  - {batch: 8, kind: plain, domain: machine_shop, text: "Bend the sheet 90 degrees, then screw it on.", expect: [BEND, FASTEN]}
+  - {batch: 8, kind: request, domain: machine_shop, text: "Could you cut this pipe for me and file the edges?", expect: [CUT, DEBURR]}
+  - {batch: 8, kind: oov, domain: machine_shop, text: "Sand the part smooth, then drill it.", expect: ["?sand", DRILL]}
+  - {batch: 8, kind: oov, domain: machine_shop, text: "Cut the sheet, then weld the seams.", expect: [CUT, "?weld"]}
+  - {batch: 8, kind: selfcorrect, domain: machine_shop, text: "Bend it. No wait, cut it first, then bend it.", expect: [CUT, BEND]}
+  - {batch: 8, kind: order, domain: machine_shop, text: "Drill the hole after you bend the bracket.", expect: [BEND, DRILL]}
+  - {batch: 8, kind: remark, domain: machine_shop, text: "Deburr the edges, and thanks a lot.", expect: [DEBURR]}
+  - {batch: 8, kind: short, domain: machine_shop, text: "cut it then drill it then fasten it", expect: [CUT, DRILL, FASTEN]}
+  - {batch: 8, kind: oov, domain: machine_shop, text: "Cut the steel to 300 mm, and anodize it afterwards.", expect: [CUT, "?anodize"]}
+  - {batch: 8, kind: paraphrase, domain: machine_shop, text: "Tighten the screws on the cover.", expect: [FASTEN]}
+  - {batch: 8, kind: selfanswer, domain: machine_shop, text: "Should I bend it? Yes, bend the tab and then drill a hole.", expect: [BEND, DRILL]}
+  - {batch: 8, kind: oov, domain: machine_shop, text: "Clamp the part, drill it, and unclamp it.", expect: ["?clamp", DRILL, "?unclamp"]}
+  - {batch: 8, kind: oov, domain: machine_shop, text: "Bore two holes and countersink them, then screw the lid on.", expect: [DRILL, "?countersink", FASTEN]}
+  - {batch: 8, kind: paraphrase, domain: machine_shop, text: "Make a cut at 50 mm, then break the edges.", expect: [CUT, DEBURR]}
