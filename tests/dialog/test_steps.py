@@ -501,6 +501,32 @@ def test_purposes_places_reminders_and_previews(domain, text, expected):
     assert labels(domain, text) == expected
 
 
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # an afterthought adds a step, and where it goes may follow on its own
+        (KITCHEN, "Bread, cheese, bread. Oh wait, add ham too, before the cheese.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # a step taken out after the list is taken out wherever it stands...
+        (KITCHEN, "Bread, ham, tomato, bread. Actually, leave out the tomato.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # ...but "not too much" only says how much
+        (KITCHEN, "Bread, tomato, bread, but not too much tomato.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        # "it's" in a temporal clause is the thing the other clause acts on
+        (KITCHEN, "Butter the bread once it's on the plate, then cheese, then bread.",
+         ["place-bottom-bread", "spread-butter", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Could we have bread, ham and bread?",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a rare verb before "it" is an action the tagger missed, kept as an unknown step
+        (SHOP, "Cut the bar, deburr it, and unscrew it.",
+         ["cut-metal", "deburr-edges", "?unscrew it"]),
+    ],
+)  # fmt: skip
+def test_afterthoughts_removals_and_rare_verbs(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
 def test_another_object_for_the_cut_and_a_list_item_that_sounds_like_a_step_are_asked_about():
     # "cut the crusts off" is no cut of the sandwich: an unknown step, asked about
     steps, _ = parse_steps(KITCHEN, "Cut the crusts off at the end: bread, cheese, bread.")

@@ -68,6 +68,8 @@ def clear_cache() -> None:
 def starts_with_action(text: str) -> bool:
     """True when the clause is an instruction: its first word is a verb ("drizzle some honey")."""
     doc = _parse(text)
+    if len(doc) >= 2 and doc[0].is_alpha and not doc[0].is_stop and doc[1].lower_ in ("it", "them"):
+        return True  # "unclamp it", "unscrew it": a rare verb the tagger takes for another
     for tok in doc:
         if tok.pos_ in ("ADV", "INTJ", "PUNCT") or tok.dep_ in ("advmod", "intj"):
             continue  # "then drizzle", "just sprinkle"

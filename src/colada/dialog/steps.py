@@ -51,6 +51,13 @@ NEGATION = re.compile(
     r"remove|take out|take off|take away|get rid of|drop|forget|delete|cancel|minus|except)\b"
 )
 
+# Words that take a step out ("skip the cheese"), not ones that only qualify it ("not too much").
+_REMOVES = re.compile(
+    r"^\s*(?:(?:but|and|please|just|actually)\s+)*(?:no|without|skip|omit|hold|leave out|"
+    r"leave off|don'?t (?:add|put|use|include)|do not (?:add|put|use|include)|remove|take out|"
+    r"take off|take away|get rid of|drop|forget|cancel|minus)\b"
+)
+
 # Sequencing words that end a step (kept as separators when splitting).
 _SPLIT = re.compile(
     r"\s*(?:[.;!?]+(?:\s|$)|,|\band then\b|\bthen\b|\bafter that\b|\bafterwards\b|\bafter which\b|"
@@ -70,6 +77,7 @@ LEAD_STRIP = re.compile(
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
     r"make sure (?:to|you)|remember to|be sure to|(?:don'?t|do not|never) forget(?: to)?|"
+    r"(?:can|could|shall) we (?:do|have|get|make|go with)|"
     r"i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
@@ -708,7 +716,10 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
         if parts is None:
             out.append((chunk, "", -1))
             continue
-        first, then = (_SUBJECT.sub("", p.strip(" ,")) for p in (parts.first, parts.then))
+        first, then = (
+            re.sub(r"\b(it|that)'s\b", r"\1 is", _SUBJECT.sub("", p.strip(" ,")))
+            for p in (parts.first, parts.then)
+        )
         # "after you place it": "it" is what the main clause acts on ("the bread").
         pair = [first, then]
         for k in (0, 1):
@@ -808,7 +819,13 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 pending_rank = 0
                 if _SOCIAL.match(piece) or (_MAY.match(piece) and clauses.frees_the_robot(piece)):
                     continue
+                piece = re.sub(r"^(?:oh|ah|uh|hmm)\b[ ,]*", "", piece)  # "oh wait, ..."
                 take_back = bool(_TAKE_BACK.match(piece))
+                if re.search(r"\b(?:too|also|as well)\b", piece):
+                    # "Wait, put cheese in too": an afterthought adds a step, takes none back
+                    take_back = False
+                    if items and items[-1].take_back and not items[-1].text:
+                        items.pop()
                 piece = _TAKE_BACK.sub("", piece)
                 restated = bool(_RESTATE.match(piece))
                 piece = _RESTATE.sub("", piece)
@@ -828,6 +845,19 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if not piece or request.match(piece):
                     if take_back:
                         items.append(_Item("", take_back=True, sentence=si))
+                    continue
+                lone = re.match(r"^(after|before)\s+(?:the\s+)?(.+)$", piece)
+                if (
+                    lone
+                    and items
+                    and items[-1].sentence == si
+                    and items[-1].spans
+                    and not items[-1].relation[0]
+                    and analyse(domain, lone.group(2))[1] == []
+                    and analyse(domain, lone.group(2))[0]
+                ):
+                    # "put cheese in too, after the tomato": where the step before goes
+                    items[-1] = replace(items[-1], relation=(lone.group(1), lone.group(2)))
                     continue
                 relation = ("", "")
                 instead = re.match(r"^(.+?)\s+instead of\s+(?:the )?(.+)$", piece)
@@ -1118,11 +1148,13 @@ def parse_steps(
             last = found[-1][0]
             if not item.negated or any(sp.target == last.domain_skill for sp in item.spans):
                 found.pop()
-            take_back = False
-            if item.negated:
-                continue
         take_back = False
         if item.negated:
+            # "Bread, ham, cheese, bread. Skip the cheese.": a step said before is taken out
+            named = {sp.target for i, sp in enumerate(item.spans) if i not in _where_spans(item)}
+            at = [i for i, (s, _, _) in enumerate(found) if s.domain_skill in named]
+            if at and _REMOVES.match(_outside(item.text, item.spans)):
+                del found[at[-1]]
             ignored.append(item.text)
             continue
         new: list[StepIntent] = []
