@@ -695,3 +695,63 @@ cases:
   - {batch: 8, kind: oov, domain: machine_shop, text: "Clamp the part, drill it, and unclamp it.", expect: ["?clamp", DRILL, "?unclamp"]}
   - {batch: 8, kind: oov, domain: machine_shop, text: "Bore two holes and countersink them, then screw the lid on.", expect: [DRILL, "?countersink", FASTEN]}
   - {batch: 8, kind: paraphrase, domain: machine_shop, text: "Make a cut at 50 mm, then break the edges.", expect: [CUT, DEBURR]}
+  # --- batch 9, written 2026-12-24 before any run on it: relations by position ("under the
+  # cheese", "between them", "the other way round"), a swap by "make that", condiments and
+  # vegetables out of the domain, actions after the sandwich (grill, wrap, melt), a person who
+  # says where they will be, a shop job told as one long run-on sentence.
+  - {batch: 9, kind: plain, domain: kitchen, text: "Bottom bread, then cheese, then tomato, then top bread.", expect: [B, C, O, T]}
+  - {batch: 9, kind: paraphrase, domain: kitchen, text: "Start with a slice of bread. On that goes the ham. Finish with bread.", expect: [B, H, T]}
+  - {batch: 9, kind: paraphrase, domain: kitchen, text: "Stack ham on bread and then lettuce, and cover it with bread.", expect: [B, H, L, T]}
+  - {batch: 9, kind: paraphrase, domain: kitchen, text: "First butter, then cheese, both on a slice of bread, then the second slice.", expect: [B, U, C, T]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Bread, cheese, and a few pickles, then bread.", expect: [B, C, "?pickles", T]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Put bread down, sprinkle some salt, add tomato, top slice.", expect: [B, "?sprinkle salt", O, T]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Bread, ham, a squirt of ketchup, bread.", expect: [B, H, "?ketchup", T]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Bread, cheese, bread, and then grill it.", expect: [B, C, T, "?grill"]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Bread, avocado, tomato, bread.", expect: [B, "?avocado", O, T]}
+  - {batch: 9, kind: order, domain: kitchen, text: "Add the cheese last before the top slice: bread, ham, lettuce, cheese, bread.", expect: [B, H, L, C, T]}
+  - {batch: 9, kind: order, domain: kitchen, text: "Bread, then lettuce and ham, but the ham goes before the lettuce, then bread.", expect: [B, H, L, T]}
+  - {batch: 9, kind: order, domain: kitchen, text: "Finally the top slice, but first bread, then butter and cheese.", expect: [B, U, C, T]}
+  - {batch: 9, kind: order, domain: kitchen, text: "After the bread goes down, add tomato; after the tomato, lettuce; after that, the top slice.", expect: [B, O, L, T]}
+  - {batch: 9, kind: selfcorrect, domain: kitchen, text: "Bread, ham, actually make that turkey, bread.", expect: [B, "?turkey", T]}
+  - {batch: 9, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, lettuce, no, skip the lettuce, bread.", expect: [B, C, T]}
+  - {batch: 9, kind: selfcorrect, domain: kitchen, text: "Put ham on, sorry, I meant cheese, on a slice of bread, and then the top.", expect: [B, C, T]}
+  - {batch: 9, kind: selfanswer, domain: kitchen, text: "Any butter? Nah. Bread, lettuce, bread.", expect: [B, L, T]}
+  - {batch: 9, kind: selfanswer, domain: kitchen, text: "What goes on it? Ham and cheese. Bread on both sides.", expect: [B, H, C, T]}
+  - {batch: 9, kind: slice, domain: kitchen, text: "Bread, tomato, cheese, bread, then cut it diagonally.", expect: [B, O, C, T, X]}
+  - {batch: 9, kind: slice, domain: kitchen, text: "Two slices of bread with lettuce between them, halved.", expect: [B, L, T, X]}
+  - {batch: 9, kind: slice, domain: kitchen, text: "Put a slice of bread down, a slice of cheese, a slice of ham, and a slice of bread.", expect: [B, C, H, T]}
+  - {batch: 9, kind: request, domain: kitchen, text: "Hey robot, good morning! Could I get bread, ham, tomato, bread?", expect: [B, H, O, T]}
+  - {batch: 9, kind: request, domain: kitchen, text: "I'm really hungry. Let's do bread with cheese and ham and a lid.", expect: [B, C, H, T]}
+  - {batch: 9, kind: remark, domain: kitchen, text: "Bread, lettuce, bread, and be careful with the knife.", expect: [B, L, T]}
+  - {batch: 9, kind: remark, domain: kitchen, text: "Bread, butter, ham, bread. I'll be over there answering emails.", expect: [B, U, H, T]}
+  - {batch: 9, kind: typo, domain: kitchen, text: "bred, hamm, chease, bred", expect: [B, H, C, T]}
+  - {batch: 9, kind: typo, domain: kitchen, text: "Put the brad on the plate, ad tomato, put brad on top.", expect: [B, O, T]}
+  - {batch: 9, kind: long, domain: kitchen, text: "So what I'd like is a slice of bread on the plate to start, then a thin layer of butter spread over it, after which you put on the cheese and the ham, and to finish it all off another slice of bread on top, and then if you could cut it in half that would be great.", expect: [B, U, C, H, T, X]}
+  - {batch: 9, kind: filler, domain: kitchen, text: "Alright, let's see... bread, um, cheese, lettuce, yeah, and bread.", expect: [B, C, L, T]}
+  - {batch: 9, kind: paraphrase, domain: kitchen, text: "Lay down a slice, heap on the lettuce, slap the tomato on, cover with bread.", expect: [B, L, O, T]}
+  - {batch: 9, kind: paraphrase, domain: kitchen, text: "I want ham layered on buttered bread, closed with another slice.", expect: [B, U, H, T]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Bread, cheese, bread, then wrap it in foil.", expect: [B, C, T, "?wrap foil"]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Bread, ham, cheese, then melt the cheese, then bread.", expect: [B, H, C, "?melt", T]}
+  - {batch: 9, kind: tool, domain: kitchen, text: "Grab the spatula and butter the bottom slice, then add lettuce and the top slice.", expect: [B, U, L, T]}
+  - {batch: 9, kind: plain, domain: kitchen, text: "Place the bottom bread. Add the tomato. Add the cheese. Place the top bread. Cut the sandwich.", expect: [B, O, C, T, X]}
+  - {batch: 9, kind: paraphrase, domain: kitchen, text: "Cheese and lettuce between two slices of bread.", expect: [B, C, L, T]}
+  - {batch: 9, kind: oov, domain: kitchen, text: "Bread, lettuce, some sliced cucumber, bread.", expect: [B, L, "?cucumber", T]}
+  - {batch: 9, kind: order, domain: kitchen, text: "Before you put the top slice on, add tomato. Start with bread and ham.", expect: [B, H, O, T]}
+  - {batch: 9, kind: order, domain: kitchen, text: "Bread, cheese, bread. Oh, and lettuce under the cheese.", expect: [B, L, C, T]}
+  - {batch: 9, kind: selfcorrect, domain: kitchen, text: "Bread, ham, bread. Actually, add cheese too.", expect: [B, H, C, T]}
+  - {batch: 9, kind: plain, domain: machine_shop, text: "Cut the bar to length, drill two holes, and deburr them.", expect: [CUT, DRILL, DEBURR]}
+  - {batch: 9, kind: plain, domain: machine_shop, text: "Bend the flange, then screw it to the frame.", expect: [BEND, FASTEN]}
+  - {batch: 9, kind: oov, domain: machine_shop, text: "Cut the tube, polish it, then drill a hole.", expect: [CUT, "?polish", DRILL]}
+  - {batch: 9, kind: oov, domain: machine_shop, text: "Tap the hole after drilling it.", expect: [DRILL, "?tap"]}
+  - {batch: 9, kind: oov, domain: machine_shop, text: "Paint the bracket once it's bent.", expect: [BEND, "?paint"]}
+  - {batch: 9, kind: request, domain: machine_shop, text: "Hi there, I need a bracket made: cut the sheet, bend it, drill it.", expect: [CUT, BEND, DRILL]}
+  - {batch: 9, kind: selfcorrect, domain: machine_shop, text: "Drill it, then bend it, no, the other way round.", expect: [BEND, DRILL]}
+  - {batch: 9, kind: typo, domain: machine_shop, text: "cutt the plate and debur it", expect: [CUT, DEBURR]}
+  - {batch: 9, kind: paraphrase, domain: machine_shop, text: "Saw the stock in half and smooth the cut ends.", expect: [CUT, DEBURR]}
+  - {batch: 9, kind: paraphrase, domain: machine_shop, text: "Put a 90 degree fold in the sheet and bolt it down.", expect: [BEND, FASTEN]}
+  - {batch: 9, kind: order, domain: machine_shop, text: "Before bending, drill the holes.", expect: [DRILL, BEND]}
+  - {batch: 9, kind: remark, domain: machine_shop, text: "Cut the rod. Careful, it's sharp.", expect: [CUT]}
+  - {batch: 9, kind: short, domain: machine_shop, text: "drill and deburr", expect: [DRILL, DEBURR]}
+  - {batch: 9, kind: oov, domain: machine_shop, text: "Scribe a line on the part, then cut along it.", expect: ["?scribe line", CUT]}
+  - {batch: 9, kind: selfanswer, domain: machine_shop, text: "Deburr it? Yeah, after the cut. Cut it first.", expect: [CUT, DEBURR]}
+  - {batch: 9, kind: long, domain: machine_shop, text: "Okay so take the aluminium sheet, cut it down to 200 by 100, then put a bend in it along the long edge, drill a hole in each corner and screw it onto the panel.", expect: [CUT, BEND, DRILL, FASTEN]}
