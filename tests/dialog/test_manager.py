@@ -159,12 +159,12 @@ def test_unsure_step_is_confirmed_with_a_short_question():
 
 
 def test_a_word_that_sounds_like_a_domain_word_is_asked_about():
-    """Whisper heard "Bread, then tomato, ..." as "Bred. Then tomato. ...": "bred" sounds as
-    "bread" does, so the robot asks instead of asking to be taught "add bred"."""
+    """ "Brad. Then tomato. ...": "brad" sounds as "bread" does, so the robot asks instead of
+    asking to be taught "add brad" (Whisper's "Bred" the kitchen lists as bread outright)."""
     dm = DialogManager(KITCHEN)
     dm.start()
-    replies = dm.hear("Bred. Then tomato. Then cheese. Then bread. Then cut it.")
-    assert replies[0].text == 'When you said "add bred", do you mean place bottom bread?'
+    replies = dm.hear("Brad. Then tomato. Then cheese. Then bread. Then cut it.")
+    assert replies[0].text == 'When you said "add brad", do you mean place bottom bread?'
     dm.hear("yes")
     assert [s.skill for s in dm.plan] == [
         "place-bottom-bread", "add-tomato", "add-cheese", "place-top-bread", "cut-sandwich",

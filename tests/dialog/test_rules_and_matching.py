@@ -104,6 +104,16 @@ def test_domains_load_and_fail_clearly(tmp_path):
     twice.write_text("name: x\nonce: [cut]\nskills: {a: {description: a, terms: [a]}}\n")
     with pytest.raises(ConfigError, match=r"twice\.yaml once: 'cut' is not a skill"):
         load_domain(twice)
+    slips = tmp_path / "slips.yaml"
+    slips.write_text(
+        "name: x\nskills: {a: {description: a, terms: [a]}}\n"
+        "vocabulary: {verbs: [add], misspellings: {bred: bread}}\n"
+    )
+    with pytest.raises(ConfigError, match=r"'bred' stands for 'bread', which is not one of"):
+        load_domain(slips)
+    slips.write_text("name: x\nskills: {}\nvocabulary: {misspellings: [bred]}\n")
+    with pytest.raises(ConfigError, match="misspellings: expected a mapping"):
+        load_domain(slips)
 
 
 def test_slot_validators():

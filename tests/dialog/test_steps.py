@@ -148,10 +148,15 @@ def near(domain, text):
 
 def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
     # Whisper's transcripts of "Bread, then tomato, then cheese, then bread, then cut it."
-    # (the development half of planner_asr.yaml): "bred" sounds as "bread" does, and the
-    # later bread is the top one.
-    assert near(KITCHEN, "Bred. Then tomato. Then cheese. Then bread. Then cut it.") == [
-        ("?add bred", "place-bottom-bread"),
+    # (the development half of planner_asr.yaml) begin "Bred.": the kitchen lists that slip
+    # as bread. "Brad" it does not list; it sounds as "bread" does, so it is asked about, and
+    # the later bread is the top one.
+    assert near(KITCHEN, "Bred. Then tomato.") == [
+        ("place-bottom-bread", None),
+        ("add-tomato", None),
+    ]
+    assert near(KITCHEN, "Brad. Then tomato. Then cheese. Then bread. Then cut it.") == [
+        ("?add brad", "place-bottom-bread"),
         ("add-tomato", None),
         ("add-cheese", None),
         ("place-top-bread", None),
@@ -174,7 +179,7 @@ def test_misheard_words_are_asked_about_as_the_skill_they_sound_like():
         "place-top-bread",
     )
     # the OpenAI-compatible planner's steps are read the same way
-    assert step_from_text(KITCHEN, "add bred").near_skill == "place-bottom-bread"
+    assert step_from_text(KITCHEN, "add brad").near_skill == "place-bottom-bread"
 
 
 def test_speech_recognition_slips_are_heard_again():
@@ -537,11 +542,42 @@ def test_another_object_for_the_cut_and_a_list_item_that_sounds_like_a_step_are_
         None,
     ]
     assert (steps[-1].text, steps[-1].near_skill) == ("cut the crusts off", "cut-sandwich")
-    # "the top bred" in a list is not dropped: asked about as the top slice
-    steps, ignored = parse_steps(KITCHEN, "bread, cheese, then the top bred")
+    # "the top brad" in a list is not dropped: asked about as the top slice
+    steps, ignored = parse_steps(KITCHEN, "bread, cheese, then the top brad")
     assert ignored == []
     assert [(s.domain_skill, s.near_skill) for s in steps] == [
         ("place-bottom-bread", None),
         ("add-cheese", None),
         (None, "place-top-bread"),
     ]
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a lone "after the tomato" opening a sentence places the step that follows it
+        (KITCHEN, "Bread, tomato, bread. After the tomato, lettuce.",
+         ["place-bottom-bread", "add-tomato", "add-lettuce", "place-top-bread"]),
+        # every conjunct of "start with X and Y" comes first, wherever the words stand
+        (KITCHEN, "Cheese and then the top bread. Start with bread and ham.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # a pseudo-cleft around the list is no step
+        (KITCHEN, "So what I'd like you to do is bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a list item that is only "the top" is the top slice
+        (KITCHEN, "Bread, cheese, and then the top.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # the verb after its object
+        (KITCHEN, "Bread, then a thin layer of butter spread over it, then ham, then bread.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "place-top-bread"]),
+        (SHOP, "Cut the bar, then smooth both cut ends.", ["cut-metal", "deburr-edges"]),
+    ],
+)  # fmt: skip
+def test_places_by_position_openings_clefts_and_late_verbs(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
+def test_real_words_the_domain_names_as_slips_are_corrected():
+    # "bred" and "ad" are English words, so only the domain's own list turns them
+    assert correct_typos(KITCHEN, "ad ham on the bred") == "add ham on the bread"
+    assert correct_typos(SHOP, "ad a bred") == "ad a bred"

@@ -213,6 +213,9 @@ class Domain:
     # skill -> key, others `default_stack`; empty when only order words decide.
     stack_order: Mapping[str, float] = field(default_factory=dict)
     default_stack: float = 1.0
+    # Words that are English words themselves but, typed here, are a slip for a domain word
+    # ("bred" for bread, "ad" for add): the typo corrector leaves real words alone otherwise.
+    misspellings: Mapping[str, str] = field(default_factory=dict)
 
     def descriptions(self) -> dict[str, str]:
         """Skill name -> canonical description, for matching or for a library built from it."""
@@ -316,6 +319,19 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
     for c in once:
         if c not in skills:
             raise ConfigError(f"{source} once: {c!r} is not a skill of the domain")
+    misspellings = vocab.get("misspellings") or {}
+    if not isinstance(misspellings, dict):
+        raise ConfigError(f"{source} vocabulary.misspellings: expected a mapping of word: word")
+    for typo, word in misspellings.items():
+        if not (isinstance(typo, str) and isinstance(word, str)):
+            raise ConfigError(
+                f"{source} vocabulary.misspellings: expected words, got {typo!r}: {word!r}"
+            )
+        if word not in set(vocab.get("verbs", ())) | set(vocab.get("nouns", ())):
+            raise ConfigError(
+                f"{source} vocabulary.misspellings: {typo!r} stands for {word!r}, "
+                "which is not one of the vocabulary's verbs or nouns"
+            )
     stack: dict[str, float] = {}
     for sname, key in ((raw.get("stack_order") or {}).get("skills") or {}).items():
         if sname not in skills:
@@ -340,6 +356,7 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
         instruments=tuple(str(w) for w in vocab.get("instruments", ())),
         stack_order=stack,
         default_stack=float((raw.get("stack_order") or {}).get("default", 1.0)),
+        misspellings={str(k): str(v) for k, v in misspellings.items()},
     )
 
 

@@ -88,7 +88,7 @@ _TRAIL_STRIP = re.compile(
 # Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
 _FILLERS = re.compile(
     r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
-    r"here'?s what i'?d like|what i want you to do is|so what i want is|i'?d say|"
+    r"here'?s what i'?d like|(?:so )?what i(?:'?d| would)? (?:like|want|need)(?: you to do)? is|i'?d say|"
     r"if you (?:can|could|would|don'?t mind|please)|in (?:that|this) order|as follows)\b"
 )
 # A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
@@ -123,6 +123,10 @@ _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
     r"^(?:first(?:ly)?|first of all|to start(?: with)?|to begin(?: with)?|start (?:with|by|off)|"
     r"begin (?:with|by)|before everything|before anything)\b|\b(?:first|at the start|to start)$"
+)
+# "Start with bread and ham": the conjuncts joined by "and" right after the opening words.
+_OPENING = re.compile(
+    r"\b(?:start|begin)(?: off)? with\b[^,;.!?]*?\band\b[^,;.!?]*?(?=\s*(?:[,;.!?]|\bthen\b|\bnext\b|$))"
 )
 _LAST = re.compile(
     r"^(?:finally|lastly|last(?: of all)?|to finish|at the end)\b|"
@@ -374,6 +378,8 @@ def correct_typos(domain: Domain, text: str) -> str:
 
     def fix(m: re.Match[str]) -> str:
         w = m.group(0)
+        if w in domain.misspellings:
+            return domain.misspellings[w]
         if w in known or len(w) < 3 or _is_number(w) or w in _english_words():
             return w
         cands = [b for b in base if _edits1(w, b)]
@@ -801,12 +807,22 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         verb = ""
         before_previous = False
         pending_rank = 0
+        pending_relation = ("", "")
         sent = _strip_hows(domain, request_clause.sub("", sent))
         for chunk, part, pair in _ordered_chunks(domain, sent):
-            for piece in _with_split(domain, _SPLIT.split(chunk)):
+            # "start with bread and ham": every conjunct of the opening comes first
+            opening = _OPENING.search(chunk)
+            first_run = (
+                len([p for p in _SPLIT.split(chunk[: opening.end()]) if p and p.strip(" ,")])
+                if opening
+                else 0
+            )
+            for n, piece in enumerate(_with_split(domain, _SPLIT.split(chunk))):
                 piece = (piece or "").strip(" ,")
                 if not piece:
                     continue
+                if n < first_run and not _FIRST.search(piece) and not _LAST.search(piece):
+                    pending_rank = -1
                 if re.fullmatch(r"(?:and )?(?:finally|lastly|last)", piece):
                     pending_rank = 1
                     continue
@@ -859,7 +875,16 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     # "put cheese in too, after the tomato": where the step before goes
                     items[-1] = replace(items[-1], relation=(lone.group(1), lone.group(2)))
                     continue
-                relation = ("", "")
+                if (
+                    lone
+                    and (not items or items[-1].sentence != si)
+                    and analyse(domain, lone.group(2))[1] == []
+                    and analyse(domain, lone.group(2))[0]
+                ):
+                    # "after the tomato, lettuce": where the step after goes
+                    pending_relation = (lone.group(1), lone.group(2))
+                    continue
+                relation, pending_relation = pending_relation, ("", "")
                 instead = re.match(r"^(.+?)\s+instead of\s+(?:the )?(.+)$", piece)
                 if instead and analyse(domain, instead.group(2))[0]:
                     piece, relation = instead.group(1).strip(" ,"), ("instead", instead.group(2))

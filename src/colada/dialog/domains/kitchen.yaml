@@ -25,6 +25,8 @@ vocabulary:
   verbs: [add, put, place, lay, pile, set, layer, stack, spread, smear, apply, cut, slice, halve,
           top, cover, finish, start, begin, use, get, take, grab, include, throw, pop, drop]
   nouns: [bread, sandwich, plate, slice, piece, bun, toast, loaf]
+  # Real words typed for kitchen words: nobody breeds or advertises at the sandwich station.
+  misspellings: {bred: bread, ad: add}
   fillers: [a, an, the, some, more, of, 'on', onto, to, it, its, in, into, with, over, up, down,
             slice, slices, piece, pieces, bit, bits, layer, leaf, leaves, sandwich, plate, top,
             bottom, first, second, another, other, last, final, next, base, few, couple, please,
@@ -80,7 +82,9 @@ skills:
             '(?:spread|smear|put|apply|add) (?:a |some )?(?:thin |thick |little )?(?:layer |bit )?(?:of )?butter(?: (?:on|onto|over|to|across) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
             '(?:spread|smear|put|apply|add) (?:some |the )?butter(?: (?:on|onto|over|to) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
             'butter (?:the |both )?(?:bread|slices?|toast|it|bottom slice)',
-            'butter (?:on|onto) (?:the |it)?(?:bread|toast|slice)?', 'butter']
+            'butter (?:on|onto) (?:the |it)?(?:bread|toast|slice)?', 'butter',
+            # "a thin layer of butter spread over it": the verb after its object
+            'butter (?:spread|smeared) (?:on|onto|over|across) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?']
   cut-sandwich:
     description: cut the sandwich in half
     objects: [sandwich]  # "cut the crusts off" is another skill
@@ -93,5 +97,6 @@ skills:
     description: put the top slice of bread on the sandwich
     terms: ['top (?:slice|piece)s?(?: of (?:bread|toast))?', 'top bread', 'bread on top',
             'close (?:it|the sandwich)(?: up)?', 'top of the bun', 'top (?:it|the sandwich) off',
-            '(?:the )?lid(?: on)?']
+            '(?:the )?lid(?: on)?',
+            '^(?:the )?top(?: one)?$']  # "..., and then the top": a list item that is only "the top"
 tasks: {}

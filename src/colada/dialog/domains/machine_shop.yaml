@@ -54,7 +54,7 @@ skills:
     terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges', 'file (?:it|them)(?: down)?',
             '(?:remove|get rid of|knock|take) (?:off )?(?:the |any |all (?:the )?)?(?:sharp )?burrs?(?: off)?',
             'burrs?',
-            '(?:break|smooth|clean up) (?:the |all the )?(?:sharp |rough )?edges',
+            '(?:break|smooth|clean up) (?:the |all the |both )?(?:sharp |rough |cut |raw )?(?:edges|ends)',
             '(?:take|knock) (?:off )?(?:the |all the )?(?:sharp |rough )?edges?(?: off)?']
   bend-sheet:
     description: bend the sheet metal to an angle
