@@ -862,25 +862,22 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     if take_back:
                         items.append(_Item("", take_back=True, sentence=si))
                     continue
+                # "after the tomato" alone: a place in the plan, when it names a step and no more
                 lone = re.match(r"^(after|before)\s+(?:the\s+)?(.+)$", piece)
+                if lone:
+                    named, leftover = analyse(domain, lone.group(2))
+                    lone = lone if named and not leftover else None
                 if (
                     lone
                     and items
                     and items[-1].sentence == si
                     and items[-1].spans
                     and not items[-1].relation[0]
-                    and analyse(domain, lone.group(2))[1] == []
-                    and analyse(domain, lone.group(2))[0]
                 ):
                     # "put cheese in too, after the tomato": where the step before goes
                     items[-1] = replace(items[-1], relation=(lone.group(1), lone.group(2)))
                     continue
-                if (
-                    lone
-                    and (not items or items[-1].sentence != si)
-                    and analyse(domain, lone.group(2))[1] == []
-                    and analyse(domain, lone.group(2))[0]
-                ):
+                if lone and (not items or items[-1].sentence != si):
                     # "after the tomato, lettuce": where the step after goes
                     pending_relation = (lone.group(1), lone.group(2))
                     continue
