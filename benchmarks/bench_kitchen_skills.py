@@ -194,6 +194,11 @@ def main() -> None:
         "--learn-steps", type=int, help="steps per learned skill (default: the cpu recipe)"
     )
     ap.add_argument(
+        "--start-from-sibling",
+        action="store_true",
+        help="each learned skill's adapter starts as its nearest sibling's (default: B = 0)",
+    )
+    ap.add_argument(
         "--sandwiches", type=int, default=10, help="table layouts per scenario's sandwich (0: none)"
     )
     ap.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
@@ -290,7 +295,10 @@ def main() -> None:
             if demo is not None:
                 demos.append(demo)
         t1 = time.perf_counter()
-        learned = lib.learn(skill, description, demos, train=learn, progress=False)
+        start = sibling if args.start_from_sibling else None
+        learned = lib.learn(
+            skill, description, demos, train=learn, progress=False, start_from=start
+        )
         learn_s = time.perf_counter() - t1
         k, n = successes(own_policy(lib), skill, args.episodes, args.seed, seen)
         rows.append(

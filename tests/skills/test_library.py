@@ -131,6 +131,39 @@ def test_a_learned_skill_trains_no_cvae_adapter_and_reads_each_samples_latent_on
     )
 
 
+def test_a_new_adapter_can_start_as_another_skills(pretrained, episodes):
+    model = pretrained.model
+    push = {k: v.clone() for k, v in model.adapter_state_dict("push").items()}
+    barely = TrainConfig(steps=1, batch_size=8, lr=1e-12)
+    pretrained.learn(
+        "shove",
+        "shove the block",
+        episodes(1.0, seed=3),
+        train=barely,
+        progress=False,
+        start_from="push",
+    )
+    assert pretrained.info("shove").train["start_from"] == "push"
+    assert "start_from" not in pretrained.info("push").train
+    shove = model.adapter_state_dict("shove")
+    decoder = [k for k in shove if k.startswith("decoder.") and ".lora_B" in k]
+    assert decoder and all(push[k].any() for k in decoder)
+    assert all(torch.allclose(shove[k], push[k], atol=1e-9) for k in decoder)
+    # The CVAE encoder's adapter does not train when a skill is learned: it stays the base's.
+    assert all(
+        not v.any() for k, v in shove.items() if k.startswith("vae_encoder.") and ".lora_B" in k
+    )
+    # Starting as push's adapter fits push-like demonstrations better than starting from the base.
+    warm = pretrained.learn(
+        "nudge", "nudge", episodes(1.0, seed=4), train=FAST, progress=False, start_from="push"
+    )
+    cold = pretrained.learn("poke", "poke", episodes(1.0, seed=4), train=FAST, progress=False)
+    assert warm.losses[0] < cold.losses[0]
+    with pytest.raises(UnknownSkillError, match="no skill 'fly'"):
+        pretrained.learn("x", "x", episodes(0.0), train=FAST, progress=False, start_from="fly")
+    assert "x" not in pretrained.names
+
+
 def _gmm_spec():
     from colada.skills.build import policy_spec
 
@@ -198,6 +231,9 @@ def test_act_baseline_fine_tunes_everything_and_forgets(tmp_path, spec, episodes
     lib.learn("push", "push", episodes(2.0, seed=3), train=FAST, progress=False)
     assert not np.array_equal(rollout_actions(lib, "reach", obs), before)
     assert lib.info("push").adapter is None
+    with pytest.raises(ConfigError, match="no adapters: 'shove' cannot start from skill 'push'"):
+        lib.learn("shove", "shove", episodes(2.0), train=FAST, progress=False, start_from="push")
+    assert lib.names == ["reach", "push"]
 
 
 def test_round_trip_in_a_fresh_process(pretrained):

@@ -382,11 +382,23 @@ class SkillLibrary:
         train: TrainConfig | None = None,
         progress: bool | Progress = True,
         replace_existing: bool = False,
+        start_from: str | None = None,
     ) -> TrainResult:
         """Learn a new skill from demonstrations: a new adapter on the frozen base (ACT-LoRA,
-        GMM-LoRA) or full fine-tuning of the shared weights (the `act` baseline)."""
+        GMM-LoRA) or full fine-tuning of the shared weights (the `act` baseline).
+
+        `start_from` names a skill of the library whose adapter the new one starts as (its
+        trainable LoRA tensors copied; the rest of the new adapter, and the new skill's stats,
+        its own); None starts from B = 0, the base."""
         slugify(name)
         self._check_episodes(name, episodes)
+        if start_from is not None:
+            self.info(start_from)
+            if not self.model.uses_adapters:
+                raise ConfigError(
+                    f"{self.root}: this library's policy has no adapters: '{name}' cannot "
+                    f"start from skill '{start_from}'"
+                )
         if name in self.names:
             if not replace_existing:
                 raise LibraryError(
@@ -400,6 +412,8 @@ class SkillLibrary:
             self.model.add_skill(name, description, _stats_of(episodes))
             self.model.to(self.device)
             groups = self.model.trainable_parameters("learn", name)
+            if start_from is not None:
+                self._start_adapter(name, start_from)
             cache_features(self.model, [dataset], self.device)
             cache_latents(self.model, [dataset], self.device)
             result = Trainer(
@@ -409,7 +423,9 @@ class SkillLibrary:
             self._reload()
             raise
         self.model.eval()
-        self._add_entry(name, description, episodes, result, cfg, pretrained=False)
+        self._add_entry(
+            name, description, episodes, result, cfg, pretrained=False, start_from=start_from
+        )
         self._commit(base=not self.model.uses_adapters, skills=[name])
         return result
 
@@ -432,6 +448,17 @@ class SkillLibrary:
         raise UnknownSkillError(f"{self.root}: no skill '{name}'")
 
     # -- internals ------------------------------------------------------------------------
+    def _start_adapter(self, name: str, start_from: str) -> None:
+        """Copy `start_from`'s trainable adapter tensors into `name`'s fresh adapter."""
+        own = self.model.adapter_state_dict(name)
+        source = self.model.adapter_state_dict(start_from)
+        # Only the new adapter trains now: its tensors' names, less the adapter's own suffix.
+        trained = {
+            k.rsplit(".", 1)[0] for k, p in self.model.net.named_parameters() if p.requires_grad
+        }
+        own.update({k: v for k, v in source.items() if k in trained})
+        self.model.load_adapter_state_dict(name, own)
+
     def _add_entry(
         self,
         name: str,
@@ -440,6 +467,7 @@ class SkillLibrary:
         result: TrainResult,
         cfg: TrainConfig,
         pretrained: bool,
+        start_from: str | None = None,
     ) -> None:
         slug = slugify(name)
         self._manifest["skills"].append(
@@ -459,6 +487,7 @@ class SkillLibrary:
                     "batch_size": cfg.batch_size,
                     "lr": cfg.lr,
                     "seed": cfg.seed,
+                    **({"start_from": start_from} if start_from else {}),
                 },
                 pretrained=pretrained,
             ).to_json()
