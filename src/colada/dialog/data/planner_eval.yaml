@@ -516,7 +516,7 @@ cases:
   - {batch: 6, kind: short, domain: kitchen, text: "bread cheese ham bread", expect: [B, C, H, T]}
   - {batch: 6, kind: short, domain: kitchen, text: "tomato and cheese, bread on both sides", expect: [B, O, C, T]}
   - {batch: 6, kind: plain, domain: kitchen, text: "Put the bread down, add the ham, add the cheese, add the tomato, add the lettuce, put the bread on top, and cut it.", expect: [B, H, C, O, L, T, X]}
-  - {batch: 6, kind: oov, domain: kitchen, text: "Bread, hummus, lettuce, bread.", expect: [B, "?hummus", L, T]}
+  - {batch: 6, kind: oov, domain: kitchen, text: "Bread, a smear of pesto, lettuce, bread.", expect: [B, "?pesto", L, T]}
   - {batch: 6, kind: oov, domain: kitchen, text: "Put bread down, then add some roasted peppers, then the top slice.", expect: [B, "?roasted peppers", T]}
   - {batch: 6, kind: oov, domain: kitchen, text: "Bread, ham, a fried egg, bread.", expect: [B, H, "?fried egg", T]}
   - {batch: 6, kind: oov, domain: kitchen, text: "Place the bread, add cheese, then grate some parmesan over it, then the top slice.", expect: [B, C, "?grate parmesan", T]}
@@ -755,3 +755,63 @@ cases:
   - {batch: 9, kind: oov, domain: machine_shop, text: "Scribe a line on the part, then cut along it.", expect: ["?scribe line", CUT]}
   - {batch: 9, kind: selfanswer, domain: machine_shop, text: "Deburr it? Yeah, after the cut. Cut it first.", expect: [CUT, DEBURR]}
   - {batch: 9, kind: long, domain: machine_shop, text: "Okay so take the aluminium sheet, cut it down to 200 by 100, then put a bend in it along the long edge, drill a hole in each corner and screw it onto the panel.", expect: [CUT, BEND, DRILL, FASTEN]}
+  # --- batch 10, written 2026-12-25 before any run on it: everyday orders as people give them
+  # while doing something else: a sandwich named by what is on it, rules after the list,
+  # hesitations, a correction by "after all", things to do to the sandwich afterwards, and shop
+  # jobs with steps outside the shop's skills (weld, sand, measure, thread).
+  - {batch: 10, kind: plain, domain: kitchen, text: "Bread, ham, cheese, tomato, bread.", expect: [B, H, C, O, T]}
+  - {batch: 10, kind: plain, domain: kitchen, text: "Put down a slice of bread, then lettuce, then the other slice.", expect: [B, L, T]}
+  - {batch: 10, kind: paraphrase, domain: kitchen, text: "Make me a ham sandwich on buttered bread.", expect: [B, U, H, T]}
+  - {batch: 10, kind: paraphrase, domain: kitchen, text: "Cheese on bread, with a second slice to close it.", expect: [B, C, T]}
+  - {batch: 10, kind: paraphrase, domain: kitchen, text: "Layer it like this: bread, tomato, lettuce, and bread again.", expect: [B, O, L, T]}
+  - {batch: 10, kind: paraphrase, domain: kitchen, text: "Could you build it bottom to top: bread, butter, cheese, bread?", expect: [B, U, C, T]}
+  - {batch: 10, kind: oov, domain: kitchen, text: "Bread, ham, a handful of spinach, bread.", expect: [B, H, "?spinach", T]}
+  - {batch: 10, kind: oov, domain: kitchen, text: "Bread, cheese, some jalapenos, then bread.", expect: [B, C, "?jalapenos", T]}
+  - {batch: 10, kind: oov, domain: kitchen, text: "Bread, tomato, a drizzle of olive oil, bread.", expect: [B, O, "?olive oil", T]}
+  - {batch: 10, kind: oov, domain: kitchen, text: "Put bread on the plate, add ham, season it with pepper, then the top slice.", expect: [B, H, "?season pepper", T]}
+  - {batch: 10, kind: oov, domain: kitchen, text: "Bread, lettuce, bread, then press it flat.", expect: [B, L, T, "?press flat"]}
+  - {batch: 10, kind: order, domain: kitchen, text: "Bread, ham, cheese, bread, but put the cheese on before the ham.", expect: [B, C, H, T]}
+  - {batch: 10, kind: order, domain: kitchen, text: "Put the top slice on last, and before that lettuce, and before that tomato, on a slice of bread.", expect: [B, O, L, T]}
+  - {batch: 10, kind: order, domain: kitchen, text: "Bread first. Then, once the ham is on, add the cheese. Top slice to finish.", expect: [B, H, C, T]}
+  - {batch: 10, kind: selfcorrect, domain: kitchen, text: "Bread, tomato, wait no, lettuce, bread.", expect: [B, L, T]}
+  - {batch: 10, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, ham, bread. Hmm, no ham after all.", expect: [B, C, T]}
+  - {batch: 10, kind: selfcorrect, domain: kitchen, text: "Put lettuce, I mean butter, on the bread, then ham and bread.", expect: [B, U, H, T]}
+  - {batch: 10, kind: selfanswer, domain: kitchen, text: "Tomato? Sure, why not. Bread, tomato, cheese, bread.", expect: [B, O, C, T]}
+  - {batch: 10, kind: selfanswer, domain: kitchen, text: "Should I have lettuce? No. Just bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 10, kind: slice, domain: kitchen, text: "Bread, ham, bread, and slice it into two.", expect: [B, H, T, X]}
+  - {batch: 10, kind: slice, domain: kitchen, text: "Give me bread with cheese in the middle and cut it.", expect: [B, C, T, X]}
+  - {batch: 10, kind: request, domain: kitchen, text: "Excuse me, would you mind making bread, lettuce, tomato, bread for me?", expect: [B, L, O, T]}
+  - {batch: 10, kind: request, domain: kitchen, text: "Lunch time! Bread, butter, cheese, bread, please.", expect: [B, U, C, T]}
+  - {batch: 10, kind: remark, domain: kitchen, text: "Bread, ham, lettuce, bread. No hurry, I'm on a call.", expect: [B, H, L, T]}
+  - {batch: 10, kind: remark, domain: kitchen, text: "Bread, tomato, bread. The plate's a bit wobbly, so go easy.", expect: [B, O, T]}
+  - {batch: 10, kind: typo, domain: kitchen, text: "bread, letuce, tomatoe, bread", expect: [B, L, O, T]}
+  - {batch: 10, kind: typo, domain: kitchen, text: "Place the bottom bred, add chesse, place the top bread.", expect: [B, C, T]}
+  - {batch: 10, kind: long, domain: kitchen, text: "Okay, so for today's lunch I'd like you to put a slice of bread on the plate, spread a bit of butter on it, then add a couple slices of ham and some lettuce, and finally put another slice of bread on top, and could you cut it in half when you're done.", expect: [B, U, H, L, T, X]}
+  - {batch: 10, kind: filler, domain: kitchen, text: "Uh, bread, and, hmm, tomato, and like, cheese, and then bread.", expect: [B, O, C, T]}
+  - {batch: 10, kind: short, domain: kitchen, text: "bread, cheese, bread", expect: [B, C, T]}
+  - {batch: 10, kind: paraphrase, domain: kitchen, text: "Bottom slice, spread butter, tomato on top of that, then close it up.", expect: [B, U, O, T]}
+  - {batch: 10, kind: paraphrase, domain: kitchen, text: "Put some lettuce and ham between two pieces of bread.", expect: [B, L, H, T]}
+  - {batch: 10, kind: oov, domain: kitchen, text: "Bread, cheese, bread, then put it in the toaster.", expect: [B, C, T, "?toaster"]}
+  - {batch: 10, kind: oov, domain: kitchen, text: "Bread, cheese, a few slices of pear, bread.", expect: [B, C, "?pear", T]}
+  - {batch: 10, kind: order, domain: kitchen, text: "Add ham after the lettuce. Bread, lettuce, ham, bread.", expect: [B, L, H, T]}
+  - {batch: 10, kind: plain, domain: kitchen, text: "Place the bottom bread, spread the butter, add the ham, add the cheese, place the top bread, cut the sandwich.", expect: [B, U, H, C, T, X]}
+  - {batch: 10, kind: tool, domain: kitchen, text: "Use the knife to cut it after you put bread, tomato and bread.", expect: [B, O, T, X]}
+  - {batch: 10, kind: paraphrase, domain: kitchen, text: "I'd like tomato and cheese on bread, with bread on top.", expect: [B, O, C, T]}
+  - {batch: 10, kind: request, domain: kitchen, text: "For my kid: just bread, butter and bread, nothing else.", expect: [B, U, T]}
+  - {batch: 10, kind: selfcorrect, domain: kitchen, text: "Bread, ham, cheese, bread. Oh, and put lettuce in too, after the ham.", expect: [B, H, L, C, T]}
+  - {batch: 10, kind: plain, domain: machine_shop, text: "Cut the sheet, bend it, and screw it to the base.", expect: [CUT, BEND, FASTEN]}
+  - {batch: 10, kind: plain, domain: machine_shop, text: "Drill a hole and deburr it.", expect: [DRILL, DEBURR]}
+  - {batch: 10, kind: oov, domain: machine_shop, text: "Cut the bar, then weld it to the frame.", expect: [CUT, "?weld"]}
+  - {batch: 10, kind: oov, domain: machine_shop, text: "Bend the plate, then sand it.", expect: [BEND, "?sand"]}
+  - {batch: 10, kind: oov, domain: machine_shop, text: "Measure the part, cut it, and drill it.", expect: ["?measure", CUT, DRILL]}
+  - {batch: 10, kind: order, domain: machine_shop, text: "Deburr the holes after you drill them, and cut the part first.", expect: [CUT, DRILL, DEBURR]}
+  - {batch: 10, kind: order, domain: machine_shop, text: "Screw it on at the end; before that, bend it.", expect: [BEND, FASTEN]}
+  - {batch: 10, kind: selfcorrect, domain: machine_shop, text: "Cut it, drill it, no wait, don't drill it, just bend it.", expect: [CUT, BEND]}
+  - {batch: 10, kind: request, domain: machine_shop, text: "Morning! Could you make me a bracket: cut, bend and drill.", expect: [CUT, BEND, DRILL]}
+  - {batch: 10, kind: typo, domain: machine_shop, text: "dril the hole, then deburr", expect: [DRILL, DEBURR]}
+  - {batch: 10, kind: paraphrase, domain: machine_shop, text: "Chop the stock to size and take off the burrs.", expect: [CUT, DEBURR]}
+  - {batch: 10, kind: paraphrase, domain: machine_shop, text: "Fold the sheet at ninety degrees and put screws in.", expect: [BEND, FASTEN]}
+  - {batch: 10, kind: remark, domain: machine_shop, text: "Drill it through. Goggles on, please.", expect: [DRILL]}
+  - {batch: 10, kind: long, domain: machine_shop, text: "Right, so first cut a strip off the sheet, then drill two holes near the end, clean up the edges, and bend it into an L.", expect: [CUT, DRILL, DEBURR, BEND]}
+  - {batch: 10, kind: selfanswer, domain: machine_shop, text: "Bend it? Yes, bend it after cutting it.", expect: [CUT, BEND]}
+  - {batch: 10, kind: oov, domain: machine_shop, text: "Cut the pipe, thread the end, and deburr it.", expect: [CUT, "?thread", DEBURR]}
