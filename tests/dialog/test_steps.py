@@ -581,3 +581,29 @@ def test_real_words_the_domain_names_as_slips_are_corrected():
     # "bred" and "ad" are English words, so only the domain's own list turns them
     assert correct_typos(KITCHEN, "ad ham on the bred") == "add ham on the bread"
     assert correct_typos(SHOP, "ad a bred") == "ad a bred"
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # "would you mind ..." is a polite lead-in, no step
+        (KITCHEN, "Would you mind making bread, cheese, bread?",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Do you mind putting ham on bread, then bread?",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a request to make the thing, before a colon, is what the list is about
+        (KITCHEN, "Could you make it like this: bread, lettuce, bread.",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread"]),
+        (KITCHEN, "Please prepare it in this order: bread, tomato, bread.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        # ...but a head a skill names is still a step
+        (SHOP, "Make two holes: one at each end.", ["drill-hole"]),
+        # making a hole is drilling it, with or without where it goes (it was dropped)
+        (SHOP, "Make a hole.", ["drill-hole"]),
+        (SHOP, "Make a 6 mm hole, then deburr it.", ["drill-hole", "deburr-edges"]),
+        # "Right," opening an instruction is a discourse marker
+        (SHOP, "Right, cut the bar and deburr it.", ["cut-metal", "deburr-edges"]),
+    ],
+)  # fmt: skip
+def test_polite_lead_ins_requests_before_a_colon_right_and_made_holes(domain, text, expected):
+    assert labels(domain, text) == expected

@@ -72,7 +72,8 @@ LEAD_STRIP = re.compile(
     r"to start(?: with)?|to begin(?: with)?|start by|begin by|first of all|step \w+|"
     r"before everything|before anything|at the start|once|as soon as|when|"
     r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
-    r"please|can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
+    r"please|(?:would|do) you mind(?: (?:making|doing|getting|putting))?|"
+    r"can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
@@ -100,7 +101,7 @@ _TAKE_BACK = re.compile(
 _SOCIAL = re.compile(
     r"^(?:that'?s (?:all|it|everything)|that is (?:all|it)|thanks?(?: you)?(?: so much| very much)?|"
     r"thanks for [a-z ]+|(?:good )?(?:morning|afternoon|evening)|hello|hi|hey|how are you|"
-    r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple|"
+    r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple|right|"
     r"thanks a lot|that(?:'?s| is| would be| will be) (?:great|perfect|fine|lovely|it)|"
     r"nothing (?:else|fancy|more)|simple as that|no rush|make it quick|done|"
     r"here(?: is|'s) (?:the recipe|what i want|how)|make sure (?:it'?s|it is|that)\b.*|"
@@ -775,8 +776,14 @@ def _with_split(domain: Domain, pieces: Sequence[str | None]) -> list[str]:
 
 def _is_title(domain: Domain, segment: str) -> bool:
     """ "Right, the mounting plate for the pump: cut ...": what comes before a colon with no
-    verb and nothing a skill names is what the list is about, no step."""
-    return not _find_spans(domain, segment) and not any(
+    verb and nothing a skill names is what the list is about, no step; so is a request to
+    make the thing the list makes ("Could you build it bottom to top: bread, ...")."""
+    if _find_spans(domain, segment):
+        return False
+    head = LEAD_STRIP.sub("", segment.strip(" ,"))
+    if head.split(" ", 1)[0] in _REQUEST_VERBS - {"do", "get", "have"}:
+        return True
+    return not any(
         pos == "AUX" or (pos == "VERB" and dep == "ROOT")
         for _, pos, dep in clauses.word_tags(segment)
     )

@@ -46,7 +46,7 @@ skills:
   drill-hole:
     description: drill a hole in the part
     terms: ['drill', 'bore',
-            '(?:put|make) (?:a |an |one |two |three |four |five |six |\d+ )?(?:[a-z0-9-]+ )?holes? (?:in|into|through)']
+            '(?:put|make) (?:a |an |one |two |three |four |five |six |\d+ )?(?:[a-z0-9-]+ ){0,3}holes?\b']
   deburr-edges:
     description: deburr the edges of the part
     # A burr is what deburring removes, whatever the verb ("knock the burrs off"); breaking or
