@@ -607,3 +607,21 @@ def test_real_words_the_domain_names_as_slips_are_corrected():
 )  # fmt: skip
 def test_polite_lead_ins_requests_before_a_colon_right_and_made_holes(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # a wish for what is done to it is that step, known or not (it was dropped)
+        ("I want it toasted.", ["?toast it"]),
+        ("Bread, ham, bread, and I'd like it grilled.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?grill it"]),
+        ("I want it buttered: bread, ham, bread.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "place-top-bread"]),
+        # an instruction before a colon, though the tagger reads its verb as a noun
+        ("Toast it: bread, cheese, bread.",
+         ["place-bottom-bread", "?toast it", "add-cheese", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_a_wished_state_is_the_step_that_makes_it(text, expected):
+    assert labels(KITCHEN, text) == expected

@@ -176,20 +176,31 @@ _NEEDS = re.compile(
     r"(?: to be)?(?: (?P<obj>.*?))? (?P<verb>[a-z]+(?:ed|ing)|cut|bent)$"
 )
 _IRREGULAR = {"bent": "bend", "cut": "cut"}
+# "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
+# to be done to it.
+_WISHED = re.compile(
+    r"^(?P<subj>it|them|this|that|(?:the|this|that) [a-z]+) (?P<verb>[a-z]+ed|cut|bent)$"
+)
 
 
 def _needs_done(domain: Domain, piece: str) -> str:
-    """ "it needs two holes drilled" as the instruction it is: "drill two holes"."""
+    """ "it needs two holes drilled" as the instruction it is: "drill two holes"; and "(I want)
+    it toasted" as "toast it", also with a verb the domain lacks (an unknown step)."""
     m = _NEEDS.match(piece)
-    if not m:
+    wished = None if m else _WISHED.match(piece)
+    if not m and not wished:
         return piece
-    word = m["verb"]
+    word = (m or wished)["verb"]
     stems = [_IRREGULAR.get(word, "")]
     stems += [word[:-2], word[:-1], word[:-3]] if word.endswith("ed") else []
     stems += [word[:-3], word[:-3] + "e", word[:-4]] if word.endswith("ing") else []
     base = next((w for w in stems if w and w in domain.verbs), None)
+    if base is None and wished:
+        base = next((w for w in stems if len(w) > 2 and w in _english_words()), None)
     if base is None:
         return piece
+    if wished:
+        return f"{base} {wished['subj']}"
     return f"{base} {m['obj'] or m['subj']}"
 
 
@@ -783,6 +794,8 @@ def _is_title(domain: Domain, segment: str) -> bool:
     head = LEAD_STRIP.sub("", segment.strip(" ,"))
     if head.split(" ", 1)[0] in _REQUEST_VERBS - {"do", "get", "have"}:
         return True
+    if clauses.starts_with_action(head):
+        return False  # "Toast it: bread, ...": an instruction the tagger reads as a noun
     return not any(
         pos == "AUX" or (pos == "VERB" and dep == "ROOT")
         for _, pos, dep in clauses.word_tags(segment)
