@@ -46,16 +46,19 @@ def is_injection(text: str) -> bool:
     return bool(_INJECTION.search(normalize(text)))
 
 
+# Verbs that take a thing out of the plan; both patterns below use them.
+_TAKE_OUT = (
+    r"skip|omit|leave out|leave off|remove|take out|take off|take away|get rid of|drop|forget|"
+    r"cancel|minus"
+)
 NEGATION = re.compile(
-    r"\b(?:no|without|not|never|skip|omit|hold the|leave out|leave off|don'?t|do not|dont|"
-    r"remove|take out|take off|take away|get rid of|drop|forget|delete|cancel|minus|except)\b"
+    rf"\b(?:no|without|not|never|hold the|don'?t|do not|dont|{_TAKE_OUT}|delete|except)\b"
 )
 
 # Words that take a step out ("skip the cheese"), not ones that only qualify it ("not too much").
 _REMOVES = re.compile(
-    r"^\s*(?:(?:but|and|please|just|actually)\s+)*(?:no|without|skip|omit|hold|leave out|"
-    r"leave off|don'?t (?:add|put|use|include)|do not (?:add|put|use|include)|remove|take out|"
-    r"take off|take away|get rid of|drop|forget|cancel|minus)\b"
+    r"^\s*(?:(?:but|and|please|just|actually)\s+)*(?:no|without|hold|"
+    rf"don'?t (?:add|put|use|include)|do not (?:add|put|use|include)|{_TAKE_OUT})\b"
 )
 
 # Sequencing words that end a step (kept as separators when splitting).
