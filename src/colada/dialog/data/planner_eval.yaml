@@ -815,3 +815,69 @@ cases:
   - {batch: 10, kind: long, domain: machine_shop, text: "Right, so first cut a strip off the sheet, then drill two holes near the end, clean up the edges, and bend it into an L.", expect: [CUT, DRILL, DEBURR, BEND]}
   - {batch: 10, kind: selfanswer, domain: machine_shop, text: "Bend it? Yes, bend it after cutting it.", expect: [CUT, BEND]}
   - {batch: 10, kind: oov, domain: machine_shop, text: "Cut the pipe, thread the end, and deburr it.", expect: [CUT, "?thread", DEBURR]}
+  # --- batch 11, written 2026-12-25 before any run on it, by a helper that read only this file
+  # (not the planner, not the domains): uncommon verbs (plonk, slather, crown, lop, crank), British
+  # speech, corrections by "swap", "scrap", "I meant", a cut taken back ("leave it whole"), self-
+  # answered questions, order given in pieces, remarks after the order, and typos of every word.
+  - {batch: 11, kind: paraphrase, domain: kitchen, text: "Settle a slice of bread onto the plate, slather butter over it, drape the ham across, and crown it with a second slice.", expect: [B, U, H, T]}
+  - {batch: 11, kind: paraphrase, domain: kitchen, text: "Get a piece of bread down first, arrange some tomato rounds on it, scatter lettuce over those, and seal it with the other piece.", expect: [B, O, L, T]}
+  - {batch: 11, kind: paraphrase, domain: kitchen, text: "I fancy a bit of ham and some cheese sandwiched between two bits of bread.", expect: [B, H, C, T]}
+  - {batch: 11, kind: paraphrase, domain: kitchen, text: "Plonk a slice of bread on the plate, shove some cheese on, then pop the lid on.", expect: [B, C, T]}
+  - {batch: 11, kind: paraphrase, domain: kitchen, text: "Buttered bread with tomato on it and another slice over the top.", expect: [B, U, O, T]}
+  - {batch: 11, kind: paraphrase, domain: kitchen, text: "Use a slice of bread as the base, layer lettuce and then ham on it, and finish with a slice of bread as the roof.", expect: [B, L, H, T]}
+  - {batch: 11, kind: oov, domain: kitchen, text: "Bread, cheese, a few thin slices of apple, bread.", expect: [B, C, "?apple", T]}
+  - {batch: 11, kind: oov, domain: kitchen, text: "Put bread on the plate, add ham, then a spoonful of chutney, then the top slice.", expect: [B, H, "?chutney", T]}
+  - {batch: 11, kind: oov, domain: kitchen, text: "Bread, lettuce, tomato, bread, then stick a toothpick through it.", expect: [B, L, O, T, "?toothpick"]}
+  - {batch: 11, kind: oov, domain: kitchen, text: "Bread, a thick layer of cream cheese, some smoked salmon, bread.", expect: [B, "?cream cheese", "?salmon", T]}
+  - {batch: 11, kind: oov, domain: kitchen, text: "Bread, cheese, tomato, bread, then put it in the panini press.", expect: [B, C, O, T, "?panini"]}
+  - {batch: 11, kind: order, domain: kitchen, text: "Bread, tomato, cheese, bread, except the tomato should go on after the cheese.", expect: [B, C, O, T]}
+  - {batch: 11, kind: order, domain: kitchen, text: "Last of all, halve it. Ahead of that, the top slice. To begin: bread, then butter, then lettuce.", expect: [B, U, L, T, X]}
+  - {batch: 11, kind: order, domain: kitchen, text: "Prior to adding the ham, put the cheese on. Start with a slice of bread and end with another.", expect: [B, C, H, T]}
+  - {batch: 11, kind: order, domain: kitchen, text: "Put the top slice on only after the lettuce, and the lettuce goes on after the tomato; bread underneath, obviously.", expect: [B, O, L, T]}
+  - {batch: 11, kind: selfcorrect, domain: kitchen, text: "Bread, lettuce, ham, bread. Hang on, swap the ham for cheese.", expect: [B, L, C, T]}
+  - {batch: 11, kind: selfcorrect, domain: kitchen, text: "Spread butter on the bread, no, scrap the butter, just put tomato on it, then the top slice.", expect: [B, O, T]}
+  - {batch: 11, kind: selfcorrect, domain: kitchen, text: "Bread, ham, tomato, bread. Sorry, I said tomato but I meant lettuce.", expect: [B, H, L, T]}
+  - {batch: 11, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, bread, then cut it. Actually, leave it whole.", expect: [B, C, T]}
+  - {batch: 11, kind: request, domain: kitchen, text: "Hiya, would you be a star and rustle me up a sandwich? Bread, ham, tomato, bread.", expect: [B, H, O, T]}
+  - {batch: 11, kind: request, domain: kitchen, text: "When you get a sec, could I have bread with butter and cheese, and a slice on top?", expect: [B, U, C, T]}
+  - {batch: 11, kind: request, domain: kitchen, text: "Robot, I need something for the road: bread, lettuce, cheese, bread, please and thank you.", expect: [B, L, C, T]}
+  - {batch: 11, kind: typo, domain: kitchen, text: "braed, buttter, ham, braed", expect: [B, U, H, T]}
+  - {batch: 11, kind: typo, domain: kitchen, text: "put a slcie of bread donw, add tomatoe and lettce, then anotehr slice on top", expect: [B, O, L, T]}
+  - {batch: 11, kind: typo, domain: kitchen, text: "bread, chesee, ham, bread, cut it in hlaf", expect: [B, C, H, T, X]}
+  - {batch: 11, kind: long, domain: kitchen, text: "Right, so I've got a meeting in twenty minutes and I haven't eaten, so here's the plan: get a slice of bread onto the plate, butter it nice and evenly, lay on a couple of slices of ham, then some lettuce, then the tomato, pop the second slice on top, and then cut it in half so I can eat it on the go.", expect: [B, U, H, L, O, T, X]}
+  - {batch: 11, kind: long, domain: kitchen, text: "What I'm after today is nothing fancy, honestly: a piece of bread at the bottom, a good layer of cheese on that, some tomato over the cheese, and then the other piece of bread on top, and I think that's everything, cheers.", expect: [B, C, O, T]}
+  - {batch: 11, kind: long, domain: kitchen, text: "Okay, listen, my sister's coming over and she's vegetarian, so no ham on hers: put down a slice of bread, add lettuce, add tomato, add cheese, close it with the top slice, and cut it into two triangles please.", expect: [B, L, O, C, T, X]}
+  - {batch: 11, kind: short, domain: kitchen, text: "bread; lettuce; bread", expect: [B, L, T]}
+  - {batch: 11, kind: short, domain: kitchen, text: "bread + ham + cheese + bread", expect: [B, H, C, T]}
+  - {batch: 11, kind: short, domain: kitchen, text: "bread butter tomato bread", expect: [B, U, O, T]}
+  - {batch: 11, kind: slice, domain: kitchen, text: "Put one slice of bread down, lay a slice of ham and a slice of cheese on it, then another slice of bread, and leave it uncut.", expect: [B, H, C, T]}
+  - {batch: 11, kind: slice, domain: kitchen, text: "Bread, lettuce, cheese, bread, then slice it into fingers for the kids.", expect: [B, L, C, T, X]}
+  - {batch: 11, kind: slice, domain: kitchen, text: "Cut the thing down the middle once it's built: a slice of bread, some tomato slices, then a slice of bread.", expect: [B, O, T, X]}
+  - {batch: 11, kind: selfanswer, domain: kitchen, text: "Cheese or ham? Both, actually. Bread, ham, cheese, bread.", expect: [B, H, C, T]}
+  - {batch: 11, kind: selfanswer, domain: kitchen, text: "Do we need to cut it? Nope, it's just for me. Bread, butter, lettuce, bread.", expect: [B, U, L, T]}
+  - {batch: 11, kind: selfanswer, domain: kitchen, text: "Bread, ham, and, what else, tomato? Yeah, tomato. Then the top slice.", expect: [B, H, O, T]}
+  - {batch: 11, kind: filler, domain: kitchen, text: "Erm, right, so, bread, er, butter I guess, and um, ham, and then, yeah, bread.", expect: [B, U, H, T]}
+  - {batch: 11, kind: filler, domain: kitchen, text: "So like, uh, just bread and, hmm, let me see, lettuce and tomato, and, um, bread on top, yeah.", expect: [B, L, O, T]}
+  - {batch: 11, kind: remark, domain: kitchen, text: "Bread, cheese, lettuce, bread. Smells great in here, by the way.", expect: [B, C, L, T]}
+  - {batch: 11, kind: remark, domain: kitchen, text: "Bread, ham, tomato, bread. My mum used to make these every Sunday.", expect: [B, H, O, T]}
+  - {batch: 11, kind: mixed, domain: kitchen, text: "Hey, bread, then mustard? Yeah, a thin line of mustard, then ham, then bread, and halve it.", expect: [B, "?mustard", H, T, X]}
+  - {batch: 11, kind: mixed, domain: kitchen, text: "Bread, tomato, basil leaves, no wait, skip the basil, then cheese and bread.", expect: [B, O, C, T]}
+  - {batch: 11, kind: tool, domain: kitchen, text: "Take the butter knife and spread butter over the bottom slice after you put it down, then cheese, then the top slice.", expect: [B, U, C, T]}
+  - {batch: 11, kind: oov, domain: machine_shop, text: "Cut the angle iron, then powder coat it.", expect: [CUT, "?powder coat"]}
+  - {batch: 11, kind: oov, domain: machine_shop, text: "Bend the strip and then engrave the serial number on it.", expect: [BEND, "?engrave"]}
+  - {batch: 11, kind: oov, domain: machine_shop, text: "Degrease the plate, drill it, and fasten the screws.", expect: ["?degrease", DRILL, FASTEN]}
+  - {batch: 11, kind: paraphrase, domain: machine_shop, text: "Lop a 150 mm length off the bar and get rid of the burrs.", expect: [CUT, DEBURR]}
+  - {batch: 11, kind: paraphrase, domain: machine_shop, text: "Crank the sheet over to a right angle, then put a couple of holes through it.", expect: [BEND, DRILL]}
+  - {batch: 11, kind: paraphrase, domain: machine_shop, text: "Part the tube off to length and screw it onto the frame.", expect: [CUT, FASTEN]}
+  - {batch: 11, kind: order, domain: machine_shop, text: "Screws go in at the very end; deburr first, and bend it in between.", expect: [DEBURR, BEND, FASTEN]}
+  - {batch: 11, kind: order, domain: machine_shop, text: "Drill it, but only after it's been cut to size.", expect: [CUT, DRILL]}
+  - {batch: 11, kind: selfcorrect, domain: machine_shop, text: "Bend the sheet and fasten it, oh, hold on, don't fasten it yet, just bend it.", expect: [BEND]}
+  - {batch: 11, kind: selfcorrect, domain: machine_shop, text: "Cut, then deburr, then drill, no, drill before deburring.", expect: [CUT, DRILL, DEBURR]}
+  - {batch: 11, kind: request, domain: machine_shop, text: "Afternoon! When you're free, would you mind sawing this rod in half and filing the ends?", expect: [CUT, DEBURR]}
+  - {batch: 11, kind: request, domain: machine_shop, text: "Got a little favour to ask: can you bend this tab up and drill a hole through it?", expect: [BEND, DRILL]}
+  - {batch: 11, kind: long, domain: machine_shop, text: "Okay, here's the job for the sensor mount: take the steel offcut, cut it down to about 80 by 40, put a hole in the centre for the sensor, take off all the sharp burrs, then bend the end up at 90 and screw the whole thing to the rail.", expect: [CUT, DRILL, DEBURR, BEND, FASTEN]}
+  - {batch: 11, kind: long, domain: machine_shop, text: "So, um, we've got this aluminium sheet here and I need a cover out of it, so cut it to size first, then fold the two sides down, and after that fasten it onto the box with the four screws, and that'll be it for now.", expect: [CUT, BEND, FASTEN]}
+  - {batch: 11, kind: typo, domain: machine_shop, text: "cut the tueb and drlil a hloe", expect: [CUT, DRILL]}
+  - {batch: 11, kind: short, domain: machine_shop, text: "cut. deburr. fasten.", expect: [CUT, DEBURR, FASTEN]}
+  - {batch: 11, kind: selfanswer, domain: machine_shop, text: "Do we need holes? Yep, two. Drill them, then fasten the cover.", expect: [DRILL, FASTEN]}
+  - {batch: 11, kind: remark, domain: machine_shop, text: "Deburr the bracket and bend it. The press brake's been a bit temperamental today.", expect: [DEBURR, BEND]}
