@@ -625,3 +625,76 @@ def test_polite_lead_ins_requests_before_a_colon_right_and_made_holes(domain, te
 )  # fmt: skip
 def test_a_wished_state_is_the_step_that_makes_it(text, expected):
     assert labels(KITCHEN, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # "don't" before a step's own words takes the step out (it stayed in the plan)
+        (SHOP, "Cut it and drill it. Don't drill it.", ["cut-metal"]),
+        (KITCHEN, "Bread, cheese, bread, then cut it. Don't cut it.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # ...not when it only says how the step is done
+        (KITCHEN, "Bread, cheese, bread. Don't cut it too thin, cut it in half.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread", "cut-sandwich"]),
+        # "leave it uncut" is "don't cut it"
+        (KITCHEN, "Bread, ham, bread, then cut it, no, leave it uncut.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # "hang on" takes back like "wait"; "just bend it" names a planned step, adds none
+        (SHOP, "Bend it and fasten it, hang on, don't fasten it yet, just bend it.", ["bend-sheet"]),
+        (SHOP, "Cut it, drill it, no wait, don't drill it, just bend it.", ["cut-metal", "bend-sheet"]),
+        # "I said X but I meant Y": Y where X was, also with "when"
+        (KITCHEN, "Bread, cheese, bread. Oh, I said cheese when I meant ham.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_a_step_taken_out_by_dont_leave_it_undone_or_i_meant(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a passive temporal clause is the step it names (it was dropped, or unknown)
+        (SHOP, "Drill it once it has been cut.", ["cut-metal", "drill-hole"]),
+        (SHOP, "Drill the plate, but only after it's been bent.", ["bend-sheet", "drill-hole"]),
+        # "but"/"except" before an order says the order, it removes nothing
+        (KITCHEN, "Bread, tomato, cheese, bread, but the tomato goes on after the cheese.",
+         ["place-bottom-bread", "add-cheese", "add-tomato", "place-top-bread"]),
+        (KITCHEN, "Add cheese, but before that add ham, and before everything place the bread.",
+         ["place-bottom-bread", "add-ham", "add-cheese"]),
+        # "prior to" is "before"
+        (KITCHEN, "Prior to adding the cheese, butter the bread. Then the top slice.",
+         ["place-bottom-bread", "spread-butter", "add-cheese", "place-top-bread"]),
+        # "at the very end"; the shop's "screws go in"
+        (SHOP, "The screws go in at the very end; cut it, then bend it.",
+         ["cut-metal", "bend-sheet", "fasten-screws"]),
+    ],
+)  # fmt: skip
+def test_passive_temporal_clauses_but_before_an_order_and_prior_to(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # greetings, thanks and favours asked are no steps
+        (KITCHEN, "Hiya! Bread, ham, bread, cheers.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Got a little favour to ask. Cut the bar and deburr it.", ["cut-metal", "deburr-edges"]),
+        # a sandwich made for someone is the request, whatever the verb
+        (KITCHEN, "Could you knock me up a sandwich? Bread, lettuce, bread.",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread"]),
+        (KITCHEN, "Would you be a dear and fetch me a sandwich? Bread, lettuce, bread.",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread"]),
+        # ...a thing done to the sandwich is a step
+        (KITCHEN, "Bread, cheese, bread, then toast the sandwich.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread", "?toast the sandwich"]),
+        (KITCHEN, "When you have a minute, could I have bread with cheese and another slice on top?",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "I fancy some ham, then bread on top.", ["add-ham", "place-top-bread"]),
+        # parting off is cutting; "to length" is a detail like "to size"
+        (SHOP, "Part it off to length and deburr the end.", ["cut-metal", "deburr-edges"]),
+    ],
+)  # fmt: skip
+def test_greetings_favours_requests_for_someone_and_parting_off(domain, text, expected):
+    assert labels(domain, text) == expected

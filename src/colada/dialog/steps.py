@@ -76,14 +76,16 @@ LEAD_STRIP = re.compile(
     r"before everything|before anything|at the start|once|as soon as|when|"
     r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
     r"please|(?:would|do) you mind(?: (?:making|doing|getting|putting))?|"
-    r"can you|could you|would you|will you|can i get|could i get|i'?d like you to|"
+    r"(?:(?:would|could|can) you )?be (?:a (?:star|dear|love|gem|doll|darling|sweetheart|sport)|an angel)"
+    r"(?: and)?|can you|could you|would you|will you|(?:can|could|may) i (?:get|have)|i'?d like you to|"
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
+    r"i(?:'?d)? fancy|"
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
     r"make sure (?:to|you)|remember to|be sure to|(?:don'?t|do not|never) forget(?: to)?|"
     r"(?:can|could|shall) we (?:do|have|get|make|go with)|"
     r"i think|maybe|just|how about|what about|the robot should|"
-    r"(?:hey |hi |hello |okay |ok )?robot|hey|hi|hello|alright|all right|i'?d love(?: you to)?|"
+    r"(?:hey |hi |hello |okay |ok )?robot|hey|hiya|hi|hello|alright|all right|i'?d love(?: you to)?|"
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
 )
 _TRAIL_STRIP = re.compile(
@@ -93,17 +95,21 @@ _TRAIL_STRIP = re.compile(
 _FILLERS = re.compile(
     r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
     r"here'?s what i'?d like|(?:so )?what i(?:'?d| would)? (?:like|want|need)(?: you to do)? is|i'?d say|"
-    r"if you (?:can|could|would|don'?t mind|please)|in (?:that|this) order|as follows)\b"
+    r"if you (?:can|could|would|don'?t mind|please)|in (?:that|this) order|as follows|"
+    r"when(?:ever)? you (?:get|have) a (?:sec|second|minute|moment|chance))\b"
 )
 # A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
 _TAKE_BACK = re.compile(
-    r"^(?:(?:no wait|no(?=\s*$)|nope(?=\s*$)|wait|sorry|oops|i mean|i meant|actually|make that|"
+    r"^(?:(?:no wait|no(?=\s*$)|nope(?=\s*$)|wait|hold on|hang on|hold up|sorry|oops|i mean|i meant|"
+    r"actually|make that|"
     r"or rather|rather|scratch that|strike that|cancel that|forget that)\b[ ,]*)+"
 )
 # Greetings, thanks and closings: said around the steps, never a step.
 _SOCIAL = re.compile(
     r"^(?:that'?s (?:all|it|everything)|that is (?:all|it)|thanks?(?: you)?(?: so much| very much)?|"
-    r"thanks for [a-z ]+|(?:good )?(?:morning|afternoon|evening)|hello|hi|hey|how are you|"
+    r"thanks for [a-z ]+|(?:good )?(?:morning|afternoon|evening)|hello|hiya|hi|hey|howdy|how are you|"
+    r"cheers|(?:i'?ve )?got a (?:little |small |quick |big )?(?:favou?r|request|question)(?: to ask)?(?: of you| for you)?|"
+    r"(?:(?:would|could|can) you )?be (?:a (?:star|dear|love|gem|doll|darling|sweetheart|sport)|an angel)|"
     r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple|right|"
     r"thanks a lot|that(?:'?s| is| would be| will be) (?:great|perfect|fine|lovely|it)|"
     r"nothing (?:else|fancy|more)|simple as that|no rush|make it quick|done|"
@@ -133,13 +139,33 @@ _OPENING = re.compile(
     r"\b(?:start|begin)(?: off)? with\b[^,;.!?]*?\band\b[^,;.!?]*?(?=\s*(?:[,;.!?]|\bthen\b|\bnext\b|$))"
 )
 _LAST = re.compile(
-    r"^(?:finally|lastly|last(?: of all)?|to finish|at the end)\b|"
-    r"\b(?:last|at the end|in the end|to finish|at last)$"
+    r"^(?:finally|lastly|last(?: of all)?|to finish|at the (?:very )?end)\b|"
+    r"\b(?:last|at the (?:very )?end|in the end|to finish|at last)$"
 )
 # "X after the cheese" / "X before the lettuce": an order relative to another step.
 _RELATIVE = re.compile(r"^(.+?)\b(after|before)\b\s+(?:the |you |adding |putting )?(.+)$")
 # A place a step goes ("on the cheese"): a mention of a step already planned, not a new one.
 _WHERE = re.compile(r"\b(?:on top of|on|onto|over|between)\s+(?:the |a |an |it |two |both )*$")
+# "except the tomato goes on after the cheese", "but the ham before the lettuce": the order
+# word, not the "except", is what the clause says.
+_BUT_WHEN = re.compile(
+    r"(?:,\s*)?\bbut\s+(?=(?:only\s+)?(?:after|before|once|when|until)\b"
+    r"(?!\s+(?:that|this|everything|anything|all)\b))"
+)
+_BUT = re.compile(r"^(?:but|except|only)\s+(?:that\s+)?(?=.*\b(?:after|before)\b)")
+# "(sorry,) I said tomato but I meant lettuce": a step replaced where it stood.
+_MEANT = re.compile(
+    r"\bi (?:said|told you|asked for) (?P<said>[^,;.!?]+?),? (?:but|when|and) i (?:meant|mean|wanted)"
+    r" (?P<meant>[^,;.!?]+)"
+)
+# "don't fasten it yet": the negation before a step's own words takes the step out.
+_DONT = re.compile(
+    r"^\s*(?:(?:but|and|please|just|actually|so)\s+)*(?:don'?t|do not|dont|never)\s*$"
+)
+_DONT_REST = frozenset(
+    ["it", "them", "that", "this", "the", "yet", "anymore", "now", "either", "after", "all",
+     "please", "today", "at", "for", "then"]
+)  # fmt: skip
 _SUBJECT = re.compile(r"^(?:you(?:'ve| have| 've)?|we|i)\s+")
 _PRONOUN = re.compile(r"\b(?:it|them)\b")
 # Words a typo is corrected towards besides the domain's own.
@@ -207,6 +233,21 @@ def _needs_done(domain: Domain, piece: str) -> str:
     return f"{base} {m['obj'] or m['subj']}"
 
 
+_LEFT_UNDONE = re.compile(r"\bleave (it|them|(?:the|this|that) [a-z]+) un([a-z]+)\b")
+
+
+def _left_undone(domain: Domain, text: str) -> str:
+    """ "leave it uncut" as what it asks: "don't cut it" (a step of the domain's taken out)."""
+
+    def undone(m: re.Match[str]) -> str:
+        word = m[2]
+        stems = [word, word[:-2], word[:-1], word[:-3]] if word.endswith("ed") else [word]
+        verb = next((w for w in stems if w in domain.verbs or _find_spans(domain, w)), None)
+        return f"don't {verb} {m[1]}" if verb else m[0]
+
+    return _LEFT_UNDONE.sub(undone, text)
+
+
 def _strip_hows(domain: Domain, sentence: str) -> str:
     """The sentence without what only says how or why a step is done."""
     after, before = _instrument_res(domain.instruments)
@@ -267,6 +308,7 @@ def normalize(text: str) -> str:
     t = text.lower().replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     t = re.sub(r"\b(?:um+|uh+|er+|erm|hmm+)\b", " ", t)
     t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
+    t = re.sub(r"\bprior to\b", "before", t)
     t = re.sub(r"\s+[-–—]+\s+", ", ", t)  # a dash between words is a pause
     t = re.sub(r"\s*:\s*", ": ", t)  # a colon ends a request ("a ham sandwich: bread, ...")
     t = re.sub(r"(?m)^\s*(?:\d+[.)]|[-•])\s+", ". ", t)  # numbered or bulleted lists
@@ -423,6 +465,7 @@ class _Item:
     action: bool = False  # the parser reads it as an instruction (starts with a verb)
     relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
     restated: bool = False  # "maybe some tomato, yeah tomato": said again, not again added
+    only: bool = False  # "don't fasten it, just bend it": "just" names a step, adds none twice
     # (sentence, pair, part) in a temporal clause pair (_ordered_chunks); part "" for none.
     # parse_steps keys a place and what goes on it the same way: (-2, n, "sub" | "after").
     clause: tuple[int, int, str] = (-1, -1, "")
@@ -701,8 +744,12 @@ def _drop_request(domain: Domain, segment: str) -> str:
     parts = stripped.split()
     second = parts[1] if len(parts) > 1 else ""
     acts_on_it = second in DETERMINERS or second in ("it", "this", "my", "your", "our")
+    # "rustle me up a sandwich", "whip up a sandwich": made for someone, whatever the verb
+    third = parts[2] if len(parts) > 2 else ""
+    for_someone = second in ("me", "us") or (second == "up" and third in DETERMINERS | {"me", "us"})
     if (
-        first not in _REQUEST_VERBS
+        not for_someone
+        and first not in _REQUEST_VERBS
         and first not in ("for", "with", "about")
         and (acts_on_it or clauses.starts_with_action(stripped))
     ):
@@ -726,7 +773,8 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
     chunks = re.split(r",?\s*\b(?=(?:and then|then|after that|next)\b)", sentence)
     out: list[tuple[str, str, int]] = []
     for chunk in chunks:
-        chunk = chunk.strip(" ,")
+        # "drill it, but only after it's cut": the "but" joins no second step
+        chunk = re.sub(_BUT_WHEN, " ", chunk).strip(" ,")
         if not chunk:
             continue
         parts = (
@@ -738,7 +786,12 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
             out.append((chunk, "", -1))
             continue
         first, then = (
-            re.sub(r"\b(it|that)'s\b", r"\1 is", _SUBJECT.sub("", p.strip(" ,")))
+            # "after it's been cut": what is done to the thing, as "it is cut" says it
+            re.sub(
+                r"\b(?:is|has|have|had|was|were) been\b",
+                "is",
+                re.sub(r"\b(it|that)'s\b", r"\1 is", _SUBJECT.sub("", p.strip(" ,"))),
+            )
             for p in (parts.first, parts.then)
         )
         # "after you place it": "it" is what the main clause acts on ("the bread").
@@ -832,6 +885,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         pending_rank = 0
         pending_relation = ("", "")
         sent = _strip_hows(domain, request_clause.sub("", sent))
+        sent = _MEANT.sub(r"\g<meant> instead of \g<said>", sent)  # before "when" splits it
         for chunk, part, pair in _ordered_chunks(domain, sent):
             # "start with bread and ham": every conjunct of the opening comes first
             opening = _OPENING.search(chunk)
@@ -871,10 +925,13 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if _BEFORE_THAT.match(piece):
                     before_previous = True
                     piece = _BEFORE_THAT.sub("", piece)
+                only = piece.startswith("just ")
                 piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
                 piece = _needs_done(domain, piece)
                 piece = re.sub(
-                    r"\s+(?:at the (?:start|end)|first|last|in the end|to finish)$", "", piece
+                    r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish)$",
+                    "",
+                    piece,
                 )
                 if (_WH.match(piece) and len(piece.split()) <= 2) or _SOCIAL.match(piece):
                     continue
@@ -908,7 +965,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 instead = re.match(r"^(.+?)\s+instead of\s+(?:the )?(.+)$", piece)
                 if instead and analyse(domain, instead.group(2))[0]:
                     piece, relation = instead.group(1).strip(" ,"), ("instead", instead.group(2))
-                rel = None if instead else _RELATIVE.match(piece)
+                # "..., except the tomato should go on after the cheese": an order, no removal
+                rel = None if instead else _RELATIVE.match(_BUT.sub("", piece))
                 if rel and not clauses.starts_with_action(rel.group(3)):
                     anchor_spans, _ = analyse(domain, rel.group(3))
                     if anchor_spans:
@@ -934,6 +992,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         action=bool(leftover) and clauses.starts_with_action(piece),
                         relation=relation,
                         restated=restated,
+                        only=only,
                         clause=(si, pair, part),
                     )
                 )
@@ -1153,7 +1212,10 @@ def parse_steps(
         if g:
             counts[g] = counts.get(g, 0) + 1
     items = _split(
-        domain, hear_again(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+        domain,
+        _left_undone(
+            domain, hear_again(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+        ),
     )
     # A short noun phrase is a step in a list of steps ("ham, mustard and cheese"), and in a
     # sentence of its own between such sentences ("Bread. Avocado. Tomato."), not elsewhere.
@@ -1198,7 +1260,12 @@ def parse_steps(
             # "Bread, ham, cheese, bread. Skip the cheese.": a step said before is taken out
             named = {sp.target for i, sp in enumerate(item.spans) if i not in _where_spans(item)}
             at = [i for i, (s, _, _) in enumerate(found) if s.domain_skill in named]
-            if at and _REMOVES.match(_outside(item.text, item.spans)):
+            dont = bool(item.spans) and bool(_DONT.match(item.text[: item.spans[0].start]))
+            rest = words(_outside(item.text, item.spans)[item.spans[0].start :]) if dont else []
+            if at and (
+                _REMOVES.match(_outside(item.text, item.spans))
+                or (dont and set(rest) <= _DONT_REST)
+            ):
                 del found[at[-1]]
             ignored.append(item.text)
             continue
@@ -1302,6 +1369,9 @@ def parse_steps(
             clause_of.setdefault(id(s), item.clause)
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
+        said = {s.domain_skill for s, _, _ in found}
+        if item.only and new and all(s.domain_skill in said for s in new):
+            continue  # "don't fasten it yet, just bend it": the bend is planned already
         if item.relation[0] == "instead":
             # "bread, ham, bread; actually, cheese instead of ham": replaced where it stood.
             targets = _targets(domain, item.relation[1])

@@ -34,7 +34,7 @@ vocabulary:
             could, would, will, should, like, want, need, each, all, them, its, through,
             hole, holes, edges, edge, screws, screw, mm, cm, millimeter, millimeters,
             millimetre, millimetres, centimeter, centimeters, inch, inches, degree, degrees,
-            wide, across, diameter, big, size, sized, angle, first, next, one, this, that,
+            wide, across, diameter, big, size, sized, length, angle, first, next, one, this, that,
             from, out, up, down, is, do, make, get]
 closing_skills: []
 groups: {}
@@ -42,7 +42,8 @@ skills:
   cut-metal:
     description: cut the metal stock to shape
     # Besides cut and saw, what a machinist says for parting stock: trim, shear, chop.
-    terms: ['cut', 'saw', 'trim', 'shear', 'chop']
+    # Parting off is the lathe's cut ("part the tube off to length").
+    terms: ['cut', 'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off']
   drill-hole:
     description: drill a hole in the part
     terms: ['drill', 'bore',
@@ -65,7 +66,8 @@ skills:
             'screw (?:the |a )?[a-z]+ (?:on|in|down|together|shut)',
             'screw (?:on|in|down) (?:the |a )?[a-z]+',
             'secure (?:[a-z]+ ){0,3}?with (?:the |a |an |\d+ |two |three |four |six )?(?:[a-z]+ )?(?:screws?|bolts?)',
-            'put (?:the |in the )?(?:screws|bolts)(?: in)?']
+            'put (?:the |in the )?(?:screws|bolts)(?: in)?',
+            '(?:the )?(?:screws?|bolts?) (?:go|goes|get|gets) (?:in|on)\b']  # "screws go in last"
 tasks:
   cut-metal:
     slots:
