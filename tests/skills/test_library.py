@@ -366,15 +366,15 @@ def test_kill_9_during_learn_leaves_the_old_library_valid(pretrained, episode_fi
         env=env,
     )
     try:
-        deadline = time.time() + 120
+        # Training has started well within 10 s; a monotonic clock, so that a wall-clock step
+        # (a machine's clock set right after boot) cannot stretch the wait.
+        deadline = time.monotonic() + 10
         while (
-            time.time() < deadline
+            time.monotonic() < deadline
             and not any(pretrained.root.rglob("*.tmp"))
             and proc.poll() is None
         ):
             time.sleep(0.5)
-            if time.time() > deadline - 110:  # training has started well before this
-                break
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait()
