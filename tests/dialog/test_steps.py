@@ -698,3 +698,21 @@ def test_passive_temporal_clauses_but_before_an_order_and_prior_to(domain, text,
 )  # fmt: skip
 def test_greetings_favours_requests_for_someone_and_parting_off(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # "give me" leads a request; it was one unknown step with the bread and cheese in it
+        ("Give me bread with ham, please.", ["place-bottom-bread", "add-ham"]),
+        ("Give me a minute. Bread, ham, bread.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a filling "in the middle" has bread on both sides, said once
+        ("Bread with cheese in the middle, then cut it.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread", "cut-sandwich"]),
+        ("Bread on the bottom, tomato in the middle and bread on top.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        ("Put cheese in the middle of the bread.", ["place-bottom-bread", "add-cheese"]),
+    ],
+)  # fmt: skip
+def test_give_me_leads_a_request_and_a_filling_in_the_middle_is_closed(text, expected):
+    assert labels(KITCHEN, text) == expected

@@ -55,7 +55,8 @@ groups:
             '(?:another|second|other|last|top|bottom|first|one|a|the) (?:slice|piece)(?! of)',
             'one more (?:slice|piece)(?! of)', '(?:it|them) (?:on|onto) the plate',
             'between (?:two|2|both|the two) (?:slices|pieces)(?: of bread)?',
-            '(?:end|finish)(?: off| up)? with another$']  # "start with bread and end with another"
+            '(?:end|finish)(?: off| up)? with another$',  # "start with bread and end with another"
+            'in the middle(?! of)']  # "bread with cheese in the middle": bread on both sides
     members:  # checked in this order; the first whose modifier appears wins
       place-top-bread: ['top', 'topped', 'another', 'more', 'lid', 'cap', 'second', 'other', 'last', 'final', 'cover', 'close',
                         'again', 'finish', 'end']
