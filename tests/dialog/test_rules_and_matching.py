@@ -114,6 +114,10 @@ def test_domains_load_and_fail_clearly(tmp_path):
     slips.write_text("name: x\nskills: {}\nvocabulary: {misspellings: [bred]}\n")
     with pytest.raises(ConfigError, match="misspellings: expected a mapping"):
         load_domain(slips)
+    makes = tmp_path / "makes.yaml"
+    makes.write_text("name: x\nskills: {a: {description: a, terms: [a], makes: Holes}}\n")
+    with pytest.raises(ConfigError, match=r"skills\.a\.makes: expected a list of lower-case words"):
+        load_domain(makes)
 
 
 def test_slot_validators():

@@ -716,3 +716,21 @@ def test_greetings_favours_requests_for_someone_and_parting_off(domain, text, ex
 )  # fmt: skip
 def test_give_me_leads_a_request_and_a_filling_in_the_middle_is_closed(text, expected):
     assert labels(KITCHEN, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # what a skill makes, named alone, is its step (these lost the drilling)
+        ("Need two holes.", ["drill-hole"]),
+        ("Cut the plate. It needs two holes.", ["cut-metal", "drill-hole"]),
+        ("Two holes, then deburr.", ["drill-hole", "deburr-edges"]),
+        ("The bracket needs four holes and a bend.", ["drill-hole", "bend-sheet"]),
+        # ...and no second step beside the skill's own words
+        ("Drill the holes, two holes, 5 mm.", ["drill-hole"]),
+        ("Holes? Two. Drill them, then deburr.", ["drill-hole", "deburr-edges"]),
+        ("Deburr the holes after you drill them.", ["drill-hole", "deburr-edges"]),
+    ],
+)  # fmt: skip
+def test_what_a_skill_makes_named_alone_is_its_step(text, expected):
+    assert labels(SHOP, text) == expected

@@ -174,6 +174,9 @@ class DomainSkill:
     # named as its object ("cut the crusts off") makes the step one no skill covers. Empty:
     # any object ("cut the angle iron").
     objects: tuple[str, ...] = ()
+    # What the skill makes ("holes"): a piece that names only that, with no skill's words
+    # ("two holes", "it needs two holes"), is the skill's step.
+    makes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -280,6 +283,7 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
             tuple(slots),
             tuple(spec.get("acts_on") or ()),
             tuple(str(w) for w in spec.get("objects") or ()),
+            _made_words(spec.get("makes"), where),
         )
     for sname, skill in skills.items():
         for g in skill.acts_on:
@@ -370,6 +374,17 @@ def available_domains() -> list[str]:
 def _load_shipped(name: str) -> Domain:
     path = resources.files("colada.dialog") / "domains" / f"{name}.yaml"
     return parse_domain(yaml.safe_load(path.read_text(encoding="utf-8")), source=f"{name}.yaml")
+
+
+def _made_words(raw: object, where: str) -> tuple[str, ...]:
+    """A skill's `makes`: lower-case words ("holes")."""
+    if raw is None:
+        return ()
+    if not isinstance(raw, list) or not all(
+        isinstance(w, str) and re.fullmatch(r"[a-z][a-z-]*", w) for w in raw
+    ):
+        raise ConfigError(f"{where}.makes: expected a list of lower-case words, got {raw!r}")
+    return tuple(raw)
 
 
 def load_domain(name_or_path: str | Path) -> Domain:

@@ -205,6 +205,11 @@ _NEEDS = re.compile(
     r"(?: to be)?(?: (?P<obj>.*?))? (?P<verb>[a-z]+(?:ed|ing)|cut|bent)$"
 )
 _IRREGULAR = {"bent": "bend", "cut": "cut"}
+# "it needs two holes": what it needs, when a skill makes that (DomainSkill.makes).
+_NEEDS_THING = re.compile(
+    r"^(?:(?:it|this|that|they|these|those|(?:the|this|that|these|those) [a-z]+) )?(?:also |still )?"
+    r"(?:needs?|wants?|requires?|should have|must have|gets?) (?P<obj>.+)$"
+)
 # "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
 # to be done to it.
 _WISHED = re.compile(
@@ -217,6 +222,9 @@ def _needs_done(domain: Domain, piece: str) -> str:
     it toasted" as "toast it", also with a verb the domain lacks (an unknown step)."""
     m = _NEEDS.match(piece)
     wished = None if m else _WISHED.match(piece)
+    thing = None if m or wished else _NEEDS_THING.match(piece)
+    if thing and not _find_spans(domain, thing["obj"]) and _made_spans(domain, thing["obj"]):
+        return thing["obj"]
     if not m and not wished:
         return piece
     word = (m or wished)["verb"]
@@ -466,9 +474,25 @@ class _Item:
     relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
     restated: bool = False  # "maybe some tomato, yeah tomato": said again, not again added
     only: bool = False  # "don't fasten it, just bend it": "just" names a step, adds none twice
+    made: bool = False  # named only by what its skill makes ("two holes": DomainSkill.makes)
     # (sentence, pair, part) in a temporal clause pair (_ordered_chunks); part "" for none.
     # parse_steps keys a place and what goes on it the same way: (-2, n, "sub" | "after").
     clause: tuple[int, int, str] = (-1, -1, "")
+
+
+def _targets_of(item: _Item) -> set[str]:
+    return {sp.target for sp in item.spans}
+
+
+def _made_spans(domain: Domain, item: str) -> list[_Span]:
+    """Where `item` names what a skill makes ("two holes": drill-hole), for a piece that names
+    no skill's words and has no other content; one span, the first such word."""
+    for skill in domain.skills.values():
+        for word in skill.makes:
+            m = re.search(rf"\b{re.escape(word)}\b", item)
+            if m:
+                return [_Span(m.start(), m.end(), skill.name)]
+    return []
 
 
 def analyse(domain: Domain, item: str) -> tuple[list[_Span], list[str]]:
@@ -975,6 +999,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if first in domain.verbs:
                     verb = first
                 spans, leftover = analyse(domain, piece)
+                made = not spans and not leftover and bool(spans := _made_spans(domain, piece))
                 if spans and leftover:
                     leftover = _undescribed(piece, spans, leftover)
                 items.append(
@@ -993,6 +1018,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         relation=relation,
                         restated=restated,
                         only=only,
+                        made=made,
                         clause=(si, pair, part),
                     )
                 )
@@ -1240,7 +1266,7 @@ def parse_steps(
     planned = {s.domain_skill for s in prior}
     clause_of: dict[int, tuple[int, int, str]] = {}  # id(step) -> its item's clause
     take_back = False
-    for item in items:
+    for k, item in enumerate(items):
         if item.take_back and not item.text:
             take_back = True
             continue
@@ -1256,6 +1282,14 @@ def parse_steps(
             if not item.negated or any(sp.target == last.domain_skill for sp in item.spans):
                 found.pop()
         take_back = False
+        if item.made and found and found[-1][0].domain_skill == item.spans[0].target:
+            # "drill the holes, two holes": what the step before makes, said again, is its detail
+            last, rank, rel = found[-1]
+            found[-1] = (replace(last, detail=f"{last.detail} {item.text}"), rank, rel)
+            continue
+        named_next = next((it for it in items[k + 1 :] if it.spans or it.leftover), None)
+        if item.made and named_next and item.spans[0].target in _targets_of(named_next):
+            continue  # "Holes? Just one. Drill one hole": the step the next words name
         if item.negated:
             # "Bread, ham, cheese, bread. Skip the cheese.": a step said before is taken out
             named = {sp.target for i, sp in enumerate(item.spans) if i not in _where_spans(item)}

@@ -46,6 +46,7 @@ skills:
     terms: ['cut', 'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off']
   drill-hole:
     description: drill a hole in the part
+    makes: [hole, holes]  # "two holes, then deburr": the drilling
     terms: ['drill', 'bore',
             '(?:put|make) (?:a |an |one |two |three |four |five |six |\d+ )?(?:[a-z0-9-]+ ){0,3}holes?\b']
   deburr-edges:
