@@ -881,3 +881,71 @@ cases:
   - {batch: 11, kind: short, domain: machine_shop, text: "cut. deburr. fasten.", expect: [CUT, DEBURR, FASTEN]}
   - {batch: 11, kind: selfanswer, domain: machine_shop, text: "Do we need holes? Yep, two. Drill them, then fasten the cover.", expect: [DRILL, FASTEN]}
   - {batch: 11, kind: remark, domain: machine_shop, text: "Deburr the bracket and bend it. The press brake's been a bit temperamental today.", expect: [DEBURR, BEND]}
+  # --- batch 12, written 2026-12-25 before any run on it, by a helper that read only this file:
+  # English as a second language ("after put cheese", "bread on down"), speech run on without
+  # punctuation, numbers and units, corrections over two or three sentences, thinking aloud,
+  # indirect requests, and machinists' jargon (a 90 in the brake, 8 mil, helicoil, passivate).
+  - {batch: 12, kind: plain, domain: kitchen, text: "You put bread on plate, then you put ham, then you put lettuce, then bread again on top.", expect: [B, H, L, T]}
+  - {batch: 12, kind: plain, domain: kitchen, text: "Bread on plate, put cheese, put ham, close with bread.", expect: [B, C, H, T]}
+  - {batch: 12, kind: paraphrase, domain: kitchen, text: "Please, one bread on the plate, after this some butter on it, after this the tomato, and one more bread for close.", expect: [B, U, O, T]}
+  - {batch: 12, kind: paraphrase, domain: kitchen, text: "I want sandwich with cheese and lettuce inside, bread on down and bread on up.", expect: [B, C, L, T]}
+  - {batch: 12, kind: paraphrase, domain: kitchen, text: "Make for me the bread with ham, and cover with second bread.", expect: [B, H, T]}
+  - {batch: 12, kind: paraphrase, domain: kitchen, text: "Bottom: bread. Middle: ham and tomato. Top: bread.", expect: [B, H, O, T]}
+  - {batch: 12, kind: typo, domain: kitchen, text: "put bred on plate after put chees after put bred", expect: [B, C, T]}
+  - {batch: 12, kind: typo, domain: kitchen, text: "bread, buttr, letuce, tomatto, bread", expect: [B, U, L, O, T]}
+  - {batch: 12, kind: oov, domain: kitchen, text: "Bread, ham, 2 spoon of mayonnaise, bread.", expect: [B, H, "?mayonnaise", T]}
+  - {batch: 12, kind: oov, domain: kitchen, text: "put bread and then um some sliced olives and then cheese and then bread on top", expect: [B, "?olives", C, T]}
+  - {batch: 12, kind: oov, domain: kitchen, text: "Bread, cheese, bread, and after that toast it in the pan 2 minutes each side.", expect: [B, C, T, "?toast"]}
+  - {batch: 12, kind: oov, domain: kitchen, text: "Bread, ham, then a few rings of red onion, then bread.", expect: [B, H, "?onion", T]}
+  - {batch: 12, kind: oov, domain: kitchen, text: "Put bread, put butter, after sprinkle little bit cinnamon, put bread.", expect: [B, U, "?cinnamon", T]}
+  - {batch: 12, kind: oov, domain: kitchen, text: "Bread, lettuce, a tin of sardines, bread.", expect: [B, L, "?sardines", T]}
+  - {batch: 12, kind: request, domain: kitchen, text: "I was wondering if you could maybe put a slice of bread down and add some ham and cheese, and then another slice on top, if it's no trouble.", expect: [B, H, C, T]}
+  - {batch: 12, kind: request, domain: kitchen, text: "Would it be possible to have bread, tomato and lettuce, with bread on top? Thank you very much.", expect: [B, O, L, T]}
+  - {batch: 12, kind: request, domain: kitchen, text: "Excuse me, please, I like one sandwich: bread, butter, ham, bread. Thank you.", expect: [B, U, H, T]}
+  - {batch: 12, kind: selfanswer, domain: kitchen, text: "Bread first. And cheese, how much? Two slices is good. Then bread.", expect: [B, C, T]}
+  - {batch: 12, kind: selfanswer, domain: kitchen, text: "put bread then ham then do i want tomato no i think not then bread", expect: [B, H, T]}
+  - {batch: 12, kind: selfanswer, domain: kitchen, text: "Bread, lettuce. Cut it or not? Yes, cut it, but only after the top bread.", expect: [B, L, T, X]}
+  - {batch: 12, kind: selfcorrect, domain: kitchen, text: "Bread, ham, cheese, bread. Hmm. I change my mind, no cheese, put tomato instead.", expect: [B, H, O, T]}
+  - {batch: 12, kind: selfcorrect, domain: kitchen, text: "Put bread on plate and put lettuce. No. Not lettuce. Put ham. Then bread.", expect: [B, H, T]}
+  - {batch: 12, kind: selfcorrect, domain: kitchen, text: "Okay bread, tomato, cheese, bread. Wait. The cheese I don't want, please take it out. The rest is good.", expect: [B, O, T]}
+  - {batch: 12, kind: selfcorrect, domain: kitchen, text: "Bread, butter, ham, bread, then cut. Actually, you know what, don't cut it. And put lettuce after the ham.", expect: [B, U, H, L, T]}
+  - {batch: 12, kind: slice, domain: kitchen, text: "Put 1 slice bread, 1 slice cheese, 1 slice ham, 1 slice bread, and cut it in 2 pieces.", expect: [B, C, H, T, X]}
+  - {batch: 12, kind: slice, domain: kitchen, text: "Bread, tomato, bread. Then cut it into 2 triangle, please.", expect: [B, O, T, X]}
+  - {batch: 12, kind: slice, domain: kitchen, text: "Two slice of bread with one slice of cheese between, no cutting.", expect: [B, C, T]}
+  - {batch: 12, kind: order, domain: kitchen, text: "Ham goes after the tomato. Tomato goes after the bread. Close with bread at the end.", expect: [B, O, H, T]}
+  - {batch: 12, kind: order, domain: kitchen, text: "at the end you cut it but before you cut you put the top bread and first of all bread and butter", expect: [B, U, T, X]}
+  - {batch: 12, kind: order, domain: kitchen, text: "Before the cheese, lettuce. Before the lettuce, bread. After the cheese, bread.", expect: [B, L, C, T]}
+  - {batch: 12, kind: order, domain: kitchen, text: "Put ham on the bread, but first, after you place the bread, spread butter on it. Last the top bread.", expect: [B, U, H, T]}
+  - {batch: 12, kind: long, domain: kitchen, text: "first bread on the plate and then um butter and then cheese and then tomato and then the other bread on top and then cut it in half okay thank you", expect: [B, U, C, O, T, X]}
+  - {batch: 12, kind: long, domain: kitchen, text: "So I am thinking what I want today, um, I think bread at the bottom of course, then lettuce because I like fresh things, then tomato, 2 slices maybe, then cheese, no ham because I don't eat meat, and bread on the top, and that is all.", expect: [B, L, O, C, T]}
+  - {batch: 12, kind: short, domain: kitchen, text: "bread ham tomato bread cut", expect: [B, H, O, T, X]}
+  - {batch: 12, kind: short, domain: kitchen, text: "Bread. Lettuce. Cheese. Bread. Go.", expect: [B, L, C, T]}
+  - {batch: 12, kind: filler, domain: kitchen, text: "so um bread and uh um the the cheese and uh lettuce and um bread yeah", expect: [B, C, L, T]}
+  - {batch: 12, kind: filler, domain: kitchen, text: "Hmm, let me think... bread, yes, then, mmm, ham, and then, eh, what else, nothing, bread.", expect: [B, H, T]}
+  - {batch: 12, kind: remark, domain: kitchen, text: "Bread, butter, tomato, bread. In my country we eat this for breakfast.", expect: [B, U, O, T]}
+  - {batch: 12, kind: tool, domain: kitchen, text: "With the knife you put butter on bread after you put bread on plate, after, cheese and bread on top.", expect: [B, U, C, T]}
+  - {batch: 12, kind: mixed, domain: kitchen, text: "Bread, ham, pickle. No, not pickle, we have no pickle. Put mustard. Then bread.", expect: [B, H, "?mustard", T]}
+  - {batch: 12, kind: paraphrase, domain: machine_shop, text: "Part off 3 pieces at 45 mm each and break all the edges.", expect: [CUT, DEBURR]}
+  - {batch: 12, kind: paraphrase, domain: machine_shop, text: "Put an 8 mil hole through the flange and de-burr it.", expect: [DRILL, DEBURR]}
+  - {batch: 12, kind: paraphrase, domain: machine_shop, text: "Put a 90 on it in the brake and then screw it down.", expect: [BEND, FASTEN]}
+  - {batch: 12, kind: typo, domain: machine_shop, text: "cut the stok to 250mm and deburr bth ends", expect: [CUT, DEBURR]}
+  - {batch: 12, kind: oov, domain: machine_shop, text: "Cut the blank to 100 x 50, then mill the face flat.", expect: [CUT, "?mill"]}
+  - {batch: 12, kind: oov, domain: machine_shop, text: "Drill 4 holes of 5 mm and then helicoil them.", expect: [DRILL, "?helicoil"]}
+  - {batch: 12, kind: oov, domain: machine_shop, text: "Knurl the handle, then part it off at 120 mm.", expect: ["?knurl", CUT]}
+  - {batch: 12, kind: oov, domain: machine_shop, text: "Deburr the part and then passivate it for 30 minutes.", expect: [DEBURR, "?passivate"]}
+  - {batch: 12, kind: oov, domain: machine_shop, text: "Drill two holes, counterbore them for the cap screws, and fasten it down.", expect: [DRILL, "?counterbore", FASTEN]}
+  - {batch: 12, kind: request, domain: machine_shop, text: "If you have a moment, I would appreciate it if you could cut this angle to 300 mm and drill one hole at each end.", expect: [CUT, DRILL]}
+  - {batch: 12, kind: request, domain: machine_shop, text: "Please, you can make for me bending of this sheet and after put the screws?", expect: [BEND, FASTEN]}
+  - {batch: 12, kind: selfanswer, domain: machine_shop, text: "deburr after drilling or before hmm after yes after so drill then deburr", expect: [DRILL, DEBURR]}
+  - {batch: 12, kind: selfcorrect, domain: machine_shop, text: "Cut the bar to 120, then drill it. Sorry, my mistake. No drilling, deburr it instead.", expect: [CUT, DEBURR]}
+  - {batch: 12, kind: selfcorrect, domain: machine_shop, text: "Bend the sheet, then fasten. Hmm, wait. Before bending you must deburr. And forget the fasten.", expect: [DEBURR, BEND]}
+  - {batch: 12, kind: selfcorrect, domain: machine_shop, text: "cut it drill it bend it no not bend it fasten it", expect: [CUT, DRILL, FASTEN]}
+  - {batch: 12, kind: selfcorrect, domain: machine_shop, text: "Drill the holes and bolt it. Actually, bolt it later, not today. Just drill.", expect: [DRILL]}
+  - {batch: 12, kind: order, domain: machine_shop, text: "Fasten at the end. Bend before fasten. Cut before bend.", expect: [CUT, BEND, FASTEN]}
+  - {batch: 12, kind: order, domain: machine_shop, text: "After you deburr, drill. After you cut, deburr.", expect: [CUT, DEBURR, DRILL]}
+  - {batch: 12, kind: order, domain: machine_shop, text: "Bolt it on last, drill the holes before that, and cut the flat bar to 200 mm before anything.", expect: [CUT, DRILL, FASTEN]}
+  - {batch: 12, kind: order, domain: machine_shop, text: "The bending comes only when the holes are drilled and deburred.", expect: [DRILL, DEBURR, BEND]}
+  - {batch: 12, kind: long, domain: machine_shop, text: "ok so this is for the hinge bracket um take the 3 mm plate and cut it 60 by 40 and then drill two holes 6 mm and then take off the burrs and then bend it 90 degree on the line and then screw it to the door", expect: [CUT, DRILL, DEBURR, BEND, FASTEN]}
+  - {batch: 12, kind: short, domain: machine_shop, text: "Saw. File. Bolt.", expect: [CUT, DEBURR, FASTEN]}
+  - {batch: 12, kind: filler, domain: machine_shop, text: "Uh, drill, um, 3 holes I think, and then, uh, deburr them.", expect: [DRILL, DEBURR]}
+  - {batch: 12, kind: tool, domain: machine_shop, text: "Take the angle grinder with the flap disc and clean off the burrs, then bend it on the press brake.", expect: [DEBURR, BEND]}
