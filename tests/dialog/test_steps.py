@@ -734,3 +734,38 @@ def test_give_me_leads_a_request_and_a_filling_in_the_middle_is_closed(text, exp
 )  # fmt: skip
 def test_what_a_skill_makes_named_alone_is_its_step(text, expected):
     assert labels(SHOP, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # speech with no punctuation is cut where an instruction ends on "it" (all was dropped)
+        (SHOP, "bend it drill it no not drill it fasten it", ["bend-sheet", "fasten-screws"]),
+        # "after this", and "after" before a verb, are "then" (the cinnamon was dropped)
+        (KITCHEN, "Bread, after this some ham, after this bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, cheese. After spread some mustard on it. Bread.",
+         ["place-bottom-bread", "add-cheese", "?spread some mustard on it", "place-top-bread"]),
+        # a reason, a hedge and a "yeah" are no steps; "put X instead" replaces
+        (KITCHEN, "Bread, lettuce because it is healthy, then bread.",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread"]),
+        (KITCHEN, "Bread, tomato, 3 slices maybe, bread yeah.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread. No ham, put cheese instead.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # an unknown step taken back by its words; what the person does not want is taken out
+        (KITCHEN, "Bread, olives, bread. Not olives, sorry.", ["place-bottom-bread", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, cheese, bread. The ham I don't want.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread, but not too much ham.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # indirect requests lead into the steps
+        (KITCHEN, "Would it be possible to have bread, ham and bread?",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "If you have a moment, cut the bar and drill it.", ["cut-metal", "drill-hole"]),
+        (SHOP, "I would appreciate it if you could bend the sheet.", ["bend-sheet"]),
+        (SHOP, "Grind off the burrs and bend it.", ["deburr-edges", "bend-sheet"]),
+    ],
+)  # fmt: skip
+def test_run_on_speech_after_as_then_reasons_hedges_and_indirect_requests(domain, text, expected):
+    assert labels(domain, text) == expected

@@ -49,6 +49,7 @@ def is_injection(text: str) -> bool:
 # Verbs that take a thing out of the plan; both patterns below use them.
 _TAKE_OUT = (
     r"skip|omit|leave out|leave off|remove|take out|take off|take away|get rid of|drop|forget|"
+    r"take (?:it|them) (?:out|off|away)|leave (?:it|them) (?:out|off)|"
     r"cancel|minus"
 )
 NEGATION = re.compile(
@@ -63,7 +64,7 @@ _REMOVES = re.compile(
 
 # Sequencing words that end a step (kept as separators when splitting).
 _SPLIT = re.compile(
-    r"\s*(?:[.;!?]+(?:\s|$)|,|\band then\b|\bthen\b|\bafter that\b|\bafterwards\b|\bafter which\b|"
+    r"\s*(?:[.;!?]+(?:\s|$)|,|\band then\b|\bthen\b|\bafter (?:that|this)\b|\bafterwards\b|\bafter which\b|"
     r"\bfollowed by\b|\band next\b|"
     r"(?:^|(?<=\s))next\b|\band also\b|\band\b|&|\bplus\b|\bas well as\b|(?<![a-z])\+(?![a-z]))\s*"
 )
@@ -79,7 +80,8 @@ LEAD_STRIP = re.compile(
     r"(?:(?:would|could|can) you )?be (?:a (?:star|dear|love|gem|doll|darling|sweetheart|sport)|an angel)"
     r"(?: and)?|can you|could you|would you|will you|(?:can|could|may) i (?:get|have)|i'?d like you to|"
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
-    r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|"
+    r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
+    r"(?:would|will|is) it be possible to|is it possible to|"
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
     r"make sure (?:to|you)|remember to|be sure to|(?:don'?t|do not|never) forget(?: to)?|"
@@ -89,14 +91,16 @@ LEAD_STRIP = re.compile(
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
 )
 _TRAIL_STRIP = re.compile(
-    r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend))+$"
+    r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend|"
+    r"instead|maybe|perhaps|i think|i guess|probably|yeah|okay|ok))+$"
 )  # "thank you robot": who is spoken to is no part of the step
 # Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
 _FILLERS = re.compile(
     r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
     r"here'?s what i'?d like|(?:so )?what i(?:'?d| would)? (?:like|want|need)(?: you to do)? is|i'?d say|"
     r"if you (?:can|could|would|don'?t mind|please)|in (?:that|this) order|as follows|"
-    r"when(?:ever)? you (?:get|have) a (?:sec|second|minute|moment|chance))\b"
+    r"(?:when(?:ever)?|if) you (?:get|have) a (?:sec|second|minute|moment|chance)|"
+    r"i(?: would|'?d) (?:really )?appreciate (?:it )?if you (?:could|would|can))\b"
 )
 # A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
 _TAKE_BACK = re.compile(
@@ -132,7 +136,8 @@ _ASKS_ABOUT = re.compile(r"^(?:is there|are there|do (?:we|you) have|have (?:we|
 _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
     r"^(?:first(?:ly)?|first of all|to start(?: with)?|to begin(?: with)?|start (?:with|by|off)|"
-    r"begin (?:with|by)|before everything|before anything)\b|\b(?:first|at the start|to start)$"
+    r"begin (?:with|by)|before everything|before anything)\b|"
+    r"\b(?:first|at the start|to start|before (?:anything|everything)(?: else)?)$"
 )
 # "Start with bread and ham": the conjuncts joined by "and" right after the opening words.
 _OPENING = re.compile(
@@ -160,8 +165,12 @@ _MEANT = re.compile(
 )
 # "don't fasten it yet": the negation before a step's own words takes the step out.
 _DONT = re.compile(
-    r"^\s*(?:(?:but|and|please|just|actually|so)\s+)*(?:don'?t|do not|dont|never)\s*$"
+    r"^\s*(?:(?:but|and|please|just|actually|so|no)\s+)*(?:don'?t|do not|dont|never|not)\s*$"
 )
+# "pickle. No, not pickle": the words that take back an unknown step ("not too much" does not).
+_REMOVES_UNKNOWN = re.compile(rf"^\s*(?:no|not|without|{_TAKE_OUT})\s+(?!too|so|much|many|very)\b")
+# "The cheese I don't want": what the person does not want is taken out, wherever it stands.
+_UNWANTED = re.compile(r"\b(?:i|we) (?:don'?t|do not) (?:want|need|like)\b")
 _DONT_REST = frozenset(
     ["it", "them", "that", "this", "the", "yet", "anymore", "now", "either", "after", "all",
      "please", "today", "at", "for", "then"]
@@ -192,7 +201,7 @@ def _instrument_res(instruments: tuple[str, ...]) -> tuple[re.Pattern[str], re.P
 # A purpose clause says why, not what: "so it doesn't get soggy", "so that nobody gets cut".
 # It runs to the next comma or sequencing word; its words ("cut", "don't") are no step.
 _PURPOSE = re.compile(
-    r"\s+(?:so(?: that)?\s+(?:it|they|he|she|we|you|i|nobody|no one|nothing|everyone|"
+    r"\s+(?:because\b|\bso(?: that)?\s+(?:it|they|he|she|we|you|i|nobody|no one|nothing|everyone|"
     r"everything|there|the [a-z]+)\b|(?:in order|so as) to\b)(?:(?!,|\bthen\b|\band\b).)*"
 )
 
@@ -242,6 +251,13 @@ def _needs_done(domain: Domain, piece: str) -> str:
 
 
 _LEFT_UNDONE = re.compile(r"\bleave (it|them|(?:the|this|that) [a-z]+) un([a-z]+)\b")
+
+
+def _run_on(domain: Domain, text: str) -> str:
+    """ "cut it drill it bend it no not bend it": speech with no punctuation, cut where an
+    instruction ends on its object and the next begins with a verb or a correction."""
+    verbs = "|".join(sorted(domain.verbs)) or "(?!x)x"
+    return re.sub(rf"\b(it|them)\s+(?=(?:{verbs}|no|not|wait|sorry|actually)\b)", r"\1, ", text)
 
 
 def _left_undone(domain: Domain, text: str) -> str:
@@ -951,9 +967,15 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     piece = _BEFORE_THAT.sub("", piece)
                 only = piece.startswith("just ")
                 piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
+                after = re.match(r"^after(?:wards)?\s+(.+)$", piece)
+                if after and (
+                    after[1].split()[0] in domain.verbs or clauses.starts_with_action(after[1])
+                ):
+                    piece = after[1]  # "after sprinkle some cinnamon": "then", said as "after"
                 piece = _needs_done(domain, piece)
                 piece = re.sub(
-                    r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish)$",
+                    r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish|"
+                    r"before (?:anything|everything)(?: else)?)$",
                     "",
                     piece,
                 )
@@ -1239,8 +1261,12 @@ def parse_steps(
             counts[g] = counts.get(g, 0) + 1
     items = _split(
         domain,
-        _left_undone(
-            domain, hear_again(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text))))
+        _run_on(
+            domain,
+            _left_undone(
+                domain,
+                hear_again(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text)))),
+            ),
         ),
     )
     # A short noun phrase is a step in a list of steps ("ham, mustard and cheese"), and in a
@@ -1299,8 +1325,19 @@ def parse_steps(
             if at and (
                 _REMOVES.match(_outside(item.text, item.spans))
                 or (dont and set(rest) <= _DONT_REST)
+                or _UNWANTED.search(_outside(item.text, item.spans))
             ):
                 del found[at[-1]]
+            elif not item.spans and item.leftover and _REMOVES_UNKNOWN.match(item.text):
+                # "pickle. No, not pickle": an unknown step taken out by its own words
+                said = set(item.leftover)
+                at = [
+                    i
+                    for i, (s, _, _) in enumerate(found)
+                    if s.domain_skill is None and said <= set(words(s.text))
+                ]
+                if at:
+                    del found[at[-1]]
             ignored.append(item.text)
             continue
         new: list[StepIntent] = []

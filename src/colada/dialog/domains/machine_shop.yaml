@@ -54,7 +54,7 @@ skills:
     # A burr is what deburring removes, whatever the verb ("knock the burrs off"); breaking or
     # smoothing the sharp edges is the machinist's name for the same job.
     terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges', 'file (?:it|them)(?: down)?',
-            '(?:remove|get rid of|knock|take) (?:off )?(?:the |any |all (?:the )?)?(?:sharp )?burrs?(?: off)?',
+            '(?:remove|get rid of|knock|take|clean|grind|file) (?:off )?(?:the |any |all (?:the )?)?(?:sharp )?burrs?(?: off)?',
             'burrs?',
             '(?:break|smooth|clean up) (?:the |all the |both )?(?:sharp |rough |cut |raw )?(?:edges|ends)',
             '(?:take|knock) (?:off )?(?:the |all the )?(?:sharp |rough )?edges?(?: off)?']
