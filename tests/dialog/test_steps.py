@@ -755,6 +755,7 @@ def test_what_a_skill_makes_named_alone_is_its_step(text, expected):
          ["place-bottom-bread", "add-cheese", "place-top-bread"]),
         # an unknown step taken back by its words; what the person does not want is taken out
         (KITCHEN, "Bread, olives, bread. Not olives, sorry.", ["place-bottom-bread", "place-top-bread"]),
+        (KITCHEN, "Bread, sour cream, bread. No sour cream.", ["place-bottom-bread", "place-top-bread"]),
         (KITCHEN, "Bread, ham, cheese, bread. The ham I don't want.",
          ["place-bottom-bread", "add-cheese", "place-top-bread"]),
         (KITCHEN, "Bread, ham, bread, but not too much ham.",

@@ -168,7 +168,9 @@ _DONT = re.compile(
     r"^\s*(?:(?:but|and|please|just|actually|so|no)\s+)*(?:don'?t|do not|dont|never|not)\s*$"
 )
 # "pickle. No, not pickle": the words that take back an unknown step ("not too much" does not).
-_REMOVES_UNKNOWN = re.compile(rf"^\s*(?:no|not|without|{_TAKE_OUT})\s+(?!too|so|much|many|very)\b")
+_REMOVES_UNKNOWN = re.compile(
+    rf"^\s*(?:no|not|without|{_TAKE_OUT})\s+(?!(?:too|so|much|many|very)\b)"
+)
 # "The cheese I don't want": what the person does not want is taken out, wherever it stands.
 _UNWANTED = re.compile(r"\b(?:i|we) (?:don'?t|do not) (?:want|need|like)\b")
 _DONT_REST = frozenset(
@@ -1021,7 +1023,10 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if first in domain.verbs:
                     verb = first
                 spans, leftover = analyse(domain, piece)
-                made = not spans and not leftover and bool(spans := _made_spans(domain, piece))
+                made = False
+                if not spans and not leftover:  # "two holes": named by what a skill makes
+                    spans = _made_spans(domain, piece)
+                    made = bool(spans)
                 if spans and leftover:
                     leftover = _undescribed(piece, spans, leftover)
                 items.append(
@@ -1441,7 +1446,7 @@ def parse_steps(
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
         said = {s.domain_skill for s, _, _ in found}
-        if item.only and new and all(s.domain_skill in said for s in new):
+        if item.only and new and all(s.domain_skill and s.domain_skill in said for s in new):
             continue  # "don't fasten it yet, just bend it": the bend is planned already
         if item.relation[0] == "instead":
             # "bread, ham, bread; actually, cheese instead of ham": replaced where it stood.
