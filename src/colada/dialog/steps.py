@@ -498,10 +498,6 @@ class _Item:
     clause: tuple[int, int, str] = (-1, -1, "")
 
 
-def _targets_of(item: _Item) -> set[str]:
-    return {sp.target for sp in item.spans}
-
-
 def _made_spans(domain: Domain, item: str) -> list[_Span]:
     """Where `item` names what a skill makes ("two holes": drill-hole), for a piece that names
     no skill's words and has no other content; one span, the first such word."""
@@ -1318,9 +1314,10 @@ def parse_steps(
             last, rank, rel = found[-1]
             found[-1] = (replace(last, detail=f"{last.detail} {item.text}"), rank, rel)
             continue
-        named_next = next((it for it in items[k + 1 :] if it.spans or it.leftover), None)
-        if item.made and named_next and item.spans[0].target in _targets_of(named_next):
-            continue  # "Holes? Just one. Drill one hole": the step the next words name
+        if item.made:
+            named_next = next((it for it in items[k + 1 :] if it.spans or it.leftover), None)
+            if named_next and item.spans[0].target in {sp.target for sp in named_next.spans}:
+                continue  # "Holes? Just one. Drill one hole": the step the next words name
         if item.negated:
             # "Bread, ham, cheese, bread. Skip the cheese.": a step said before is taken out
             named = {sp.target for i, sp in enumerate(item.spans) if i not in _where_spans(item)}
@@ -1445,9 +1442,10 @@ def parse_steps(
             clause_of.setdefault(id(s), item.clause)
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
-        said = {s.domain_skill for s, _, _ in found}
-        if item.only and new and all(s.domain_skill and s.domain_skill in said for s in new):
-            continue  # "don't fasten it yet, just bend it": the bend is planned already
+        if item.only and new:
+            said = {s.domain_skill for s, _, _ in found}
+            if all(s.domain_skill and s.domain_skill in said for s in new):
+                continue  # "don't fasten it yet, just bend it": the bend is planned already
         if item.relation[0] == "instead":
             # "bread, ham, bread; actually, cheese instead of ham": replaced where it stood.
             targets = _targets(domain, item.relation[1])
