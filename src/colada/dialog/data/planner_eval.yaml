@@ -949,3 +949,77 @@ cases:
   - {batch: 12, kind: short, domain: machine_shop, text: "Saw. File. Bolt.", expect: [CUT, DEBURR, FASTEN]}
   - {batch: 12, kind: filler, domain: machine_shop, text: "Uh, drill, um, 3 holes I think, and then, uh, deburr them.", expect: [DRILL, DEBURR]}
   - {batch: 12, kind: tool, domain: machine_shop, text: "Take the angle grinder with the flap disc and clean off the burrs, then bend it on the press brake.", expect: [DEBURR, BEND]}
+  # --- batch 13, written 2026-12-25 before any run on it, by a helper that read only this file:
+  # user-study speech to a robot (vocatives, announced counts, stammers, fillers, restarts), steps
+  # told as a result or state, quantities, teaching talk around new steps (sprouts, relish, braze,
+  # buff), a shop novice's plain words, finished-part descriptions, order words in odd places.
+  - {batch: 13, kind: request, domain: kitchen, text: "Robot, bread on the plate, then ham, then cheese, then the other slice.", expect: [B, H, C, T]}
+  - {batch: 13, kind: request, domain: kitchen, text: "Hey Franka, could you do bread, lettuce, tomato and bread for me?", expect: [B, L, O, T]}
+  - {batch: 13, kind: short, domain: kitchen, text: "Three things: bread, cheese, bread.", expect: [B, C, T]}
+  - {batch: 13, kind: numbered, domain: kitchen, text: "Four steps, okay? Bread down, butter on it, ham on that, and the top slice.", expect: [B, U, H, T]}
+  - {batch: 13, kind: filler, domain: kitchen, text: "Put the the bread down, then, then the cheese, and the the top slice.", expect: [B, C, T]}
+  - {batch: 13, kind: filler, domain: kitchen, text: "Bread first, then put, put the ham on, and, and then the other bread.", expect: [B, H, T]}
+  - {batch: 13, kind: filler, domain: kitchen, text: "So basically, um, like, bread, you know, and then tomato, and uh bread on top.", expect: [B, O, T]}
+  - {batch: 13, kind: selfcorrect, domain: kitchen, text: "Add the- no, first the bread, then add the cheese, then the top slice.", expect: [B, C, T]}
+  - {batch: 13, kind: selfcorrect, domain: kitchen, text: "Put the tom- sorry, the lettuce on the bread once the bread is down, then the top bread.", expect: [B, L, T]}
+  - {batch: 13, kind: selfcorrect, domain: kitchen, text: "So put the- wait. Let me start again. Bread, then tomato, then cheese, then bread.", expect: [B, O, C, T]}
+  - {batch: 13, kind: paraphrase, domain: kitchen, text: "Bread, ham, bread, and I want butter between the bread and the ham.", expect: [B, U, H, T]}
+  - {batch: 13, kind: order, domain: kitchen, text: "Bread at the bottom with cheese on it, and the tomato should end up on top of the cheese, then the lid.", expect: [B, C, O, T]}
+  - {batch: 13, kind: slice, domain: kitchen, text: "Bread, lettuce, ham, bread, and make sure it's cut before you bring it over.", expect: [B, L, H, T, X]}
+  - {batch: 13, kind: slice, domain: kitchen, text: "One slice of bread, three slices of cheese, two slices of tomato, one slice of bread.", expect: [B, C, O, T]}
+  - {batch: 13, kind: paraphrase, domain: kitchen, text: "When you're done, the lettuce should be sitting right on the bottom bread and the ham right under the top bread.", expect: [B, L, H, T]}
+  - {batch: 13, kind: paraphrase, domain: kitchen, text: "I want the cheese directly on the bread, the ham on the cheese, and bread covering everything.", expect: [B, C, H, T]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "You probably don't know how to do this yet, but after the cheese, put some sprouts on, then the top bread. Start with bread.", expect: [B, C, "?sprouts", T]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "This one is new for you: bread, ham, then a spoon of relish, then bread.", expect: [B, H, "?relish", T]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "Robot, I'll teach you a new step today. Bread, cheese, then sprinkle chili flakes on it, and the top slice.", expect: [B, C, "?chili flakes", T]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "Bread, then a layer of hummus, which you haven't done before, then tomato, then bread.", expect: [B, "?hummus", O, T]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "Bread, ham, cheese, bread, and to finish, put it in the fridge for a bit.", expect: [B, H, C, T, "?fridge"]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "Bread, tomato, bread, then stick a skewer through the middle. You don't know skewers yet, I'll show you.", expect: [B, O, T, "?skewer"]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "Wash the lettuce first, then put bread down, add the lettuce and close it with bread.", expect: ["?wash lettuce", B, L, T]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "Bread, horseradish, ham, bread.", expect: [B, "?horseradish", H, T]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "Bread, cheese, a few capers, bread, and dust it with paprika last of all.", expect: [B, C, "?capers", T, "?paprika"]}
+  - {batch: 13, kind: oov, domain: kitchen, text: "I want a layer of guacamole between the bread and the cheese. Bread, cheese, bread otherwise.", expect: [B, "?guacamole", C, T]}
+  - {batch: 13, kind: mixed, domain: kitchen, text: "Hey Franka, bread, um, kimchi, you won't know that one, then cheese and bread.", expect: [B, "?kimchi", C, T]}
+  - {batch: 13, kind: order, domain: kitchen, text: "Last of all, put the top slice on. Before you do anything else, put the bottom slice down. In between, ham and lettuce.", expect: [B, H, L, T]}
+  - {batch: 13, kind: order, domain: kitchen, text: "Put the bread down, butter it, and once that's done, add the tomato, and only then the top slice.", expect: [B, U, O, T]}
+  - {batch: 13, kind: order, domain: kitchen, text: "Cut it down the middle to finish; the sandwich itself is bread, ham, tomato, bread.", expect: [B, H, O, T, X]}
+  - {batch: 13, kind: selfanswer, domain: kitchen, text: "Robot, how many slices of ham? Two, I'd say. So bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 13, kind: selfanswer, domain: kitchen, text: "Does it need cutting? Hmm, yeah, make sure it's cut. Bread, butter, cheese, bread.", expect: [B, U, C, T, X]}
+  - {batch: 13, kind: long, domain: kitchen, text: "Hey Franka, okay, so, um, this is my first time doing this, so bear with me. Put a slice of bread on the plate, then, uh, spread butter on it, then two slices of ham, then, like, some lettuce, and then the top slice, and last of all cut it in half.", expect: [B, U, H, L, T, X]}
+  - {batch: 13, kind: long, domain: kitchen, text: "Robot, I'll describe what I want and you figure it out: at the bottom a slice of bread, on that a thin layer of butter, then cheese, and the tomato should end up on top of the cheese, with another slice of bread covering it all, and make sure it's cut.", expect: [B, U, C, O, T, X]}
+  - {batch: 13, kind: long, domain: kitchen, text: "So, um, there are four things I want, and one of them you probably don't know how to do yet: bread on the plate, then ham, then you drizzle a bit of balsamic over the ham, and then the top slice of bread. Okay?", expect: [B, H, "?balsamic", T]}
+  - {batch: 13, kind: short, domain: kitchen, text: "Franka: bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 13, kind: short, domain: kitchen, text: "uh bread uh lettuce uh bread", expect: [B, L, T]}
+  - {batch: 13, kind: typo, domain: kitchen, text: "Robot, bread, the the chese, and and bread.", expect: [B, C, T]}
+  - {batch: 13, kind: typo, domain: kitchen, text: "hey franka, bred, tomatoe, lettuse, bred, thx", expect: [B, O, L, T]}
+  - {batch: 13, kind: remark, domain: kitchen, text: "Bread, cheese, ham, bread. Sorry, I'm a bit nervous, I've never talked to a robot before.", expect: [B, C, H, T]}
+  - {batch: 13, kind: tool, domain: kitchen, text: "Bread, butter, ham, bread, and the knife is for two things: the butter, and cutting it in half at the end.", expect: [B, U, H, T, X]}
+  - {batch: 13, kind: purpose, domain: kitchen, text: "Bread down first, then lettuce so the tomato doesn't make the bread soggy, then the tomato, then the top slice.", expect: [B, L, O, T]}
+  - {batch: 13, kind: paraphrase, domain: machine_shop, text: "Robot, make a hole in this plate and then get rid of the sharp bits.", expect: [DRILL, DEBURR]}
+  - {batch: 13, kind: paraphrase, domain: machine_shop, text: "I don't know the proper words, sorry. Can you make this bar shorter and then smooth off the rough ends?", expect: [CUT, DEBURR]}
+  - {batch: 13, kind: paraphrase, domain: machine_shop, text: "Fold it over along the line and then screw it together with the other piece.", expect: [BEND, FASTEN]}
+  - {batch: 13, kind: plain, domain: machine_shop, text: "Make it shorter, put a hole through it, and screw it onto the wall bracket.", expect: [CUT, DRILL, FASTEN]}
+  - {batch: 13, kind: paraphrase, domain: machine_shop, text: "I want these two pieces screwed together, so make a hole in each first.", expect: [DRILL, FASTEN]}
+  - {batch: 13, kind: long, domain: machine_shop, text: "What I want at the end is a little L-shaped piece with a hole in it and no sharp bits. So: cut a strip, make the hole, take off the sharp bits, and fold it into the L.", expect: [CUT, DRILL, DEBURR, BEND]}
+  - {batch: 13, kind: long, domain: machine_shop, text: "The finished part is a flat plate, about the size of my hand, with four holes in the corners, fixed onto the box. Steps: cut the plate out, drill the four holes, and screw it onto the box.", expect: [CUT, DRILL, FASTEN]}
+  - {batch: 13, kind: long, domain: machine_shop, text: "Hi, um, I'm from the office, not the shop, so I don't know the words. I need this metal strip made shorter, then I need it folded over at the end so it hooks on, and then can you get rid of the sharp bits so nobody hurts their hands. That's everything.", expect: [CUT, BEND, DEBURR]}
+  - {batch: 13, kind: request, domain: machine_shop, text: "Hey Franka, two things: cut this tube in half and file the cut ends.", expect: [CUT, DEBURR]}
+  - {batch: 13, kind: filler, domain: machine_shop, text: "Um, so, uh, the the sheet, fold it, like, in half, and then, uh, put the the screws in.", expect: [BEND, FASTEN]}
+  - {batch: 13, kind: selfcorrect, domain: machine_shop, text: "Bend the- no, first drill the holes, then bend it.", expect: [DRILL, BEND]}
+  - {batch: 13, kind: selfcorrect, domain: machine_shop, text: "Screw it tog- actually, before that, get rid of the sharp edges. Then screw it together.", expect: [DEBURR, FASTEN]}
+  - {batch: 13, kind: order, domain: machine_shop, text: "Before you do anything else, cut it to 200 mm. Once that's done, drill it, and only then fold it up.", expect: [CUT, DRILL, BEND]}
+  - {batch: 13, kind: order, domain: machine_shop, text: "Screw it to the frame to finish; before that, bend the lip, and before that, clean off the burrs.", expect: [DEBURR, BEND, FASTEN]}
+  - {batch: 13, kind: order, domain: machine_shop, text: "Last of all, tighten the bolts. First make it shorter.", expect: [CUT, FASTEN]}
+  - {batch: 13, kind: order, domain: machine_shop, text: "Make it shorter once the holes are in.", expect: [DRILL, CUT]}
+  - {batch: 13, kind: oov, domain: machine_shop, text: "You probably don't know how to braze yet, but after you cut the two pieces, braze them together.", expect: [CUT, "?braze"]}
+  - {batch: 13, kind: oov, domain: machine_shop, text: "This one is new for you: once the holes are drilled, buff the surface until it shines.", expect: [DRILL, "?buff"]}
+  - {batch: 13, kind: oov, domain: machine_shop, text: "Get the rust off with the wire brush, then make a hole in it.", expect: ["?rust", DRILL]}
+  - {batch: 13, kind: oov, domain: machine_shop, text: "Cut the sheet, fold the edge, and then give it a coat of lacquer, which you haven't learned yet.", expect: [CUT, BEND, "?lacquer"]}
+  - {batch: 13, kind: oov, domain: machine_shop, text: "Drill two holes, deburr them, and weigh the part at the end.", expect: [DRILL, DEBURR, "?weigh"]}
+  - {batch: 13, kind: oov, domain: machine_shop, text: "Robot, make it shorter and then blacken it. Blackening is new, I'll explain it after.", expect: [CUT, "?blacken"]}
+  - {batch: 13, kind: mixed, domain: machine_shop, text: "Cut the sheet, bend it, and, and, uh, put a sticker with the part number on it, you don't know stickers yet.", expect: [CUT, BEND, "?sticker"]}
+  - {batch: 13, kind: selfanswer, domain: machine_shop, text: "Does it need holes? Yeah, one. So make a hole, then fold it over.", expect: [DRILL, BEND]}
+  - {batch: 13, kind: purpose, domain: machine_shop, text: "Fold the sheet over so the edge isn't sharp, then screw it to the door.", expect: [BEND, FASTEN]}
+  - {batch: 13, kind: short, domain: machine_shop, text: "Franka: cut, bend, screw.", expect: [CUT, BEND, FASTEN]}
+  - {batch: 13, kind: short, domain: machine_shop, text: "Make a hole.", expect: [DRILL]}
+  - {batch: 13, kind: typo, domain: machine_shop, text: "robot, make a hoel and get rid of the sharp bitz", expect: [DRILL, DEBURR]}
