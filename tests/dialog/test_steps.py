@@ -770,3 +770,52 @@ def test_what_a_skill_makes_named_alone_is_its_step(text, expected):
 )  # fmt: skip
 def test_run_on_speech_after_as_then_reasons_hedges_and_indirect_requests(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # who is spoken to is no step, and "could you do bread, ..." lists the steps
+        (KITCHEN, "Panda, could you do bread, cheese and bread?",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Robot, how much cheese? Lots. So bread, cheese, bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # a word broken off abandons its clause; a stammered word is said once
+        (KITCHEN, "Put the ch- sorry, the ham on the bread, then the top slice.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Bend the sh- actually, before that, drill it. Then bend it.", ["drill-hole", "bend-sheet"]),
+        (SHOP, "Bend it, and, and then put the the bolts in.", ["bend-sheet", "fasten-screws"]),
+        # "sorry" for nothing takes no step back; "no, no X" still takes X out
+        (KITCHEN, "Bread, tomato, bread. Sorry, I'm new at this.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        (KITCHEN, "bread, cheese, ham? no, no ham, just bread on top",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # teaching talk is about the robot: the step around it stays, its anchor too
+        (KITCHEN, "You won't know this one yet, but after the ham, add olives. Bread first, bread last.",
+         ["place-bottom-bread", "add-ham", "?add olives", "place-top-bread"]),
+        (SHOP, "Cut it, then anodize it, which you haven't learned yet.", ["cut-metal", "?anodize it"]),
+        # a wished result is its step; handing the result over is no step
+        (KITCHEN, "Bread, ham, bread, and make sure it's cut before you serve it.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "cut-sandwich"]),
+        (KITCHEN, "Does it need butter? Hmm, yes. Bread, butter, bread.",
+         ["place-bottom-bread", "spread-butter", "place-top-bread"]),
+        # places said plainly; what the task is made of after "itself is"
+        (KITCHEN, "Ham straight on the bread, then bread covering it all.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "The sandwich itself is bread, lettuce, bread; cut it at the end.",
+         ["place-bottom-bread", "add-lettuce", "place-top-bread", "cut-sandwich"]),
+        (SHOP, "Drill it once the part is cut.", ["cut-metal", "drill-hole"]),
+        # an action of its own said first comes before everything
+        (KITCHEN, "Rinse the tomato first, then bread, tomato, bread.",
+         ["?rinse the tomato", "place-bottom-bread", "add-tomato", "place-top-bread"]),
+        # each "before that" goes before the step said just before it
+        (SHOP, "Bolt it at the end; before that, drill it, and before that, cut it.",
+         ["cut-metal", "drill-hole", "fasten-screws"]),
+        # a novice's words for the shop's skills
+        (SHOP, "Shorten the bar and smooth down the rough edges.", ["cut-metal", "deburr-edges"]),
+        (SHOP, "Make the strip shorter, then get rid of the jagged bits.", ["cut-metal", "deburr-edges"]),
+        (SHOP, "I want those pieces screwed together.", ["fasten-screws"]),
+    ],
+)  # fmt: skip
+def test_vocatives_restarts_teaching_talk_and_a_novices_words(domain, text, expected):
+    assert labels(domain, text) == expected

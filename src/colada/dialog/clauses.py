@@ -177,6 +177,11 @@ def frees_the_robot(text: str) -> bool:
     return True
 
 
+def stop_words() -> frozenset[str]:
+    """spaCy's English function words ("the", "and", "then")."""
+    return frozenset(_nlp().Defaults.stop_words)
+
+
 @lru_cache(maxsize=8192)
 def is_discourse_marker(text: str) -> bool:
     """True for a connective standing alone ("though", "however", "anyway"): every word a

@@ -88,7 +88,8 @@ LEAD_STRIP = re.compile(
     r"(?:can|could|shall) we (?:do|have|get|make|go with)|"
     r"i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hiya|hi|hello|alright|all right|i'?d love(?: you to)?|"
-    r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would)\b[ ,:]*)+"
+    r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would|"
+    r"do(?= (?!(?:it|that|this|not|me|us|you|so)\b)))\b[ ,:]*)+"  # "could you do bread, ..."
 )
 _TRAIL_STRIP = re.compile(
     r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend|"
@@ -102,12 +103,78 @@ _FILLERS = re.compile(
     r"(?:when(?:ever)?|if) you (?:get|have) a (?:sec|second|minute|moment|chance)|"
     r"i(?: would|'?d) (?:really )?appreciate (?:it )?if you (?:could|would|can))\b"
 )
+# Who is spoken to, at the start of a sentence: "Robot, ...", "Hey Franka: ...".
+_VOCATIVE = re.compile(
+    r"(?:^|(?<=[.;!?] ))(?:(?:hey|hi|hello|ok(?:ay)?|so|now|right)[ ,]+)?(?:robot|franka|panda)"
+    r"\s*[,:!]\s*"
+)
+# Teaching talk around a new step: "you probably don't know how to do this yet", "this one is
+# new for you", "which you haven't learned yet", "I'll show you": about the robot, no step.
+_TEACHING = re.compile(
+    r"(?:(?:which|that) )?(?:you (?:probably |might |may |likely )?(?:don'?t|do not|won'?t|will not|"
+    r"wouldn'?t|can'?t) know (?:how to (?:do )?)?(?:this|that|it|them|these|those|"
+    r"(?:this|that) one|(?:[a-z]+ ){0,2}(?=yet\b))?(?: one)?(?: yet)?(?: how to do)?|"
+    r"you (?:haven'?t|have not|'ve never|have never|never) (?:done|learned|learnt|seen|tried|"
+    r"made)(?: (?:this|that|it|one))?(?: before| yet)?|"
+    r"(?:this|that|it|[a-z]+ing)(?: one| step| bit| part)?(?:'s| is) (?:a )?new(?: one| step| skill)?"
+    r"(?: (?:for|to) you)?|"
+    r"i'?ll (?:teach|show) you (?:a new (?:step|skill|thing|one)(?: today)?|how(?: later)?|"
+    r"(?:it|that|them)(?: later| after)?)|i'?ll (?:teach|show) you$|"
+    r"i'?ll explain (?:it|that|them)(?: later| after(?:wards)?)?)"
+    r"(?=[ ,.;:!?]|$)"
+)
+# A word broken off ("add the- no, first the bread"): the clause it began is abandoned, and
+# the correction word after it goes with it.
+_RESTART = re.compile(
+    r"(?:^|(?<=[,.;:!?]))[^,.;:!?]*\b[a-z]+-(?= )[ ,]*(?:(?:no|sorry|wait|actually|i mean|rather)\b[ ,]*)*"
+)
+
+
+def _unsaid(domain: Domain, text: str) -> str:
+    """The utterance without what is said around the steps rather than as one: who is spoken
+    to, teaching talk, a clause broken off and begun again, a word stammered twice ("the the
+    bread", "put, put the ham")."""
+    text = _RESTART.sub(" ", _TEACHING.sub(" ", _VOCATIVE.sub("", text)))
+    # "the cheese directly on the bread", "bread covering everything": where, said plainly
+    text = re.sub(
+        r"\b(?:directly|straight|immediately)\s+(?=(?:on|onto|under|over|below|above|between)\b)",
+        "",
+        text,
+    )
+    text = re.sub(
+        r"\b(?:covering|over|across) (?:everything|it all|the lot|all of it)\b", "on top", text
+    )
+    if domain.task_nouns:  # "the sandwich itself is bread, ham, bread": what it is made of
+        nouns = "|".join(domain.task_nouns)
+        text = re.sub(
+            rf"\b((?:the |my |your |this )?(?:{nouns}))(?: itself (?:is|will be|should be)| "
+            r"(?:is|will be|should be) (?:made (?:of|with|from)|just)| consists of)[ :]+",
+            r"\1: ",
+            text,
+        )
+    # "make sure it's cut": what must be done to it (_needs_done), not a remark
+    text = re.sub(
+        r"\bmake sure (?:that )?(it|they)(?:'s| is| are|'re) (?=[a-z]+ed\b|cut\b|bent\b)",
+        r"\1 must be ",
+        text,
+    )
+    stammered = (clauses.stop_words() | domain.verbs) - {"no", "not", "never"}  # "no, no ham"
+
+    def once(m: re.Match[str]) -> str:
+        return m[1] if m[1] in stammered else m[0]
+
+    text = re.sub(r"\b([a-z']+)(?:[ ,]+\1\b)+", once, text)
+    return re.sub(r"\s+([,.;:!?])", r"\1", re.sub(r"\s+", " ", text)).strip(" ,")
+
+
 # A step taken back in the same breath: "ham, no wait, cheese", "tomato, sorry, I mean lettuce".
 _TAKE_BACK = re.compile(
     r"^(?:(?:no wait|no(?=\s*$)|nope(?=\s*$)|wait|hold on|hang on|hold up|sorry|oops|i mean|i meant|"
     r"actually|make that|"
     r"or rather|rather|scratch that|strike that|cancel that|forget that)\b[ ,]*)+"
 )
+# What follows a "sorry" that corrects nothing: "Sorry, I'm a bit nervous".
+_APOLOGY = re.compile(r"^(?:i'?m|i am|i was|i'?ve|i have|i'?ve never|my bad|i get)\b")
 # Greetings, thanks and closings: said around the steps, never a step.
 _SOCIAL = re.compile(
     r"^(?:that'?s (?:all|it|everything)|that is (?:all|it)|thanks?(?: you)?(?: so much| very much)?|"
@@ -737,14 +804,18 @@ def _sentences(text: str) -> list[str]:
         question = part.rstrip().endswith("?")
         body = part.rstrip(" .;!?")
         nxt = parts[i + 1] if i + 1 < len(parts) else ""
-        answered = question and bool(nxt) and (bool(_ANSWER.match(nxt)) or bool(_WH.match(body)))
+        answered = (
+            question
+            and bool(nxt)
+            and (bool(_ANSWER.match(nxt.lstrip(" ,"))) or bool(_WH.match(body)))
+        )
         if question and _ASKS_ABOUT.match(body.strip()):
             continue
         if answered:
             pieces = re.split(r",|\bthen\b|\band\b", body)
             body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
         if i > 0 and parts[i - 1].rstrip().endswith("?"):
-            body = _ANSWER.sub("", body)
+            body = _ANSWER.sub("", body.lstrip(" ,"))
         if body.strip(" ,"):
             out.append(body)
     return out
@@ -802,6 +873,10 @@ def _drop_request(domain: Domain, segment: str) -> str:
     return (segment[:lo] + " " + segment[end:]).strip(" ,")
 
 
+# Handing the result over ("before you bring it over"): the person's time, no step of the task.
+_DELIVER = re.compile(r"^(?:bring|take|carry|hand|give|serve|pass)\s+(?:it|them|that)\b")
+
+
 def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]:
     """A sentence's chunks in the order they happen ("butter it after you place it" reversed),
     each with its part in a temporal clause pair: "" (none), "sub" (the subordinate clause, a
@@ -853,6 +928,10 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
                     obj = acted[0] if acted else clauses.main_object(b)
                 if obj and not _PRONOUN.search(obj) and len(obj.split()) <= 3:
                     pair[k] = _PRONOUN.sub(obj, a, count=1)
+        sub = first if parts.clause_first else then
+        if _DELIVER.match(sub):  # "make sure it's cut before you bring it over": only a time
+            out.append((then if parts.clause_first else first, "", -1))
+            continue
         n = len(out)
         if parts.clause_first:
             out += [(pair[0], "sub", n), (pair[1], "after", n)]
@@ -1239,6 +1318,8 @@ def _where_spans(item: _Item) -> set[int]:
 
 def _stack_key(domain: Domain, step: StepIntent, rank: int, previous: float) -> float:
     skill = step.domain_skill or step.near_skill  # a step asked about stands where it would go
+    if rank < 0 and step.domain_skill is None and step.text.split(" ", 1)[0] not in domain.verbs:
+        return -1.0  # "wash the lettuce first": an action of its own, before everything
     if skill is not None:
         return domain.stack_order.get(skill, domain.default_stack)
     # A step no domain skill covers keeps its place after the known step said before it.
@@ -1266,7 +1347,10 @@ def parse_steps(
             domain,
             _left_undone(
                 domain,
-                hear_again(domain, correct_typos(domain, _FILLERS.sub(" ", normalize(text)))),
+                hear_again(
+                    domain,
+                    correct_typos(domain, _unsaid(domain, _FILLERS.sub(" ", normalize(text)))),
+                ),
             ),
         ),
     )
@@ -1293,10 +1377,13 @@ def parse_steps(
     planned = {s.domain_skill for s in prior}
     clause_of: dict[int, tuple[int, int, str]] = {}  # id(step) -> its item's clause
     take_back = False
+    previous_at = 0  # where the entries of the step said last begin in `found`
     for k, item in enumerate(items):
         if item.take_back and not item.text:
             take_back = True
             continue
+        if _APOLOGY.match(item.text) and not item.spans:
+            take_back = False  # "Sorry, I'm a bit nervous": sorry for no step
         if (take_back or item.take_back) and found and not item.spans and not item.leftover:
             # "four holes, no, three holes": the detail is corrected, the step stays.
             last, rank, rel = found[-1]
@@ -1457,8 +1544,13 @@ def parse_steps(
         planned |= {s.domain_skill for s in new}
         entries = [(s, item.rank, item.relation) for s in new]
         if item.before_previous and found:
-            found[-1:-1] = entries
+            # "fasten it last; before that, bend it, and before that, deburr": each "before
+            # that" goes before the step said just before it
+            at = min(previous_at, len(found) - 1)
+            found[at:at] = entries
+            previous_at = at
         else:
+            previous_at = len(found)
             found += entries
     steps = _said_once(domain, _order(domain, _references_dropped(found, clause_of)))
     return [fill_slots(domain, s) for s in steps], ignored

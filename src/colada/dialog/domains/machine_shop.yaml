@@ -35,7 +35,7 @@ vocabulary:
             hole, holes, edges, edge, screws, screw, mm, cm, millimeter, millimeters,
             millimetre, millimetres, centimeter, centimeters, inch, inches, degree, degrees,
             wide, across, diameter, big, size, sized, length, angle, first, next, one, this, that,
-            from, out, up, down, is, do, make, get]
+            from, out, up, down, is, do, make, get, these, those, pieces, parts, other]
 closing_skills: []
 groups: {}
 skills:
@@ -43,7 +43,10 @@ skills:
     description: cut the metal stock to shape
     # Besides cut and saw, what a machinist says for parting stock: trim, shear, chop.
     # Parting off is the lathe's cut ("part the tube off to length").
-    terms: ['cut', 'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off']
+    terms: ['cut', 'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off',
+            # a novice's words: "make it shorter", "shorten the bar"
+            'shorten', '(?:make|get) (?:it |them |(?:the |this |that |these |those )[a-z]+ )?shorter',
+            '^shorter$']
   drill-hole:
     description: drill a hole in the part
     makes: [hole, holes]  # "two holes, then deburr": the drilling
@@ -57,7 +60,9 @@ skills:
             '(?:remove|get rid of|knock|take|clean|grind|file) (?:off )?(?:the |any |all (?:the )?)?(?:sharp )?burrs?(?: off)?',
             'burrs?',
             '(?:break|smooth|clean up) (?:the |all the |both )?(?:sharp |rough |cut |raw )?(?:edges|ends)',
-            '(?:take|knock) (?:off )?(?:the |all the )?(?:sharp |rough )?edges?(?: off)?']
+            '(?:take|knock) (?:off )?(?:the |all the )?(?:sharp |rough )?edges?(?: off)?',
+            # "get rid of the sharp bits", "smooth off the rough ends": the burrs, plainly
+            '(?:remove|get rid of|knock|take|clean|grind|file|smooth|sand) (?:off |down |away )?(?:the |any |all (?:the )?|those )?(?:sharp|rough|raw|jagged) (?:bits?|edges?|ends?|corners?|spots?)(?: off| down| away)?']
   bend-sheet:
     description: bend the sheet metal to an angle
     terms: ['bend', 'bent', 'fold']  # "bent": the past the regular endings miss
@@ -65,6 +70,7 @@ skills:
     description: fasten the screws
     terms: ['fasten', 'tighten', 'bolt', 'screw (?:it|them|the parts|the part|the bracket)',
             'screw (?:the |a )?[a-z]+ (?:on|in|down|together|shut)',
+            'screwed (?:together|on|in|down|shut|onto)',  # "these two pieces screwed together"
             'screw (?:on|in|down) (?:the |a )?[a-z]+',
             'secure (?:[a-z]+ ){0,3}?with (?:the |a |an |\d+ |two |three |four |six )?(?:[a-z]+ )?(?:screws?|bolts?)',
             'put (?:the |in the )?(?:screws|bolts)(?: in)?',
