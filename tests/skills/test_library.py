@@ -341,6 +341,12 @@ def test_failed_training_leaves_library_and_model_as_they_were(pretrained, episo
     assert SkillLibrary.open(pretrained.root, device="cpu").names == ["reach", "push"]
 
 
+def _at_most_a_cpu_minute() -> None:
+    import resource
+
+    resource.setrlimit(resource.RLIMIT_CPU, (60, 60))
+
+
 def test_kill_9_during_learn_leaves_the_old_library_valid(pretrained, episode_file):
     data = episode_file("slow", offset=0.5, n=4)
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
@@ -361,9 +367,12 @@ def test_kill_9_during_learn_leaves_the_old_library_valid(pretrained, episode_fi
             "--device",
             "cpu",
         ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
         env=env,
+        # However this test ends, the learner cannot outlive it by more than a minute of CPU:
+        # the kernel ends it (a learner left running takes both cores from the rest of the suite).
+        preexec_fn=_at_most_a_cpu_minute,
     )
     try:
         # Training has started well within 10 s; a monotonic clock, so that a wall-clock step
@@ -375,9 +384,11 @@ def test_kill_9_during_learn_leaves_the_old_library_valid(pretrained, episode_fi
             and proc.poll() is None
         ):
             time.sleep(0.5)
+        learning = proc.poll() is None
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait()
+    assert learning, f"the learner ended by itself (exit {proc.returncode}) before it was killed"
     lib = SkillLibrary.open(pretrained.root, device="cpu")
     assert lib.names == ["reach", "push"]
 
