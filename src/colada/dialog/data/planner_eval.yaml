@@ -1023,3 +1023,77 @@ cases:
   - {batch: 13, kind: short, domain: machine_shop, text: "Franka: cut, bend, screw.", expect: [CUT, BEND, FASTEN]}
   - {batch: 13, kind: short, domain: machine_shop, text: "Make a hole.", expect: [DRILL]}
   - {batch: 13, kind: typo, domain: machine_shop, text: "robot, make a hoel and get rid of the sharp bitz", expect: [DRILL, DEBURR]}
+  # --- batch 14, written 2026-12-25 before any run on it, by a helper that read only this file:
+  # things skipped or left off ("hold the butter", "don't bother cutting it", an open sandwich),
+  # amounts that do not change a step, questions to the robot that are or are not steps, recipes
+  # told as habit or story; shop work orders, safety remarks, tolerances, tools only, new ops.
+  - {batch: 14, kind: mixed, domain: kitchen, text: "No need to cut it today. Bread, ham, lettuce, bread.", expect: [B, H, L, T]}
+  - {batch: 14, kind: selfcorrect, domain: kitchen, text: "Bread, butter, ham, tomato, bread, oh and hold the butter, I'm off dairy this week.", expect: [B, H, O, T]}
+  - {batch: 14, kind: mixed, domain: kitchen, text: "Leave off the cheese this time, just bread, ham and tomato with a slice on top.", expect: [B, H, O, T]}
+  - {batch: 14, kind: mixed, domain: kitchen, text: "Bread, lettuce, tomato and bread, but without tomato this time, it's out of season.", expect: [B, L, T]}
+  - {batch: 14, kind: mixed, domain: kitchen, text: "Don't bother with butter. Bread, cheese, bread, and cut it.", expect: [B, C, T, X]}
+  - {batch: 14, kind: slice, domain: kitchen, text: "Bread, ham, cheese, bread, and don't bother cutting it.", expect: [B, H, C, T]}
+  - {batch: 14, kind: mixed, domain: kitchen, text: "Bread, then ham, leave off the lettuce, then tomato, then bread.", expect: [B, H, O, T]}
+  - {batch: 14, kind: paraphrase, domain: kitchen, text: "Skip the ham and the cheese, just put lettuce and tomato between two slices of bread.", expect: [B, L, O, T]}
+  - {batch: 14, kind: mixed, domain: kitchen, text: "Bread, ham, cheese, and don't bother with the top slice, I'm having it open.", expect: [B, H, C]}
+  - {batch: 14, kind: paraphrase, domain: kitchen, text: "Bread, ham, extra cheese, and loads of lettuce, then bread.", expect: [B, H, C, L, T]}
+  - {batch: 14, kind: paraphrase, domain: kitchen, text: "Put a slice of bread down, a double layer of ham on it, and the other slice on top.", expect: [B, H, T]}
+  - {batch: 14, kind: paraphrase, domain: kitchen, text: "Bread with a thin smear of butter, just a little tomato, and the top slice.", expect: [B, U, O, T]}
+  - {batch: 14, kind: plain, domain: kitchen, text: "Bread, two or three leaves of lettuce, a slice of cheese, bread.", expect: [B, L, C, T]}
+  - {batch: 14, kind: slice, domain: kitchen, text: "Bread, a really generous heap of tomato, half a slice of cheese, bread, cut in half.", expect: [B, O, C, T, X]}
+  - {batch: 14, kind: filler, domain: kitchen, text: "um, bread, like, a tiny bit of butter, and, uh, heaps of tomato, and bread", expect: [B, U, O, T]}
+  - {batch: 14, kind: request, domain: kitchen, text: "Can you reach the ham from there? Good. Bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 14, kind: request, domain: kitchen, text: "Is the knife clean? Okay then: bread, butter, lettuce, bread, and cut it.", expect: [B, U, L, T, X]}
+  - {batch: 14, kind: request, domain: kitchen, text: "Do you see the plate? Put a slice of bread on it, then cheese, then another slice.", expect: [B, C, T]}
+  - {batch: 14, kind: request, domain: kitchen, text: "Could you put a slice of bread down? Could you add some cheese? And could you put the other slice on top?", expect: [B, C, T]}
+  - {batch: 14, kind: request, domain: kitchen, text: "Would you mind spreading butter on the bread once it's on the plate? Then lettuce and the top slice.", expect: [B, U, L, T]}
+  - {batch: 14, kind: selfanswer, domain: kitchen, text: "Is there any cheese left? Never mind, do bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 14, kind: paraphrase, domain: kitchen, text: "Okay so what I usually do is put a slice of bread down, smear some butter on it, lay the ham on, and close it with the other slice. Do it that way.", expect: [B, U, H, T]}
+  - {batch: 14, kind: paraphrase, domain: kitchen, text: "My mum always puts the lettuce on first and the tomato on top of it, between two slices of bread. Make it like hers.", expect: [B, L, O, T]}
+  - {batch: 14, kind: order, domain: kitchen, text: "You'd normally cut it in half at the end, and yes, do that. Before that: bread, cheese, tomato, bread.", expect: [B, C, O, T, X]}
+  - {batch: 14, kind: long, domain: kitchen, text: "I saw the chef at the cafe do this: he put down a slice of bread, added cheese, then lettuce, then put the second slice on and cut it diagonally. Copy that.", expect: [B, C, L, T, X]}
+  - {batch: 14, kind: paraphrase, domain: kitchen, text: "You put the bread down, then you'd normally butter it, but don't today, then ham, then the top slice.", expect: [B, H, T]}
+  - {batch: 14, kind: selfcorrect, domain: kitchen, text: "Yesterday you made me bread, cheese, tomato, bread. Today I want the same but with ham instead of tomato.", expect: [B, C, H, T]}
+  - {batch: 14, kind: slice, domain: kitchen, text: "Last time you cut it, but this time leave it whole. Bread, butter, cheese, bread.", expect: [B, U, C, T]}
+  - {batch: 14, kind: long, domain: kitchen, text: "Okay so my grandad used to make these every Saturday: he'd lay out one slice of bread, butter it right to the edges, put on a good thick layer of cheese, then loads of lettuce, then the other slice on top, and he never cut it. Can you make one like that?", expect: [B, U, C, L, T]}
+  - {batch: 14, kind: long, domain: kitchen, text: "Hey, quick question first, is the plate clean? Alright. So start with a slice of bread on it, then a thin smear of butter, and, um, can you reach the tomatoes? Good, a couple of slices of tomato, then just a little cheese, and the top slice. Don't bother cutting it.", expect: [B, U, O, C, T]}
+  - {batch: 14, kind: typo, domain: kitchen, text: "bread, hamm, no letuce, chesse, bread", expect: [B, H, C, T]}
+  - {batch: 14, kind: typo, domain: kitchen, text: "skip teh buttr, jsut bread, tomatoe, bread", expect: [B, O, T]}
+  - {batch: 14, kind: oov, domain: kitchen, text: "Bread, ham, no mustard, a few pickles, bread.", expect: [B, H, "?pickles", T]}
+  - {batch: 14, kind: oov, domain: kitchen, text: "Bread, a thin smear of mayo, extra ham, bread.", expect: [B, "?mayo", H, T]}
+  - {batch: 14, kind: oov, domain: kitchen, text: "My mum always added a sprinkle of black pepper on the cheese. So bread, cheese, pepper, bread.", expect: [B, C, "?pepper", T]}
+  - {batch: 14, kind: selfanswer, domain: kitchen, text: "Do I want it cut? Don't bother. Bread, lettuce, ham, bread.", expect: [B, L, H, T]}
+  - {batch: 14, kind: selfanswer, domain: kitchen, text: "Butter or no butter? Leave it off. Bread, cheese, tomato, bread.", expect: [B, C, O, T]}
+  - {batch: 14, kind: selfcorrect, domain: kitchen, text: "Bread, extra ham, oh no, hold the ham, extra cheese instead, bread.", expect: [B, C, T]}
+  - {batch: 14, kind: order, domain: kitchen, text: "The lettuce goes under the ham, and skip the tomato: bread, ham, lettuce, bread.", expect: [B, L, H, T]}
+  - {batch: 14, kind: slice, domain: kitchen, text: "Bread, a slice of ham, a slice of cheese, bread, and no need to slice it.", expect: [B, H, C, T]}
+  - {batch: 14, kind: numbered, domain: machine_shop, text: "Op 10: saw to 300 mm. Op 20: drill two 8 mm holes. Op 30: deburr all edges.", expect: [CUT, DRILL, DEBURR]}
+  - {batch: 14, kind: numbered, domain: machine_shop, text: "Work order 4471. Op 10 shear the blank, op 20 brake it to 90, op 30 fit the screws.", expect: [CUT, BEND, FASTEN]}
+  - {batch: 14, kind: numbered, domain: machine_shop, text: "Operation 10 cut, operation 20 drill, operation 30 tap M8, operation 40 deburr.", expect: [CUT, DRILL, "?tap", DEBURR]}
+  - {batch: 14, kind: numbered, domain: machine_shop, text: "Op 10 saw, op 20 deburr, op 30 inspect to the drawing.", expect: [CUT, DEBURR, "?inspect"]}
+  - {batch: 14, kind: long, domain: machine_shop, text: "Right, lad, listen. First you cut the flat bar to 150, then you take it to the drill press and put two holes in it, then you take the burrs off, and don't skip that, then it goes in the brake for a 90.", expect: [CUT, DRILL, DEBURR, BEND]}
+  - {batch: 14, kind: remark, domain: machine_shop, text: "Glasses on. Cut the sheet, mind the edge, it's sharp, then fold it to 90.", expect: [CUT, BEND]}
+  - {batch: 14, kind: remark, domain: machine_shop, text: "Wear your gloves for this one: deburr the edges, then screw the cover on. Mind your fingers.", expect: [DEBURR, FASTEN]}
+  - {batch: 14, kind: plain, domain: machine_shop, text: "Cut the bar to 250 mm, plus or minus half a millimetre, then drill a 6.5 mm hole 20 mm from the end.", expect: [CUT, DRILL]}
+  - {batch: 14, kind: oov, domain: machine_shop, text: "Bend the flange to 90 degrees, plus or minus one degree, and check it with the protractor.", expect: [BEND, "?check protractor"]}
+  - {batch: 14, kind: oov, domain: machine_shop, text: "Drill a 9.8 mm hole, plus 0.1 minus nothing, then ream it to 10 mm.", expect: [DRILL, "?ream"]}
+  - {batch: 14, kind: tool, domain: machine_shop, text: "Put it through the bandsaw first, then take it to the drill press next.", expect: [CUT, DRILL]}
+  - {batch: 14, kind: tool, domain: machine_shop, text: "Press brake first, then the cordless driver for the screws.", expect: [BEND, FASTEN]}
+  - {batch: 14, kind: short, domain: machine_shop, text: "Bandsaw, deburring tool, drill press.", expect: [CUT, DEBURR, DRILL]}
+  - {batch: 14, kind: oov, domain: machine_shop, text: "Take it to the drill press next, then over to the welder.", expect: [DRILL, "?welder"]}
+  - {batch: 14, kind: oov, domain: machine_shop, text: "Cut the shaft to length and cut an M10 thread on the end.", expect: [CUT, "?thread"]}
+  - {batch: 14, kind: oov, domain: machine_shop, text: "Tack weld the corners, bend the lip, then paint it grey.", expect: ["?weld corners", BEND, "?paint grey"]}
+  - {batch: 14, kind: oov, domain: machine_shop, text: "Once it's deburred, give it a polish on the buffing wheel, then engrave the customer's initials on it.", expect: [DEBURR, "?polish", "?engrave initials"]}
+  - {batch: 14, kind: oov, domain: machine_shop, text: "Measure the bore with the calipers after drilling it.", expect: [DRILL, "?measure bore"]}
+  - {batch: 14, kind: selfcorrect, domain: machine_shop, text: "Cut, drill, deburr, fasten, but leave out the drilling, the holes are already there.", expect: [CUT, DEBURR, FASTEN]}
+  - {batch: 14, kind: request, domain: machine_shop, text: "Can you reach the press brake from there? Okay, bend the sheet to 45 then.", expect: [BEND]}
+  - {batch: 14, kind: request, domain: machine_shop, text: "Could you drill the holes now? And could you deburr them after?", expect: [DRILL, DEBURR]}
+  - {batch: 14, kind: paraphrase, domain: machine_shop, text: "What I normally do with these is cut them to size, bend the tab, and then drill it. Do the same.", expect: [CUT, BEND, DRILL]}
+  - {batch: 14, kind: paraphrase, domain: machine_shop, text: "The last apprentice sawed it, filed it, and then bolted it on, and that worked fine. Same again.", expect: [CUT, DEBURR, FASTEN]}
+  - {batch: 14, kind: typo, domain: machine_shop, text: "op 10 cutt, op 20 dril, op 30 debur", expect: [CUT, DRILL, DEBURR]}
+  - {batch: 14, kind: long, domain: machine_shop, text: "Okay, listen up. Safety glasses on before anything. Take the 2 mm aluminium sheet and shear it to 200 by 120, give or take half a mil. Then fold both long edges up to 90 on the brake, watch your fingers, and drill the four corner holes at 5 mm. Then screw it to the chassis.", expect: [CUT, BEND, DRILL, FASTEN]}
+  - {batch: 14, kind: selfanswer, domain: machine_shop, text: "Does it need painting? Yes, but not by you. Just cut it and drill it.", expect: [CUT, DRILL]}
+  - {batch: 14, kind: selfanswer, domain: machine_shop, text: "Should you tap the holes? Yes, tap them after drilling. Drill two first.", expect: [DRILL, "?tap"]}
+  - {batch: 14, kind: paraphrase, domain: machine_shop, text: "Give it a light deburr, just a quick pass, then a slight bend, about 10 degrees.", expect: [DEBURR, BEND]}
+  - {batch: 14, kind: order, domain: machine_shop, text: "Op 30 is the bend, op 10 is the cut, op 20 is the drilling. Do them in op order.", expect: [CUT, DRILL, BEND]}
+  - {batch: 14, kind: remark, domain: machine_shop, text: "The holes have to be 12 mm apart, centre to centre. Drill them and then deburr.", expect: [DRILL, DEBURR]}
