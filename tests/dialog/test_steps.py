@@ -819,3 +819,41 @@ def test_run_on_speech_after_as_then_reasons_hedges_and_indirect_requests(domain
 )  # fmt: skip
 def test_vocatives_restarts_teaching_talk_and_a_novices_words(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a work order read out: the ops in their numbers' order, whatever order they are said in
+        (SHOP, "Op 20 is the drilling, op 10 is the saw cut. Do them in op order.",
+         ["cut-metal", "drill-hole"]),
+        (SHOP, "Job number 12. Operation 10 shear it, operation 20 brake it to 45, operation 30 fit two bolts.",
+         ["cut-metal", "bend-sheet", "fasten-screws"]),
+        (SHOP, "Op 10 saw, op 20 anodize, op 30 drill.", ["cut-metal", "?do anodize", "drill-hole"]),
+        # a thanks after a question is no answer to it: the question asked for a step
+        (SHOP, "Can you deburr it? Great, then bend it.", ["deburr-edges", "bend-sheet"]),
+        (SHOP, "Skip the drilling and the painting, just cut it.", ["cut-metal"]),
+        # the machine a step is done on names it; a tolerance and a decimal point are details
+        (SHOP, "Run it through the bandsaw, then over to the drill press.", ["cut-metal", "drill-hole"]),
+        (SHOP, "Drill a 4.2 mm hole, give or take a tenth, then deburr.", ["drill-hole", "deburr-edges"]),
+        # safety remarks and who does it in a recipe told are no steps
+        (SHOP, "Goggles on. Bend it, watch your fingers, then you bolt it.", ["bend-sheet", "fasten-screws"]),
+        (KITCHEN, "What I usually do is bread, then he'd add the ham, then bread. Do it that way.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a question to the robot inside a list, and its answer, are no steps
+        (KITCHEN, "Bread, ham, and can you see the lettuce? Great, lettuce, then bread.",
+         ["place-bottom-bread", "add-ham", "add-lettuce", "place-top-bread"]),
+        # "would you mind spreading": the request and its verb; what is skipped is each thing named
+        (KITCHEN, "Would you mind spreading butter on a slice of bread? Then the top slice.",
+         ["place-bottom-bread", "spread-butter", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, tomato, cheese, bread, but skip the tomato and the cheese.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # amounts change no step; "half a slice" is no speech slip
+        (KITCHEN, "Bread, loads of ham, three or four leaves of lettuce, half a slice of cheese, bread.",
+         ["place-bottom-bread", "add-ham", "add-lettuce", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "bread, tomatoe, jsut a tiny bit of butter, bread",
+         ["place-bottom-bread", "add-tomato", "spread-butter", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_work_orders_machines_safety_remarks_questions_and_amounts(domain, text, expected):
+    assert labels(domain, text) == expected

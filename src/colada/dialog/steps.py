@@ -89,7 +89,11 @@ LEAD_STRIP = re.compile(
     r"i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hiya|hi|hello|alright|all right|i'?d love(?: you to)?|"
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would|"
-    r"do(?= (?!(?:it|that|this|not|me|us|you|so)\b)))\b[ ,:]*)+"  # "could you do bread, ..."
+    r"do(?= (?!(?:it|that|this|not|me|us|you|so)\b))|"
+    # "then you take the burrs off", "he put down a slice": who does it, in a recipe told
+    r"(?:you|he|she)(?:'d| would)?(?: (?:normally|usually|always|just|then))?(?= [a-z]{3,})"
+    r"(?! (?:know|see|mean|want|need|like|think|have|can|could|may|might|should|must|will|are|were)\b)|"
+    r"op(?:eration)? \d+(?: is)?)\b[ ,:]*)+"  # "could you do bread, ..."
 )
 _TRAIL_STRIP = re.compile(
     r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend|"
@@ -101,6 +105,7 @@ _FILLERS = re.compile(
     r"here'?s what i'?d like|(?:so )?what i(?:'?d| would)? (?:like|want|need)(?: you to do)? is|i'?d say|"
     r"if you (?:can|could|would|don'?t mind|please)|in (?:that|this) order|as follows|"
     r"(?:when(?:ever)?|if) you (?:get|have) a (?:sec|second|minute|moment|chance)|"
+    r"(?:so )?what i (?:usually |normally |always |generally )?do(?: with (?:these|those|them|it))? is|"
     r"i(?: would|'?d) (?:really )?appreciate (?:it )?if you (?:could|would|can))\b"
 )
 # Who is spoken to, at the start of a sentence: "Robot, ...", "Hey Franka: ...".
@@ -130,11 +135,71 @@ _RESTART = re.compile(
 )
 
 
+_OP = re.compile(r"\bop(?:eration)?\s*(\d+)\b")
+
+
+def _in_op_order(text: str) -> str:
+    """A work order read out ("op 10 cut, op 20 heat treat"; "op 30 is the bend, op 10 is the
+    cut, ..."): the operations in the order of their numbers, each a sentence of its own (no
+    verb carries over from one to the next)."""
+    marks = list(_OP.finditer(text))
+    numbers = [int(m[1]) for m in marks]
+    if len(marks) < 2:
+        return text
+    ends = [m.start() for m in marks[1:]] + [len(text)]
+    ops = sorted(zip(numbers, (text[m.start() : e].strip(" ,;.") for m, e in zip(marks, ends))))
+    return (text[: marks[0].start()] + ". ".join(op for _, op in ops)).strip()
+
+
+def _base_verb(domain: Domain, word: str) -> str | None:
+    """The verb a gerund or participle is a form of ("spreading": "spread"), when the
+    domain or English knows it."""
+    stems = [_IRREGULAR.get(word, "")]
+    stems += [word[:-2], word[:-1], word[:-3]] if word.endswith("ed") else []
+    stems += [word[:-3], word[:-3] + "e", word[:-4]] if word.endswith("ing") else []
+    known = next((w for w in stems if w and w in domain.verbs), None)
+    return known or next((w for w in stems if len(w) > 2 and w in _english_words()), None)
+
+
 def _unsaid(domain: Domain, text: str) -> str:
     """The utterance without what is said around the steps rather than as one: who is spoken
     to, teaching talk, a clause broken off and begun again, a word stammered twice ("the the
     bread", "put, put the ham")."""
     text = _RESTART.sub(" ", _TEACHING.sub(" ", _VOCATIVE.sub("", text)))
+    # "Work order 4471.": which job it is, before its operations
+    text = re.sub(
+        r"\b(?:work order|job number|job no|order number|ticket)(?: number| no)? ?#?\d+\b[.:,]?",
+        "",
+        text,
+    )
+    text = _in_op_order(text)
+    # a tolerance is how exactly, no step: "250 mm, plus or minus half a millimetre"
+    text = re.sub(
+        r",?\s*(?:\b(?:plus or minus|give or take)|\+/-|±)(?:(?!\b(?:and|then)\b)[^,.;:!?])*",
+        "",
+        text,
+    )
+    text = re.sub(
+        r"\b(?:a |one |two |three |four |five |\d+ )or (?=(?:two|three|four|five|six|\d+)\b)",
+        "",
+        text,
+    )
+    # "would you mind spreading butter": the request, and its verb as an instruction
+    text = re.sub(
+        r"\b(?:would|do) you mind (?!(?:making|doing|getting|putting)\b)([a-z]+ing)\b",
+        lambda m: _base_verb(domain, m[1]) or m[0],
+        text,
+    )
+    # "skip the ham and the cheese": what is left out is each of them
+    text = re.sub(
+        r"\b(skip|hold|leave off|leave out|without|no)( the| any)? ([a-z]+) (?:and|or)( the| any)? ([a-z]+)\b",
+        lambda m: (
+            f"{m[1]}{m[2] or ''} {m[3]}, {m[1]}{m[4] or ''} {m[5]}"
+            if _find_spans(domain, m[3])
+            else m[0]
+        ),
+        text,
+    )
     # "the cheese directly on the bread", "bread covering everything": where, said plainly
     text = re.sub(
         r"\b(?:directly|straight|immediately)\s+(?=(?:on|onto|under|over|below|above|between)\b)",
@@ -189,6 +254,11 @@ _SOCIAL = re.compile(
     r"(?:quickly|carefully|gently|slowly|neatly)(?: please)?|"
     r"take (?:your|my|our) time\b.*|(?:take|have) a (?:quick |good |close )?look\b.*|"
     r"be careful\b.*|(?:there'?s )?no (?:hurry|rush)\b.*|safety first|"
+    r"(?:do|make) (?:it|them|one|the same)(?: again)? (?:that way|like (?:that|this|hers|his|mine|theirs))|"
+    r"copy that|same again|do the same(?: again)?|(?:do (?:them|it) )?in (?:op(?:eration)? )?order|"
+    r"(?:mind|watch) (?:the|your) [a-z]+(?: [a-z]+)?|"
+    r"(?:safety )?(?:glasses|goggles|gloves|earmuffs|ear defenders|mask)(?: [a-z]+)? on\b.*|"
+    r"wear (?:your|the|some|safety) [a-z ]+|"
     r"(?:now |so )?(?:listen|pay attention)(?: up| carefully| closely| to me| now)?)$"
 )
 # "and you can relax after that": what the robot may do once done (clauses.frees_the_robot).
@@ -198,8 +268,15 @@ _ANSWER = re.compile(
     r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
     r"maybe not|probably not)\b[ ,.!]*"
 )
+_ACK = re.compile(r"^(?:good|great|alright|all right|fine|perfect|cool|lovely|right)\b[ ,.!]*")
 # A question about what there is ("is there mustard?") asks the robot; it is no step.
-_ASKS_ABOUT = re.compile(r"^(?:is there|are there|do (?:we|you) have|have (?:we|you) got|is it)\b")
+_ASKS_ABOUT = re.compile(
+    r"^(?:is there|are there|do (?:we|you) have|have (?:we|you) got|is it|"
+    # "can you reach the ham?", "is the knife clean?": about the robot or the things, when
+    # the question asks nothing more ("could you reach the ham and add it?" asks for a step)
+    r"(?:(?:can|could) you (?:reach|see)|do you see|is the [a-z]+ (?:clean|there|ready|clear|dry))"
+    r"(?!.*(?:,|\band\b|\bthen\b)))\b"
+)
 _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
     r"^(?:first(?:ly)?|first of all|to start(?: with)?|to begin(?: with)?|start (?:with|by|off)|"
@@ -247,7 +324,9 @@ _DONT_REST = frozenset(
 _SUBJECT = re.compile(r"^(?:you(?:'ve| have| 've)?|we|i)\s+")
 _PRONOUN = re.compile(r"\b(?:it|them)\b")
 # Words a typo is corrected towards besides the domain's own.
-_STRUCTURE_WORDS = ("then", "and", "the", "top", "bottom", "plate", "another", "first", "finally")
+_STRUCTURE_WORDS = (
+    "then", "and", "the", "top", "bottom", "plate", "another", "first", "finally", "just", "with",
+)  # fmt: skip
 
 
 # Taking a thing up is part of the step done with it next ("grab the copper plate and drill a
@@ -712,6 +791,8 @@ def hear_again(domain: Domain, text: str) -> str:
             continue
         if a in domain.verbs:  # "file it" is filing, not a run-apart "fold"
             continue
+        if b in ("a", "an", "the"):  # "half a slice" is no run-apart "half"
+            continue
         if joined in english or _find_spans(domain, text[m1.start() : m2.end()]):
             continue
         after = re.match(r" ([a-z]+)", text[m2.end() :])
@@ -798,7 +879,9 @@ def _sentences(text: str) -> list[str]:
     answer is the person thinking aloud; its last item is not a step, and the answer's
     yes/no is not either. "Is there mustard?" asks the robot; it is no step.
     """
-    parts = [p.strip() for p in re.findall(r"[^.;!?]+[.;!?]*", text) if p.strip(" .;!?,")]
+    # a decimal point ("a 6.5 mm hole") ends no sentence
+    sentence = r"(?:[^.;!?]|(?<=\d)\.(?=\d))+[.;!?]*"
+    parts = [p.strip() for p in re.findall(sentence, text) if p.strip(" .;!?,")]
     out: list[str] = []
     for i, part in enumerate(parts):
         question = part.rstrip().endswith("?")
@@ -811,11 +894,16 @@ def _sentences(text: str) -> list[str]:
         )
         if question and _ASKS_ABOUT.match(body.strip()):
             continue
+        if question:  # "..., then butter, and can you reach the tomatoes?": the steps stay
+            head, sep, tail = body.rpartition(",")
+            if sep and _ASKS_ABOUT.match(re.sub(r"^(?:and|then|so|but) ", "", tail.strip(" ,"))):
+                body, question = head, False
         if answered:
             pieces = re.split(r",|\bthen\b|\band\b", body)
             body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
         if i > 0 and parts[i - 1].rstrip().endswith("?"):
-            body = _ANSWER.sub("", body.lstrip(" ,"))
+            # "Can you see the plate? Good, bread on it": the answer, or a thanks for it
+            body = _ANSWER.sub("", _ACK.sub("", body.lstrip(" ,")))
         if body.strip(" ,"):
             out.append(body)
     return out

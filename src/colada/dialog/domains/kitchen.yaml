@@ -39,7 +39,10 @@ vocabulary:
             drop, cover, close, out, 'off', pile, lay, onto, topped, cap, lid, stick, toss, very,
             whole, thing, at, goes, together, layered, slather, between, two,
             # measures: "a handful of lettuce" is lettuce
-            handful, pinch, dash, dollop, spoonful, scoop, heap, sprinkling, splash]
+            handful, pinch, dash, dollop, spoonful, scoop, heap, sprinkling, splash,
+            # amounts that change no step: "a double layer of ham", "loads of lettuce"
+            double, triple, extra, loads, load, heaps, tiny, really, couple, plenty, light,
+            lightly, smear, bit, nice, decent, big, small, huge]
 # A sandwich is built bottom up: whatever order the words come in, the bottom bread goes
 # first, fillings next, then the top bread, then the cut ("ham first" means first filling).
 stack_order:

@@ -35,7 +35,9 @@ vocabulary:
             hole, holes, edges, edge, screws, screw, mm, cm, millimeter, millimeters,
             millimetre, millimetres, centimeter, centimeters, inch, inches, degree, degrees,
             wide, across, diameter, big, size, sized, length, angle, first, next, one, this, that,
-            from, out, up, down, is, do, make, get, these, those, pieces, parts, other]
+            from, out, up, down, is, do, make, get, these, those, pieces, parts, other,
+            # where the part is taken for its step: "take it to the drill press next"
+            take, over, through, goes, go, next, put, run]
 closing_skills: []
 groups: {}
 skills:
@@ -46,11 +48,13 @@ skills:
     terms: ['cut', 'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off',
             # a novice's words: "make it shorter", "shorten the bar"
             'shorten', '(?:make|get) (?:it |them |(?:the |this |that |these |those )[a-z]+ )?shorter',
-            '^shorter$']
+            '^shorter$',
+            # the machine named for the work: "put it through the bandsaw"
+            'bandsaw', 'hacksaw', 'guillotine']
   drill-hole:
     description: drill a hole in the part
     makes: [hole, holes]  # "two holes, then deburr": the drilling
-    terms: ['drill', 'bore',
+    terms: ['drill(?: press)?', 'bore',
             '(?:put|make) (?:a |an |one |two |three |four |five |six |\d+ )?(?:[a-z0-9-]+ ){0,3}holes?\b']
   deburr-edges:
     description: deburr the edges of the part
@@ -65,7 +69,10 @@ skills:
             '(?:remove|get rid of|knock|take|clean|grind|file|smooth|sand) (?:off |down |away )?(?:the |any |all (?:the )?|those )?(?:sharp|rough|raw|jagged) (?:bits?|edges?|ends?|corners?|spots?)(?: off| down| away)?']
   bend-sheet:
     description: bend the sheet metal to an angle
-    terms: ['bend', 'bent', 'fold']  # "bent": the past the regular endings miss
+    terms: ['bend', 'bent', 'fold',  # "bent": the past the regular endings miss
+            # the press brake as the verb, or where the part goes: "brake it to 90"
+            'brake (?:it|them|(?:the|this|that) [a-z]+)',
+            '(?:goes|go|put (?:it|them)|take (?:it|them)) (?:in|into|through|on|to|over to) the (?:press )?brake']
   fasten-screws:
     description: fasten the screws
     terms: ['fasten', 'tighten', 'bolt', 'screw (?:it|them|the parts|the part|the bracket)',
@@ -74,6 +81,7 @@ skills:
             'screw (?:on|in|down) (?:the |a )?[a-z]+',
             'secure (?:[a-z]+ ){0,3}?with (?:the |a |an |\d+ |two |three |four |six )?(?:[a-z]+ )?(?:screws?|bolts?)',
             'put (?:the |in the )?(?:screws|bolts)(?: in)?',
+            '(?:fit|insert|drive|run) (?:in )?(?:the |a |an |\d+ |two |three |four |six )?(?:[a-z]+ )?(?:screws?|bolts?)(?: in)?',
             '(?:the )?(?:screws?|bolts?) (?:go|goes|get|gets) (?:in|on)\b']  # "screws go in last"
 tasks:
   cut-metal:
