@@ -833,6 +833,9 @@ def test_vocatives_restarts_teaching_talk_and_a_novices_words(domain, text, expe
         # a thanks after a question is no answer to it: the question asked for a step
         (SHOP, "Can you deburr it? Great, then bend it.", ["deburr-edges", "bend-sheet"]),
         (SHOP, "Skip the drilling and the painting, just cut it.", ["cut-metal"]),
+        # "get the scale off" takes something away: a step, no fetch before the next one
+        (SHOP, "Get the scale off, then drill it.", ["?get the scale off", "drill-hole"]),
+        (SHOP, "I don't know the names, but make it shorter.", ["cut-metal"]),
         # the machine a step is done on names it; a tolerance and a decimal point are details
         (SHOP, "Run it through the bandsaw, then over to the drill press.", ["cut-metal", "drill-hole"]),
         (SHOP, "Drill a 4.2 mm hole, give or take a tenth, then deburr.", ["drill-hole", "deburr-edges"]),

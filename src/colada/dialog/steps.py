@@ -75,7 +75,7 @@ LEAD_STRIP = re.compile(
     r"^(?:(?:first(?:ly)?|second(?:ly)?|third(?:ly)?|fourth(?:ly)?|fifth(?:ly)?|sixth|seventh|"
     r"to start(?: with)?|to begin(?: with)?|start by|begin by|first of all|step \w+|"
     r"before everything|before anything|at the start|once|as soon as|when|"
-    r"then|next|after that|finally|lastly|last of all|and|also|now|ok|okay|so|um|uh|well|oh|"
+    r"then|next|after that|finally|lastly|last of all|and|but|also|now|ok|okay|so|um|uh|well|oh|"
     r"please|(?:would|do) you mind(?: (?:making|doing|getting|putting))?|"
     r"(?:(?:would|could|can) you )?be (?:a (?:star|dear|love|gem|doll|darling|sweetheart|sport)|an angel)"
     r"(?: and)?|can you|could you|would you|will you|(?:can|could|may) i (?:get|have)|i'?d like you to|"
@@ -1226,6 +1226,8 @@ def _without_fetching(items: list[_Item]) -> list[_Item]:
         if (
             nxt is not None
             and item.text.partition(" ")[0] in _FETCH
+            # "get the rust off", "get rid of the paint": taking something away, no fetch
+            and not re.search(r"\boff$|\brid of\b", item.text)
             and nxt.sentence == item.sentence
             and (nxt.spans or nxt.action)
             and not item.negated
