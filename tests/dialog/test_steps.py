@@ -860,3 +860,40 @@ def test_vocatives_restarts_teaching_talk_and_a_novices_words(domain, text, expe
 )  # fmt: skip
 def test_work_orders_machines_safety_remarks_questions_and_amounts(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a broken-off word abandons its own clause only, not the steps before it in the sentence
+        (SHOP, "Cut it, polish it and then dri- no, deburr it.", ["cut-metal", "?polish it", "deburr-edges"]),
+        # "no ham and add pickles" takes out the ham, not the pickles
+        (KITCHEN, "Bread, no ham and add pickles, then bread.",
+         ["place-bottom-bread", "?add pickles", "place-top-bread"]),
+        # a pronoun or "top" said on both sides of a comma is two words, not a stammer
+        (SHOP, "Drill the plate, then deburr it, it needs polishing too.",
+         ["drill-hole", "deburr-edges", "?polish it"]),
+        # a typo is not corrected towards a tool's name: "braze" is no "brake"
+        (SHOP, "Cut it, then braze it.", ["cut-metal", "?braze it"]),
+        # a question about the things at a list's end keeps every step before it
+        (KITCHEN, "Bread, then butter, is the knife clean? Yes, then ham and bread.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, and is it okay to add pickles too?",
+         ["place-bottom-bread", "add-ham", "?add pickles"]),
+        # handing over names a step when it names a machine; a tolerance ends at a clause
+        (SHOP, "Deburr it before you take it to the drill press.", ["deburr-edges", "drill-hole"]),
+        (SHOP, "Cut it to 250 mm plus or minus 1 mm before you drill it.", ["cut-metal", "drill-hole"]),
+        # a safety remark is short and whole; "cool" after a question is a verb, no thanks
+        (SHOP, "Wear the gloves while you polish it, then cut it.",
+         ["?wear the gloves while you polish it", "cut-metal"]),
+        (KITCHEN, "Bread, ham, bread. Is it warm? Cool it in the fridge.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?cool it in the fridge"]),
+        # "before that" after a remark goes before the step said last
+        (SHOP, "Fasten it last; before that, bend it, make it look nice, and before that, deburr it.",
+         ["deburr-edges", "bend-sheet", "fasten-screws"]),
+        # "do the polishing" is the polishing, with no verb carried over
+        (SHOP, "Cut it, do the polishing, then drill it.", ["cut-metal", "?polish", "drill-hole"]),
+    ],
+)  # fmt: skip
+def test_readings_never_swallow_a_step_said_beside_them(domain, text, expected):
+    assert labels(domain, text) == expected

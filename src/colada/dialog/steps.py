@@ -82,6 +82,7 @@ LEAD_STRIP = re.compile(
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
     r"(?:would|will|is) it be possible to|is it possible to|"
+    r"(?:is|would) it (?:be )?(?:ok|okay|alright|all right|fine) (?:to|if you)|"
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
     r"make sure (?:to|you)|remember to|be sure to|(?:don'?t|do not|never) forget(?: to)?|"
@@ -117,8 +118,8 @@ _VOCATIVE = re.compile(
 # new for you", "which you haven't learned yet", "I'll show you": about the robot, no step.
 _TEACHING = re.compile(
     r"(?:(?:which|that) )?(?:you (?:probably |might |may |likely )?(?:don'?t|do not|won'?t|will not|"
-    r"wouldn'?t|can'?t) know (?:how to (?:do )?)?(?:this|that|it|them|these|those|"
-    r"(?:this|that) one|(?:[a-z]+ ){0,2}(?=yet\b))?(?: one)?(?: yet)?(?: how to do)?|"
+    r"wouldn'?t|can'?t) know(?: how to)?(?: do)?(?: (?:this|that|it|them|these|those)(?: one)?)?"
+    r"(?: (?:[a-z]+ ){0,2}?yet)?(?: how to do)?|"
     r"you (?:haven'?t|have not|'ve never|have never|never) (?:done|learned|learnt|seen|tried|"
     r"made)(?: (?:this|that|it|one))?(?: before| yet)?|"
     r"(?:this|that|it|[a-z]+ing)(?: one| step| bit| part)?(?:'s| is) (?:a )?new(?: one| step| skill)?"
@@ -131,7 +132,8 @@ _TEACHING = re.compile(
 # A word broken off ("add the- no, first the bread"): the clause it began is abandoned, and
 # the correction word after it goes with it.
 _RESTART = re.compile(
-    r"(?:^|(?<=[,.;:!?]))[^,.;:!?]*\b[a-z]+-(?= )[ ,]*(?:(?:no|sorry|wait|actually|i mean|rather)\b[ ,]*)*"
+    r"(?:^|(?<=[,.;:!?])|\b(?:and|then)\b)(?:(?!\b(?:and|then)\b)[^,.;:!?])*\b[a-z]+-(?= )[ ,]*"
+    r"(?:(?:no|sorry|wait|actually|i mean|rather)\b[ ,]*)*"
 )
 
 
@@ -151,14 +153,16 @@ def _in_op_order(text: str) -> str:
     return (text[: marks[0].start()] + ". ".join(op for _, op in ops)).strip()
 
 
-def _base_verb(domain: Domain, word: str) -> str | None:
-    """The verb a gerund or participle is a form of ("spreading": "spread"), when the
-    domain or English knows it."""
+def _base_verb(domain: Domain, word: str, english: bool = True) -> str | None:
+    """The verb a gerund or participle is a form of ("spreading": "spread"), when the domain
+    knows it, or (`english`) English does."""
     stems = [_IRREGULAR.get(word, "")]
     stems += [word[:-2], word[:-1], word[:-3]] if word.endswith("ed") else []
     stems += [word[:-3], word[:-3] + "e", word[:-4]] if word.endswith("ing") else []
     known = next((w for w in stems if w and w in domain.verbs), None)
-    return known or next((w for w in stems if len(w) > 2 and w in _english_words()), None)
+    if known or not english:
+        return known
+    return next((w for w in stems if len(w) > 2 and w in _english_words()), None)
 
 
 def _unsaid(domain: Domain, text: str) -> str:
@@ -175,13 +179,19 @@ def _unsaid(domain: Domain, text: str) -> str:
     text = _in_op_order(text)
     # a tolerance is how exactly, no step: "250 mm, plus or minus half a millimetre"
     text = re.sub(
-        r",?\s*(?:\b(?:plus or minus|give or take)|\+/-|±)(?:(?!\b(?:and|then)\b)[^,.;:!?])*",
+        r",?\s*(?:\b(?:plus or minus|give or take)|\+/-|±)"
+        r"(?:(?!\b(?:and|then|before|after|once|when|until|so|but)\b)(?:[^,.;:!?]|(?<=\d)\.(?=\d)))*",
         "",
         text,
     )
     text = re.sub(
         r"\b(?:a |one |two |three |four |five |\d+ )or (?=(?:two|three|four|five|six|\d+)\b)",
         "",
+        text,
+    )
+    text = re.sub(
+        r"\bdo (?:the |some |a bit of )?([a-z]+ing)\b",
+        lambda m: _base_verb(domain, m[1]) or m[0],
         text,
     )
     # "would you mind spreading butter": the request, and its verb as an instruction
@@ -195,7 +205,7 @@ def _unsaid(domain: Domain, text: str) -> str:
         r"\b(skip|hold|leave off|leave out|without|no)( the| any)? ([a-z]+) (?:and|or)( the| any)? ([a-z]+)\b",
         lambda m: (
             f"{m[1]}{m[2] or ''} {m[3]}, {m[1]}{m[4] or ''} {m[5]}"
-            if _find_spans(domain, m[3])
+            if _find_spans(domain, m[3]) and (_find_spans(domain, m[5]) or m[4])
             else m[0]
         ),
         text,
@@ -223,12 +233,23 @@ def _unsaid(domain: Domain, text: str) -> str:
         r"\1 must be ",
         text,
     )
-    stammered = (clauses.stop_words() | domain.verbs) - {"no", "not", "never"}  # "no, no ham"
+    # "no, no ham" says no twice; "deburr it, it needs polishing" and "the top, top it" are two
+    stammered = (clauses.stop_words() | domain.verbs) - {"no", "not", "never"}
+    across_comma = (domain.verbs | {"and", "then", "so"}) - {
+        "top",
+        "cover",
+        "finish",
+        "start",
+        "begin",
+    }
 
     def once(m: re.Match[str]) -> str:
-        return m[1] if m[1] in stammered else m[0]
+        word = m[1]
+        if word in stammered and ("," not in m[0] or word in across_comma):
+            return word
+        return m[0]
 
-    text = re.sub(r"\b([a-z']+)(?:[ ,]+\1\b)+", once, text)
+    text = re.sub(r"\b([a-z']+)(?:[ ,]+\1(?![a-z']))+", once, text)
     return re.sub(r"\s+([,.;:!?])", r"\1", re.sub(r"\s+", " ", text)).strip(" ,")
 
 
@@ -257,8 +278,8 @@ _SOCIAL = re.compile(
     r"(?:do|make) (?:it|them|one|the same)(?: again)? (?:that way|like (?:that|this|hers|his|mine|theirs))|"
     r"copy that|same again|do the same(?: again)?|(?:do (?:them|it) )?in (?:op(?:eration)? )?order|"
     r"(?:mind|watch) (?:the|your) [a-z]+(?: [a-z]+)?|"
-    r"(?:safety )?(?:glasses|goggles|gloves|earmuffs|ear defenders|mask)(?: [a-z]+)? on\b.*|"
-    r"wear (?:your|the|some|safety) [a-z ]+|"
+    r"(?:safety )?(?:glasses|goggles|gloves|earmuffs|ear defenders|mask)(?: [a-z]+)? on(?: please| now)?|"
+    r"wear (?:your|the|some|safety) [a-z]+(?: [a-z]+)?|"
     r"(?:now |so )?(?:listen|pay attention)(?: up| carefully| closely| to me| now)?)$"
 )
 # "and you can relax after that": what the robot may do once done (clauses.frees_the_robot).
@@ -268,14 +289,16 @@ _ANSWER = re.compile(
     r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
     r"maybe not|probably not)\b[ ,.!]*"
 )
-_ACK = re.compile(r"^(?:good|great|alright|all right|fine|perfect|cool|lovely|right)\b[ ,.!]*")
+_ACK = re.compile(r"^(?:good|great|alright|all right|fine|perfect|cool|lovely|right)(?:[,.!]+ *|$)")
 # A question about what there is ("is there mustard?") asks the robot; it is no step.
+# "can you reach the ham?", "is the knife clean?": about the robot or the things, when the
+# question asks nothing more ("could you reach the ham and add it?" asks for a step).
+_ASKS_ROBOT = re.compile(
+    r"^(?:(?:can|could) you (?:reach|see)|do you see|is the [a-z]+ (?:clean|there|ready|clear|dry))"
+    r"\b(?!.*(?:,|\band\b|\bthen\b))"
+)
 _ASKS_ABOUT = re.compile(
-    r"^(?:is there|are there|do (?:we|you) have|have (?:we|you) got|is it|"
-    # "can you reach the ham?", "is the knife clean?": about the robot or the things, when
-    # the question asks nothing more ("could you reach the ham and add it?" asks for a step)
-    r"(?:(?:can|could) you (?:reach|see)|do you see|is the [a-z]+ (?:clean|there|ready|clear|dry))"
-    r"(?!.*(?:,|\band\b|\bthen\b)))\b"
+    r"^(?:is there|are there|do (?:we|you) have|have (?:we|you) got|is it)\b|" + _ASKS_ROBOT.pattern
 )
 _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
@@ -384,13 +407,7 @@ def _needs_done(domain: Domain, piece: str) -> str:
         return thing["obj"]
     if not m and not wished:
         return piece
-    word = (m or wished)["verb"]
-    stems = [_IRREGULAR.get(word, "")]
-    stems += [word[:-2], word[:-1], word[:-3]] if word.endswith("ed") else []
-    stems += [word[:-3], word[:-3] + "e", word[:-4]] if word.endswith("ing") else []
-    base = next((w for w in stems if w and w in domain.verbs), None)
-    if base is None and wished:
-        base = next((w for w in stems if len(w) > 2 and w in _english_words()), None)
+    base = _base_verb(domain, (m or wished)["verb"], english=wished is not None)
     if base is None:
         return piece
     if wished:
@@ -563,6 +580,8 @@ def _vocabulary(domain: Domain) -> tuple[frozenset[str], frozenset[str]]:
         for term in group.terms:
             base.update(w for w in re.findall(r"[a-z]{3,}", term))
     base |= {w for w in _value_words(domain) if len(w) >= 3}
+    # a tool's name is no word to correct towards ("braze" stays, though the brake bends)
+    base -= {w for tool in domain.instruments for w in tool.split()} - domain.verbs - domain.nouns
     known = set(base) | set(domain.fillers) | set(DETERMINERS)
     known |= {w + suffix for w in base for suffix in ("s", "es", "d", "ed", "ing", "r")}
     _VOCABULARY[id(domain)] = (domain, frozenset(base), frozenset(known))
@@ -896,8 +915,8 @@ def _sentences(text: str) -> list[str]:
             continue
         if question:  # "..., then butter, and can you reach the tomatoes?": the steps stay
             head, sep, tail = body.rpartition(",")
-            if sep and _ASKS_ABOUT.match(re.sub(r"^(?:and|then|so|but) ", "", tail.strip(" ,"))):
-                body, question = head, False
+            if sep and _ASKS_ROBOT.match(re.sub(r"^(?:and|then|so|but) ", "", tail.strip(" ,"))):
+                body, question, answered = head, False, False
         if answered:
             pieces = re.split(r",|\bthen\b|\band\b", body)
             body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
@@ -1017,7 +1036,8 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
                 if obj and not _PRONOUN.search(obj) and len(obj.split()) <= 3:
                     pair[k] = _PRONOUN.sub(obj, a, count=1)
         sub = first if parts.clause_first else then
-        if _DELIVER.match(sub):  # "make sure it's cut before you bring it over": only a time
+        # "make sure it's cut before you bring it over": only a time
+        if _DELIVER.match(sub) and not _find_spans(domain, sub):
             out.append((then if parts.clause_first else first, "", -1))
             continue
         n = len(out)
@@ -1640,7 +1660,8 @@ def parse_steps(
             found[at:at] = entries
             previous_at = at
         else:
-            previous_at = len(found)
+            if entries:
+                previous_at = len(found)
             found += entries
     steps = _said_once(domain, _order(domain, _references_dropped(found, clause_of)))
     return [fill_slots(domain, s) for s in steps], ignored
