@@ -1097,3 +1097,80 @@ cases:
   - {batch: 14, kind: paraphrase, domain: machine_shop, text: "Give it a light deburr, just a quick pass, then a slight bend, about 10 degrees.", expect: [DEBURR, BEND]}
   - {batch: 14, kind: order, domain: machine_shop, text: "Op 30 is the bend, op 10 is the cut, op 20 is the drilling. Do them in op order.", expect: [CUT, DRILL, BEND]}
   - {batch: 14, kind: remark, domain: machine_shop, text: "The holes have to be 12 mm apart, centre to centre. Drill them and then deburr.", expect: [DRILL, DEBURR]}
+  # --- batch 15, written 2026-12-25 before any run on it, by a helper that read only this file:
+  # steps no skill covers, in many shapes (a noun phrase, a gerund, a passive or wished state, a
+  # machine or place only, inside "once"/"before", "give it a ...", joined by "and" to a known step,
+  # after a correction, with "also"/"too", numbered), and unknown-looking words that are no step.
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, ham, cheese, bread, then into the oven for five minutes.", expect: [B, H, C, T, "?oven"]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, cheese, bread, and then a bit of grilling on each side.", expect: [B, C, T, "?grilling"]}
+  - {batch: 15, kind: passive, domain: kitchen, text: "Bread, ham, bread, and once it's closed, I want the whole thing toasted.", expect: [B, H, T, "?toasted"]}
+  - {batch: 15, kind: order, domain: kitchen, text: "Once the cheese is on, season it with a little pepper, then close it. Bread first, of course.", expect: [B, C, "?season pepper", T]}
+  - {batch: 15, kind: order, domain: kitchen, text: "Put a slice of bread down, and before you add the ham, spread some mustard on it. Then the top slice.", expect: [B, "?spread mustard", H, T]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, cheese, bread, then give it a quick press with the spatula.", expect: [B, C, T, "?press"]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Wash the tomatoes, then bread, tomato, lettuce, bread.", expect: ["?wash tomatoes", B, O, L, T]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, butter, lettuce, bread, and box it up for my lunch.", expect: [B, U, L, T, "?box"]}
+  - {batch: 15, kind: slice, domain: kitchen, text: "Bread, cheese, bread, then cut and wrap it.", expect: [B, C, T, X, "?wrap"]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Put a slice of bread down and butter and salt it, then the tomato and the top slice.", expect: [B, U, "?salt", O, T]}
+  - {batch: 15, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, bread, then cut it, no, not cut it, wrap it in foil.", expect: [B, C, T, "?wrap foil"]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, tomato, bread, and garnish the plate with parsley too.", expect: [B, O, T, "?garnish parsley"]}
+  - {batch: 15, kind: numbered, domain: kitchen, text: "1. bread 2. ham 3. drizzle honey 4. bread", expect: [B, H, "?drizzle honey", T]}
+  - {batch: 15, kind: order, domain: kitchen, text: "Last step: sprinkle the top with sesame seeds. Before that, bread, butter, cheese, bread.", expect: [B, U, C, T, "?sesame seeds"]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, a swirl of pesto, sliced tomato, bread.", expect: [B, "?pesto", O, T]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, cheese, ham, bread, and then straight onto the grill.", expect: [B, C, H, T, "?grill"]}
+  - {batch: 15, kind: passive, domain: kitchen, text: "Bread, ham, bread, and it should be wrapped in cling film.", expect: [B, H, T, "?wrapped"]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, crunchy peanut butter, a drizzle of honey, bread.", expect: [B, "?peanut butter", "?honey", T]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Mash an avocado, put bread down, spread the avocado on, add tomato and bread.", expect: ["?mash avocado", B, "?avocado", O, T]}
+  - {batch: 15, kind: typo, domain: kitchen, text: "bred, chese, then grate sum carrot on it, bred", expect: [B, C, "?grate carrot", T]}
+  - {batch: 15, kind: request, domain: kitchen, text: "Would you mind popping the bread in the toaster first? Then bread on the plate, ham, and the other slice.", expect: ["?toaster", B, H, T]}
+  - {batch: 15, kind: selfcorrect, domain: kitchen, text: "Bread, butter, no, not butter, mayo, then ham and bread.", expect: [B, "?mayo", H, T]}
+  - {batch: 15, kind: order, domain: kitchen, text: "Before you close it, squeeze some lemon over the tomato. Bread, tomato, bread.", expect: [B, O, "?squeeze lemon", T]}
+  - {batch: 15, kind: long, domain: kitchen, text: "Okay, here's my lunch: put a slice of bread on the plate, spread some jam on it, then peanut butter on top of the jam, then the second slice, cut it in half, and then wrap it in a napkin.", expect: [B, "?jam", "?peanut butter", T, X, "?wrap napkin"]}
+  - {batch: 15, kind: short, domain: kitchen, text: "bread, pesto, tomato, bread, grill", expect: [B, "?pesto", O, T, "?grill"]}
+  - {batch: 15, kind: oov, domain: kitchen, text: "Bread, ham, cheese, bread, then give it a quick warm in the pan.", expect: [B, H, C, T, "?warm"]}
+  - {batch: 15, kind: mixed, domain: kitchen, text: "Bread, ham, bread, and also a squirt of ketchup on the ham before you close it.", expect: [B, H, "?ketchup", T]}
+  - {batch: 15, kind: mixed, domain: kitchen, text: "Put a slice of the toasted bread on the plate, add ham, then another toasted slice.", expect: [B, H, T]}
+  - {batch: 15, kind: remark, domain: kitchen, text: "Bread, ham, cheese, bread. I'll microwave it myself later.", expect: [B, H, C, T]}
+  - {batch: 15, kind: purpose, domain: kitchen, text: "Bread, lettuce, tomato, bread, and cut it so it fits in the lunchbox.", expect: [B, L, O, T, X]}
+  - {batch: 15, kind: paraphrase, domain: kitchen, text: "Bread, the leftover roast ham, cheese, bread.", expect: [B, H, C, T]}
+  - {batch: 15, kind: remark, domain: kitchen, text: "Bread, cheese, bread. Don't worry about toasting it, the toaster's broken.", expect: [B, C, T]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Cut the bracket out, bend it to 90, and give it a coat of primer.", expect: [CUT, BEND, "?primer"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Deburr the edges and then a quick polish before it goes out.", expect: [DEBURR, "?polish"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Cut the plate to size, then some sanding, then drill the holes.", expect: [CUT, "?sanding", DRILL]}
+  - {batch: 15, kind: passive, domain: machine_shop, text: "Drill the four holes. I want it painted black after that.", expect: [DRILL, "?painted"]}
+  - {batch: 15, kind: passive, domain: machine_shop, text: "Cut the shaft to 120 mm; it should be oiled before it goes on the shelf.", expect: [CUT, "?oiled"]}
+  - {batch: 15, kind: passive, domain: machine_shop, text: "Drill the hole, and then it needs tapping for an M5 bolt.", expect: [DRILL, "?tapping"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Cut the two pieces, then over to the brazing torch, then deburr.", expect: [CUT, "?brazing", DEBURR]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Bend the clip, then into the oven for an hour.", expect: [BEND, "?oven"]}
+  - {batch: 15, kind: order, domain: machine_shop, text: "Once it's painted, bend the tab and bolt it on.", expect: ["?painted", BEND, FASTEN]}
+  - {batch: 15, kind: order, domain: machine_shop, text: "Before you weld it, cut both pieces and deburr them.", expect: [CUT, DEBURR, "?weld"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Drill it, then give it a good degrease before the screws go in.", expect: [DRILL, "?degrease", FASTEN]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Grind the face flat, then drill two holes and deburr them.", expect: ["?grind flat", DRILL, DEBURR]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Cut, bend, fasten, and then box it up for shipping.", expect: [CUT, BEND, FASTEN, "?box"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Drill and ream the bore, then bolt the cover on.", expect: [DRILL, "?ream", FASTEN]}
+  - {batch: 15, kind: short, domain: machine_shop, text: "Cut and polish the brass rod.", expect: [CUT, "?polish"]}
+  - {batch: 15, kind: selfcorrect, domain: machine_shop, text: "Cut the tabs, then bend them, no, not bend, weld them to the base.", expect: [CUT, "?weld"]}
+  - {batch: 15, kind: selfcorrect, domain: machine_shop, text: "Rivet the cover, sorry, I mean screw the cover on.", expect: [FASTEN]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Bend the bracket and drill it. Oh, and engrave the part number on it too.", expect: [BEND, DRILL, "?engrave"]}
+  - {batch: 15, kind: numbered, domain: machine_shop, text: "1. cut to 200 mm 2. drill 3. knurl the grip 4. deburr", expect: [CUT, DRILL, "?knurl", DEBURR]}
+  - {batch: 15, kind: order, domain: machine_shop, text: "Final step: anodize it. Before that, cut it and drill the holes.", expect: [CUT, DRILL, "?anodize"]}
+  - {batch: 15, kind: numbered, domain: machine_shop, text: "Step 1: saw. Step 2: deburr. Step 3: engrave the logo.", expect: [CUT, DEBURR, "?engrave logo"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Cut the blade blank, heat treat it, quench it in oil, and temper it.", expect: [CUT, "?heat treat", "?quench", "?temper"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Wash the parts in the solvent tank, then screw them together.", expect: ["?wash", FASTEN]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Drill the holes, then inspect them with the pin gauge, then deburr.", expect: [DRILL, "?inspect", DEBURR]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Bend the sheet, fasten the hinge, and label it with the job number.", expect: [BEND, FASTEN, "?label"]}
+  - {batch: 15, kind: oov, domain: machine_shop, text: "Cut it, drill it, then off to powder coating.", expect: [CUT, DRILL, "?powder coating"]}
+  - {batch: 15, kind: typo, domain: machine_shop, text: "cut teh sheet, bnd it, then wrap it in bubble wrap", expect: [CUT, BEND, "?wrap"]}
+  - {batch: 15, kind: passive, domain: machine_shop, text: "The edges need deburring and the holes need tapping.", expect: [DEBURR, "?tapping"]}
+  - {batch: 15, kind: order, domain: machine_shop, text: "Buff the cover to a shine once it's screwed on.", expect: [FASTEN, "?buff"]}
+  - {batch: 15, kind: order, domain: machine_shop, text: "Before you pack it, oil it; before that, deburr it.", expect: [DEBURR, "?oil", "?pack"]}
+  - {batch: 15, kind: long, domain: machine_shop, text: "Right, the handrail bracket: saw the flat bar to 180, drill two 10 mm holes, take the burrs off, bend it to 90, then grind the ends round, give it a coat of zinc primer, and wrap it in paper for the site.", expect: [CUT, DRILL, DEBURR, BEND, "?grind ends", "?primer", "?wrap paper"]}
+  - {batch: 15, kind: selfanswer, domain: machine_shop, text: "Does it need sanding? Yes, sand it after the bend. Bend it first.", expect: [BEND, "?sand"]}
+  - {batch: 15, kind: request, domain: machine_shop, text: "Could you cut this tube and then braze the fitting on for me?", expect: [CUT, "?braze"]}
+  - {batch: 15, kind: short, domain: machine_shop, text: "Cut, weld, grind, paint.", expect: [CUT, "?weld", "?grind", "?paint"]}
+  - {batch: 15, kind: tool, domain: machine_shop, text: "Drill the holes with the cordless drill and then fasten the screws.", expect: [DRILL, FASTEN]}
+  - {batch: 15, kind: plain, domain: machine_shop, text: "Take the painted bracket and bend the tab up.", expect: [BEND]}
+  - {batch: 15, kind: plain, domain: machine_shop, text: "Drill two holes in the welded frame and bolt the plate on.", expect: [DRILL, FASTEN]}
+  - {batch: 15, kind: purpose, domain: machine_shop, text: "Deburr the edges well so the paint sticks later.", expect: [DEBURR]}
+  - {batch: 15, kind: remark, domain: machine_shop, text: "Bend it to 45 and deburr it. The polished ones are for the other customer, ignore those.", expect: [BEND, DEBURR]}
+  - {batch: 15, kind: plain, domain: machine_shop, text: "Cut the anodized sheet to 100 mm.", expect: [CUT]}
+  - {batch: 15, kind: tool, domain: machine_shop, text: "Fasten the screws with the torque driver; the thread's already tapped.", expect: [FASTEN]}
