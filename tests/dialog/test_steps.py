@@ -897,3 +897,31 @@ def test_work_orders_machines_safety_remarks_questions_and_amounts(domain, text,
 )  # fmt: skip
 def test_readings_never_swallow_a_step_said_beside_them(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # the place a step happens, said alone, is that step, with no verb carried onto it
+        (SHOP, "Cut the bar, then over to the welder, then deburr.",
+         ["cut-metal", "?over to the welder", "deburr-edges"]),
+        (KITCHEN, "Bread, cheese, bread, then into the oven for a minute.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread", "?into the oven for a minute"]),
+        # a state it should be in, with a verb the domain lacks, is an unknown step (they were dropped)
+        (SHOP, "Cut it; it should be oiled before it goes on the shelf.", ["cut-metal", "?oil it"]),
+        (KITCHEN, "Bread, ham, bread, and it should be wrapped in foil.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?wrap it in foil"]),
+        (KITCHEN, "Bread, ham, bread, and I want the whole thing grilled.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?grill the whole thing"]),
+        # "final step:" is an order word; "before that" after a clause's reference
+        (SHOP, "Final step: paint it. Cut it and drill it.", ["cut-metal", "drill-hole", "?paint it"]),
+        (SHOP, "Before you box it, polish it; before that, bend it.", ["bend-sheet", "?polish it", "?box it"]),
+        # "..., and before you add the ham, spread X": when the next step happens
+        (KITCHEN, "Lay a slice of bread down, and before you add the cheese, smear some jam on it. Then the top slice.",
+         ["place-bottom-bread", "?smear some jam on it", "add-cheese", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_a_place_a_wished_state_and_a_clause_before_a_step_keep_unknown_steps(
+    domain, text, expected
+):
+    assert labels(domain, text) == expected

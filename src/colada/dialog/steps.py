@@ -177,6 +177,9 @@ def _unsaid(domain: Domain, text: str) -> str:
         text,
     )
     text = _in_op_order(text)
+    # "Final step: anodize it.", "First step: ...": an order word, not a title
+    text = re.sub(r"\b(?:the )?(?:final|last) (?:step|thing|job)(?: is)?[:,]", "finally,", text)
+    text = re.sub(r"\b(?:the )?first (?:step|thing|job)(?: is)?[:,]", "first,", text)
     # a tolerance is how exactly, no step: "250 mm, plus or minus half a millimetre"
     text = re.sub(
         r",?\s*(?:\b(?:plus or minus|give or take)|\+/-|±)"
@@ -382,7 +385,9 @@ _PURPOSE = re.compile(
 _NEEDS = re.compile(
     r"^(?P<subj>it|this|that|they|these|those|(?:the|this|that|these|those) [a-z]+)"
     r" (?:also |still )?(?:needs?|wants?|requires?|has to be|have to be|must be|should be)"
-    r"(?: to be)?(?: (?P<obj>.*?))? (?P<verb>[a-z]+(?:ed|ing)|cut|bent)$"
+    r"(?: to be)?(?: (?P<obj>.*?))? (?P<verb>[a-z]+(?:ed|ing)|cut|bent)"
+    # "it should be wrapped in cling film": where or with what stays with the step
+    r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
 )
 _IRREGULAR = {"bent": "bend", "cut": "cut"}
 # "it needs two holes": what it needs, when a skill makes that (DomainSkill.makes).
@@ -393,7 +398,8 @@ _NEEDS_THING = re.compile(
 # "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
 # to be done to it.
 _WISHED = re.compile(
-    r"^(?P<subj>it|them|this|that|(?:the|this|that) [a-z]+) (?P<verb>[a-z]+ed|cut|bent)$"
+    r"^(?P<subj>it|them|this|that|(?:the|this|that)(?: [a-z]+){1,2}) (?P<verb>[a-z]+ed|cut|bent)"
+    r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
 )
 
 
@@ -407,12 +413,19 @@ def _needs_done(domain: Domain, piece: str) -> str:
         return thing["obj"]
     if not m and not wished:
         return piece
-    base = _base_verb(domain, (m or wished)["verb"], english=wished is not None)
+    found = m or wished
+    # a verb the domain lacks is an unknown step ("it should be oiled"), as a wish is
+    base = _base_verb(
+        domain, found["verb"], english=wished is not None or found["rest"] is not None
+    )
+    if base is None and m is not None and m["subj"] in ("it", "they", "them"):
+        base = _base_verb(domain, found["verb"], english=True)
     if base is None:
         return piece
+    rest = found["rest"] or ""
     if wished:
-        return f"{base} {wished['subj']}"
-    return f"{base} {m['obj'] or m['subj']}"
+        return f"{base} {wished['subj']}{rest}"
+    return f"{base} {m['obj'] or m['subj']}{rest}"
 
 
 _LEFT_UNDONE = re.compile(r"\bleave (it|them|(?:the|this|that) [a-z]+) un([a-z]+)\b")
@@ -808,8 +821,8 @@ def hear_again(domain: Domain, text: str) -> str:
             continue
         if jellyfish.metaphone(joined) not in keys or a in naming or b in naming:
             continue
-        if a in domain.verbs:  # "file it" is filing, not a run-apart "fold"
-            continue
+        if a in domain.verbs or a in ("be", "is", "was", "are", "to"):
+            continue  # "file it" is filing, not a run-apart "fold"; "be oiled" is no "bolt"
         if b in ("a", "an", "the"):  # "half a slice" is no run-apart "half"
             continue
         if joined in english or _find_spans(domain, text[m1.start() : m2.end()]):
@@ -1178,6 +1191,11 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if lone:
                     named, leftover = analyse(domain, lone.group(2))
                     lone = lone if named and not leftover else None
+                # "..., and before you add the ham, spread mustard": a clause with its own
+                # subject says when the step after it happens
+                if lone and re.match(r"(?:you|we|i|it|they)\b", lone.group(2)):
+                    pending_relation = (lone.group(1), lone.group(2))
+                    continue
                 if (
                     lone
                     and items
@@ -1355,7 +1373,7 @@ def _unknown_text(domain: Domain, item: _Item) -> str:
             and words_[1] in (*DETERMINERS, "it", "them")
         )
     )
-    if verb_phrase:
+    if verb_phrase or _GOES_TO.match(item.text):  # "over to the welder" needs no verb
         return item.text
     return f"{item.verb or domain.default_verb} {item.text}"
 
@@ -1372,8 +1390,18 @@ def fill_slots(domain: Domain, step: StepIntent) -> StepIntent:
     return step.with_slots(**values) if values else step
 
 
+# Where the part or the food goes for a step said as the place alone: "then over to the
+# brazing torch", "off to powder coating", "into the oven for an hour", "onto the grill".
+_GOES_TO = re.compile(
+    r"^(?:(?:over|off|out|across|back|down|straight|right) (?:to|into|onto) (?:the |a )?[a-z]|"
+    r"(?:into|onto|to) (?:the|a) [a-z])"
+)
+
+
 def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
     if item.action or item.spans:
+        return True
+    if has_steps and item.leftover and _GOES_TO.match(item.text):
         return True
     # Words that are neither an instruction nor a thing are a remark ("careful with the
     # edges", "that would be great"), even with a domain word in them.
@@ -1660,7 +1688,7 @@ def parse_steps(
             found[at:at] = entries
             previous_at = at
         else:
-            if entries:
+            if entries and item.clause[2] != "sub":  # "before you pack it, oil it": the oiling
                 previous_at = len(found)
             found += entries
     steps = _said_once(domain, _order(domain, _references_dropped(found, clause_of)))
