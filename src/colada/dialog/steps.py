@@ -90,11 +90,11 @@ LEAD_STRIP = re.compile(
     r"i think|maybe|just|how about|what about|the robot should|"
     r"(?:hey |hi |hello |okay |ok )?robot|hey|hiya|hi|hello|alright|all right|i'?d love(?: you to)?|"
     r"i would love(?: you to)?|make it|use|go with|let'?s have|let'?s use|have|i'?d|i would|"
-    r"do(?= (?!(?:it|that|this|not|me|us|you|so)\b))|"
+    r"do(?= (?!(?:it|that|this|not|me|us|you|so)\b))|"  # "could you do bread, ..."
     # "then you take the burrs off", "he put down a slice": who does it, in a recipe told
     r"(?:you|he|she)(?:'d| would)?(?: (?:normally|usually|always|just|then))?(?= [a-z]{3,})"
     r"(?! (?:know|see|mean|want|need|like|think|have|can|could|may|might|should|must|will|are|were)\b)|"
-    r"op(?:eration)? \d+(?: is)?)\b[ ,:]*)+"  # "could you do bread, ..."
+    r"op(?:eration)? \d+(?: is)?)\b[ ,:]*)+"
 )
 _TRAIL_STRIP = re.compile(
     r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend|"
@@ -165,10 +165,16 @@ def _base_verb(domain: Domain, word: str, english: bool = True) -> str | None:
     return next((w for w in stems if len(w) > 2 and w in _english_words()), None)
 
 
+# Verbs that also name a place or a stage ("the top, top it with ..."): never a stammer.
+_BOTH_VERB_AND_PLACE = frozenset(["top", "cover", "finish", "start", "begin"])
+
+
 def _unsaid(domain: Domain, text: str) -> str:
-    """The utterance without what is said around the steps rather than as one: who is spoken
-    to, teaching talk, a clause broken off and begun again, a word stammered twice ("the the
-    bread", "put, put the ham")."""
+    """The utterance without what is said around the steps rather than as one (who is spoken
+    to, teaching talk, a clause broken off and begun again, a tolerance, a word stammered:
+    "the the bread", "put, put the ham"), and with some ways of saying a step said plainly (a
+    work order's operations in their order, "final step:", "would you mind spreading", "do the
+    polishing", "skip the ham and the cheese", "make sure it's cut")."""
     text = _RESTART.sub(" ", _TEACHING.sub(" ", _VOCATIVE.sub("", text)))
     # "Work order 4471.": which job it is, before its operations
     text = re.sub(
@@ -238,13 +244,7 @@ def _unsaid(domain: Domain, text: str) -> str:
     )
     # "no, no ham" says no twice; "deburr it, it needs polishing" and "the top, top it" are two
     stammered = (clauses.stop_words() | domain.verbs) - {"no", "not", "never"}
-    across_comma = (domain.verbs | {"and", "then", "so"}) - {
-        "top",
-        "cover",
-        "finish",
-        "start",
-        "begin",
-    }
+    across_comma = (domain.verbs | {"and", "then", "so"}) - _BOTH_VERB_AND_PLACE
 
     def once(m: re.Match[str]) -> str:
         word = m[1]
