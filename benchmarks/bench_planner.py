@@ -96,6 +96,8 @@ def main(argv: list[str] | None = None) -> int:
                 f"({accuracy:.1%}); unknown steps dropped {dropped}/{expected}; "
                 f"unknown-flag precision {right}/{flagged} ({precision:.1%})"
             )
+            *_, loose = unknown_flag_counts(results, inflections=True)
+            print(f"{'':>14}dropped with words matched up to inflection: {loose}/{expected}")
             flagged, right, _, dropped = unknown_flag_counts(results, answered=True)
             asked, yes = sum(r.asked for r in results), sum(r.yes for r in results)
             print(

@@ -5,7 +5,14 @@ from __future__ import annotations
 import pytest
 
 from colada.dialog import load_domain
-from colada.dialog.evaluation import answer_questions, load_eval_set, split_of
+from colada.dialog.evaluation import (
+    CaseResult,
+    answer_questions,
+    label_matches,
+    load_eval_set,
+    split_of,
+    unknown_flag_counts,
+)
 from colada.dialog.grounding import PlanStep
 from colada.dialog.steps import (
     correct_typos,
@@ -925,3 +932,15 @@ def test_a_place_a_wished_state_and_a_clause_before_a_step_keep_unknown_steps(
     domain, text, expected
 ):
     assert labels(domain, text) == expected
+
+
+def test_a_dropped_step_may_be_counted_with_its_words_matched_up_to_inflection():
+    assert not label_matches("?toasted", "?toast the whole thing")
+    assert label_matches("?toasted", "?toast the whole thing", inflections=True)
+    assert label_matches("?tapping", "?tap it for an m5 bolt", inflections=True)
+    assert not label_matches("?pickles", "?add olives", inflections=True)
+    assert not label_matches("add-ham", "add-hams", inflections=True)  # skills stay exact
+    result = CaseResult("k1", ("add-ham", "?toasted"), ("add-ham", "?toast it"))
+    assert unknown_flag_counts([result]) == (1, 0, 1, 1)
+    assert unknown_flag_counts([result], inflections=True) == (1, 1, 1, 0)
+    assert not result.ok  # the exact sequence is never matched loosely

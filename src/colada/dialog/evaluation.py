@@ -59,25 +59,40 @@ def _same(expected: Sequence[str], got: Sequence[str]) -> bool:
     return len(expected) == len(got) and all(label_matches(e, g) for e, g in zip(expected, got))
 
 
-def _label_words(label: str) -> set[str]:
-    return set(re.findall(r"[a-z0-9]+", label.lower()))
+def _stem(word: str) -> str:
+    """A word without its inflection ("toasted", "toasts" and "toast"; "tapping" and "tap")."""
+    for suffix in ("ing", "ed", "es", "s"):
+        if word.endswith(suffix) and len(word) - len(suffix) >= 3:
+            word = word[: -len(suffix)]
+            break
+    if len(word) > 3 and word[-1] == word[-2]:
+        word = word[:-1]
+    return word.rstrip("e")
 
 
-def label_matches(expected: str, got: str) -> bool:
-    """A skill label equals; an unknown label "?words" is met by an unknown step holding them."""
+def _label_words(label: str, inflections: bool = False) -> set[str]:
+    words = re.findall(r"[a-z0-9]+", label.lower())
+    return {_stem(w) for w in words} if inflections else set(words)
+
+
+def label_matches(expected: str, got: str, inflections: bool = False) -> bool:
+    """A skill label equals; an unknown label "?words" is met by an unknown step holding them
+    (`inflections`: in any inflection, "?toasted" by "toast the whole thing")."""
     if expected.startswith("?") and got.startswith("?"):
-        return _label_words(expected[1:]) <= _label_words(got[1:])
+        return _label_words(expected[1:], inflections) <= _label_words(got[1:], inflections)
     return expected == got
 
 
 def unknown_flag_counts(
-    results: Sequence[CaseResult], answered: bool = False
+    results: Sequence[CaseResult], answered: bool = False, inflections: bool = False
 ) -> tuple[int, int, int, int]:
     """(unknown steps flagged, flags that are an expected unknown step, expected, dropped).
 
     Each expected unknown step pairs with at most one flagged step holding its words; an
     expected one left without a pair is dropped (the person's step vanished or became a skill).
     `answered`: count the plans after the robot's questions were answered (CaseResult.answered).
+    `inflections`: a step's words may differ from the label's by inflection (the planner says
+    "I want it toasted" as "toast it"); the exact-sequence figures never use it.
     """
     flagged = right = expected = 0
     for r in results:
@@ -85,7 +100,7 @@ def unknown_flag_counts(
         want = [e for e in r.expected if e.startswith("?")]
         flagged, expected = flagged + len(got), expected + len(want)
         for e in want:
-            hit = next((g for g in got if label_matches(e, g)), None)
+            hit = next((g for g in got if label_matches(e, g, inflections)), None)
             if hit is not None:
                 got.remove(hit)
                 right += 1
