@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import pickle
+import resource
 import signal
 import subprocess
 import sys
@@ -342,8 +343,6 @@ def test_failed_training_leaves_library_and_model_as_they_were(pretrained, episo
 
 
 def _at_most_a_cpu_minute() -> None:
-    import resource
-
     resource.setrlimit(resource.RLIMIT_CPU, (60, 60))
 
 

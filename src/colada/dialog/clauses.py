@@ -177,6 +177,7 @@ def frees_the_robot(text: str) -> bool:
     return True
 
 
+@lru_cache(maxsize=1)
 def stop_words() -> frozenset[str]:
     """spaCy's English function words ("the", "and", "then")."""
     return frozenset(_nlp().Defaults.stop_words)

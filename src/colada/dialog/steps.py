@@ -169,6 +169,15 @@ def _base_verb(domain: Domain, word: str, english: bool = True) -> str | None:
 _BOTH_VERB_AND_PLACE = frozenset(["top", "cover", "finish", "start", "begin"])
 
 
+@lru_cache(maxsize=16)
+def _stammer_words(verbs: frozenset[str]) -> tuple[frozenset[str], frozenset[str]]:
+    """(words said twice in a row that are one: function words and a domain's `verbs`, those
+    of them that are one across a comma too). "No, no ham" says no twice; "deburr it, it needs
+    polishing" and "the top, top it" are two words each."""
+    stammered = (clauses.stop_words() | verbs) - {"no", "not", "never"}
+    return stammered, (verbs | {"and", "then", "so"}) - _BOTH_VERB_AND_PLACE
+
+
 def _unsaid(domain: Domain, text: str) -> str:
     """The utterance without what is said around the steps rather than as one (who is spoken
     to, teaching talk, a clause broken off and begun again, a tolerance, a word stammered:
@@ -242,9 +251,7 @@ def _unsaid(domain: Domain, text: str) -> str:
         r"\1 must be ",
         text,
     )
-    # "no, no ham" says no twice; "deburr it, it needs polishing" and "the top, top it" are two
-    stammered = (clauses.stop_words() | domain.verbs) - {"no", "not", "never"}
-    across_comma = (domain.verbs | {"and", "then", "so"}) - _BOTH_VERB_AND_PLACE
+    stammered, across_comma = _stammer_words(domain.verbs)
 
     def once(m: re.Match[str]) -> str:
         word = m[1]
@@ -415,11 +422,8 @@ def _needs_done(domain: Domain, piece: str) -> str:
         return piece
     found = m or wished
     # a verb the domain lacks is an unknown step ("it should be oiled"), as a wish is
-    base = _base_verb(
-        domain, found["verb"], english=wished is not None or found["rest"] is not None
-    )
-    if base is None and m is not None and m["subj"] in ("it", "they", "them"):
-        base = _base_verb(domain, found["verb"], english=True)
+    english = wished is not None or found["rest"] is not None or m["subj"] in ("it", "they")
+    base = _base_verb(domain, found["verb"], english=english)
     if base is None:
         return piece
     rest = found["rest"] or ""
@@ -1360,6 +1364,14 @@ def _names_as_object(domain: Domain, group: str, text: str) -> bool:
     )
 
 
+# Where the part or the food goes for a step said as the place alone: "then over to the
+# brazing torch", "off to powder coating", "into the oven for an hour", "onto the grill".
+_GOES_TO = re.compile(
+    r"^(?:(?:over|off|out|across|back|down|straight|right) (?:to|into|onto) (?:the |a )?[a-z]|"
+    r"(?:into|onto|to) (?:the|a) [a-z])"
+)
+
+
 def _unknown_text(domain: Domain, item: _Item) -> str:
     """The person's words for a step no domain skill covers, with the list's verb if it lacked one."""
     words_ = item.text.split()
@@ -1388,14 +1400,6 @@ def fill_slots(domain: Domain, step: StepIntent) -> StepIntent:
         if value is not None:
             values[slot.name] = value
     return step.with_slots(**values) if values else step
-
-
-# Where the part or the food goes for a step said as the place alone: "then over to the
-# brazing torch", "off to powder coating", "into the oven for an hour", "onto the grill".
-_GOES_TO = re.compile(
-    r"^(?:(?:over|off|out|across|back|down|straight|right) (?:to|into|onto) (?:the |a )?[a-z]|"
-    r"(?:into|onto|to) (?:the|a) [a-z])"
-)
 
 
 def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
