@@ -1174,3 +1174,89 @@ cases:
   - {batch: 15, kind: remark, domain: machine_shop, text: "Bend it to 45 and deburr it. The polished ones are for the other customer, ignore those.", expect: [BEND, DEBURR]}
   - {batch: 15, kind: plain, domain: machine_shop, text: "Cut the anodized sheet to 100 mm.", expect: [CUT]}
   - {batch: 15, kind: tool, domain: machine_shop, text: "Fasten the screws with the torque driver; the thread's already tapped.", expect: [FASTEN]}
+  # --- batch 16, written 2026-12-25 before any run on it, by a helper that read only this file:
+  # steps no skill covers must never be dropped, in many shapes (bare verb, verb + particle, a noun
+  # phrase in a list, a gerund, passive, "have/get it X-ed", inside "once", after "and also", "plus",
+  # "as well as", with a purpose, an adverb or a measurement, numbered or bulleted, named by a tool,
+  # shop jargon), look-alikes of known skills that are other actions (cut a thread or a keyway or
+  # the crusts, slice the tomato, undo screws, rivet, straighten, fry in butter), and plain cases.
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, ham, cheese, then roll it up instead of putting a top slice on.", expect: [B, H, C, "?roll"]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, tomato, a twist of black pepper, cheese, bread.", expect: [B, O, "?pepper", C, T]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, cheese, bread, and after that comes the pressing.", expect: [B, C, T, "?pressing"]}
+  - {batch: 16, kind: passive, domain: kitchen, text: "Bread, ham, cheese, bread; I'd like it grilled until the cheese melts.", expect: [B, H, C, T, "?grilled"]}
+  - {batch: 16, kind: passive, domain: kitchen, text: "Bread, butter, ham, bread, and have it wrapped up for later.", expect: [B, U, H, T, "?wrapped"]}
+  - {batch: 16, kind: passive, domain: kitchen, text: "Bread, cheese, bread, and get it microwaved for twenty seconds.", expect: [B, C, T, "?microwaved"]}
+  - {batch: 16, kind: order, domain: kitchen, text: "Once you've drizzled the honey over the cheese, put the top slice on. Bread and cheese first.", expect: [B, C, "?drizzled honey", T]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, ham, bread, and also sprinkle some cress on the ham.", expect: [B, H, "?sprinkle cress", T]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, cheese, lettuce, bread, plus a pickle on the side.", expect: [B, C, L, T, "?pickle"]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread with ham as well as a smear of mustard, then the top slice.", expect: [B, H, "?mustard", T]}
+  - {batch: 16, kind: purpose, domain: kitchen, text: "Pat the tomato dry so the bread doesn't go soggy, then bread, tomato, bread.", expect: ["?pat tomato", B, O, T]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, ham, then lightly season the ham, then bread.", expect: [B, H, "?season", T]}
+  - {batch: 16, kind: order, domain: kitchen, text: "Heat the ham in the pan first, then bread, ham, bread.", expect: ["?heat ham", B, H, T]}
+  - {batch: 16, kind: numbered, domain: kitchen, text: "Step one, bread. Step two, cheese. Step three, melt it with the blowtorch. Step four, top slice.", expect: [B, C, "?melt", T]}
+  - {batch: 16, kind: tool, domain: kitchen, text: "Bread, cheese, ham, bread, then give it two minutes in the sandwich toaster.", expect: [B, C, H, T, "?toaster"]}
+  - {batch: 16, kind: slice, domain: kitchen, text: "Cut the crusts off the bread first, then bread, ham, bread.", expect: ["?cut crusts", B, H, T]}
+  - {batch: 16, kind: slice, domain: kitchen, text: "Slice the tomato thin, then bread, tomato, lettuce, bread.", expect: ["?slice tomato", B, O, L, T]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, cheese, bread, then fry it in butter.", expect: [B, C, T, "?fry"]}
+  - {batch: 16, kind: slice, domain: kitchen, text: "Bread, lettuce, ham, bread, then cut it into quarters and stick a cocktail stick in each.", expect: [B, L, H, T, X, "?cocktail stick"]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, tomato, cheese, bread, and garnish with a sprig of basil.", expect: [B, O, C, T, "?garnish basil"]}
+  - {batch: 16, kind: selfanswer, domain: kitchen, text: "Should I add pickles? Yes, a few, right after the cheese. Bread, cheese, bread.", expect: [B, C, "?pickles", T]}
+  - {batch: 16, kind: typo, domain: kitchen, text: "bread, buter, tomatoe, then sprinkel salt, bread", expect: [B, U, O, "?salt", T]}
+  - {batch: 16, kind: long, domain: kitchen, text: "Okay so tonight's a picnic, so here's the plan: put a slice of bread on the plate, butter it, lay on some ham, a few slices of tomato, then sprinkle a bit of salt and pepper over the tomato, then the other slice, cut it in half, and wrap each half in greaseproof paper.", expect: [B, U, H, O, "?sprinkle salt", T, X, "?wrap paper"]}
+  - {batch: 16, kind: short, domain: kitchen, text: "bread, cheese, bread, toast", expect: [B, C, T, "?toast"]}
+  - {batch: 16, kind: oov, domain: kitchen, text: "Bread, cheese, bread, then weigh it down with a pan for a minute.", expect: [B, C, T, "?weigh"]}
+  - {batch: 16, kind: filler, domain: kitchen, text: "so um bread and uh some, what's it called, rocket, and uh cheese and bread", expect: [B, "?rocket", C, T]}
+  - {batch: 16, kind: plain, domain: kitchen, text: "Slice of bread, butter, cheese, lettuce, slice of bread.", expect: [B, U, C, L, T]}
+  - {batch: 16, kind: paraphrase, domain: kitchen, text: "Give the bottom slice a lick of butter, pile on the ham, and lid it.", expect: [B, U, H, T]}
+  - {batch: 16, kind: order, domain: kitchen, text: "Cut it last. The layers from the bottom: bread, lettuce, cheese, bread.", expect: [B, L, C, T, X]}
+  - {batch: 16, kind: order, domain: kitchen, text: "Put the ham on after the tomato, and the tomato right on the bottom slice; finish with bread.", expect: [B, O, H, T]}
+  - {batch: 16, kind: selfcorrect, domain: kitchen, text: "Bread, cheese, ham, bread, no, flip those two, ham then cheese.", expect: [B, H, C, T]}
+  - {batch: 16, kind: selfcorrect, domain: kitchen, text: "Bread, butter, ham, bread, and toast it, actually forget the toasting, just cut it.", expect: [B, U, H, T, X]}
+  - {batch: 16, kind: request, domain: kitchen, text: "Morning! Any chance of a bread, tomato, lettuce, bread? Cheers.", expect: [B, O, L, T]}
+  - {batch: 16, kind: selfanswer, domain: kitchen, text: "Pepper? Nah, not today. Bread, ham, cheese, bread.", expect: [B, H, C, T]}
+  - {batch: 16, kind: typo, domain: kitchen, text: "pls bred, hamm, lettice, bred, cut in haf", expect: [B, H, L, T, X]}
+  - {batch: 16, kind: long, domain: kitchen, text: "Right, for the kids: one slice of bread on the plate, a thin layer of butter, a slice of cheese, and the top slice, then cut it into four little squares because they won't eat it otherwise.", expect: [B, U, C, T, X]}
+  - {batch: 16, kind: short, domain: kitchen, text: "ham on bread, lid on", expect: [B, H, T]}
+  - {batch: 16, kind: remark, domain: kitchen, text: "Bread, lettuce, tomato, bread. I'll add the dressing myself at my desk.", expect: [B, L, O, T]}
+  - {batch: 16, kind: mixed, domain: kitchen, text: "Bread, ham, the mustard, no, the mustard can wait, cheese, bread.", expect: [B, H, C, T]}
+  - {batch: 16, kind: paraphrase, domain: kitchen, text: "Stack cheese then tomato on a slice of bread and top it off with another.", expect: [B, C, O, T]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Cut the flat bar to 300, then rough it up with the flap disc so the glue holds.", expect: [CUT, "?rough"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Bend the spring clip to shape and then anneal it.", expect: [BEND, "?anneal"]}
+  - {batch: 16, kind: passive, domain: machine_shop, text: "Drill the mounting holes; after that the whole bracket should be galvanized.", expect: [DRILL, "?galvanized"]}
+  - {batch: 16, kind: passive, domain: machine_shop, text: "Cut the pin to 80 mm and have it hardened before you deburr it.", expect: [CUT, "?hardened", DEBURR]}
+  - {batch: 16, kind: passive, domain: machine_shop, text: "Get it sandblasted first, then drill the two holes and bolt the lid on.", expect: ["?sandblasted", DRILL, FASTEN]}
+  - {batch: 16, kind: order, domain: machine_shop, text: "Once you've chamfered both corners, drill the hole in the middle.", expect: ["?chamfered corners", DRILL]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Deburr the slot and also scribe a centre line across the face.", expect: [DEBURR, "?scribe line"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Cut six blanks at 40 mm, plus deburr them, plus etch a number on each one.", expect: [CUT, DEBURR, "?etch number"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Drill the cover as well as hone the bore, then screw it down.", expect: [DRILL, "?hone bore", FASTEN]}
+  - {batch: 16, kind: purpose, domain: machine_shop, text: "Stamp the heat number on it so we can trace it later, then bend it.", expect: ["?stamp", BEND]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Drill the holes, carefully countersink them, and fasten the panel.", expect: [DRILL, "?countersink", FASTEN]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Screw the plate on and peen the screw ends over lightly so they can't back out.", expect: [FASTEN, "?peen"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Drill a 5 mm hole and tap it M6.", expect: [DRILL, "?tap"]}
+  - {batch: 16, kind: numbered, domain: machine_shop, text: "1) saw to 400 2) face off both ends 3) drill 4) deburr", expect: [CUT, "?face", DRILL, DEBURR]}
+  - {batch: 16, kind: numbered, domain: machine_shop, text: "- shear the blank - bend it to 90 - spot weld the nuts on - screw the cover on", expect: [CUT, BEND, "?spot weld", FASTEN]}
+  - {batch: 16, kind: tool, domain: machine_shop, text: "Hit it with the wire brush to get the scale off, then drill the hole.", expect: ["?wire brush", DRILL]}
+  - {batch: 16, kind: tool, domain: machine_shop, text: "Cut it, give it a spin on the buffer, then drill it.", expect: [CUT, "?buffer", DRILL]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Drill the four holes and deburr them; next comes the welding.", expect: [DRILL, DEBURR, "?welding"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Cut, a quick skim on the mill, drill, deburr.", expect: [CUT, "?skim", DRILL, DEBURR]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Bend the hook, then blue it and oil it.", expect: [BEND, "?blue", "?oil"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Saw the rod to length, then cut a thread on one end.", expect: [CUT, "?thread"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Straighten the bar in the press, then cut it in two.", expect: ["?straighten", CUT]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Undo the four screws, bend the flap back, and screw it down again.", expect: ["?undo screws", BEND, FASTEN]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Drill the holes, then rivet the hinge on instead of screwing it.", expect: [DRILL, "?rivet"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Cut the shaft to 150 and then cut a keyway in it.", expect: [CUT, "?keyway"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "File a notch in the top edge, then deburr the whole thing.", expect: ["?file notch", DEBURR]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Bend it, drill it, then hose it down to get the coolant off.", expect: [BEND, DRILL, "?hose"]}
+  - {batch: 16, kind: oov, domain: machine_shop, text: "Screw the panel on and touch up the paint where the driver slipped.", expect: [FASTEN, "?touch paint"]}
+  - {batch: 16, kind: typo, domain: machine_shop, text: "cutt the chisel blank, drlil the hole, then temper it at 200", expect: [CUT, DRILL, "?temper"]}
+  - {batch: 16, kind: selfcorrect, domain: machine_shop, text: "Drill it and tap it, no wait, don't tap it, ream it instead.", expect: [DRILL, "?ream"]}
+  - {batch: 16, kind: order, domain: machine_shop, text: "Last of all, wipe it down with the oily rag; before that, drill and deburr the holes.", expect: [DRILL, DEBURR, "?wipe"]}
+  - {batch: 16, kind: order, domain: machine_shop, text: "Bolt the guard on once you've had it powder coated, and cut it to size before any of that.", expect: [CUT, "?powder coated", FASTEN]}
+  - {batch: 16, kind: long, domain: machine_shop, text: "Right, this is the pump bracket. Saw the channel to 240, clean up the ends with a file, centre punch the hole positions, drill them at 10.5, spotface the back for the washers, fold the lug to 90, and bolt it onto the pump base. Tolerance is plus or minus half a mil and don't worry about the finish.", expect: [CUT, DEBURR, "?punch", DRILL, "?spotface", BEND, FASTEN]}
+  - {batch: 16, kind: short, domain: machine_shop, text: "Saw, lap, drill.", expect: [CUT, "?lap", DRILL]}
+  - {batch: 16, kind: selfcorrect, domain: machine_shop, text: "Bend it up to 90, sorry, 45, and then deburr the edge.", expect: [BEND, DEBURR]}
+  - {batch: 16, kind: request, domain: machine_shop, text: "Could you do me a favour and trim this rod to 250 and take the sharp edges off?", expect: [CUT, DEBURR]}
+  - {batch: 16, kind: selfanswer, domain: machine_shop, text: "Paint it? No, the customer does that. Just bend it and bolt it to the frame.", expect: [BEND, FASTEN]}
+  - {batch: 16, kind: plain, domain: machine_shop, text: "Drill the holes in the galvanized plate and deburr them.", expect: [DRILL, DEBURR]}
+  - {batch: 16, kind: remark, domain: machine_shop, text: "Cut it and drill it. Someone else will weld it tomorrow.", expect: [CUT, DRILL]}
+  - {batch: 16, kind: paraphrase, domain: machine_shop, text: "Chop the tube down to 90 mm and knock the burrs off.", expect: [CUT, DEBURR]}
