@@ -934,6 +934,69 @@ def test_a_place_a_wished_state_and_a_clause_before_a_step_keep_unknown_steps(
     assert labels(domain, text) == expected
 
 
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # work a participle names that no word list knows, said as done to the part (dropped)
+        (SHOP, "Get it sandblasted first, then drill the two holes.", ["?get it sandblasted", "drill-hole"]),
+        (SHOP, "Get the bracket anodized and then fasten it.", ["?get the bracket anodized", "fasten-screws"]),
+        (SHOP, "It should be galvanized once it's bent.", ["bend-sheet", "?get it galvanized"]),
+        (SHOP, "The frame needs to be galvanized.", ["?get the frame galvanized"]),
+        (SHOP, "Bolt the guard on once you've had it powder coated, and cut it to size before any of that.",
+         ["cut-metal", "?get the guard powder coated", "fasten-screws"]),
+        # a fetch stays a fetch, a known verb stays a step
+        (SHOP, "Get it bent and then drill it.", ["bend-sheet", "drill-hole"]),
+        # "X it" is a verb and its object, no run-apart word ("blue it" is no "bolt")
+        (SHOP, "Bend the hook, then blue it and oil it.", ["bend-sheet", "?blue it", "?oil it"]),
+        # cutting a thread or a keyway makes a feature: another operation than parting stock
+        (SHOP, "Saw the rod to length, then cut a thread on one end.", ["cut-metal", "?cut a thread on one end"]),
+        (SHOP, "Cut the shaft to 150 and then cut a keyway in it.", ["cut-metal", "?cut a keyway in it"]),
+        (SHOP, "Cut the bar to 200 mm.", ["cut-metal"]),
+        # a list numbered "1) 2) 3)" in one line
+        (SHOP, "1) saw to 400 2) face off both ends 3) drill 4) deburr",
+         ["cut-metal", "?face off both ends", "drill-hole", "deburr-edges"]),
+        # a compound verb whose first word the tagger takes for a name
+        (SHOP, "Saw it, centre punch the hole positions, drill them.",
+         ["cut-metal", "?centre punch the hole positions", "drill-hole"]),
+        # an unknown step taken back by "don't" or by its gerund
+        (SHOP, "Drill it and tap it, no wait, don't tap it, ream it instead.", ["drill-hole", "?ream it"]),
+        (KITCHEN, "Bread, butter, ham, bread, and toast it, actually forget the toasting, just cut it.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "place-top-bread", "cut-sandwich"]),
+        (SHOP, "Drill it, then don't oil it.", ["drill-hole"]),
+        # two things of one unknown step; "and" before a step or a known thing still splits
+        (KITCHEN, "Bread, ham, then sprinkle a bit of salt and pepper over the ham, then bread.",
+         ["place-bottom-bread", "add-ham", "?sprinkle a bit of salt and pepper over the ham", "place-top-bread"]),
+        (KITCHEN, "Bread, sprinkle salt and ham, bread.",
+         ["place-bottom-bread", "?sprinkle salt", "add-ham", "place-top-bread"]),
+        # a request asked as a chance
+        (KITCHEN, "Morning! Any chance of a bread, tomato, lettuce, bread? Cheers.",
+         ["place-bottom-bread", "add-tomato", "add-lettuce", "place-top-bread"]),
+        (KITCHEN, "Is there any chance of some ham on bread, with bread on top?",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # the clause before a step has a step of its own: it stays before the main clause's
+        (KITCHEN, "Once you've drizzled the honey over the cheese, put the top slice on. Bread and cheese first.",
+         ["place-bottom-bread", "add-cheese", "?drizzled the honey over the cheese", "place-top-bread"]),
+        (KITCHEN, "Put the top slice on after you drizzle the honey. Start with bread and cheese.",
+         ["place-bottom-bread", "add-cheese", "?drizzle the honey", "place-top-bread"]),
+        # a step led by a verb of its own is no spreading for the butter it names
+        (KITCHEN, "Bread, cheese, bread, then fry it in butter.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread", "?fry it in butter"]),
+        (KITCHEN, "Bread, ham, bread, and also sprinkle some cress on the ham.",
+         ["place-bottom-bread", "add-ham", "?sprinkle some cress on the ham", "place-top-bread"]),
+        # "last of all" alone; "before that" holds for the rest of its sentence; "before any of that"
+        (SHOP, "Last of all, oil it; before that, drill and deburr the holes.", ["drill-hole", "deburr-edges", "?oil it"]),
+        (SHOP, "Paint it at the end. Before that, cut it and drill it and deburr it.",
+         ["cut-metal", "drill-hole", "deburr-edges", "?paint it"]),
+        (SHOP, "Fasten it last; before that, bend it, and before that, deburr it.",
+         ["deburr-edges", "bend-sheet", "fasten-screws"]),
+        (SHOP, "Drill it and bend it. Before all that, cut it.", ["cut-metal", "drill-hole", "bend-sheet"]),
+        (SHOP, "Bend it, and cut it before any of that.", ["cut-metal", "bend-sheet"]),
+    ],
+)  # fmt: skip
+def test_participles_features_take_backs_and_before_that_runs(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
 def test_a_dropped_step_may_be_counted_with_its_words_matched_up_to_inflection():
     assert not label_matches("?toasted", "?toast the whole thing")
     assert label_matches("?toasted", "?toast the whole thing", inflections=True)

@@ -96,8 +96,11 @@ def _compound_verb(doc, i: int) -> bool:
         return False
     noun, verb, obj = doc[i], doc[i + 1], doc[i + 2]
     return (
-        noun.pos_ == "NOUN"
-        and noun.tag_ == "NN"
+        # the text is lower case, so a proper noun is the tagger's guess ("centre punch")
+        (
+            (noun.pos_ == "NOUN" and noun.tag_ == "NN")
+            or (noun.pos_ == "PROPN" and noun.tag_ == "NNP")
+        )
         and verb.pos_ in ("VERB", "NOUN")
         and verb.tag_ in ("VB", "VBP", "VBN", "NN")
         and obj.pos_ in ("DET", "PRON")
@@ -321,9 +324,19 @@ def temporal_parts(text: str) -> Ordered | None:
             "everything",
             "anything",
             "all",
+            "any",
         ):
             continue  # "before that", "before everything": order words, not clauses
         sub = sorted([mark, *tok.subtree], key=lambda t: t.i)
+        tail = doc[sub[-1].i + 1 :]
+        if (
+            sub[0].i > tok.head.i
+            and len(tail)
+            and not any(t.pos_ in ("VERB", "AUX") or t.is_punct for t in tail)
+        ):
+            # "put the top slice on after you drizzle honey": the tagger hangs "honey" on the
+            # main verb; words after the clause with no verb of their own are its object
+            sub.extend(tail)
         lo, hi = sub[0].idx, sub[-1].idx + len(sub[-1].text)
         clause = text[mark.idx + len(mark.text) : hi].strip(" ,")
         main = (text[:lo] + " " + text[hi:]).strip(" ,")

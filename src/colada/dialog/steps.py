@@ -74,7 +74,8 @@ _BEFORE_THAT = re.compile(
 LEAD_STRIP = re.compile(
     r"^(?:(?:first(?:ly)?|second(?:ly)?|third(?:ly)?|fourth(?:ly)?|fifth(?:ly)?|sixth|seventh|"
     r"to start(?: with)?|to begin(?: with)?|start by|begin by|first of all|step \w+|"
-    r"before everything|before anything|at the start|once|as soon as|when|"
+    r"before everything|before anything|before (?:all|any)(?: of)? (?:that|this)|"
+    r"at the start|once|as soon as|when|"
     r"then|next|after that|finally|lastly|last of all|and|but|also|now|ok|okay|so|um|uh|well|oh|"
     r"please|(?:would|do) you mind(?: (?:making|doing|getting|putting))?|"
     r"(?:(?:would|could|can) you )?be (?:a (?:star|dear|love|gem|doll|darling|sweetheart|sport)|an angel)"
@@ -82,6 +83,7 @@ LEAD_STRIP = re.compile(
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
     r"(?:would|will|is) it be possible to|is it possible to|"
+    r"(?:is there )?any chance (?:of|you (?:could|can|would))|"
     r"(?:is|would) it (?:be )?(?:ok|okay|alright|all right|fine) (?:to|if you)|"
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
@@ -308,13 +310,15 @@ _ASKS_ROBOT = re.compile(
     r"\b(?!.*(?:,|\band\b|\bthen\b))"
 )
 _ASKS_ABOUT = re.compile(
-    r"^(?:is there|are there|do (?:we|you) have|have (?:we|you) got|is it)\b|" + _ASKS_ROBOT.pattern
+    r"^(?:is there(?! any chance)|are there|do (?:we|you) have|have (?:we|you) got|is it)\b|"
+    + _ASKS_ROBOT.pattern
 )
 _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
     r"^(?:first(?:ly)?|first of all|to start(?: with)?|to begin(?: with)?|start (?:with|by|off)|"
-    r"begin (?:with|by)|before everything|before anything)\b|"
-    r"\b(?:first|at the start|to start|before (?:anything|everything)(?: else)?)$"
+    r"begin (?:with|by)|before everything|before anything|before (?:all|any)(?: of)? (?:that|this))\b|"
+    r"\b(?:first|at the start|to start|before (?:anything|everything)(?: else)?|"
+    r"before (?:all|any)(?: of)? (?:that|this))$"
 )
 # "Start with bread and ham": the conjuncts joined by "and" right after the opening words.
 _OPENING = re.compile(
@@ -346,8 +350,28 @@ _DONT = re.compile(
 )
 # "pickle. No, not pickle": the words that take back an unknown step ("not too much" does not).
 _REMOVES_UNKNOWN = re.compile(
-    rf"^\s*(?:no|not|without|{_TAKE_OUT})\s+(?!(?:too|so|much|many|very)\b)"
+    rf"^\s*(?:no|not|without|don'?t|do not|dont|{_TAKE_OUT})\s+(?!(?:too|so|much|many|very)\b)"
 )
+
+
+def _forms(word: str) -> set[str]:
+    """The stems a word may be a form of: "toasting" of "toast", "tapped" of "tap"."""
+    out = {word}
+    if word.endswith("ing"):
+        out |= {word[:-3], word[:-3] + "e", word[:-4]}
+    if word.endswith("ed"):
+        out |= {word[:-2], word[:-1], word[:-3]}
+    if word.endswith("s"):
+        out |= {word[:-1], word[:-2]}
+    return {w for w in out if len(w) > 2}
+
+
+def _said_in(said: set[str], text: str) -> bool:
+    """Every word of `said` is a word of `text`, up to its ending ("the toasting": "toast it")."""
+    forms = [_forms(w) for w in words(text)]
+    return all(any(_forms(w) & f for f in forms) for w in said)
+
+
 # "The cheese I don't want": what the person does not want is taken out, wherever it stands.
 _UNWANTED = re.compile(r"\b(?:i|we) (?:don'?t|do not) (?:want|need|like)\b")
 _DONT_REST = frozenset(
@@ -405,7 +429,9 @@ _NEEDS_THING = re.compile(
 # "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
 # to be done to it.
 _WISHED = re.compile(
-    r"^(?P<subj>it|them|this|that|(?:the|this|that)(?: [a-z]+){1,2}) (?P<verb>[a-z]+ed|cut|bent)"
+    r"^(?:(?:get|gets|got|getting|had|having) )?"  # "get it sandblasted", "once you've had it ..."
+    r"(?P<subj>it|them|this|that|(?:the|this|that)(?: [a-z]+){1,2}) (?P<pre>[a-z]+ )??"
+    r"(?P<verb>[a-z]+ed|cut|bent)"
     r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
 )
 
@@ -422,14 +448,31 @@ def _needs_done(domain: Domain, piece: str) -> str:
         return piece
     found = m or wished
     # a verb the domain lacks is an unknown step ("it should be oiled"), as a wish is
-    english = wished is not None or found["rest"] is not None or m["subj"] in ("it", "they")
+    english = (
+        wished is not None
+        or found["rest"] is not None
+        or m["subj"] in ("it", "they")
+        or re.search(r"\bbe \S+$", piece) is not None  # "the frame has to be galvanized"
+    )
     base = _base_verb(domain, found["verb"], english=english)
-    if base is None:
-        return piece
     rest = found["rest"] or ""
-    if wished:
-        return f"{base} {wished['subj']}{rest}"
-    return f"{base} {m['obj'] or m['subj']}{rest}"
+    what = wished["subj"] if wished else m["obj"] or m["subj"]
+    pre = (wished["pre"] or "") if wished else ""
+    if wished and not pre and len(what.split()) == 3:
+        # "the guard powder coated": a thing's noun, then the first word of the work's name
+        # ("the whole thing toasted" is one thing)
+        tags = clauses.word_tags(what)
+        if len(tags) == 3 and tags[1][1] in ("NOUN", "PROPN"):
+            what, pre = what.rsplit(" ", 1)
+            pre += " "
+    if base is None or pre:
+        if not english or not found["verb"].endswith("ed"):
+            return piece
+        # a participle neither the domain nor the word list knows ("galvanized",
+        # "sandblasted"), or with a word before it ("powder coated", "lightly toasted"): the
+        # person's own words, said as an instruction
+        return f"get {what} {pre}{found['verb']}{rest}"
+    return f"{base} {what}{rest}"
 
 
 _LEFT_UNDONE = re.compile(r"\bleave (it|them|(?:the|this|that) [a-z]+) un([a-z]+)\b")
@@ -513,6 +556,8 @@ def normalize(text: str) -> str:
     """Lower case, straight quotes, spoken filler removed, single spaces."""
     t = text.lower().replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     t = re.sub(r"\b(?:um+|uh+|er+|erm|hmm+)\b", " ", t)
+    if len(re.findall(r"(?:^|\s)\d{1,2}\)\s", t)) >= 2:  # "1) saw to 400 2) face it 3) drill"
+        t = re.sub(r"(?:^|\s)\d{1,2}\)\s+", ". ", t)
     t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
     t = re.sub(r"\bprior to\b", "before", t)
     t = re.sub(r"\s+[-–—]+\s+", ", ", t)  # a dash between words is a pause
@@ -584,6 +629,24 @@ def _value_words(domain: Domain) -> frozenset[str]:
 _VOCABULARY: dict[int, tuple[Domain, frozenset[str], frozenset[str]]] = {}
 
 
+def _said_part(term: str) -> str:
+    """A term's pattern without its negative lookaheads: "cut(?! (?:a )?threads?)" says "cut";
+    "threads" is a word it must not be followed by, no word of the domain."""
+    out, i = [], 0
+    while i < len(term):
+        if term.startswith("(?!", i):
+            depth = 0
+            while i < len(term):
+                depth += {"(": 1, ")": -1}.get(term[i], 0) if term[i - 1 : i] != "\\" else 0
+                i += 1
+                if depth == 0:
+                    break
+            continue
+        out.append(term[i])
+        i += 1
+    return "".join(out)
+
+
 def _vocabulary(domain: Domain) -> tuple[frozenset[str], frozenset[str]]:
     """(words a typo is corrected to, words never corrected): the domain's words and forms."""
     cached = _VOCABULARY.get(id(domain))
@@ -592,10 +655,10 @@ def _vocabulary(domain: Domain) -> tuple[frozenset[str], frozenset[str]]:
     base: set[str] = set(domain.verbs | domain.nouns) | set(_STRUCTURE_WORDS)
     for skill in domain.skills.values():
         for term in skill.terms:
-            base.update(w for w in re.findall(r"[a-z]{3,}", term))
+            base.update(w for w in re.findall(r"[a-z]{3,}", _said_part(term)))
     for group in domain.groups.values():
         for term in group.terms:
-            base.update(w for w in re.findall(r"[a-z]{3,}", term))
+            base.update(w for w in re.findall(r"[a-z]{3,}", _said_part(term)))
     base |= {w for w in _value_words(domain) if len(w) >= 3}
     # a tool's name is no word to correct towards ("braze" stays, though the brake bends)
     base -= {w for tool in domain.instruments for w in tool.split()} - domain.verbs - domain.nouns
@@ -667,6 +730,8 @@ class _Item:
     leftover: tuple[str, ...] = ()
     negated: bool = False
     before_previous: bool = False
+    # more of the same "before that": "before that, drill and deburr the holes" (the deburring)
+    before_run: bool = False
     sentence: int = 0
     rank: int = 0  # -1: said to come first, +1: said to come last
     take_back: bool = False  # this item replaces the step before it
@@ -829,6 +894,8 @@ def hear_again(domain: Domain, text: str) -> str:
             continue  # "file it" is filing, not a run-apart "fold"; "be oiled" is no "bolt"
         if b in ("a", "an", "the"):  # "half a slice" is no run-apart "half"
             continue
+        if b in ("it", "them"):  # "blue it" is bluing it, no run-apart "bolt"
+            continue
         if joined in english or _find_spans(domain, text[m1.start() : m2.end()]):
             continue
         after = re.match(r" ([a-z]+)", text[m2.end() :])
@@ -945,6 +1012,14 @@ def _sentences(text: str) -> list[str]:
     return out
 
 
+# After the task's noun, what is to be done to it: "(get) the bracket anodized", "the sandwich
+# lightly toasted", "the part bent to 90".
+_DONE_TO_IT = re.compile(
+    r"(?:\s+[a-z]+)?\s+(?:[a-z]+ed|cut|bent)"
+    r"(?:\s+(?:in|with|on|onto|into|to|for|at|by|until|before|after)\b.*)?\s*$"
+)
+
+
 def _drop_request(domain: Domain, segment: str) -> str:
     """The segment without the request for the task itself ("i'd like a ham sandwich").
 
@@ -970,6 +1045,8 @@ def _drop_request(domain: Domain, segment: str) -> str:
             lo += conj.end()
             break
     clause = segment[lo:hi]
+    if _DONE_TO_IT.match(segment[found.end() : hi]):
+        return segment  # "get the bracket anodized": work done to the thing, no request
     if any(sp.start <= found.start() - lo < sp.end for sp in _find_spans(domain, clause)):
         return segment  # "cut the sandwich", "screw the parts together": a skill names it
     stripped = LEAD_STRIP.sub("", clause.strip(" ,")).strip(" ,")
@@ -1065,6 +1142,25 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
     return out
 
 
+def _joins_unknown(domain: Domain, items: list[_Item], sentence: int, piece: str) -> bool:
+    """True when `piece`, said after "and", is a second thing of the unknown step before it
+    ("sprinkle salt and pepper over the tomato"): a bare thing no skill names, where the step
+    before is an action no skill covers. "drizzle honey and add ham", "sprinkle salt and ham"
+    are two steps."""
+    if not items or items[-1].sentence != sentence:
+        return False
+    last = items[-1]
+    if last.spans or not last.action or last.negated or last.take_back:
+        return False
+    head = re.split(r"\s+(?:on|onto|over|in|into|to|at|across|around|with)\b", piece)[0]
+    return (
+        len(head.split()) <= 3
+        and head.split()[0] not in domain.verbs
+        and not _find_spans(domain, head)
+        and not clauses.starts_with_action(piece)
+    )
+
+
 def _with_split(domain: Domain, pieces: Sequence[str | None]) -> list[str]:
     """ "bread with a smear of pesto": two steps when the words before "with" name one."""
     out: list[str] = []
@@ -1123,7 +1219,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
     request, request_clause = _request_res(domain.task_nouns)
     for si, sent in enumerate(kept):
         verb = ""
-        before_previous = False
+        before_previous = before_run = False
         pending_rank = 0
         pending_relation = ("", "")
         sent = _strip_hows(domain, request_clause.sub("", sent))
@@ -1136,17 +1232,35 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if opening
                 else 0
             )
+            cursor = 0  # where in the chunk the last piece ended: what separates the next
             for n, piece in enumerate(_with_split(domain, _SPLIT.split(chunk))):
                 piece = (piece or "").strip(" ,")
                 if not piece:
                     continue
+                at = chunk.find(piece, cursor)
+                joined = at > 0 and chunk[cursor:at].strip(" ") == "and"
+                cursor = at + len(piece) if at >= 0 else cursor
+                if joined and _joins_unknown(domain, items, si, piece):
+                    # "sprinkle salt and pepper over it": one step no skill covers, two things
+                    last = items[-1]
+                    items[-1] = replace(
+                        last,
+                        text=f"{last.text} and {piece}",
+                        leftover=last.leftover + tuple(analyse(domain, piece)[1]),
+                    )
+                    continue
                 if n < first_run and not _FIRST.search(piece) and not _LAST.search(piece):
                     pending_rank = -1
-                if re.fullmatch(r"(?:and )?(?:finally|lastly|last)", piece):
+                if re.fullmatch(
+                    r"(?:and )?(?:finally|lastly|last(?: of all)?|to finish|at the (?:very )?end)",
+                    piece,
+                ):
                     pending_rank = 1
                     continue
                 if re.fullmatch(
-                    r"(?:and )?(?:first(?:ly)?|first of all|to (?:start|begin))", piece
+                    r"(?:and )?(?:but )?(?:first(?:ly)?|first of all|to (?:start|begin)|"
+                    r"before (?:anything|everything)(?: else)?|before (?:all|any)(?: of)? (?:that|this))",
+                    piece,
                 ):
                     pending_rank = -1  # "first, though, bend it": the order word stands alone
                     continue
@@ -1165,7 +1279,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 restated = bool(_RESTATE.match(piece))
                 piece = _RESTATE.sub("", piece)
                 if _BEFORE_THAT.match(piece):
-                    before_previous = True
+                    before_previous, before_run = True, False
                     piece = _BEFORE_THAT.sub("", piece)
                 only = piece.startswith("just ")
                 piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
@@ -1177,7 +1291,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 piece = _needs_done(domain, piece)
                 piece = re.sub(
                     r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish|"
-                    r"before (?:anything|everything)(?: else)?)$",
+                    r"before (?:anything|everything)(?: else)?|before (?:all|any)(?: of)? (?:that|this))$",
                     "",
                     piece,
                 )
@@ -1242,7 +1356,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         leftover=tuple(leftover),
                         # "remove the burrs" names a skill; "no tomato" negates one
                         negated=bool(NEGATION.search(_outside(piece, spans))),
-                        before_previous=before_previous,
+                        before_previous=before_previous or before_run,
+                        before_run=before_run,
                         sentence=si,
                         rank=rank,
                         take_back=take_back,
@@ -1254,8 +1369,16 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         clause=(si, pair, part),
                     )
                 )
+                # the rest of the sentence goes before that too, after what it said first
+                before_run = before_run or before_previous
                 before_previous = False
     return _without_fetching(items)
+
+
+# What `_needs_done` makes of work a participle names: "get it galvanized", no fetch.
+_GET_DONE = re.compile(
+    r"^get (?:it|them|this|that|(?:the|this|that)(?: [a-z]+){1,2}) (?:[a-z]+ )?[a-z]+ed\b"
+)
 
 
 def _without_fetching(items: list[_Item]) -> list[_Item]:
@@ -1270,6 +1393,7 @@ def _without_fetching(items: list[_Item]) -> list[_Item]:
             and item.text.partition(" ")[0] in _FETCH
             # "get the rust off", "get rid of the paint": taking something away, no fetch
             and not re.search(r"\boff$|\brid of\b", item.text)
+            and not _GET_DONE.match(item.text)  # "get it sandblasted": work done to it
             and nxt.sentence == item.sentence
             and (nxt.spans or nxt.action)
             and not item.negated
@@ -1458,8 +1582,22 @@ def _where_spans(item: _Item) -> set[int]:
     }
 
 
+def _stands_as(domain: Domain, step: StepIntent) -> str | None:
+    """The skill whose place in the stack a step takes: its own, or the one it is asked about
+    ("Do you mean add cheese?"), unless a verb of its own leads it and it names no place on
+    that skill's thing: "sprinkle cress on the ham" goes on the ham, "fry it in butter" is no
+    spreading, whatever butter it names."""
+    if step.domain_skill is not None or step.near_skill is None:
+        return step.domain_skill
+    lead = step.text.split(" ", 1)[0]
+    led = lead not in domain.verbs and clauses.starts_with_action(step.text)
+    if led and not re.search(r"\b(?:on|onto|over|across|on top of)\s+\S", step.text):
+        return None
+    return step.near_skill
+
+
 def _stack_key(domain: Domain, step: StepIntent, rank: int, previous: float) -> float:
-    skill = step.domain_skill or step.near_skill  # a step asked about stands where it would go
+    skill = _stands_as(domain, step)  # a step asked about stands where it would go
     if rank < 0 and step.domain_skill is None and step.text.split(" ", 1)[0] not in domain.verbs:
         return -1.0  # "wash the lettuce first": an action of its own, before everything
     if skill is not None:
@@ -1520,6 +1658,7 @@ def parse_steps(
     clause_of: dict[int, tuple[int, int, str]] = {}  # id(step) -> its item's clause
     take_back = False
     previous_at = 0  # where the entries of the step said last begin in `found`
+    run_end = 0  # where a "before that" run's steps end in `found`
     for k, item in enumerate(items):
         if item.take_back and not item.text:
             take_back = True
@@ -1565,7 +1704,7 @@ def parse_steps(
                 at = [
                     i
                     for i, (s, _, _) in enumerate(found)
-                    if s.domain_skill is None and said <= set(words(s.text))
+                    if s.domain_skill is None and _said_in(said, s.text)
                 ]
                 if at:
                     del found[at[-1]]
@@ -1687,10 +1826,13 @@ def parse_steps(
         entries = [(s, item.rank, item.relation) for s in new]
         if item.before_previous and found:
             # "fasten it last; before that, bend it, and before that, deburr": each "before
-            # that" goes before the step said just before it
-            at = min(previous_at, len(found) - 1)
+            # that" goes before the step said just before it; what follows it in the same
+            # sentence ("before that, drill and deburr") after the steps it said first
+            at = run_end if item.before_run else min(previous_at, len(found) - 1)
             found[at:at] = entries
-            previous_at = at
+            if not item.before_run:
+                previous_at = at
+            run_end = at + len(entries)
         else:
             if entries and item.clause[2] != "sub":  # "before you pack it, oil it": the oiling
                 previous_at = len(found)
@@ -1733,6 +1875,10 @@ def _references_dropped(
         if not twins:
             continue
         out = [e for e in out if e[0] is not step]
+        if any(clause_of.get(id(s), (-1, -1, "")) == (sentence, pair, "sub") for s, _, _ in out):
+            # "once you've drizzled honey over the cheese, put the top on": the clause has a
+            # step of its own (the honey), which its main clause's steps follow as said
+            continue
         for i, (s, rank, relation) in enumerate(out):
             c = clause_of.get(id(s), (-1, -1, ""))
             if c[:2] == (sentence, pair) and c[2] in ("after", "before") and not relation[0]:
@@ -1748,7 +1894,7 @@ def _order(
     previous = float(domain.default_stack)
     for index, (step, rank, _) in enumerate(found):
         key = _stack_key(domain, step, rank, previous)
-        known = step.domain_skill or step.near_skill
+        known = _stands_as(domain, step)
         if known is not None:
             previous = key
         keyed.append(((key, rank if not domain.stack_order or known else 0, index), step))

@@ -45,7 +45,9 @@ skills:
     description: cut the metal stock to shape
     # Besides cut and saw, what a machinist says for parting stock: trim, shear, chop.
     # Parting off is the lathe's cut ("part the tube off to length").
-    terms: ['cut', 'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off',
+    # Cutting a thread, a keyway or a groove makes a feature in the part: another operation.
+    terms: ['cut(?! (?:a |an |the |two |\d+ )?(?:threads?|keyways?|keyseats?|grooves?|slots?|splines?|teeth)\b)',
+            'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off',
             # a novice's words: "make it shorter", "shorten the bar"
             'shorten', '(?:make|get) (?:it |them |(?:the |this |that |these |those )[a-z]+ )?shorter',
             '^shorter$',
