@@ -997,6 +997,41 @@ def test_participles_features_take_backs_and_before_that_runs(domain, text, expe
     assert labels(domain, text) == expected
 
 
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # one word between instructions is a step, though the tagger reads it as an adjective
+        (SHOP, "Cut it, anneal, then bend.", ["cut-metal", "?do anneal", "bend-sheet"]),
+        (SHOP, "Drill, ream, tap.", ["drill-hole", "?do ream", "?tap"]),
+        # ...among things, and as praise, none
+        (KITCHEN, "Bread, ham, bread, simple.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread, perfect.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # an opening carries no verb over
+        (KITCHEN, "Start with the bread, then the mayo, then lettuce and bread.",
+         ["place-bottom-bread", "?add the mayo", "add-lettuce", "place-top-bread"]),
+        # passives with "gets" and "is to be"; work it gets or wants
+        (KITCHEN, "Bread, ham, bread, then the sandwich gets grilled.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?grill the sandwich"]),
+        (SHOP, "The part is to be painted after bending.", ["bend-sheet", "?paint the part"]),
+        (SHOP, "Cut and then it wants a good scrub.", ["cut-metal", "?give it a good scrub"]),
+        (SHOP, "It gets a coat of paint.", ["?give it a coat of paint"]),
+        (SHOP, "It needs two holes.", ["drill-hole"]),
+        (KITCHEN, "Bread, ham, bread. It needs a bigger plate.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Bend it, and then we'll need it sprayed.", ["bend-sheet", "?spray it"]),
+        # a step named by its gerund and where it comes
+        (SHOP, "Drill the holes; countersinking comes after that.", ["drill-hole", "?do the countersinking"]),
+        (SHOP, "Cut it. The welding is next, then bend it.", ["cut-metal", "?weld", "bend-sheet"]),
+        (SHOP, "Next up is the milling, then drill.", ["?mill", "drill-hole"]),
+        (SHOP, "Drill and then some light sanding.", ["drill-hole", "?do some light sanding"]),
+        # where it goes, when no skill is named by it
+        (SHOP, "Cut it, then it goes to the welder, then fasten it.", ["cut-metal", "?to the welder", "fasten-screws"]),
+        (SHOP, "Cut it, then it goes to the brake.", ["cut-metal", "bend-sheet"]),
+    ],
+)  # fmt: skip
+def test_lone_words_gerunds_passives_and_where_it_goes(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
 def test_a_dropped_step_may_be_counted_with_its_words_matched_up_to_inflection():
     assert not label_matches("?toasted", "?toast the whole thing")
     assert label_matches("?toasted", "?toast the whole thing", inflections=True)

@@ -81,6 +81,7 @@ LEAD_STRIP = re.compile(
     r"(?:(?:would|could|can) you )?be (?:a (?:star|dear|love|gem|doll|darling|sweetheart|sport)|an angel)"
     r"(?: and)?|can you|could you|would you|will you|(?:can|could|may) i (?:get|have)|i'?d like you to|"
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
+    r"we(?:'ll| will)? (?:need|want)|i'?ll need|we'?d like|we would like|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
     r"(?:would|will|is) it be possible to|is it possible to|"
     r"(?:is there )?any chance (?:of|you (?:could|can|would))|"
@@ -209,8 +210,30 @@ def _unsaid(domain: Domain, text: str) -> str:
         "",
         text,
     )
+    # "then it goes to the welder": where it is taken is the step (a place-alone step), when
+    # no skill is named by it ("it goes to the brake" is the bend)
     text = re.sub(
-        r"\bdo (?:the |some |a bit of )?([a-z]+ing)\b",
+        r"\b(?:it|they) (?:goes|go|gets sent|is sent|needs to go) ((?:over )?(?:to|into|through) "
+        r"(?:the |a )?[a-z]+(?: [a-z]+)?)",
+        lambda m: m[0] if _find_spans(domain, m[0]) else m[1],
+        text,
+    )
+    # "countersinking comes after that", "the welding is next", "next up is the milling": a
+    # step named by its gerund, and where it comes; "do the welding" is welding (below)
+    text = re.sub(
+        r"\b(?:the |some )?((?:light |quick |rough |final |fine )?[a-z]{3,}ing) (?:comes?|is|goes)"
+        r" (next|after that|last|first|then)\b",
+        r"\2, do the \1",
+        text,
+    )
+    text = re.sub(
+        r"\b(?:next up is|next is) (?:the |some )?"
+        r"((?:light |quick |rough |final |fine )?[a-z]{3,}ing)\b",
+        r"next, do the \1",
+        text,
+    )
+    text = re.sub(
+        r"\bdo (?:the |some |a bit of )?(?:(?:light|quick|rough|final|fine) )?([a-z]+ing)\b",
         lambda m: _base_verb(domain, m[1]) or m[0],
         text,
     )
@@ -320,6 +343,11 @@ _FIRST = re.compile(
     r"\b(?:first|at the start|to start|before (?:anything|everything)(?: else)?|"
     r"before (?:all|any)(?: of)? (?:that|this))$"
 )
+_OPENING_VERBS = frozenset(["start", "begin", "finish", "end"])
+_PRAISE = frozenset(
+    ["good", "great", "nice", "perfect", "lovely", "fine", "tasty", "delicious", "yummy",
+     "excellent", "awesome", "cool", "done", "ready", "brilliant", "beautiful", "gorgeous"]
+)  # fmt: skip
 # "Start with bread and ham": the conjuncts joined by "and" right after the opening words.
 _OPENING = re.compile(
     r"\b(?:start|begin)(?: off)? with\b[^,;.!?]*?\band\b[^,;.!?]*?(?=\s*(?:[,;.!?]|\bthen\b|\bnext\b|$))"
@@ -415,7 +443,8 @@ _PURPOSE = re.compile(
 # named by a participle or a gerund after what needs it.
 _NEEDS = re.compile(
     r"^(?P<subj>it|this|that|they|these|those|(?:the|this|that|these|those) [a-z]+)"
-    r" (?:also |still )?(?:needs?|wants?|requires?|has to be|have to be|must be|should be)"
+    r" (?:also |still )?(?:needs?|wants?|requires?|has to be|have to be|must be|should be|"
+    r"gets?|is to be|will be|can be)"
     r"(?: to be)?(?: (?P<obj>.*?))? (?P<verb>[a-z]+(?:ed|ing)|cut|bent)"
     # "it should be wrapped in cling film": where or with what stays with the step
     r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
@@ -436,6 +465,14 @@ _WISHED = re.compile(
 )
 
 
+# What a thing gets or needs that is work done to it: "a polish", "a quick sand", "a coat of
+# paint" ("a bigger plate" is no work: a word before the noun is one of these).
+_WORK_GIVEN = re.compile(
+    r"^(?:a|an|another|one more) (?:(?:quick|good|light|final|fresh|second|proper|little|nice|"
+    r"thorough|thin|last) )?[a-z]+(?: of [a-z]+(?: [a-z]+)?)?$"
+)
+
+
 def _needs_done(domain: Domain, piece: str) -> str:
     """ "it needs two holes drilled" as the instruction it is: "drill two holes"; and "(I want)
     it toasted" as "toast it", also with a verb the domain lacks (an unknown step)."""
@@ -444,6 +481,12 @@ def _needs_done(domain: Domain, piece: str) -> str:
     thing = None if m or wished else _NEEDS_THING.match(piece)
     if thing and not _find_spans(domain, thing["obj"]) and _made_spans(domain, thing["obj"]):
         return thing["obj"]
+    given = re.match(
+        r"^(it|this|that|(?:the|this|that) [a-z]+) (?:also |still )?(?:needs?|gets?|wants?) ", piece
+    )
+    if thing and given and _WORK_GIVEN.match(thing["obj"]):
+        if not _find_spans(domain, thing["obj"]):
+            return f"give {given[1]} {thing['obj']}"  # "it gets a coat of paint": work on it
     if not m and not wished:
         return piece
     found = m or wished
@@ -452,7 +495,8 @@ def _needs_done(domain: Domain, piece: str) -> str:
         wished is not None
         or found["rest"] is not None
         or m["subj"] in ("it", "they")
-        or re.search(r"\bbe \S+$", piece) is not None  # "the frame has to be galvanized"
+        # "the frame has to be galvanized", "the sandwich gets grilled"
+        or re.search(r"\b(?:be|gets?) \S+$", piece) is not None
     )
     base = _base_verb(domain, found["verb"], english=english)
     rest = found["rest"] or ""
@@ -462,7 +506,7 @@ def _needs_done(domain: Domain, piece: str) -> str:
         # "the guard powder coated": a thing's noun, then the first word of the work's name
         # ("the whole thing toasted" is one thing)
         tags = clauses.word_tags(what)
-        if len(tags) == 3 and tags[1][1] in ("NOUN", "PROPN"):
+        if len(tags) == 3 and tags[1][1] in ("NOUN", "PROPN") and tags[2][1] == "NOUN":
             what, pre = what.rsplit(" ", 1)
             pre += " "
     if base is None or pre:
@@ -1015,7 +1059,8 @@ def _sentences(text: str) -> list[str]:
 # After the task's noun, what is to be done to it: "(get) the bracket anodized", "the sandwich
 # lightly toasted", "the part bent to 90".
 _DONE_TO_IT = re.compile(
-    r"(?:\s+[a-z]+)?\s+(?:[a-z]+ed|cut|bent)"
+    r"(?:\s+(?:is|are|gets?|will|needs?|has|have|should|must|can|to|be))*(?:\s+[a-z]+)?"
+    r"\s+(?:[a-z]+ed|cut|bent)"
     r"(?:\s+(?:in|with|on|onto|into|to|for|at|by|until|before|after)\b.*)?\s*$"
 )
 
@@ -1340,7 +1385,10 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         piece, relation = rel.group(1).strip(" ,"), (rel.group(2), rel.group(3))
                 first = piece.split()[0]
                 if first in domain.verbs:
-                    verb = first
+                    # "start with the bread, then the mayo": an opening carries over no verb
+                    verb = "" if first in _OPENING_VERBS else first
+                    if re.fullmatch(r"[a-z]+(?: (?:it|them|this|that))?", piece):
+                        verb = ""  # "cut it, anneal, then bend": no list of its objects
                 spans, leftover = analyse(domain, piece)
                 made = False
                 if not spans and not leftover:  # "two holes": named by what a skill makes
@@ -1534,6 +1582,10 @@ def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
     # Words that are neither an instruction nor a thing are a remark ("careful with the
     # edges", "that would be great"), even with a domain word in them.
     first = item.text.split()[0]
+    if has_steps and re.fullmatch(
+        r"(?:some|a|a bit of|a little|the)(?: [a-z]+)? [a-z]{3,}ing", item.text
+    ):
+        return True  # "drill, then some light sanding": the work, named by its gerund
     root = clauses.root_pos(item.text)
     if first not in domain.verbs and (len(item.text.split()) > 1 and root not in ("NOUN", "PROPN")):
         return False
@@ -1786,7 +1838,23 @@ def parse_steps(
             step_like = step_like or near is not None
             # Words to the robot or about the result ("surprise me", "make it tasty") are no
             # step, unless they sound like one ("red": bread).
-            if step_like and (near is not None or item.spans or not clauses.is_remark(item.text)):
+            # One word between instructions is one, though the tagger reads "anneal" as an
+            # adjective ("cut it, anneal, then bend"); among things ("bread, ham, bread,
+            # simple") and as praise ("perfect") it is none.
+            beside = [it for it in items[max(k - 1, 0) : k + 2] if it is not item]
+            lone_word = (
+                len(item.text.split()) == 1
+                and item.text not in _PRAISE
+                and any(
+                    it.sentence == item.sentence
+                    and (it.action or it.text.split(" ", 1)[0] in domain.verbs)
+                    for it in beside
+                    if it.text
+                )
+            )
+            if step_like and (
+                near is not None or item.spans or lone_word or not clauses.is_remark(item.text)
+            ):
                 if near is not None and near.startswith("group:"):
                     group = near[len("group:") :]
                     near = _group_member(domain, group, item.text, counts)
