@@ -1026,6 +1026,9 @@ def test_participles_features_take_backs_and_before_that_runs(domain, text, expe
         # where it goes, when no skill is named by it
         (SHOP, "Cut it, then it goes to the welder, then fasten it.", ["cut-metal", "?to the welder", "fasten-screws"]),
         (SHOP, "Cut it, then it goes to the brake.", ["cut-metal", "bend-sheet"]),
+        # a rare verb the tagger takes for a name, with its object after it
+        (KITCHEN, "Bread, tomato, then scatter some basil leaves over it, bread.",
+         ["place-bottom-bread", "add-tomato", "?scatter some basil leaves over it", "place-top-bread"]),
     ],
 )  # fmt: skip
 def test_lone_words_gerunds_passives_and_where_it_goes(domain, text, expected):

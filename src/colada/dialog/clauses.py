@@ -39,6 +39,10 @@ def _nlp():
             ) from e
 
 
+# Words an instruction's object starts with, right after its verb.
+_OBJECT_START = frozenset(["it", "them", "some", "the", "a", "an", "these", "those", "each", "every"])
+
+
 @lru_cache(maxsize=4096)
 def _parse(text: str):
     """One parse per text, shared by the questions asked of it (action? remark? order?)."""
@@ -68,8 +72,16 @@ def clear_cache() -> None:
 def starts_with_action(text: str) -> bool:
     """True when the clause is an instruction: its first word is a verb ("drizzle some honey")."""
     doc = _parse(text)
-    if len(doc) >= 2 and doc[0].is_alpha and not doc[0].is_stop and doc[1].lower_ in ("it", "them"):
-        return True  # "unclamp it", "unscrew it": a rare verb the tagger takes for another
+    if (
+        len(doc) >= 2
+        and doc[0].is_alpha
+        and not doc[0].is_stop
+        and doc[1].lower_ in _OBJECT_START
+        and (doc[0].pos_ != "ADJ" or doc[1].lower_ in ("it", "them"))
+    ):
+        # "unclamp it", "scatter some basil over it": a rare verb the tagger takes for another
+        # word (a name, a noun), with its object after it
+        return True
     for tok in doc:
         if tok.pos_ in ("ADV", "INTJ", "PUNCT") or tok.dep_ in ("advmod", "intj"):
             continue  # "then drizzle", "just sprinkle"
