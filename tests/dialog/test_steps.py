@@ -1001,8 +1001,8 @@ def test_participles_features_take_backs_and_before_that_runs(domain, text, expe
     ("domain", "text", "expected"),
     [
         # one word between instructions is a step, though the tagger reads it as an adjective
-        (SHOP, "Cut it, anneal, then bend.", ["cut-metal", "?do anneal", "bend-sheet"]),
-        (SHOP, "Drill, ream, tap.", ["drill-hole", "?do ream", "?tap"]),
+        (SHOP, "Cut it, anneal, then bend.", ["cut-metal", "?anneal", "bend-sheet"]),
+        (SHOP, "Drill, ream, tap.", ["drill-hole", "?ream", "?tap"]),
         # ...among things, and as praise, none
         (KITCHEN, "Bread, ham, bread, simple.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
         (KITCHEN, "Bread, ham, bread, perfect.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
@@ -1023,8 +1023,6 @@ def test_participles_features_take_backs_and_before_that_runs(domain, text, expe
         (SHOP, "Cut it. The welding is next, then bend it.", ["cut-metal", "?weld", "bend-sheet"]),
         (SHOP, "Next up is the milling, then drill.", ["?mill", "drill-hole"]),
         (SHOP, "Drill and then some light sanding.", ["drill-hole", "?do some light sanding"]),
-        # where it goes, when no skill is named by it
-        (SHOP, "Cut it, then it goes to the welder, then fasten it.", ["cut-metal", "?to the welder", "fasten-screws"]),
         (SHOP, "Cut it, then it goes to the brake.", ["cut-metal", "bend-sheet"]),
         # a rare verb the tagger takes for a name, with its object after it
         (KITCHEN, "Bread, tomato, then scatter some basil leaves over it, bread.",
@@ -1032,6 +1030,58 @@ def test_participles_features_take_backs_and_before_that_runs(domain, text, expe
     ],
 )  # fmt: skip
 def test_lone_words_gerunds_passives_and_where_it_goes(domain, text, expected):
+    assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("domain", "text", "expected"),
+    [
+        # a "don't" that says how takes no step back
+        (SHOP, "Paint it, but don't paint the holes.", ["?paint it"]),
+        (KITCHEN, "Bread, ham, bread, and toast it, but don't toast the bottom.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?toast it"]),
+        # "and" before a second verb or after a pronoun object is two steps
+        (KITCHEN, "Bread, ham, bread, then toast it and serve.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?toast it", "?serve"]),
+        (SHOP, "Sand it and prime.", ["?sand it", "?prime"]),
+        # a sentence adverb or a noun before "the" is no verb
+        (SHOP, "Drill it. Apparently the holes are 6 mm.", ["drill-hole"]),
+        (KITCHEN, "Bread, ham, bread. Thanks a million!", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # stock named by a feature's word is cut ("the thread rod", "the threads off")
+        (SHOP, "Cut the thread rod to 300 mm.", ["cut-metal"]),
+        (SHOP, "Cut the threads off, then deburr.", ["cut-metal", "deburr-edges"]),
+        (SHOP, "Cut an M8 thread on the end.", ["?cut an m8 thread on the end"]),
+        # a thing in -ing is no work; "everything" is no thing
+        (KITCHEN, "Bread, ham, then the filling is next, then bread.",
+         ["place-bottom-bread", "add-ham", "?add the filling", "place-top-bread"]),
+        (SHOP, "Cut it, everything is first.", ["cut-metal"]),
+        # how it will be, and what it needs that is no work, are no steps
+        (SHOP, "Drill it. It gets boring after a while.", ["drill-hole"]),
+        (SHOP, "It will be painted by the customer.", []),
+        (SHOP, "The part will be shipped on Friday.", []),
+        (KITCHEN, "Bread, ham, bread. It needs a minute.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # the task's noun with a participle of someone's doing is a request, or a remark
+        (KITCHEN, "Can I have the sandwich I ordered? Bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "The bracket is finished, just deburr it.", ["deburr-edges"]),
+        # a chance asked about is no order
+        (KITCHEN, "Is there any chance the bread is fresh? Bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Is there any chance of rain today? Drill it.", ["drill-hole"]),
+        # a list of the verb's objects keeps the verb
+        (SHOP, "Paint it, then the frame.", ["?paint it", "?paint the frame"]),
+        (KITCHEN, "Toast the bread, then add ham and pickles, then close the sandwich",
+         ["?toast the bread", "add-ham", "?add pickles", "place-top-bread"]),
+        # an order word after a clause stays out of it
+        (SHOP, "Bend it after you drill it last.", ["drill-hole", "bend-sheet"]),
+        # "step 1)" is a number; a name is no compound verb; an adverb says how
+        (SHOP, "Step 1) cut it, step 2) drill it.", ["cut-metal", "drill-hole"]),
+        (SHOP, "Saw it, Bob check the hole positions, drill them.", ["cut-metal", "drill-hole"]),
+        (SHOP, "I want it neatly bent.", ["bend-sheet"]),
+        (SHOP, "Drill a hole, then make it bigger.", ["drill-hole", "?drill bigger"]),
+    ],
+)  # fmt: skip
+def test_readings_of_the_review_keep_remarks_objects_and_orders(domain, text, expected):
     assert labels(domain, text) == expected
 
 

@@ -39,8 +39,8 @@ def _nlp():
             ) from e
 
 
-# Words an instruction's object starts with, right after its verb.
-_OBJECT_START = frozenset(["it", "them", "some", "the", "a", "an", "these", "those", "each", "every"])
+# Words an instruction's object may start with, right after its verb ("scatter some basil").
+_ARTICLES = frozenset(["some", "the", "a", "an", "these", "those", "each", "every"])
 
 
 @lru_cache(maxsize=4096)
@@ -76,11 +76,14 @@ def starts_with_action(text: str) -> bool:
         len(doc) >= 2
         and doc[0].is_alpha
         and not doc[0].is_stop
-        and doc[1].lower_ in _OBJECT_START
-        and (doc[0].pos_ != "ADJ" or doc[1].lower_ in ("it", "them"))
+        and (
+            doc[1].lower_ in ("it", "them")
+            or (doc[0].pos_ in ("PROPN", "VERB") and doc[1].lower_ in _ARTICLES)
+        )
     ):
         # "unclamp it", "scatter some basil over it": a rare verb the tagger takes for another
-        # word (a name, a noun), with its object after it
+        # word (in lower case text, a name), with its object after it ("apparently the holes
+        # are 6 mm", "thanks a million" are no instructions)
         return True
     for tok in doc:
         if tok.pos_ in ("ADV", "INTJ", "PUNCT") or tok.dep_ in ("advmod", "intj"):
@@ -98,6 +101,12 @@ def starts_with_action(text: str) -> bool:
     return False
 
 
+_COMPOUND_FIRST = frozenset(
+    ["centre", "center", "spot", "heat", "powder", "case", "sand", "shot", "bead", "tack",
+     "stitch", "zinc", "chrome", "flame", "laser", "plasma", "water", "dry", "wet", "hand"]
+)  # fmt: skip
+
+
 def _compound_verb(doc, i: int) -> bool:
     """ "heat treat the steel", "powder coat it", "spot weld the corners": a verb made of two
     words, the first a noun. The tagger reads the pair as a noun phrase or a subject and its
@@ -108,10 +117,11 @@ def _compound_verb(doc, i: int) -> bool:
         return False
     noun, verb, obj = doc[i], doc[i + 1], doc[i + 2]
     return (
-        # the text is lower case, so a proper noun is the tagger's guess ("centre punch")
+        # the text is lower case, so a proper noun is the tagger's guess ("centre punch"), for
+        # first words of compound verbs it misreads so ("bob check the holes" is a name)
         (
             (noun.pos_ == "NOUN" and noun.tag_ == "NN")
-            or (noun.pos_ == "PROPN" and noun.tag_ == "NNP")
+            or (noun.pos_ == "PROPN" and noun.lower_ in _COMPOUND_FIRST)
         )
         and verb.pos_ in ("VERB", "NOUN")
         and verb.tag_ in ("VB", "VBP", "VBN", "NN")
@@ -344,10 +354,11 @@ def temporal_parts(text: str) -> Ordered | None:
         if (
             sub[0].i > tok.head.i
             and len(tail)
-            and not any(t.pos_ in ("VERB", "AUX") or t.is_punct for t in tail)
+            and all(t.pos_ in ("NOUN", "PROPN", "DET", "NUM", "ADJ") for t in tail)
+            and any(t.pos_ in ("NOUN", "PROPN") for t in tail)
         ):
             # "put the top slice on after you drizzle honey": the tagger hangs "honey" on the
-            # main verb; words after the clause with no verb of their own are its object
+            # main verb; a noun phrase after the clause is its object ("... it last" is not)
             sub.extend(tail)
         lo, hi = sub[0].idx, sub[-1].idx + len(sub[-1].text)
         clause = text[mark.idx + len(mark.text) : hi].strip(" ,")

@@ -71,10 +71,12 @@ _SPLIT = re.compile(
 _BEFORE_THAT = re.compile(
     r"^(?:but )?(?:before that|before doing that|first of all|but first)\b[ ,]*"
 )
+# "before all that", "before any of this": before everything said
+_BEFORE_ALL = r"before (?:all|any)(?: of)? (?:that|this)|before (?:anything|everything)(?: else)?"
 LEAD_STRIP = re.compile(
     r"^(?:(?:first(?:ly)?|second(?:ly)?|third(?:ly)?|fourth(?:ly)?|fifth(?:ly)?|sixth|seventh|"
     r"to start(?: with)?|to begin(?: with)?|start by|begin by|first of all|step \w+|"
-    r"before everything|before anything|before (?:all|any)(?: of)? (?:that|this)|"
+    rf"{_BEFORE_ALL}|"
     r"at the start|once|as soon as|when|"
     r"then|next|after that|finally|lastly|last of all|and|but|also|now|ok|okay|so|um|uh|well|oh|"
     r"please|(?:would|do) you mind(?: (?:making|doing|getting|putting))?|"
@@ -181,6 +183,24 @@ def _stammer_words(verbs: frozenset[str]) -> tuple[frozenset[str], frozenset[str
     return stammered, (verbs | {"and", "then", "so"}) - _BOTH_VERB_AND_PLACE
 
 
+# How light or final a piece of work is: "some light sanding", "a quick polish".
+_HOW = r"(?:light|quick|rough|final|fine|good|thorough|little)"
+# Words in -ing that name a thing, not work: "the filling is next" is no filling of anything.
+_ING_NOUNS = frozenset(
+    ["filling", "stuffing", "seasoning", "dressing", "topping", "icing", "frosting", "pudding",
+     "bearing", "fitting", "spring", "string", "ring", "thing", "housing", "casing", "tubing", "railing", "coupling", "bushing",
+     "lining", "wing", "evening", "morning", "building", "ceiling", "king", "wiring", "piping"]
+)  # fmt: skip
+
+
+def _said_when(said: str, when: str, work: str, gerund: str) -> str:
+    """ "the welding is next" as "next, do the welding"; "the filling is next" as "next, the
+    filling" (a thing); "everything is first" as said."""
+    if gerund in ("everything", "something", "nothing", "anything"):
+        return said
+    return f"{when}, the {work}" if gerund in _ING_NOUNS else f"{when}, do the {work}"
+
+
 def _unsaid(domain: Domain, text: str) -> str:
     """The utterance without what is said around the steps rather than as one (who is spoken
     to, teaching talk, a clause broken off and begun again, a tolerance, a word stammered:
@@ -210,30 +230,21 @@ def _unsaid(domain: Domain, text: str) -> str:
         "",
         text,
     )
-    # "then it goes to the welder": where it is taken is the step (a place-alone step), when
-    # no skill is named by it ("it goes to the brake" is the bend)
-    text = re.sub(
-        r"\b(?:it|they) (?:goes|go|gets sent|is sent|needs to go) ((?:over )?(?:to|into|through) "
-        r"(?:the |a )?[a-z]+(?: [a-z]+)?)",
-        lambda m: m[0] if _find_spans(domain, m[0]) else m[1],
-        text,
-    )
     # "countersinking comes after that", "the welding is next", "next up is the milling": a
     # step named by its gerund, and where it comes; "do the welding" is welding (below)
     text = re.sub(
-        r"\b(?:the |some )?((?:light |quick |rough |final |fine )?[a-z]{3,}ing) (?:comes?|is|goes)"
+        rf"\b(?:the |some )?((?:{_HOW} )?([a-z]{{3,}}ing)) (?:comes?|is|goes)"
         r" (next|after that|last|first|then)\b",
-        r"\2, do the \1",
+        lambda m: _said_when(m[0], m[3], m[1], m[2]),
         text,
     )
     text = re.sub(
-        r"\b(?:next up is|next is) (?:the |some )?"
-        r"((?:light |quick |rough |final |fine )?[a-z]{3,}ing)\b",
-        r"next, do the \1",
+        rf"\b(?:next up is|next is) (?:the |some )?((?:{_HOW} )?([a-z]{{3,}}ing))\b",
+        lambda m: _said_when(m[0], "next", m[1], m[2]),
         text,
     )
     text = re.sub(
-        r"\bdo (?:the |some |a bit of )?(?:(?:light|quick|rough|final|fine) )?([a-z]+ing)\b",
+        rf"\bdo (?:the |some |a bit of )?(?:{_HOW} )?([a-z]+ing)\b",
         lambda m: _base_verb(domain, m[1]) or m[0],
         text,
     )
@@ -339,9 +350,8 @@ _ASKS_ABOUT = re.compile(
 _WH = re.compile(r"^(?:what|which|how|where|who|when|why)\b")
 _FIRST = re.compile(
     r"^(?:first(?:ly)?|first of all|to start(?: with)?|to begin(?: with)?|start (?:with|by|off)|"
-    r"begin (?:with|by)|before everything|before anything|before (?:all|any)(?: of)? (?:that|this))\b|"
-    r"\b(?:first|at the start|to start|before (?:anything|everything)(?: else)?|"
-    r"before (?:all|any)(?: of)? (?:that|this))$"
+    rf"begin (?:with|by)|{_BEFORE_ALL})\b|"
+    rf"\b(?:first|at the start|to start|{_BEFORE_ALL})$"
 )
 _OPENING_VERBS = frozenset(["start", "begin", "finish", "end"])
 _PRAISE = frozenset(
@@ -383,15 +393,27 @@ _REMOVES_UNKNOWN = re.compile(
 
 
 def _forms(word: str) -> set[str]:
-    """The stems a word may be a form of: "toasting" of "toast", "tapped" of "tap"."""
+    """The stems a word may be a form of: "toasting" of "toast", "tapped" of "tap", "filed" of
+    "file"; a doubled consonant is undone only where it is doubled."""
     out = {word}
-    if word.endswith("ing"):
-        out |= {word[:-3], word[:-3] + "e", word[:-4]}
-    if word.endswith("ed"):
-        out |= {word[:-2], word[:-1], word[:-3]}
-    if word.endswith("s"):
-        out |= {word[:-1], word[:-2]}
-    return {w for w in out if len(w) > 2}
+    for ending in ("ing", "ed"):
+        if word.endswith(ending) and len(word) > len(ending) + 2:
+            stem = word[: -len(ending)]
+            out |= {stem, stem + "e"}
+            if stem[-1] == stem[-2] and stem[-1] not in "aeiouls":
+                out.add(stem[:-1])
+    if word.endswith("es") and len(word) > 4:
+        out.add(word[:-2])
+    if word.endswith("s") and len(word) > 3:
+        out.add(word[:-1])
+    return out
+
+
+def _qualified_dont(text: str) -> bool:
+    """ "don't paint the holes", "don't toast the bottom": a "don't" that says how, of more
+    than the verb and its pronoun ("don't tap it" takes the tapping back)."""
+    m = re.match(r"^\s*(?:don'?t|do not|dont)\s+([a-z]+)\s*(.*)$", text)
+    return m is not None and not set(words(m[2])) <= _DONT_REST
 
 
 def _said_in(said: set[str], text: str) -> bool:
@@ -443,8 +465,8 @@ _PURPOSE = re.compile(
 # named by a participle or a gerund after what needs it.
 _NEEDS = re.compile(
     r"^(?P<subj>it|this|that|they|these|those|(?:the|this|that|these|those) [a-z]+)"
-    r" (?:also |still )?(?:needs?|wants?|requires?|has to be|have to be|must be|should be|"
-    r"gets?|is to be|will be|can be)"
+    r" (?:also |still )?(?P<aux>needs?|wants?|requires?|has to be|have to be|must be|should be|"
+    r"gets?|is to be)"
     r"(?: to be)?(?: (?P<obj>.*?))? (?P<verb>[a-z]+(?:ed|ing)|cut|bent)"
     # "it should be wrapped in cling film": where or with what stays with the step
     r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
@@ -459,7 +481,8 @@ _NEEDS_THING = re.compile(
 # to be done to it.
 _WISHED = re.compile(
     r"^(?:(?:get|gets|got|getting|had|having) )?"  # "get it sandblasted", "once you've had it ..."
-    r"(?P<subj>it|them|this|that|(?:the|this|that)(?: [a-z]+){1,2}) (?P<pre>[a-z]+ )??"
+    r"(?P<subj>it|them|this|that|(?:the|this|that)(?: (?!(?:will|would|is|are|was|were|be|been|"
+    r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2}) (?P<pre>(?!be )[a-z]+ )??"
     r"(?P<verb>[a-z]+ed|cut|bent)"
     r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
 )
@@ -468,8 +491,9 @@ _WISHED = re.compile(
 # What a thing gets or needs that is work done to it: "a polish", "a quick sand", "a coat of
 # paint" ("a bigger plate" is no work: a word before the noun is one of these).
 _WORK_GIVEN = re.compile(
-    r"^(?:a|an|another|one more) (?:(?:quick|good|light|final|fresh|second|proper|little|nice|"
-    r"thorough|thin|last) )?[a-z]+(?: of [a-z]+(?: [a-z]+)?)?$"
+    rf"^(?:a|an|another|one more) (?:(?:{_HOW}|fresh|proper|nice|thin|last) )?"
+    r"(?:coat of [a-z]+(?: [a-z]+)?|(?:polish|clean|wash|scrub|sand|buff|rinse|wipe|spray|tidy|"
+    r"sharpen|grind|file|trim|once-over|going-over|going over))$"
 )
 
 
@@ -477,6 +501,8 @@ def _needs_done(domain: Domain, piece: str) -> str:
     """ "it needs two holes drilled" as the instruction it is: "drill two holes"; and "(I want)
     it toasted" as "toast it", also with a verb the domain lacks (an unknown step)."""
     m = _NEEDS.match(piece)
+    if m and m["aux"].startswith("get") and not m["verb"].endswith("ed"):
+        m = None  # "it gets boring": how it is, no work ("it gets deburred" is)
     wished = None if m else _WISHED.match(piece)
     thing = None if m or wished else _NEEDS_THING.match(piece)
     if thing and not _find_spans(domain, thing["obj"]) and _made_spans(domain, thing["obj"]):
@@ -502,6 +528,8 @@ def _needs_done(domain: Domain, piece: str) -> str:
     rest = found["rest"] or ""
     what = wished["subj"] if wished else m["obj"] or m["subj"]
     pre = (wished["pre"] or "") if wished else ""
+    if base is not None and pre.strip().endswith("ly"):
+        return f"{base} {what} {pre.strip()}{rest}"  # "I want it neatly bent": bend it neatly
     if wished and not pre and len(what.split()) == 3:
         # "the guard powder coated": a thing's noun, then the first word of the work's name
         # ("the whole thing toasted" is one thing)
@@ -601,7 +629,7 @@ def normalize(text: str) -> str:
     t = text.lower().replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     t = re.sub(r"\b(?:um+|uh+|er+|erm|hmm+)\b", " ", t)
     if len(re.findall(r"(?:^|\s)\d{1,2}\)\s", t)) >= 2:  # "1) saw to 400 2) face it 3) drill"
-        t = re.sub(r"(?:^|\s)\d{1,2}\)\s+", ". ", t)
+        t = re.sub(r"(?:^|\s)(?:step\s+)?\d{1,2}\)\s+", ". ", t)
     t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
     t = re.sub(r"\bprior to\b", "before", t)
     t = re.sub(r"\s+[-–—]+\s+", ", ", t)  # a dash between words is a pause
@@ -1019,7 +1047,7 @@ def _outside(text: str, spans: Sequence[_Span]) -> str:
     return text
 
 
-def _sentences(text: str) -> list[str]:
+def _sentences(text: str, domain: Domain | None = None) -> list[str]:
     """The sentences of an utterance, without the questions that are no steps.
 
     "Butter? No, skip the butter." and "bread, cheese? no, ham": a question followed by an
@@ -1041,6 +1069,16 @@ def _sentences(text: str) -> list[str]:
         )
         if question and _ASKS_ABOUT.match(body.strip()):
             continue
+        if (
+            question
+            and re.match(r"(?:is there )?any chance\b", body.strip())
+            and not (
+                re.match(r"(?:is there )?any chance (?:of|you (?:could|can|would))\b", body.strip())
+                and domain
+                and _find_spans(domain, body)
+            )
+        ):
+            continue  # "is there any chance of rain?" asks; "any chance of a bread, ...?" orders
         if question:  # "..., then butter, and can you reach the tomatoes?": the steps stay
             head, sep, tail = body.rpartition(",")
             if sep and _ASKS_ROBOT.match(re.sub(r"^(?:and|then|so|but) ", "", tail.strip(" ,"))):
@@ -1059,7 +1097,8 @@ def _sentences(text: str) -> list[str]:
 # After the task's noun, what is to be done to it: "(get) the bracket anodized", "the sandwich
 # lightly toasted", "the part bent to 90".
 _DONE_TO_IT = re.compile(
-    r"(?:\s+(?:is|are|gets?|will|needs?|has|have|should|must|can|to|be))*(?:\s+[a-z]+)?"
+    r"(?:\s+(?:(?:is|are|needs?|has|have|should|must) (?:to )?be|gets?))?"
+    r"(?:\s+(?!(?:i|you|we|he|she|they|it|is|are|was|were|will|has|have|had)\b)[a-z]+)?"
     r"\s+(?:[a-z]+ed|cut|bent)"
     r"(?:\s+(?:in|with|on|onto|into|to|for|at|by|until|before|after)\b.*)?\s*$"
 )
@@ -1197,11 +1236,14 @@ def _joins_unknown(domain: Domain, items: list[_Item], sentence: int, piece: str
     last = items[-1]
     if last.spans or not last.action or last.negated or last.take_back:
         return False
+    if re.search(r"\b(?:it|them)$", last.text):
+        return False  # "toast it and serve": the verb's object is said, another step follows
     head = re.split(r"\s+(?:on|onto|over|in|into|to|at|across|around|with)\b", piece)[0]
     return (
         len(head.split()) <= 3
         and head.split()[0] not in domain.verbs
         and not _find_spans(domain, head)
+        and clauses.root_pos(piece) == "NOUN"
         and not clauses.starts_with_action(piece)
     )
 
@@ -1253,7 +1295,7 @@ def _previews(domain: Domain, segment: str, rest: str) -> bool:
 def _split(domain: Domain, text: str) -> list[_Item]:
     """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
     items: list[_Item] = []
-    sentences = _sentences(text)
+    sentences = _sentences(text, domain)
     segments = []
     for sent in sentences:
         *heads, last = sent.split(":")
@@ -1303,8 +1345,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     pending_rank = 1
                     continue
                 if re.fullmatch(
-                    r"(?:and )?(?:but )?(?:first(?:ly)?|first of all|to (?:start|begin)|"
-                    r"before (?:anything|everything)(?: else)?|before (?:all|any)(?: of)? (?:that|this))",
+                    rf"(?:and )?(?:but )?(?:first(?:ly)?|first of all|to (?:start|begin)|{_BEFORE_ALL})",
                     piece,
                 ):
                     pending_rank = -1  # "first, though, bend it": the order word stands alone
@@ -1336,7 +1377,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 piece = _needs_done(domain, piece)
                 piece = re.sub(
                     r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish|"
-                    r"before (?:anything|everything)(?: else)?|before (?:all|any)(?: of)? (?:that|this))$",
+                    rf"{_BEFORE_ALL})$",
                     "",
                     piece,
                 )
@@ -1387,8 +1428,6 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if first in domain.verbs:
                     # "start with the bread, then the mayo": an opening carries over no verb
                     verb = "" if first in _OPENING_VERBS else first
-                    if re.fullmatch(r"[a-z]+(?: (?:it|them|this|that))?", piece):
-                        verb = ""  # "cut it, anneal, then bend": no list of its objects
                 spans, leftover = analyse(domain, piece)
                 made = False
                 if not spans and not leftover:  # "two holes": named by what a skill makes
@@ -1559,6 +1598,8 @@ def _unknown_text(domain: Domain, item: _Item) -> str:
     )
     if verb_phrase or _GOES_TO.match(item.text):  # "over to the welder" needs no verb
         return item.text
+    if _GERUND_WORK.fullmatch(item.text):  # "some light sanding" is no drilling of anything
+        return f"{domain.default_verb} {item.text}"
     return f"{item.verb or domain.default_verb} {item.text}"
 
 
@@ -1574,6 +1615,10 @@ def fill_slots(domain: Domain, step: StepIntent) -> StepIntent:
     return step.with_slots(**values) if values else step
 
 
+# Work named by its gerund, as a thing: "some light sanding", "a bit of polishing".
+_GERUND_WORK = re.compile(r"(?:some|a|a bit of|a little|the)(?: [a-z]+)? [a-z]{3,}ing")
+
+
 def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
     if item.action or item.spans:
         return True
@@ -1582,9 +1627,7 @@ def _in_domain(domain: Domain, item: _Item, has_steps: bool) -> bool:
     # Words that are neither an instruction nor a thing are a remark ("careful with the
     # edges", "that would be great"), even with a domain word in them.
     first = item.text.split()[0]
-    if has_steps and re.fullmatch(
-        r"(?:some|a|a bit of|a little|the)(?: [a-z]+)? [a-z]{3,}ing", item.text
-    ):
+    if has_steps and _GERUND_WORK.fullmatch(item.text):
         return True  # "drill, then some light sanding": the work, named by its gerund
     root = clauses.root_pos(item.text)
     if first not in domain.verbs and (len(item.text.split()) > 1 and root not in ("NOUN", "PROPN")):
@@ -1636,9 +1679,9 @@ def _where_spans(item: _Item) -> set[int]:
 
 def _stands_as(domain: Domain, step: StepIntent) -> str | None:
     """The skill whose place in the stack a step takes: its own, or the one it is asked about
-    ("Do you mean add cheese?"), unless a verb of its own leads it and it names no place on
-    that skill's thing: "sprinkle cress on the ham" goes on the ham, "fry it in butter" is no
-    spreading, whatever butter it names."""
+    ("Do you mean add cheese?"), unless it starts with an action no domain verb names and puts
+    nothing on or over a thing: "sprinkle cress on the ham" goes on the ham, "fry it in butter"
+    is no spreading, whatever butter it names."""
     if step.domain_skill is not None or step.near_skill is None:
         return step.domain_skill
     lead = step.text.split(" ", 1)[0]
@@ -1750,7 +1793,12 @@ def parse_steps(
                 or _UNWANTED.search(_outside(item.text, item.spans))
             ):
                 del found[at[-1]]
-            elif not item.spans and item.leftover and _REMOVES_UNKNOWN.match(item.text):
+            elif (
+                not item.spans
+                and item.leftover
+                and _REMOVES_UNKNOWN.match(item.text)
+                and not _qualified_dont(item.text)
+            ):
                 # "pickle. No, not pickle": an unknown step taken out by its own words
                 said = set(item.leftover)
                 at = [
@@ -1845,6 +1893,9 @@ def parse_steps(
             lone_word = (
                 len(item.text.split()) == 1
                 and item.text not in _PRAISE
+                and clauses.root_pos(item.text) != "ADV"  # "drill it, twice"
+                # "make it bigger": how the step before should come out
+                and not (item.text.endswith("er") and clauses.root_pos(item.text) == "ADJ")
                 and any(
                     it.sentence == item.sentence
                     and (it.action or it.text.split(" ", 1)[0] in domain.verbs)
@@ -1862,9 +1913,12 @@ def parse_steps(
                 # "slap some ham on a slice of bread": the place goes down first, as it does
                 # under a step a skill names
                 new += _places(domain, item, counts, planned)
-                new.append(
-                    StepIntent(_unknown_text(domain, item), None, {}, item.text, near_skill=near)
-                )
+                # the lone word is the step's own verb: no verb of the list goes before it
+                # (the tagger's guess for a verb alone: a verb, an adjective or, in lower
+                # case, a name; "pickles" is a thing, and the list's verb goes before it)
+                verb_alone = lone_word and clauses.root_pos(item.text) in ("VERB", "ADJ", "PROPN")
+                said = item.text if verb_alone else _unknown_text(domain, item)
+                new.append(StepIntent(said, None, {}, item.text, near_skill=near))
             else:
                 ignored.append(item.text)
         elif found:

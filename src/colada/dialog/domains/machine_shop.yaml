@@ -45,8 +45,9 @@ skills:
     description: cut the metal stock to shape
     # Besides cut and saw, what a machinist says for parting stock: trim, shear, chop.
     # Parting off is the lathe's cut ("part the tube off to length").
-    # Cutting a thread, a keyway or a groove makes a feature in the part: another operation.
-    terms: ['cut(?! (?:a |an |the |two |\d+ )?(?:threads?|keyways?|keyseats?|grooves?|slots?|splines?|teeth)\b)',
+    # Cutting a thread, a keyway or a groove makes a feature in the part: another operation
+    # ("cut an m8 thread on the end"; "cut the thread rod", "cut the threads off" part stock).
+    terms: ['cut(?! (?:a |an |the |two |three |four |\d+ )?(?:[a-z0-9]+ ){0,3}?(?:threads?|keyways?|keyseats?|grooves?|slots?|splines?|teeth)(?=\s*$|\s*[,.;]|\s+(?:on|in|into|at|along|across|around|for|and|then|with|to)\b))',
             'saw', 'trim', 'shear', 'chop', 'part (?:it |them |(?:the |a |an )?[a-z]+ )?off',
             # a novice's words: "make it shorter", "shorten the bar"
             'shorten', '(?:make|get) (?:it |them |(?:the |this |that |these |those )[a-z]+ )?shorter',
