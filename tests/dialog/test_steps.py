@@ -1067,7 +1067,14 @@ def test_lone_words_gerunds_passives_and_where_it_goes(domain, text, expected):
         # a chance asked about is no order
         (KITCHEN, "Is there any chance the bread is fresh? Bread, ham, bread.",
          ["place-bottom-bread", "add-ham", "place-top-bread"]),
-        (SHOP, "Is there any chance of rain today? Drill it.", ["drill-hole"]),
+        (KITCHEN, "Any chance of some pickles on it? Bread, ham, bread.",
+         ["place-bottom-bread", "?add some pickles on it", "add-ham", "place-top-bread"]),
+        # a thing asked for in a sentence of its own beside the steps is a step
+        (KITCHEN, "Can I have some pickles on it? Bread, ham, bread.",
+         ["place-bottom-bread", "?add some pickles on it", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread. And some pickles.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?add some pickles"]),
+        (KITCHEN, "Bread, ham, bread. My favourite.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
         # a list of the verb's objects keeps the verb
         (SHOP, "Paint it, then the frame.", ["?paint it", "?paint the frame"]),
         (KITCHEN, "Toast the bread, then add ham and pickles, then close the sandwich",

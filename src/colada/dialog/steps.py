@@ -86,7 +86,7 @@ LEAD_STRIP = re.compile(
     r"we(?:'ll| will)? (?:need|want)|i'?ll need|we'?d like|we would like|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
     r"(?:would|will|is) it be possible to|is it possible to|"
-    r"(?:is there )?any chance (?:of|you (?:could|can|would))|"
+    r"(?:is there )?any chance (?:of|you(?:'d| could| can| would| might))|"
     r"(?:is|would) it (?:be )?(?:ok|okay|alright|all right|fine) (?:to|if you)|"
     r"i'?ll have|i'?ll take|i'?ll go with|"
     r"let'?s|we need to|we should|you should|you need to|you can|you could|go ahead and|"
@@ -804,6 +804,7 @@ class _Item:
     before_previous: bool = False
     # more of the same "before that": "before that, drill and deburr the holes" (the deburring)
     before_run: bool = False
+    asked: bool = False  # its sentence asks for something ("can I have ...", "... too")
     sentence: int = 0
     rank: int = 0  # -1: said to come first, +1: said to come last
     take_back: bool = False  # this item replaces the step before it
@@ -1069,16 +1070,10 @@ def _sentences(text: str, domain: Domain | None = None) -> list[str]:
         )
         if question and _ASKS_ABOUT.match(body.strip()):
             continue
-        if (
-            question
-            and re.match(r"(?:is there )?any chance\b", body.strip())
-            and not (
-                re.match(r"(?:is there )?any chance (?:of|you (?:could|can|would))\b", body.strip())
-                and domain
-                and _find_spans(domain, body)
-            )
+        if question and re.match(
+            r"(?:is there )?any chance (?!of\b|you\b|you'|we\b)", body.strip()
         ):
-            continue  # "is there any chance of rain?" asks; "any chance of a bread, ...?" orders
+            continue  # "any chance the bread is fresh?" asks; "any chance of a bread, ...?" orders
         if question:  # "..., then butter, and can you reach the tomatoes?": the steps stay
             head, sep, tail = body.rpartition(",")
             if sep and _ASKS_ROBOT.match(re.sub(r"^(?:and|then|so|but) ", "", tail.strip(" ,"))):
@@ -1292,6 +1287,14 @@ def _previews(domain: Domain, segment: str, rest: str) -> bool:
     return bool(spans) and not leftover and bool(named) and named <= _targets(domain, rest)
 
 
+# A sentence that asks for something: a request's lead, or an afterthought's marks.
+_ASKED_FOR = re.compile(
+    r"^(?:and|plus|also|(?:can|could|may) (?:i|we) (?:have|get)|i'?d like|i would like|i want|"
+    r"give me(?! a (?:minute|second|sec|moment|break|hand)\b)|(?:is there )?any chance of|please)\b|"
+    r"\b(?:too|as well|also|please|on it|on top)$"
+)
+
+
 def _split(domain: Domain, text: str) -> list[_Item]:
     """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
     items: list[_Item] = []
@@ -1309,6 +1312,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         before_previous = before_run = False
         pending_rank = 0
         pending_relation = ("", "")
+        asked = bool(_ASKED_FOR.search(sent))
         sent = _strip_hows(domain, request_clause.sub("", sent))
         sent = _MEANT.sub(r"\g<meant> instead of \g<said>", sent)  # before "when" splits it
         for chunk, part, pair in _ordered_chunks(domain, sent):
@@ -1445,6 +1449,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         negated=bool(NEGATION.search(_outside(piece, spans))),
                         before_previous=before_previous or before_run,
                         before_run=before_run,
+                        asked=asked,
                         sentence=si,
                         rank=rank,
                         take_back=take_back,
@@ -1735,13 +1740,19 @@ def parse_steps(
     per_sentence: dict[int, int] = {}
     for it in items:
         per_sentence[it.sentence] = per_sentence.get(it.sentence, 0) + 1
+    # ...and asked for in a sentence of its own beside steps ("Can I have some pickles on it?
+    # Bread, ham, bread."; "Bread, ham, bread. And some pickles.")
+    asked = {it.sentence for it in items if it.asked}
     dictated: set[int] = set()
     while True:  # a dictated list runs on through its items ("Red. Cheese. Let us. Red.")
         more = {
             si
             for si, n in per_sentence.items()
             if n == 1
-            and any(per_sentence.get(j) == 1 and j in stepped | dictated for j in (si - 1, si + 1))
+            and any(
+                j in stepped | dictated and (per_sentence.get(j) == 1 or si in asked)
+                for j in (si - 1, si + 1)
+            )
         }
         if more <= dictated:
             break
