@@ -101,6 +101,8 @@ def starts_with_action(text: str) -> bool:
     return False
 
 
+# First words of compound verbs ("centre punch", "spot weld") that the tagger may read as a
+# name in lower case text.
 _COMPOUND_FIRST = frozenset(
     ["centre", "center", "spot", "heat", "powder", "case", "sand", "shot", "bead", "tack",
      "stitch", "zinc", "chrome", "flame", "laser", "plasma", "water", "dry", "wet", "hand"]

@@ -188,8 +188,9 @@ _HOW = r"(?:light|quick|rough|final|fine|good|thorough|little)"
 # Words in -ing that name a thing, not work: "the filling is next" is no filling of anything.
 _ING_NOUNS = frozenset(
     ["filling", "stuffing", "seasoning", "dressing", "topping", "icing", "frosting", "pudding",
-     "bearing", "fitting", "spring", "string", "ring", "thing", "housing", "casing", "tubing", "railing", "coupling", "bushing",
-     "lining", "wing", "evening", "morning", "building", "ceiling", "king", "wiring", "piping"]
+     "bearing", "fitting", "spring", "string", "ring", "thing", "housing", "casing", "tubing",
+     "railing", "coupling", "bushing", "lining", "wing", "evening", "morning", "building",
+     "ceiling", "king", "wiring", "piping"]
 )  # fmt: skip
 
 
@@ -1048,7 +1049,7 @@ def _outside(text: str, spans: Sequence[_Span]) -> str:
     return text
 
 
-def _sentences(text: str, domain: Domain | None = None) -> list[str]:
+def _sentences(text: str) -> list[str]:
     """The sentences of an utterance, without the questions that are no steps.
 
     "Butter? No, skip the butter." and "bread, cheese? no, ham": a question followed by an
@@ -1298,7 +1299,7 @@ _ASKED_FOR = re.compile(
 def _split(domain: Domain, text: str) -> list[_Item]:
     """Cut an utterance into items (one step each, mostly) and carry verbs over lists."""
     items: list[_Item] = []
-    sentences = _sentences(text, domain)
+    sentences = _sentences(text)
     segments = []
     for sent in sentences:
         *heads, last = sent.split(":")
