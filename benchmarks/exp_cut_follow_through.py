@@ -40,7 +40,7 @@ from colada.data.episodes import Episode
 from colada.envs import EnvOptions, get_suite
 from colada.envs.base import make_env
 from colada.envs.kitchen import experts
-from colada.envs.record import cache_dir
+from colada.envs.record import _record_one, cache_dir
 from colada.envs.seeds import layout_seed
 
 CUT = "cut-sandwich"
@@ -59,8 +59,9 @@ def follow_through(scene) -> np.ndarray | None:
 
 
 def cut_demos(n: int, options: EnvOptions, seed: int, noise: float, max_tail: int) -> list[Episode]:
-    """`n` successful cut-sandwich episodes from the recording range of layouts (as
-    `record_demos` picks them), each carried on past its success."""
+    """`n` successful cut-sandwich episodes from the recording range of layouts, recorded as
+    `record_demos` records them (`_record_one`, which stops at the success), each carried on
+    past its success from the scene it left."""
     env = make_env(DEMO_SUITE, CUT, replace(options, action_noise=float(noise)))
     limit = get_suite(DEMO_SUITE).task(CUT).max_steps
     kept: list[Episode] = []
@@ -69,36 +70,23 @@ def cut_demos(n: int, options: EnvOptions, seed: int, noise: float, max_tail: in
         for attempt in range(2 * n + 10):
             if len(kept) == n:
                 break
-            layout = layout_seed("record", seed, attempt, task=CUT)
-            obs, _ = env.reset(seed=layout)
-            frames: dict[str, list[np.ndarray]] = {k: [] for k in obs}
-            actions: list[np.ndarray] = []
-            success = False
-            for _ in range(limit):
-                action = np.asarray(env.expert_action(), dtype=np.float32)
-                for key, value in obs.items():
-                    frames[key].append(value)
-                actions.append(action)
-                obs, _, _, truncated, info = env.step(action)
-                if info.get("success"):
-                    success = True
-                    break
-                if truncated:
-                    break
-            if not success:
+            episode = _record_one(env, layout_seed("record", seed, attempt, task=CUT), limit, 0)
+            if episode is None:
                 continue
-            tail = 0
-            while tail < max_tail and (action := follow_through(env.scene)) is not None:
+            frames = {k: list(v) for k, v in episode.obs.items()}
+            actions = list(episode.actions)
+            obs = env.scene.observe()  # what the success step returned
+            while len(actions) - len(episode.actions) < max_tail:
+                action = follow_through(env.scene)
+                if action is None:
+                    break
                 for key, value in obs.items():
                     frames[key].append(value)
                 actions.append(np.asarray(action, dtype=np.float32))
                 obs, *_ = env.step(action)
-                tail += 1
-            tails.append(tail)
+            tails.append(len(actions) - len(episode.actions))
             obs_arrays = {k: np.stack(v) for k, v in frames.items()}
-            kept.append(
-                Episode(obs=obs_arrays, actions=np.stack(actions), success=True, seed=layout)
-            )
+            kept.append(replace(episode, obs=obs_arrays, actions=np.stack(actions)))
     finally:
         env.close()
     print(f"{CUT}: {len(kept)} demonstrations, tails {min(tails)}-{max(tails)} steps, "
