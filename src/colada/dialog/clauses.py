@@ -39,6 +39,16 @@ def _nlp():
             ) from e
 
 
+_QUESTIONS: list = []
+
+
+def _asked(question):
+    """Cache a question asked of a text's parse, and register it so clear_cache forgets it."""
+    cached = lru_cache(maxsize=8192)(question)
+    _QUESTIONS.append(cached)
+    return cached
+
+
 # Words an instruction's object may start with, right after its verb ("scatter some basil").
 _ARTICLES = frozenset(["some", "the", "a", "an", "these", "those", "each", "every"])
 
@@ -55,20 +65,14 @@ def load_parser() -> None:
 
 
 def clear_cache() -> None:
-    """Forget parsed clauses (a benchmark times parsing, not the cache)."""
+    """Forget parsed clauses and every answer drawn from them (a benchmark times parsing,
+    not the cache)."""
     _parse.cache_clear()
-    starts_with_action.cache_clear()
-    temporal_parts.cache_clear()
-    root_pos.cache_clear()
-    word_tags.cache_clear()
-    descriptive_words.cache_clear()
-    compares.cache_clear()
-    verb_at.cache_clear()
-    is_remark.cache_clear()
-    is_discourse_marker.cache_clear()
+    for question in _QUESTIONS:
+        question.cache_clear()
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def starts_with_action(text: str) -> bool:
     """True when the clause is an instruction: its first word is a verb ("drizzle some honey")."""
     doc = _parse(text)
@@ -132,7 +136,7 @@ def _compound_verb(doc, i: int) -> bool:
     )
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def root_pos(text: str) -> str:
     """The part of speech of the words' head: NOUN for a thing ("a dash of hot sauce"), ADJ
     or AUX for a remark ("careful with it", "that would be great"), ADV for "quickly"."""
@@ -157,7 +161,7 @@ def root_pos(text: str) -> str:
 _PERSONS = frozenset(["me", "us", "you", "yourself", "yourselves", "myself"])
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def is_remark(text: str) -> bool:
     """True for words about the result or to the robot, not an instruction to act on a thing:
     adjectives alone ("tasty", "nice and simple"), a verb whose only objects are the person,
@@ -187,7 +191,7 @@ def is_remark(text: str) -> bool:
     return bool(how) or all(c.lower_ in _PERSONS for c in pronouns) or root.lower_ in ("do", "does")
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def frees_the_robot(text: str) -> bool:
     """True for "you can relax after that", "you may go now": the robot told what it may do
     with nothing to act on (no object, no thing after a preposition). "You can add the ham" is
@@ -210,7 +214,7 @@ def stop_words() -> frozenset[str]:
     return frozenset(_nlp().Defaults.stop_words)
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def is_discourse_marker(text: str) -> bool:
     """True for a connective standing alone ("though", "however", "anyway"): every word a
     function word (spaCy's stop list) tagged adverb or conjunction, so it names neither an
@@ -249,21 +253,21 @@ def _favour(root) -> bool:
     )
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def word_tags(text: str) -> tuple[tuple[str, str, str], ...]:
     """(word, part of speech, dependency) per word: "add the under slice" -> ..., ("under",
     "ADJ", "amod"), ...: "under" only describes the slice."""
     return tuple((t.lower_, t.pos_, t.dep_) for t in _parse(text))
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def compares(text: str) -> bool:
     """True when the text holds a comparative ("more cheese than ham", "better than"): its
     "than" is a comparison, not a misheard "then"."""
     return any(t.tag_ in ("JJR", "RBR") for t in _parse(text))
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def purpose_infinitives(text: str) -> tuple[tuple[int, int, str], ...]:
     """(start, end, verb) of each infinitive that says why the main clause is done: "add
     lettuce on the ham *to keep it fresh*", "bend it *to fit the frame*" (an adverbial clause
@@ -280,13 +284,13 @@ def purpose_infinitives(text: str) -> tuple[tuple[int, int, str], ...]:
     return tuple(out)
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def verb_at(text: str, offset: int) -> bool:
     """True when the word starting at character `offset` is a verb or an auxiliary."""
     return any(t.idx == offset and t.pos_ in ("VERB", "AUX") for t in _parse(text))
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def descriptive_words(text: str) -> tuple[tuple[str, int], ...]:
     """(word, character offset of the thing it describes) for adjectives and adverbs that only
     describe a noun: "put some ripe tomato" -> ("ripe", offset of "tomato"); "thinly sliced
@@ -318,7 +322,7 @@ class Ordered:
     clause_first: bool = True
 
 
-@lru_cache(maxsize=8192)
+@_asked
 def temporal_parts(text: str) -> Ordered | None:
     """ "butter the bread after you place it" -> first "you place it", then "butter the bread".
 
