@@ -10,6 +10,7 @@ skill a clause is (steps.py); the parser only decides what is a clause and in wh
 
 from __future__ import annotations
 
+import re
 import threading
 from dataclasses import dataclass
 from functools import lru_cache
@@ -21,6 +22,14 @@ _LOCK = threading.Lock()
 # Marks of an adverbial clause that put its action before (or after) the main clause's.
 _BEFORE_MAIN = frozenset(["after", "once", "when", "since"])
 _AFTER_MAIN = frozenset(["before", "until"])
+# Words a question's answer needs in the text: without them the text is not parsed for it. A
+# word of these is never the tail of a token spaCy splits from letters before it, so a letter
+# before the match rules it out ("tomato" holds no "to"); "whens" is "when" + "s", so the
+# marks may run on.
+_TO = re.compile(r"(?<![a-z])to(?![a-z])", re.IGNORECASE)
+_MARKS = re.compile(
+    r"(?<![a-z])(?:" + "|".join(sorted(_BEFORE_MAIN | _AFTER_MAIN)) + ")", re.IGNORECASE
+)
 
 
 @lru_cache(maxsize=1)
@@ -272,6 +281,8 @@ def purpose_infinitives(text: str) -> tuple[tuple[int, int, str], ...]:
     """(start, end, verb) of each infinitive that says why the main clause is done: "add
     lettuce on the ham *to keep it fresh*", "bend it *to fit the frame*" (an adverbial clause
     led by "to"). A complement stays: "remember to add ham", "use the knife to cut it"."""
+    if not _TO.search(text):
+        return ()
     out = []
     for tok in _parse(text):
         if tok.dep_ != "advcl" or tok.pos_ != "VERB" or tok.head.i > tok.i:
@@ -329,6 +340,8 @@ def temporal_parts(text: str) -> Ordered | None:
     Only adverbial clauses with a verb count ("after you place it", "before cutting it"); a
     plain "after the cheese" is a reference to a step, which the plan edits handle.
     """
+    if not _MARKS.search(text):
+        return None
     doc = _parse(text)
     for tok in doc:
         if tok.dep_ not in ("advcl", "pcomp"):
