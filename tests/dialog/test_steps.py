@@ -1102,3 +1102,49 @@ def test_a_dropped_step_may_be_counted_with_its_words_matched_up_to_inflection()
     assert unknown_flag_counts([result]) == (1, 0, 1, 1)
     assert unknown_flag_counts([result], inflections=True) == (1, 1, 1, 0)
     assert not result.ok  # the exact sequence is never matched loosely
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # a step put off until something is done is still a step, after it
+        (SHOP, "Paint it, but don't paint it until it's bent.", ["bend-sheet", "?paint it"]),
+        (SHOP, "Bend the sheet. Don't paint it until it's bent.", ["bend-sheet", "?paint it"]),
+        (SHOP, "Don't paint it until you've bent it.", ["bend-sheet", "?paint it"]),
+        (SHOP, "Don't deburr it until it's drilled. Drill it.", ["drill-hole", "deburr-edges"]),
+        (SHOP, "Drill it, but not until it's bent.", ["bend-sheet", "drill-hole"]),
+        (KITCHEN, "Bread, ham, bread. Don't add the cheese until the ham is on.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Don't cut it until it's closed. Bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "cut-sandwich"]),
+        (KITCHEN, "Don't drizzle the honey until the cheese is on. Bread, cheese, bread.",
+         ["place-bottom-bread", "add-cheese", "?drizzle the honey", "place-top-bread"]),
+        # what a step goes on until is no step; waiting is no step put off
+        (SHOP, "Cut it, then bend it. Don't stop until it's fully bent.", ["cut-metal", "bend-sheet"]),
+        (KITCHEN, "Toast the bread until it's golden, then add ham and the top slice.",
+         ["?toast the bread", "add-ham", "place-top-bread"]),
+        # a step said again with its time is the same step, placed by that time
+        (SHOP, "Paint it after it is bent. Bend it, then paint it.", ["bend-sheet", "?paint it"]),
+        (SHOP, "Bend it, paint it, but paint it after you deburr it, deburr it.",
+         ["bend-sheet", "deburr-edges", "?paint it"]),
+        (KITCHEN, "Bread, then cheese, but don't add the cheese until the ham is on, then bread.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        (SHOP, "Drill it, then paint it, then drill it again and paint it again.",
+         ["drill-hole", "?paint it", "drill-hole", "?paint it again"]),
+        # a list around a clause keeps its places ("..., bread" is the top slice, after)
+        (KITCHEN, "Bread, cheese, ham, but add the cheese after you add the ham, bread.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # "the top" put on is the top slice
+        (KITCHEN, "Bread, ham, and put the top on.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, then put the top on after the cheese.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, then the top goes on.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, cheese on top, then bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # "the holes are drilled" is the drilling, not work no skill covers
+        (SHOP, "After the holes are drilled, deburr it.", ["drill-hole", "deburr-edges"]),
+        (SHOP, "Once the holes are drilled, polish it.", ["drill-hole", "?polish it"]),
+    ],
+)  # fmt: skip
+def test_steps_put_off_said_again_and_the_top_put_on(domain, text, expected):
+    assert labels(domain, text) == expected

@@ -331,6 +331,12 @@ class Ordered:
     first: str
     then: str
     clause_first: bool = True
+    # A main clause said after a list, or a list going on after the subordinate clause
+    # ("bread, cheese, ham, but add the cheese after you add the ham, bread"): the list's
+    # other items, in their place before or after the pair, and not in it.
+    lead: str = ""
+    tail: str = ""
+    mark: str = ""  # the word that marks the subordinate clause ("after", "until")
 
 
 @_asked
@@ -373,6 +379,7 @@ def temporal_parts(text: str) -> Ordered | None:
         if (
             sub[0].i > tok.head.i
             and len(tail)
+            and tail[0].text != ","  # "..., bread": the list goes on
             and all(t.pos_ in ("NOUN", "PROPN", "DET", "NUM", "ADJ") for t in tail)
             and any(t.pos_ in ("NOUN", "PROPN") for t in tail)
         ):
@@ -381,12 +388,20 @@ def temporal_parts(text: str) -> Ordered | None:
             sub.extend(tail)
         lo, hi = sub[0].idx, sub[-1].idx + len(sub[-1].text)
         clause = text[mark.idx + len(mark.text) : hi].strip(" ,")
-        main = (text[:lo] + " " + text[hi:]).strip(" ,")
+        start, end = 0, len(text)
+        if sub[0].i > tok.head.i:  # the main clause, then the subordinate one
+            commas = [t for t in doc[: tok.head.i] if t.text == ","]
+            start = commas[-1].idx + 1 if commas else 0
+            after = doc[sub[-1].i + 1 :]
+            if len(after) > 1 and after[0].text == ",":
+                end = after[0].idx
+        main = (text[start:lo] + " " + text[hi:end]).strip(" ,")
+        lead, tail = text[:start].strip(" ,"), text[end:].strip(" ,")
         if not clause or not main:
             return None
         if mark.lower_ in _BEFORE_MAIN:
-            return Ordered(clause, main)
-        return Ordered(main, clause, clause_first=False)
+            return Ordered(clause, main, lead=lead, tail=tail, mark=mark.lower_)
+        return Ordered(main, clause, clause_first=False, lead=lead, tail=tail, mark=mark.lower_)
     return None
 
 

@@ -483,7 +483,10 @@ _NEEDS_THING = re.compile(
 _WISHED = re.compile(
     r"^(?:(?:get|gets|got|getting|had|having) )?"  # "get it sandblasted", "once you've had it ..."
     r"(?P<subj>it|them|this|that|(?:the|this|that)(?: (?!(?:will|would|is|are|was|were|be|been|"
-    r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2}) (?P<pre>(?!be )[a-z]+ )??"
+    r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2}) "
+    # a word before the participle that is part of the work's name ("powder coated"), not an
+    # auxiliary: "the holes are drilled" says that the drilling is done
+    r"(?P<pre>(?!(?:be|is|are|was|were|been|being|has|have|had|gets?|got) )[a-z]+ )??"
     r"(?P<verb>[a-z]+ed|cut|bent)"
     r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
 )
@@ -549,6 +552,15 @@ def _needs_done(domain: Domain, piece: str) -> str:
 
 
 _LEFT_UNDONE = re.compile(r"\bleave (it|them|(?:the|this|that) [a-z]+) un([a-z]+)\b")
+# "don't paint it until it's bent", "drill it, but not until it's cut": a step put off is still
+# asked for, after the clause ("paint it after it's bent"); no step is taken back. Waiting,
+# hurrying and the like are no step put off ("don't stop until it shines").
+_PUT_OFF = re.compile(
+    r"\b(?:don't|do not|dont|never)\s+"
+    r"(?!(?:stop|wait|worry|rush|hurry|go|start|begin|move|touch|forget|leave)\b)"
+    r"([^,.;:!?]+?)\s+(?:until|till|'til)(?: after)?\b"
+)
+_NOT_UNTIL = re.compile(r"\bnot\s+(?:until|till|'til)(?: after)?\b")
 
 
 def _run_on(domain: Domain, text: str) -> str:
@@ -559,7 +571,8 @@ def _run_on(domain: Domain, text: str) -> str:
 
 
 def _left_undone(domain: Domain, text: str) -> str:
-    """ "leave it uncut" as what it asks: "don't cut it" (a step of the domain's taken out)."""
+    """ "leave it uncut" as what it asks: "don't cut it" (a step of the domain's taken out);
+    "don't paint it until it's bent" as "paint it after it's bent"."""
 
     def undone(m: re.Match[str]) -> str:
         word = m[2]
@@ -567,6 +580,7 @@ def _left_undone(domain: Domain, text: str) -> str:
         verb = next((w for w in stems if w in domain.verbs or _find_spans(domain, w)), None)
         return f"don't {verb} {m[1]}" if verb else m[0]
 
+    text = _NOT_UNTIL.sub("after", _PUT_OFF.sub(r"\1 after", text))
     return _LEFT_UNDONE.sub(undone, text)
 
 
@@ -1210,15 +1224,22 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
                 if obj and not _PRONOUN.search(obj) and len(obj.split()) <= 3:
                     pair[k] = _PRONOUN.sub(obj, a, count=1)
         sub = first if parts.clause_first else then
-        # "make sure it's cut before you bring it over": only a time
-        if _DELIVER.match(sub) and not _find_spans(domain, sub):
+        if parts.lead:
+            out.append((parts.lead, "", -1))
+        # "make sure it's cut before you bring it over": only a time; so is what a step goes
+        # on until ("buff it until it shines", "don't stop until it's fully bent")
+        if parts.mark == "until" or (_DELIVER.match(sub) and not _find_spans(domain, sub)):
             out.append((then if parts.clause_first else first, "", -1))
+            if parts.tail:
+                out.append((parts.tail, "", -1))
             continue
         n = len(out)
         if parts.clause_first:
             out += [(pair[0], "sub", n), (pair[1], "after", n)]
         else:
             out += [(pair[0], "before", n), (pair[1], "sub", n)]
+        if parts.tail:
+            out.append((parts.tail, "", -1))
     return out
 
 
@@ -1986,6 +2007,10 @@ def _said_once(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
     return [s for i, s in enumerate(steps) if i not in drop]
 
 
+# A step said again on purpose: "more cheese", "drill it again", "another coat".
+_AGAIN = re.compile(r"\b(?:again|more|another|second|twice|extra)\b")
+
+
 def _references_dropped(
     found: list[tuple[StepIntent, int, tuple[str, str]]],
     clause_of: Mapping[int, tuple[int, int, str]],
@@ -1993,8 +2018,28 @@ def _references_dropped(
     """A temporal clause's step said again elsewhere is only a reference: "Before you put the
     top slice on, add some lettuce. Bread, ham, top slice." has one top slice, and the lettuce
     goes right before it. The clause's step is dropped and its main clause's steps are placed
-    against the step said elsewhere."""
+    against the step said elsewhere.
+
+    A main clause's step said before in its sentence is that step again, now with its time:
+    "paint it, but don't paint it until it's bent" paints once, after the bend ("... and more
+    cheese after the ham" adds more)."""
     out = list(found)
+    for step, _, _ in found:
+        sentence, pair, part = clause_of.get(id(step), (-1, -1, ""))
+        if part not in ("after", "before") or _AGAIN.search(step.text):
+            continue
+        at = next(i for i, e in enumerate(out) if e[0] is step)
+        out = [
+            e
+            for i, e in enumerate(out)
+            if not (
+                i < at
+                and clause_of.get(id(e[0]), (-1, -1, ""))[0] == sentence
+                and clause_of.get(id(e[0]), (-1, -1, ""))[1] != pair
+                and e[0].domain_skill == step.domain_skill
+                and (step.domain_skill is not None or e[0].text == step.text)
+            )
+        ]
     for step, _, _ in found:
         sentence, pair, part = clause_of.get(id(step), (-1, -1, ""))
         if part != "sub" or step.domain_skill is None:
@@ -2039,10 +2084,18 @@ def _order(
         if where not in ("after", "before"):
             continue
         targets = {anchor[6:]} if anchor.startswith("skill:") else _targets(domain, anchor)
-        twins = [s for s in steps if s is not step and s.domain_skill == step.domain_skill]
-        if step.domain_skill is not None and twins:
+        twins = [
+            s
+            for s in steps
+            if s is not step
+            and s.domain_skill == step.domain_skill
+            and (s.domain_skill is not None or s.text == step.text)
+        ]
+        if twins:
             # "add the cheese after the lettuce. Bread, lettuce, cheese, bread": a rule about a
-            # step said elsewhere, no second step; that one is put in its place.
+            # step said elsewhere, no second step; that one is put in its place. So is a step
+            # no skill covers said in the same words ("paint it after it's bent. Bend it, then
+            # paint it").
             steps.remove(step)
             step = twins[0]
         at = [i for i, s in enumerate(steps) if s.domain_skill in targets and s is not step]

@@ -103,5 +103,8 @@ skills:
     terms: ['top (?:slice|piece)s?(?: of (?:bread|toast))?', 'top bread', 'bread on top',
             'close (?:it|the sandwich)(?: up)?', 'top of the bun', 'top (?:it|the sandwich) off',
             '(?:the )?lid(?: on)?',
-            '^(?:the )?top(?: one)?$']  # "..., and then the top": a list item that is only "the top"
+            '^(?:the )?top(?: one)?$',  # "..., and then the top": a list item that is only "the top"
+            # "put the top on (it)", "then the top goes on", "add the top": the top as the thing
+            # put on, not where something goes ("cheese on top")
+            '(?:the )?top (?:goes |go |back )?on\b', '(?:add|place|put on|pop on|lay on|stick on) the top$']
 tasks: {}

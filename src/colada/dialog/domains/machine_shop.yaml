@@ -35,7 +35,7 @@ vocabulary:
             hole, holes, edges, edge, screws, screw, mm, cm, millimeter, millimeters,
             millimetre, millimetres, centimeter, centimeters, inch, inches, degree, degrees,
             wide, across, diameter, big, size, sized, length, angle, first, next, one, this, that,
-            from, out, up, down, is, do, make, get, these, those, pieces, parts, other,
+            from, out, up, down, is, are, do, make, get, these, those, pieces, parts, other,
             # where the part is taken for its step: "take it to the drill press next"
             take, over, through, goes, go, next, put, run]
 closing_skills: []
