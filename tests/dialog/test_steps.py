@@ -1148,3 +1148,24 @@ def test_a_dropped_step_may_be_counted_with_its_words_matched_up_to_inflection()
 )  # fmt: skip
 def test_steps_put_off_said_again_and_the_top_put_on(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # work said in the passive is a step; one no skill covers is asked about
+        (SHOP, "Cut the bracket, then it is anodized.", ["cut-metal", "?get it anodized"]),
+        (SHOP, "Drill it, then the part is galvanized.", ["drill-hole", "?get the part galvanized"]),
+        (SHOP, "After it had been painted, bend it.", ["?paint it", "bend-sheet"]),
+        (SHOP, "Cut it, then it gets painted.", ["cut-metal", "?paint it"]),
+        # work done already is no step; a state is no work
+        (SHOP, "The sheet is bent already, so just drill it.", ["drill-hole"]),
+        (SHOP, "The holes have already been drilled, so deburr them.", ["deburr-edges"]),
+        (KITCHEN, "The bread is buttered already, so add ham and the top slice.",
+         ["add-ham", "place-top-bread"]),
+        (KITCHEN, "The ham is sliced, add it to the bread.", ["place-bottom-bread", "add-ham"]),
+        (SHOP, "The bracket is finished, just deburr it.", ["deburr-edges"]),
+    ],
+)  # fmt: skip
+def test_work_said_in_the_passive_and_work_done_already(domain, text, expected):
+    assert labels(domain, text) == expected

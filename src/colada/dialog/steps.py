@@ -478,16 +478,29 @@ _NEEDS_THING = re.compile(
     r"^(?:(?:it|this|that|they|these|those|(?:the|this|that|these|those) [a-z]+) )?(?:also |still )?"
     r"(?:needs?|wants?|requires?|should have|must have|gets?) (?P<obj>.+)$"
 )
+# Participles that say how a thing stands, no work done to it: "the bracket is finished".
+_STATES = (
+    r"(?!(?:finished|completed|sorted|needed|required|wanted|supposed|called|used|based|"
+    r"located|meant|expected|allowed|aligned|centred|centered|balanced|tired|bored)\b)"
+)
+# "the sheet is bent already", "the holes have already been drilled": done, no step.
+_ALREADY_DONE = re.compile(
+    r"^(?=.*\balready$|.* already (?:been )?[a-z]+$)"
+    r"(?:it|they|this|that|these|those|(?:the|this|that|these|those)(?: [a-z]+){1,2})"
+    r" (?:is|are|was|were|(?:has|have)(?: already)? been)(?: already)?"
+    r" (?:[a-z]+ed|bent|cut|done|made|sliced)(?: already)?$"
+)
 # "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
 # to be done to it.
 _WISHED = re.compile(
     r"^(?:(?:get|gets|got|getting|had|having) )?"  # "get it sandblasted", "once you've had it ..."
     r"(?P<subj>it|them|this|that|(?:the|this|that)(?: (?!(?:will|would|is|are|was|were|be|been|"
     r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2}) "
-    # a word before the participle that is part of the work's name ("powder coated"), not an
-    # auxiliary: "the holes are drilled" says that the drilling is done
+    # "the holes are drilled", "then it is anodized": the work said in the passive
+    r"(?:(?P<aux>is|are|was|were|(?:has|have|had) been|been|being|gets|got) (?:then |also |now )?)?"
+    # a word before the participle that is part of the work's name ("powder coated")
     r"(?P<pre>(?!(?:be|is|are|was|were|been|being|has|have|had|gets?|got) )[a-z]+ )??"
-    r"(?P<verb>[a-z]+ed|cut|bent)"
+    rf"(?P<verb>{_STATES}[a-z]+ed|cut|bent)"
     r"(?P<rest> (?:in|with|on|onto|into|for|at|to|by|until|before|after)\b.*)?$"
 )
 
@@ -1107,9 +1120,10 @@ def _sentences(text: str) -> list[str]:
 # After the task's noun, what is to be done to it: "(get) the bracket anodized", "the sandwich
 # lightly toasted", "the part bent to 90".
 _DONE_TO_IT = re.compile(
-    r"(?:\s+(?:(?:is|are|needs?|has|have|should|must) (?:to )?be|gets?))?"
+    r"(?:\s+(?:(?:is|are|needs?|has|have|should|must) (?:to )?be|gets?|"
+    r"(?:is|are|was|were|(?:has|have) been)(?: (?:then|also|now))?))?"  # "the part is galvanized"
     r"(?:\s+(?!(?:i|you|we|he|she|they|it|is|are|was|were|will|has|have|had)\b)[a-z]+)?"
-    r"\s+(?:[a-z]+ed|cut|bent)"
+    rf"\s+(?:{_STATES}[a-z]+ed|cut|bent)"
     r"(?:\s+(?:in|with|on|onto|into|to|for|at|by|until|before|after)\b.*)?\s*$"
 )
 
@@ -1400,6 +1414,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     after[1].split()[0] in domain.verbs or clauses.starts_with_action(after[1])
                 ):
                     piece = after[1]  # "after sprinkle some cinnamon": "then", said as "after"
+                if _ALREADY_DONE.match(piece):
+                    continue  # "the sheet is bent already": work done, no step
                 piece = _needs_done(domain, piece)
                 piece = re.sub(
                     r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish|"
