@@ -1260,3 +1260,89 @@ cases:
   - {batch: 16, kind: plain, domain: machine_shop, text: "Drill the holes in the galvanized plate and deburr them.", expect: [DRILL, DEBURR]}
   - {batch: 16, kind: remark, domain: machine_shop, text: "Cut it and drill it. Someone else will weld it tomorrow.", expect: [CUT, DRILL]}
   - {batch: 16, kind: paraphrase, domain: machine_shop, text: "Chop the tube down to 90 mm and knock the burrs off.", expect: [CUT, DEBURR]}
+  # --- batch 17, written 2026-12-25 before any run on it, by a helper that read only this file:
+  # time, order and state. Steps put off or bound in time ("don't X until Y", "not until", "wait
+  # till", "only once", "as soon as", "hold off on", "no X before Y", "right after", "last thing"),
+  # a step said again with a new time or detail (one step, not two), corrections of order, work
+  # told in the passive or as a state (done work is no step, wished work is), unknown steps among
+  # known ones, long chatty and very short requests, and run-on typed or misheard speech.
+  - {batch: 17, kind: timing, domain: kitchen, text: "Don't cut it until the top slice is on. Bread, ham, cheese, bread.", expect: [B, H, C, T, X]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Put the lettuce on, but not until the tomato's down. Bread first, bread last.", expect: [B, O, L, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Wait till the butter's spread before you add any ham. Slice of bread down first, top slice to finish.", expect: [B, U, H, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Only put the top slice on once the cheese and the lettuce are both on the bottom slice.", expect: [B, C, L, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "As soon as the bread's on the plate, butter it, then tomato and the other slice.", expect: [B, U, O, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Bread, cheese, ham, bread, but hold off on the cheese until the ham is on.", expect: [B, H, C, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "No tomato before the lettuce, please: bread, tomato, lettuce, bread.", expect: [B, L, O, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Bread, butter, ham, bread, and cut it right after the top slice goes on.", expect: [B, U, H, T, X]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "No lettuce until after the ham and cheese. Bread, lettuce, ham, cheese, bread.", expect: [B, H, C, L, T]}
+  - {batch: 17, kind: order, domain: kitchen, text: "Put the lettuce on as the very last filling, right before the lid: bread, lettuce, ham, tomato, bread.", expect: [B, H, O, L, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Don't drizzle the honey until the cheese is on. Bread, cheese, honey, bread.", expect: [B, C, "?honey", T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Toast it, but not until it's all put together: bread, ham, cheese, bread.", expect: [B, H, C, T, "?toast"]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Wait until the ham's on before you sprinkle the pepper, then close it. Bread at the bottom.", expect: [B, H, "?sprinkle pepper", T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Bread, cheese, bread, then into the microwave, but only once it's been cut in half.", expect: [B, C, T, X, "?microwave"]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Don't wrap it until it's cut, and don't cut it until it's closed: bread, ham, lettuce, bread.", expect: [B, H, L, T, X, "?wrap"]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Let the cheese melt under the grill before the top slice goes on: bread, ham, cheese, then grill, then bread.", expect: [B, H, C, "?grill", T]}
+  - {batch: 17, kind: order, domain: kitchen, text: "Sprinkle the chives on right after the cheese, before anything else goes on. Bread, cheese, tomato, bread.", expect: [B, C, "?chives", O, T]}
+  - {batch: 17, kind: state, domain: kitchen, text: "The bread's already on the plate and buttered, so just add ham and lettuce and put the top slice on.", expect: [H, L, T]}
+  - {batch: 17, kind: state, domain: kitchen, text: "The bottom slice is down already. Cheese, tomato, then the lid.", expect: [C, O, T]}
+  - {batch: 17, kind: state, domain: kitchen, text: "These slices are buttered already, so just put one on the plate, add cheese, and put the other on top.", expect: [B, C, T]}
+  - {batch: 17, kind: state, domain: kitchen, text: "I've already put the ham on the bottom slice, so all it needs now is cheese, the top slice and a cut.", expect: [C, T, X]}
+  - {batch: 17, kind: state, domain: kitchen, text: "The tomatoes are already sliced and washed, so just bread, tomato, a pinch of salt, bread.", expect: [B, O, "?salt", T]}
+  - {batch: 17, kind: state, domain: kitchen, text: "Someone's already spread pesto on the bottom slice and it's on the plate, so just add tomato and cheese and close it.", expect: [O, C, T]}
+  - {batch: 17, kind: passive, domain: kitchen, text: "Bread on the plate, then it gets buttered, then ham goes on, and the top slice is put on last.", expect: [B, U, H, T]}
+  - {batch: 17, kind: passive, domain: kitchen, text: "Bread down; then the butter's spread, the lettuce is laid on, the top goes on, and it's cut.", expect: [B, U, L, T, X]}
+  - {batch: 17, kind: passive, domain: kitchen, text: "Bread, cheese, tomato, bread, and it should be pressed in the panini machine afterwards.", expect: [B, C, O, T, "?pressed"]}
+  - {batch: 17, kind: passive, domain: kitchen, text: "Bread, ham, bread; the crusts need to be trimmed off once it's closed.", expect: [B, H, T, "?crusts"]}
+  - {batch: 17, kind: selfcorrect, domain: kitchen, text: "Bread, then ham, then cheese, then bread. Hmm, on second thought, do the cheese first and the ham after it.", expect: [B, C, H, T]}
+  - {batch: 17, kind: selfcorrect, domain: kitchen, text: "Put the tomato on after the top slice, no, that's silly, before the top slice, right after the ham. Bread and ham first.", expect: [B, H, O, T]}
+  - {batch: 17, kind: selfcorrect, domain: kitchen, text: "Bread, butter, cheese, bread, and cut it. Wait, no, cut it before you, hmm, no, that doesn't work, cut it after the top slice like normal.", expect: [B, U, C, T, X]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Butter the bread once it's down. Yeah, butter it right after you put it down, then lettuce, then the top slice.", expect: [B, U, L, T]}
+  - {batch: 17, kind: timing, domain: kitchen, text: "Cut it in half. Bread, ham, tomato, bread, and then, like I said, cut it in half at the very end.", expect: [B, H, O, T, X]}
+  - {batch: 17, kind: long, domain: kitchen, text: "Okay, so my train's at half past, so listen carefully: get a slice of bread on the plate, but don't put anything on it until you've spread the butter, then the ham, then some lettuce, and hold off on the top slice until the lettuce is on properly, then cut it, and please don't cut it before the top slice is on or it'll all fall apart.", expect: [B, U, H, L, T, X]}
+  - {batch: 17, kind: long, domain: kitchen, text: "Right, picnic sandwiches again. Toast two slices first. Then one slice on the plate, a smear of mustard, the ham, a few pickles, the other slice, and wrap it in foil, but not until it's been cut in half.", expect: ["?toast", B, "?mustard", H, "?pickles", T, X, "?wrap foil"]}
+  - {batch: 17, kind: long, domain: kitchen, text: "So the bottom slice is already on the plate and I've buttered it myself, you don't need to do either. What I need is the cheese, then tomato, then the top slice, and a cut down the middle once it's closed.", expect: [C, O, T, X]}
+  - {batch: 17, kind: short, domain: kitchen, text: "bread, tomato, bread, cut when done", expect: [B, O, T, X]}
+  - {batch: 17, kind: short, domain: kitchen, text: "Bread's down and buttered. Ham, lid.", expect: [H, T]}
+  - {batch: 17, kind: typo, domain: kitchen, text: "dont put the chese on til the hams on bread chese ham bread", expect: [B, H, C, T]}
+  - {batch: 17, kind: typo, domain: kitchen, text: "butter the bred as soon as its on the plat then tomatoe then the othr slice", expect: [B, U, O, T]}
+  - {batch: 17, kind: typo, domain: kitchen, text: "bread ham then mayo but only after the ham then bread and cut it aftr", expect: [B, H, "?mayo", T, X]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Drill the holes and screw the cover on, but don't put the screws in until the holes are deburred.", expect: [DRILL, DEBURR, FASTEN]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Bend it, but not until the holes are drilled.", expect: [DRILL, BEND]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Wait till it's cut to length before you drill anything.", expect: [CUT, DRILL]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "As soon as it's off the saw, take the burrs off.", expect: [CUT, DEBURR]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Hold off on the bend until the edges are filed, then bolt it on.", expect: [DEBURR, BEND, FASTEN]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "No drilling before the bend, please. Drill it and bend it.", expect: [BEND, DRILL]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Fasten it right after the bend, then drill the inspection hole last thing.", expect: [BEND, FASTEN, DRILL]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Drill it right after you cut it, and only then bend it.", expect: [CUT, DRILL, BEND]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Hold off on fastening until after the last bend; there are two bends, the first at 45 and the second at 90.", expect: [BEND, BEND, FASTEN]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Don't paint it until it's bent and deburred.", expect: [BEND, DEBURR, "?paint"]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Tap the holes, but not until they've been drilled and deburred.", expect: [DRILL, DEBURR, "?tap"]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Weld the tab on as soon as the plate's cut, then drill it.", expect: [CUT, "?weld", DRILL]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Wait till the welds have cooled before you grind them flush, then deburr.", expect: ["?grind", DEBURR]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Don't countersink the holes until they're drilled, obviously, and screw the panel on right after.", expect: [DRILL, "?countersink", FASTEN]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Engrave the serial number only once everything else is done: cut, drill, deburr.", expect: [CUT, DRILL, DEBURR, "?engrave"]}
+  - {batch: 17, kind: order, domain: machine_shop, text: "Polish it last thing, after it's been bent and screwed together.", expect: [BEND, FASTEN, "?polish"]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Deburr it. And the deburring should be the last thing, after you've drilled it.", expect: [DRILL, DEBURR]}
+  - {batch: 17, kind: timing, domain: machine_shop, text: "Bend the flange and drill two holes. The bend, that's 90 degrees, comes after the holes, by the way.", expect: [DRILL, BEND]}
+  - {batch: 17, kind: state, domain: machine_shop, text: "The holes are already drilled, so just deburr them and bolt it down.", expect: [DEBURR, FASTEN]}
+  - {batch: 17, kind: state, domain: machine_shop, text: "It's already been cut to size and deburred; all it needs is a 90 degree bend.", expect: [BEND]}
+  - {batch: 17, kind: state, domain: machine_shop, text: "The plate's been anodized already, so don't touch the finish; just drill it and screw it on.", expect: [DRILL, FASTEN]}
+  - {batch: 17, kind: state, domain: machine_shop, text: "The sheet has been sheared and bent already. It still needs drilling, and then the cover gets fastened.", expect: [DRILL, FASTEN]}
+  - {batch: 17, kind: state, domain: machine_shop, text: "The thread's cut already, so just drill the cross hole and deburr it.", expect: [DRILL, DEBURR]}
+  - {batch: 17, kind: state, domain: machine_shop, text: "It's been heat treated already, so don't bend it; just drill it and deburr.", expect: [DRILL, DEBURR]}
+  - {batch: 17, kind: passive, domain: machine_shop, text: "Cut it to 300, and then it's anodized.", expect: [CUT, "?anodized"]}
+  - {batch: 17, kind: passive, domain: machine_shop, text: "First the bar gets sawn in half, then the edges get filed, then a hole is drilled in each piece.", expect: [CUT, DEBURR, DRILL]}
+  - {batch: 17, kind: passive, domain: machine_shop, text: "Bend it to 45; it should be painted afterwards, and the screws go in once the paint's dry.", expect: [BEND, "?painted", FASTEN]}
+  - {batch: 17, kind: passive, domain: machine_shop, text: "After it's cut, it needs to be degreased, and then it gets drilled.", expect: [CUT, "?degreased", DRILL]}
+  - {batch: 17, kind: selfcorrect, domain: machine_shop, text: "Drill it, deburr it, bend it. Actually, do the bend before the drilling.", expect: [BEND, DRILL, DEBURR]}
+  - {batch: 17, kind: selfcorrect, domain: machine_shop, text: "Cut it to 200. No, make that 250, cut it to 250, then deburr.", expect: [CUT, DEBURR]}
+  - {batch: 17, kind: selfcorrect, domain: machine_shop, text: "Bolt it on, then bend it. Wait, no, that won't work, bend it first and bolt it on after.", expect: [BEND, FASTEN]}
+  - {batch: 17, kind: long, domain: machine_shop, text: "Okay, this is the hinge plate for the gate. Cut it from the 3 mm stock, 120 by 60, and don't even think about drilling until it's been deburred all round, because the last lot jammed in the jig. Then three holes along the long edge, then it gets galvanized, and the hinge is only screwed on once the galvanizing's back.", expect: [CUT, DEBURR, DRILL, "?galvanized", FASTEN]}
+  - {batch: 17, kind: long, domain: machine_shop, text: "So the frame's already welded and the holes are already in from yesterday, but nobody deburred them, so do that first, then bend the two tabs up, and fasten the panel last thing before you go home.", expect: [DEBURR, BEND, FASTEN]}
+  - {batch: 17, kind: long, domain: machine_shop, text: "Right, here's the job: measure and mark the bar, cut it at the mark, and then, once it's cool enough to handle, file the ends. Hold off on the drilling until I've checked the length, then drill two holes and screw it to the rail.", expect: ["?measure", "?mark", CUT, DEBURR, DRILL, FASTEN]}
+  - {batch: 17, kind: short, domain: machine_shop, text: "Already cut. Drill and deburr.", expect: [DRILL, DEBURR]}
+  - {batch: 17, kind: short, domain: machine_shop, text: "Bend it, paint it after.", expect: [BEND, "?paint"]}
+  - {batch: 17, kind: short, domain: machine_shop, text: "Fasten it once it's bent.", expect: [BEND, FASTEN]}
+  - {batch: 17, kind: typo, domain: machine_shop, text: "dont drill it til its bent bend it first then drill then screw it on", expect: [BEND, DRILL, FASTEN]}
+  - {batch: 17, kind: typo, domain: machine_shop, text: "deburr the edjes as soon as youve cut it then powdercoat it", expect: [CUT, DEBURR, "?powdercoat"]}
+  - {batch: 17, kind: typo, domain: machine_shop, text: "cut the tueb then wait til it cools then braze the end on then drill", expect: [CUT, "?braze", DRILL]}
