@@ -1169,3 +1169,43 @@ def test_steps_put_off_said_again_and_the_top_put_on(domain, text, expected):
 )  # fmt: skip
 def test_work_said_in_the_passive_and_work_done_already(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # held back for the person's say-so is no step put off; a wait the robot cannot see
+        # is left as said
+        (SHOP, "Cut the metal and don't drill until I tell you.", ["cut-metal"]),
+        (KITCHEN, "Bread, ham, and don't cut it until I tell you.", ["place-bottom-bread", "add-ham"]),
+        (SHOP, "Cut it to 100 mm, but don't bend it until I've checked it.", ["cut-metal"]),
+        (SHOP, "Do not bend it till it's cooled down. Cut it, then bend it.",
+         ["cut-metal", "bend-sheet"]),
+        (KITCHEN, "Don't add the tomato until right before the top slice. Bread, ham, tomato, bread.",
+         ["place-bottom-bread", "add-ham", "add-tomato", "place-top-bread"]),
+        # an until clause that names work keeps it
+        (SHOP, "Wait until it's been cut, then drill it.", ["cut-metal", "drill-hole"]),
+        # a step on another thing, or with other slots, is another step
+        (KITCHEN, "Bread, butter, ham, then butter the top slice before you put it on.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "spread-butter", "place-top-bread"]),
+        (SHOP, "Drill a 6 mm hole, bend it, and drill an 8 mm hole after you bend it.",
+         ["drill-hole", "bend-sheet", "drill-hole"]),
+        (KITCHEN, "Bread, cheese, ham, and more cheese after the ham, then bread.",
+         ["place-bottom-bread", "add-cheese", "add-ham", "add-cheese", "place-top-bread"]),
+        # more about the main clause's step after the clause stays with it
+        (SHOP, "Drill it before you bend it, 6 mm holes.", ["drill-hole", "bend-sheet"]),
+        # "on top on the ham" is a place
+        (KITCHEN, "Bread, ham, then put cheese on top on the ham, then bread.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # a passive that says how a thing stands, or what was done, is no step
+        (SHOP, "It has been cut. Drill it.", ["drill-hole"]),
+        (SHOP, "The edges were deburred by hand, bend it.", ["bend-sheet"]),
+        (SHOP, "The part is clamped in the vise, now drill it.", ["drill-hole"]),
+        (SHOP, "The steel is cold rolled, cut it to 200 mm.", ["cut-metal"]),
+        (SHOP, "It was cut yesterday, now bend it.", ["bend-sheet"]),
+        (SHOP, "It's already bent, so drill two holes.", ["drill-hole"]),
+        (SHOP, "Cut the bracket, and then it's powder coated.", ["cut-metal", "?get it powder coated"]),
+    ],
+)  # fmt: skip
+def test_the_review_of_put_off_restated_and_passive_steps(domain, text, expected):
+    assert labels(domain, text) == expected

@@ -483,21 +483,35 @@ _STATES = (
     r"(?!(?:finished|completed|sorted|needed|required|wanted|supposed|called|used|based|"
     r"located|meant|expected|allowed|aligned|centred|centered|balanced|tired|bored)\b)"
 )
-# "the sheet is bent already", "the holes have already been drilled": done, no step.
-_ALREADY_DONE = re.compile(
-    r"^(?=.*\balready$|.* already (?:been )?[a-z]+$)"
+_SEQUENCE = re.compile(r"(?:and )?(?:then|next|after that|afterwards|later)\b")
+# "the sheet is bent already", "the holes have already been drilled", "it's cut already":
+# done, no step.
+_DONE_SUBJECT = (
     r"(?:it|they|this|that|these|those|(?:the|this|that|these|those)(?: [a-z]+){1,2})"
-    r" (?:is|are|was|were|(?:has|have)(?: already)? been)(?: already)?"
-    r" (?:[a-z]+ed|bent|cut|done|made|sliced)(?: already)?$"
+    r"(?:'s|'re|'ve)?"
+)
+_ALREADY_DONE = re.compile(
+    r"^(?=.*\balready\b)"
+    + _DONE_SUBJECT
+    + r"(?: (?:is|are|was|were|(?:has|have)(?: already)? been))?(?: already)?(?: been)?"
+    r" (?:[a-z]+ed|bent|cut|done|made|sliced)(?: already)?(?: (?:by|in|to|from|on|at|for)\b.*)?$"
+)
+# "it was cut yesterday", "the edges were deburred by hand": done before, said as what is
+# (unless the plan goes on to it: "then it was painted" is no way to ask for work).
+_DONE_BEFORE = re.compile(
+    "^" + _DONE_SUBJECT + r"(?: (?:was|were|(?:has|have|had) been)|(?<='s) been|(?<='ve) been)"
+    r" (?:[a-z]+ed|bent|cut|done|made)\b.*$"
 )
 # "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
 # to be done to it.
 _WISHED = re.compile(
     r"^(?:(?:get|gets|got|getting|had|having) )?"  # "get it sandblasted", "once you've had it ..."
     r"(?P<subj>it|them|this|that|(?:the|this|that)(?: (?!(?:will|would|is|are|was|were|be|been|"
-    r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2}) "
-    # "the holes are drilled", "then it is anodized": the work said in the passive
-    r"(?:(?P<aux>is|are|was|were|(?:has|have|had) been|been|being|gets|got) (?:then |also |now )?)?"
+    r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2})(?:'s)? "
+    # "then it is anodized", "it gets painted": the work said in the passive (only work when
+    # the plan goes on to it or it is a time, see _needs_done; "it was cut" is done)
+    r"(?:(?P<aux>is|are|was|were|(?:has|have|had) been|been|being|gets|got) "
+    r"(?P<seq>then |also |next |afterwards )?)?"
     # a word before the participle that is part of the work's name ("powder coated")
     r"(?P<pre>(?!(?:be|is|are|was|were|been|being|has|have|had|gets?|got) )[a-z]+ )??"
     rf"(?P<verb>{_STATES}[a-z]+ed|cut|bent)"
@@ -514,13 +528,22 @@ _WORK_GIVEN = re.compile(
 )
 
 
-def _needs_done(domain: Domain, piece: str) -> str:
+def _needs_done(domain: Domain, piece: str, sequenced: bool = True) -> str:
     """ "it needs two holes drilled" as the instruction it is: "drill two holes"; and "(I want)
-    it toasted" as "toast it", also with a verb the domain lacks (an unknown step)."""
+    it toasted" as "toast it", also with a verb the domain lacks (an unknown step).
+
+    A passive ("it is anodized") is work only when `sequenced` (led by "then", or a clause of
+    time) or said with "then"/"gets": "the part is clamped in the vise" is how it stands."""
     m = _NEEDS.match(piece)
     if m and m["aux"].startswith("get") and not m["verb"].endswith("ed"):
         m = None  # "it gets boring": how it is, no work ("it gets deburred" is)
     wished = None if m else _WISHED.match(piece)
+    if (
+        wished
+        and wished["aux"]
+        and not (sequenced or wished["seq"] or wished["aux"] in ("gets", "got"))
+    ):
+        wished = None
     thing = None if m or wished else _NEEDS_THING.match(piece)
     if thing and not _find_spans(domain, thing["obj"]) and _made_spans(domain, thing["obj"]):
         return thing["obj"]
@@ -571,9 +594,15 @@ _LEFT_UNDONE = re.compile(r"\bleave (it|them|(?:the|this|that) [a-z]+) un([a-z]+
 _PUT_OFF = re.compile(
     r"\b(?:don't|do not|dont|never)\s+"
     r"(?!(?:stop|wait|worry|rush|hurry|go|start|begin|move|touch|forget|leave)\b)"
-    r"([^,.;:!?]+?)\s+(?:until|till|'til)(?: after)?\b"
+    r"(?P<step>[^,.;:!?]+?)\s+(?:until|till|'til)(?: after)?\s+(?P<when>[^,.;:!?]+)"
 )
-_NOT_UNTIL = re.compile(r"\bnot\s+(?:until|till|'til)(?: after)?\b")
+_NOT_UNTIL = re.compile(r"\bnot\s+(?:until|till|'til)(?: after)?\s+(?P<when>[^,.;:!?]+)")
+# ... until the person says so: held back for now, not put off ("don't drill until I tell you").
+# "until right before the top slice" is a place, which the plan edits read.
+_SAY_SO = re.compile(
+    r"^(?:i|i'[a-z]+|we|we'[a-z]+|you hear|you get the|told|further notice|then|later|"
+    r"(?:right |just )?before)\b"
+)
 
 
 def _run_on(domain: Domain, text: str) -> str:
@@ -593,7 +622,24 @@ def _left_undone(domain: Domain, text: str) -> str:
         verb = next((w for w in stems if w in domain.verbs or _find_spans(domain, w)), None)
         return f"don't {verb} {m[1]}" if verb else m[0]
 
-    text = _NOT_UNTIL.sub("after", _PUT_OFF.sub(r"\1 after", text))
+    def put_off(m: re.Match[str]) -> str:
+        when = m["when"]
+        # only until what a step names ("until it's bent"): "until it's cooled down" is a
+        # wait the robot cannot see, left as said
+        said = re.sub(r"\b(it|that)'s\b", r"\1 is", when)
+        done = [w for w in words(said) if w.endswith("ed")]
+        named = (
+            _targets(domain, said)
+            or any(  # "until it's closed": "close it"
+                _targets(domain, f"{stem} it") for w in done for stem in (w[:-1], w[:-2], w[:-3])
+            )
+        )
+        if _SAY_SO.match(when) or not named:
+            return m[0]
+        step = m.groupdict().get("step")
+        return f"{step} after {when}" if step else f"after {when}"
+
+    text = _NOT_UNTIL.sub(put_off, _PUT_OFF.sub(put_off, text))
     return _LEFT_UNDONE.sub(undone, text)
 
 
@@ -1238,11 +1284,17 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
                 if obj and not _PRONOUN.search(obj) and len(obj.split()) <= 3:
                     pair[k] = _PRONOUN.sub(obj, a, count=1)
         sub = first if parts.clause_first else then
+        if parts.tail and not (
+            _targets(domain, parts.tail) - _targets(domain, then if parts.clause_first else first)
+        ):
+            # "drill it before you bend it, 6 mm holes": more about the main clause's step
+            pair[0 if not parts.clause_first else 1] += ", " + parts.tail
+            parts = replace(parts, tail="")
         if parts.lead:
             out.append((parts.lead, "", -1))
         # "make sure it's cut before you bring it over": only a time; so is what a step goes
         # on until ("buff it until it shines", "don't stop until it's fully bent")
-        if parts.mark == "until" or (_DELIVER.match(sub) and not _find_spans(domain, sub)):
+        if (parts.mark == "until" or _DELIVER.match(sub)) and not _find_spans(domain, sub):
             out.append((then if parts.clause_first else first, "", -1))
             if parts.tail:
                 out.append((parts.tail, "", -1))
@@ -1360,10 +1412,13 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 else 0
             )
             cursor = 0  # where in the chunk the last piece ended: what separates the next
+            # the plan goes on to it: "..., then it's anodized" (a chunk starts at its "then")
+            led = _SEQUENCE.match(chunk)
             for n, piece in enumerate(_with_split(domain, _SPLIT.split(chunk))):
                 piece = (piece or "").strip(" ,")
                 if not piece:
                     continue
+                led = led if n <= 1 else _SEQUENCE.match(piece)
                 at = chunk.find(piece, cursor)
                 joined = at > 0 and chunk[cursor:at].strip(" ") == "and"
                 cursor = at + len(piece) if at >= 0 else cursor
@@ -1414,9 +1469,11 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     after[1].split()[0] in domain.verbs or clauses.starts_with_action(after[1])
                 ):
                     piece = after[1]  # "after sprinkle some cinnamon": "then", said as "after"
-                if _ALREADY_DONE.match(piece):
-                    continue  # "the sheet is bent already": work done, no step
-                piece = _needs_done(domain, piece)
+                if _ALREADY_DONE.match(piece) or (
+                    part == "" and not led and _DONE_BEFORE.match(piece)
+                ):
+                    continue  # "the sheet is bent already", "it was cut yesterday": done
+                piece = _needs_done(domain, piece, sequenced=bool(led) or part != "")
                 piece = re.sub(
                     r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish|"
                     rf"{_BEFORE_ALL})$",
@@ -2008,7 +2065,7 @@ def parse_steps(
             if entries and item.clause[2] != "sub":  # "before you pack it, oil it": the oiling
                 previous_at = len(found)
             found += entries
-    steps = _said_once(domain, _order(domain, _references_dropped(found, clause_of)))
+    steps = _said_once(domain, _order(domain, _references_dropped(domain, found, clause_of)))
     return [fill_slots(domain, s) for s in steps], ignored
 
 
@@ -2024,10 +2081,23 @@ def _said_once(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:
 
 
 # A step said again on purpose: "more cheese", "drill it again", "another coat".
-_AGAIN = re.compile(r"\b(?:again|more|another|second|twice|extra)\b")
+_AGAIN = re.compile(r"\b(?:again|more|another|second|twice|extra|other|next)\b")
+# A step on another thing than the one said before: "butter the top slice before it goes on".
+_OTHER_THING = re.compile(r"\b(?:top|bottom|both|each)\b")
+
+
+def _same_step(domain: Domain, a: StepIntent, b: StepIntent) -> bool:
+    """The same step said twice: one skill with the same slots ("a 6 mm hole" is another hole
+    than "an 8 mm hole"), or a step no skill covers in the same words."""
+    if a.domain_skill != b.domain_skill:
+        return False
+    if a.domain_skill is None:
+        return a.text == b.text
+    return dict(fill_slots(domain, a).slots) == dict(fill_slots(domain, b).slots)
 
 
 def _references_dropped(
+    domain: Domain,
     found: list[tuple[StepIntent, int, tuple[str, str]]],
     clause_of: Mapping[int, tuple[int, int, str]],
 ) -> list[tuple[StepIntent, int, tuple[str, str]]]:
@@ -2042,7 +2112,8 @@ def _references_dropped(
     out = list(found)
     for step, _, _ in found:
         sentence, pair, part = clause_of.get(id(step), (-1, -1, ""))
-        if part not in ("after", "before") or _AGAIN.search(step.text):
+        said = step.detail or step.text
+        if part not in ("after", "before") or _AGAIN.search(said) or _OTHER_THING.search(said):
             continue
         at = next(i for i, e in enumerate(out) if e[0] is step)
         out = [
@@ -2052,8 +2123,7 @@ def _references_dropped(
                 i < at
                 and clause_of.get(id(e[0]), (-1, -1, ""))[0] == sentence
                 and clause_of.get(id(e[0]), (-1, -1, ""))[1] != pair
-                and e[0].domain_skill == step.domain_skill
-                and (step.domain_skill is not None or e[0].text == step.text)
+                and _same_step(domain, e[0], step)
             )
         ]
     for step, _, _ in found:
@@ -2103,11 +2173,10 @@ def _order(
         twins = [
             s
             for s in steps
-            if s is not step
-            and s.domain_skill == step.domain_skill
-            and (s.domain_skill is not None or s.text == step.text)
+            # "drill an 8 mm hole after you bend it" is no rule about the 6 mm one
+            if s is not step and _same_step(domain, s, step)
         ]
-        if twins:
+        if twins and not _AGAIN.search(step.detail or step.text):
             # "add the cheese after the lettuce. Bread, lettuce, cheese, bread": a rule about a
             # step said elsewhere, no second step; that one is put in its place. So is a step
             # no skill covers said in the same words ("paint it after it's bent. Bend it, then

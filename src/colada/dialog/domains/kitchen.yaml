@@ -106,5 +106,6 @@ skills:
             '^(?:the )?top(?: one)?$',  # "..., and then the top": a list item that is only "the top"
             # "put the top on (it)", "then the top goes on", "add the top": the top as the thing
             # put on, not where something goes ("cheese on top")
-            '(?:the )?top (?:goes |go |back )?on\b', '(?:add|place|put on|pop on|lay on|stick on) the top$']
+            '(?<!on )(?<!at )(?<!is )the top (?:goes |go |back )?on\b',
+            '(?:add|place|put on|pop on|lay on|stick on) the top$']
 tasks: {}
