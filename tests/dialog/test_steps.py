@@ -1209,3 +1209,26 @@ def test_work_said_in_the_passive_and_work_done_already(domain, text, expected):
 )  # fmt: skip
 def test_the_review_of_put_off_restated_and_passive_steps(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # how things stand before the steps is no step; the same words as a time are one
+        (KITCHEN, "The bread is on the plate, now add ham and the top slice.",
+         ["add-ham", "place-top-bread"]),
+        (KITCHEN, "I've buttered it myself, so just ham and the top slice.",
+         ["add-ham", "place-top-bread"]),
+        (SHOP, "It's already been cut and deburred, just bend it.", ["bend-sheet"]),
+        (KITCHEN, "As soon as the bread's on the plate, butter it, then ham.",
+         ["place-bottom-bread", "spread-butter", "add-ham"]),
+        (KITCHEN, "Once the bread is on the plate, spread butter, then add ham, then bread on top.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread on the plate, ham, bread.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Cut it, and deburred edges please.", ["cut-metal", "deburr-edges"]),
+        # "all it needs now is ...": the steps
+        (SHOP, "All it needs now is a bend and two holes.", ["bend-sheet", "drill-hole"]),
+    ],
+)  # fmt: skip
+def test_how_things_stand_and_all_it_needs(domain, text, expected):
+    assert labels(domain, text) == expected

@@ -202,6 +202,12 @@ def _said_when(said: str, when: str, work: str, gerund: str) -> str:
     return f"{when}, the {work}" if gerund in _ING_NOUNS else f"{when}, do the {work}"
 
 
+_ALL_IT_NEEDS = re.compile(
+    r"\b(?:all|what) (?:it|this|that|i|we|you) (?:still |really )?(?:needs?|wants?|requires?)"
+    r"(?: now| then| still)? is\b"
+)
+
+
 def _unsaid(domain: Domain, text: str) -> str:
     """The utterance without what is said around the steps rather than as one (who is spoken
     to, teaching talk, a clause broken off and begun again, a tolerance, a word stammered:
@@ -209,6 +215,8 @@ def _unsaid(domain: Domain, text: str) -> str:
     work order's operations in their order, "final step:", "would you mind spreading", "do the
     polishing", "skip the ham and the cheese", "make sure it's cut")."""
     text = _RESTART.sub(" ", _TEACHING.sub(" ", _VOCATIVE.sub("", text)))
+    # "all it needs now is cheese and the top slice", "what I need is ...": the steps
+    text = _ALL_IT_NEEDS.sub("", text)
     # "Work order 4471.": which job it is, before its operations
     text = re.sub(
         r"\b(?:work order|job number|job no|order number|ticket)(?: number| no)? ?#?\d+\b[.:,]?",
@@ -483,7 +491,10 @@ _STATES = (
     r"(?!(?:finished|completed|sorted|needed|required|wanted|supposed|called|used|based|"
     r"located|meant|expected|allowed|aligned|centred|centered|balanced|tired|bored)\b)"
 )
-_SEQUENCE = re.compile(r"(?:and )?(?:then|next|after that|afterwards|later)\b")
+# "then ...", "once ...": led to by the plan or said as a time, no state of things
+_SEQUENCE = re.compile(
+    r"(?:and )?(?:then|next|after that|afterwards|later|once|as soon as|when|after|before)\b"
+)
 # "the sheet is bent already", "the holes have already been drilled", "it's cut already":
 # done, no step.
 _DONE_SUBJECT = (
@@ -491,10 +502,19 @@ _DONE_SUBJECT = (
     r"(?:'s|'re|'ve)?"
 )
 _ALREADY_DONE = re.compile(
-    r"^(?=.*\balready\b)"
+    r"^(?=.*\balready\b)(?:"
     + _DONE_SUBJECT
     + r"(?: (?:is|are|was|were|(?:has|have)(?: already)? been))?(?: already)?(?: been)?"
-    r" (?:[a-z]+ed|bent|cut|done|made|sliced)(?: already)?(?: (?:by|in|to|from|on|at|for)\b.*)?$"
+    r" (?:(?:[a-z]+ed|bent|cut|done|made|sliced)(?: already)?(?: (?:by|in|to|from|on|at|for)\b.*)?"
+    r"|(?:on|in|down)\b.*)"  # "the bread's already on the plate"
+    r"|i(?:'ve| have) already [a-z]+\b.*)$"  # "i've already put the ham on"
+)
+# "the bread's down", "the bread is on the plate", "i've buttered it myself": how things
+# stand, said before the steps (not led by "then": "then the bread is on" is no state).
+_STANDS = re.compile(
+    r"^(?:(?:the )?(?:[a-z]+ )?(?:bread|slice|sandwich|part|sheet|plate|bar|bracket)"
+    r"(?:'s| is| are) (?:already )?(?:down|on the plate|in place|on the bench|in the vise)"
+    r"|i(?:'ve| have) (?:already )?(?:[a-z]+ed|put|done|cut|spread|made) (?:it|them)\b.*)$"
 )
 # "it was cut yesterday", "the edges were deburred by hand": done before, said as what is
 # (unless the plan goes on to it: "then it was painted" is no way to ask for work).
@@ -706,6 +726,13 @@ def normalize(text: str) -> str:
         t = re.sub(r"(?:^|\s)(?:step\s+)?\d{1,2}\)\s+", ". ", t)
     t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
     t = re.sub(r"\bprior to\b", "before", t)
+    # "the bread's on the plate": a thing's state, not its owner ("it's" stays as said)
+    t = re.sub(
+        r"\b(?!(?:it|that|what|there|here|let|he|she|who|one)')([a-z]+)'s "
+        r"(?=(?:on|down|in|off|already|been|done|ready|there|cut|bent)\b)",
+        r"\1 is ",
+        t,
+    )
     t = re.sub(r"\s+[-–—]+\s+", ", ", t)  # a dash between words is a pause
     t = re.sub(r"\s*:\s*", ": ", t)  # a colon ends a request ("a ham sandwich: bread, ...")
     t = re.sub(r"(?m)^\s*(?:\d+[.)]|[-•])\s+", ". ", t)  # numbered or bulleted lists
@@ -1256,9 +1283,13 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
         first, then = (
             # "after it's been cut": what is done to the thing, as "it is cut" says it
             re.sub(
-                r"\b(?:is|has|have|had|was|were) been\b",
-                "is",
-                re.sub(r"\b(it|that)'s\b", r"\1 is", _SUBJECT.sub("", p.strip(" ,"))),
+                r"(?:\s(?:is|has|have|had|was|were)|'s|'ve|'re) been\b",
+                " is",
+                re.sub(
+                    r"\b(they|these|those)(?:'ve| have| had| were|'re) been\b",
+                    r"\1 are",
+                    re.sub(r"\b(it|that)'s\b", r"\1 is", _SUBJECT.sub("", p.strip(" ,"))),
+                ),
             )
             for p in (parts.first, parts.then)
         )
@@ -1414,6 +1445,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
             cursor = 0  # where in the chunk the last piece ended: what separates the next
             # the plan goes on to it: "..., then it's anodized" (a chunk starts at its "then")
             led = _SEQUENCE.match(chunk)
+            done_before = False
             for n, piece in enumerate(_with_split(domain, _SPLIT.split(chunk))):
                 piece = (piece or "").strip(" ,")
                 if not piece:
@@ -1469,10 +1501,16 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     after[1].split()[0] in domain.verbs or clauses.starts_with_action(after[1])
                 ):
                     piece = after[1]  # "after sprinkle some cinnamon": "then", said as "after"
-                if _ALREADY_DONE.match(piece) or (
-                    part == "" and not led and _DONE_BEFORE.match(piece)
+                done_piece = _ALREADY_DONE.match(piece) or (
+                    part == "" and not led and (_DONE_BEFORE.match(piece) or _STANDS.match(piece))
+                )
+                # "it's already been cut and deburred": the participle after it is done too
+                if done_piece or (
+                    done_before and re.fullmatch(r"(?:and )?(?:[a-z]+ed|bent|cut)", piece)
                 ):
+                    done_before = True
                     continue  # "the sheet is bent already", "it was cut yesterday": done
+                done_before = False
                 piece = _needs_done(domain, piece, sequenced=bool(led) or part != "")
                 piece = re.sub(
                     r"\s+(?:at the (?:very )?(?:start|end)|first|last|in the end|to finish|"
