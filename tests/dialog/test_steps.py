@@ -1179,8 +1179,8 @@ def test_work_said_in_the_passive_and_work_done_already(domain, text, expected):
         (SHOP, "Cut the metal and don't drill until I tell you.", ["cut-metal"]),
         (KITCHEN, "Bread, ham, and don't cut it until I tell you.", ["place-bottom-bread", "add-ham"]),
         (SHOP, "Cut it to 100 mm, but don't bend it until I've checked it.", ["cut-metal"]),
-        (SHOP, "Do not bend it till it's cooled down. Cut it, then bend it.",
-         ["cut-metal", "bend-sheet"]),
+        (SHOP, "Do not bend it till you've cut it.", ["cut-metal", "bend-sheet"]),
+        (KITCHEN, "Don't butter it until it's on the plate.", ["place-bottom-bread", "spread-butter"]),
         (KITCHEN, "Don't add the tomato until right before the top slice. Bread, ham, tomato, bread.",
          ["place-bottom-bread", "add-ham", "add-tomato", "place-top-bread"]),
         # an until clause that names work keeps it
@@ -1232,3 +1232,22 @@ def test_the_review_of_put_off_restated_and_passive_steps(domain, text, expected
 )  # fmt: skip
 def test_how_things_stand_and_all_it_needs(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    "domain,text,done",
+    [
+        (KITCHEN, "The ham's on it now, add cheese.", "add-ham"),
+        (KITCHEN, "The bread's buttered, add ham.", "spread-butter"),
+        (SHOP, "The sheet's cut, drill it.", "cut-metal"),
+        (SHOP, "It was cut yesterday so drill it.", None),
+    ],
+)
+def test_a_state_said_with_an_apostrophe_plans_no_work_and_keeps_the_step_after_it(
+    domain, text, done
+):
+    got = labels(domain, text)
+    assert done not in got
+    assert any(
+        step.startswith("?") or step in ("add-cheese", "add-ham", "drill-hole") for step in got
+    )

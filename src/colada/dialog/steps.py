@@ -501,33 +501,36 @@ _DONE_SUBJECT = (
     r"(?:it|they|this|that|these|those|(?:the|this|that|these|those)(?: [a-z]+){1,2})"
     r"(?:'s|'re|'ve)?"
 )
+# What may follow a state or done work in its piece; a "so"/"now"/"and" goes on to a step
+# ("it was cut yesterday so drill it"), which no state swallows.
+_NO_STEP_AFTER = r"(?:(?!\b(?:so|now|then|and|but|just)\b).)*"
 _ALREADY_DONE = re.compile(
     r"^(?=.*\balready\b)(?:"
     + _DONE_SUBJECT
-    + r"(?: (?:is|are|was|were|(?:has|have)(?: already)? been))?(?: already)?(?: been)?"
-    r" (?:(?:[a-z]+ed|bent|cut|done|made|sliced)(?: already)?(?: (?:by|in|to|from|on|at|for)\b.*)?"
-    r"|(?:on|in|down)\b.*)"  # "the bread's already on the plate"
-    r"|i(?:'ve| have) already [a-z]+\b.*)$"  # "i've already put the ham on"
+    + rf"(?: (?:is|are|was|were|(?:has|have)(?: already)? been))?(?: already)?(?: been)?"
+    rf" (?:(?:[a-z]+ed|bent|cut|done|made|sliced)(?: already)?(?: (?:by|in|to|from|on|at|for)\b{_NO_STEP_AFTER})?"
+    rf"|(?:on|in|down)\b{_NO_STEP_AFTER})"  # "the bread's already on the plate"
+    rf"|i(?:'ve| have) already [a-z]+\b{_NO_STEP_AFTER})$"  # "i've already put the ham on"
 )
 # "the bread's down", "the bread is on the plate", "i've buttered it myself": how things
 # stand, said before the steps (not led by "then": "then the bread is on" is no state).
 _STANDS = re.compile(
-    r"^(?:(?:the )?(?:[a-z]+ )?(?:bread|slice|sandwich|part|sheet|plate|bar|bracket)"
-    r"(?:'s| is| are) (?:already )?(?:down|on the plate|in place|on the bench|in the vise)"
-    r"|i(?:'ve| have) (?:already )?(?:[a-z]+ed|put|done|cut|spread|made) (?:it|them)\b.*)$"
+    rf"^(?:(?:the )?(?:[a-z]+ )?(?:bread|slice|sandwich|part|sheet|plate|bar|bracket)"
+    rf"(?:'s| is| are) (?:already )?(?:down|on the plate|in place|on the bench|in the vise)"
+    rf"|i(?:'ve| have) (?:already )?(?:[a-z]+ed|put|done|cut|spread|made) (?:it|them)\b{_NO_STEP_AFTER})$"
 )
 # "it was cut yesterday", "the edges were deburred by hand": done before, said as what is
 # (unless the plan goes on to it: "then it was painted" is no way to ask for work).
 _DONE_BEFORE = re.compile(
-    "^" + _DONE_SUBJECT + r"(?: (?:was|were|(?:has|have|had) been)|(?<='s) been|(?<='ve) been)"
-    r" (?:[a-z]+ed|bent|cut|done|made)\b.*$"
+    "^" + _DONE_SUBJECT + rf"(?: (?:was|were|(?:has|have|had) been)|(?<='s) been|(?<='ve) been)"
+    rf" (?:[a-z]+ed|bent|cut|done|made)\b{_NO_STEP_AFTER}$"
 )
 # "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
 # to be done to it.
 _WISHED = re.compile(
     r"^(?:(?:get|gets|got|getting|had|having) )?"  # "get it sandblasted", "once you've had it ..."
     r"(?P<subj>it|them|this|that|(?:the|this|that)(?: (?!(?:will|would|is|are|was|were|be|been|"
-    r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2})(?:'s)? "
+    r"has|have|had|can|could|should|must|gets?|got)\b)[a-z]+){1,2})(?P<contracted>'s)? "
     # "then it is anodized", "it gets painted": the work said in the passive (only work when
     # the plan goes on to it or it is a time, see _needs_done; "it was cut" is done)
     r"(?:(?P<aux>is|are|was|were|(?:has|have|had) been|been|being|gets|got) "
@@ -560,10 +563,10 @@ def _needs_done(domain: Domain, piece: str, sequenced: bool = True) -> str:
     wished = None if m else _WISHED.match(piece)
     if (
         wished
-        and wished["aux"]
+        and (wished["aux"] or wished["contracted"])
         and not (sequenced or wished["seq"] or wished["aux"] in ("gets", "got"))
     ):
-        wished = None
+        wished = None  # "the part is clamped in the vise", "the sheet's cut": how it stands
     thing = None if m or wished else _NEEDS_THING.match(piece)
     if thing and not _find_spans(domain, thing["obj"]) and _made_spans(domain, thing["obj"]):
         return thing["obj"]
@@ -644,17 +647,7 @@ def _left_undone(domain: Domain, text: str) -> str:
 
     def put_off(m: re.Match[str]) -> str:
         when = m["when"]
-        # only until what a step names ("until it's bent"): "until it's cooled down" is a
-        # wait the robot cannot see, left as said
-        said = re.sub(r"\b(it|that)'s\b", r"\1 is", when)
-        done = [w for w in words(said) if w.endswith("ed")]
-        named = (
-            _targets(domain, said)
-            or any(  # "until it's closed": "close it"
-                _targets(domain, f"{stem} it") for w in done for stem in (w[:-1], w[:-2], w[:-3])
-            )
-        )
-        if _SAY_SO.match(when) or not named:
+        if _SAY_SO.match(when):  # "until I tell you": held back, as "don't" says
             return m[0]
         step = m.groupdict().get("step")
         return f"{step} after {when}" if step else f"after {when}"
@@ -728,8 +721,8 @@ def normalize(text: str) -> str:
     t = re.sub(r"\bprior to\b", "before", t)
     # "the bread's on the plate": a thing's state, not its owner ("it's" stays as said)
     t = re.sub(
-        r"\b(?!(?:it|that|what|there|here|let|he|she|who|one)')([a-z]+)'s "
-        r"(?=(?:on|down|in|off|already|been|done|ready|there|cut|bent)\b)",
+        r"\b(bread|slice|sandwich|part|sheet|plate|bar|bracket)'s "
+        r"(?=(?:already )?(?:down|on the plate|in place|on the bench|in the vise)\b)",
         r"\1 is ",
         t,
     )
