@@ -118,6 +118,11 @@ def test_domains_load_and_fail_clearly(tmp_path):
     makes.write_text("name: x\nskills: {a: {description: a, terms: [a], makes: Holes}}\n")
     with pytest.raises(ConfigError, match=r"skills\.a\.makes: expected a list of lower-case words"):
         load_domain(makes)
+    stands = tmp_path / "stands.yaml"
+    stands.write_text("name: x\nskills: {}\nvocabulary: {stands: {things: bread}}\n")
+    with pytest.raises(ConfigError, match=r"vocabulary\.stands: expected \{things: \[words\]"):
+        load_domain(stands)
+    assert load_domain("kitchen").stand_things == ("bread", "slice", "sandwich", "plate")
 
 
 def test_slot_validators():

@@ -212,6 +212,10 @@ class Domain:
     # Tools a step is done with ("with the spatula", "use the hacksaw to cut"): naming one
     # says how a step is done, it is no step of its own.
     instruments: tuple[str, ...] = ()
+    # Things and the places they stand in before the steps ("the bread's down", "the part is
+    # in the vise"): said so, no step.
+    stand_things: tuple[str, ...] = ()
+    stand_places: tuple[str, ...] = ()
     # The order skills must happen in whatever the words' order (bottom bread before fillings):
     # skill -> key, others `default_stack`; empty when only order words decide.
     stack_order: Mapping[str, float] = field(default_factory=dict)
@@ -315,6 +319,14 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
             raise ConfigError(
                 f"{source} vocabulary.{key}: expected words, got {bad[0]!r} (quote it)"
             )
+    stands = vocab.get("stands") or {}
+    if not isinstance(stands, dict) or not all(
+        isinstance(stands.get(k, []), list) and all(isinstance(w, str) for w in stands.get(k, []))
+        for k in ("things", "places")
+    ):
+        raise ConfigError(
+            f"{source} vocabulary.stands: expected {{things: [words], places: [words]}}"
+        )
     closing = tuple(raw.get("closing_skills") or ())
     for c in closing:
         if c not in skills:
@@ -358,6 +370,8 @@ def parse_domain(raw: Mapping[str, Any], source: str = "<domain>") -> Domain:
         once=once,
         task_nouns=tuple(str(w) for w in vocab.get("task_nouns", ())),
         instruments=tuple(str(w) for w in vocab.get("instruments", ())),
+        stand_things=tuple(stands.get("things", ())),
+        stand_places=tuple(stands.get("places", ())),
         stack_order=stack,
         default_stack=float((raw.get("stack_order") or {}).get("default", 1.0)),
         misspellings={str(k): str(v) for k, v in misspellings.items()},

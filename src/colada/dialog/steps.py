@@ -512,13 +512,27 @@ _ALREADY_DONE = re.compile(
     rf"|(?:on|in|down)\b{_NO_STEP_AFTER})"  # "the bread's already on the plate"
     rf"|i(?:'ve| have) already [a-z]+\b{_NO_STEP_AFTER})$"  # "i've already put the ham on"
 )
-# "the bread's down", "the bread is on the plate", "i've buttered it myself": how things
-# stand, said before the steps (not led by "then": "then the bread is on" is no state).
-_STANDS = re.compile(
-    rf"^(?:(?:the )?(?:[a-z]+ )?(?:bread|slice|sandwich|part|sheet|plate|bar|bracket)"
-    rf"(?:'s| is| are) (?:already )?(?:down|on the plate|in place|on the bench|in the vise)"
-    rf"|i(?:'ve| have) (?:already )?(?:[a-z]+ed|put|done|cut|spread|made) (?:it|them)\b{_NO_STEP_AFTER})$"
-)
+
+
+@lru_cache(maxsize=16)
+def _stands_res(
+    things: tuple[str, ...], places: tuple[str, ...]
+) -> tuple[re.Pattern[str], re.Pattern[str]]:
+    """(a thing's "'s" that is "is": "the bread's on the plate"; how things stand, said before
+    the steps: "the bread's down", "the part is in the vise", "i've buttered it myself"; not
+    led by "then", which makes "then the bread is on" no state) for a domain's
+    `Domain.stand_things` and `stand_places`."""
+    thing = "|".join(map(re.escape, things)) or "(?!x)x"
+    place = "|".join(map(re.escape, places)) or "(?!x)x"
+    said_is = re.compile(rf"\b({thing})'s (?=(?:already )?(?:{place})\b)")
+    stands = re.compile(
+        rf"^(?:(?:the )?(?:[a-z]+ )?(?:{thing})(?:'s| is| are) (?:already )?(?:{place})"
+        rf"|i(?:'ve| have) (?:already )?(?:[a-z]+ed|put|done|cut|spread|made) (?:it|them)\b"
+        rf"{_NO_STEP_AFTER})$"
+    )
+    return said_is, stands
+
+
 # "it was cut yesterday", "the edges were deburred by hand": done before, said as what is
 # (unless the plan goes on to it: "then it was painted" is no way to ask for work).
 _DONE_BEFORE = re.compile(
@@ -719,18 +733,18 @@ def normalize(text: str) -> str:
         t = re.sub(r"(?:^|\s)(?:step\s+)?\d{1,2}\)\s+", ". ", t)
     t = re.sub(r"[\"()\[\]{}*_#]", " ", t)
     t = re.sub(r"\bprior to\b", "before", t)
-    # "the bread's on the plate": a thing's state, not its owner ("it's" stays as said)
-    t = re.sub(
-        r"\b(bread|slice|sandwich|part|sheet|plate|bar|bracket)'s "
-        r"(?=(?:already )?(?:down|on the plate|in place|on the bench|in the vise)\b)",
-        r"\1 is ",
-        t,
-    )
     t = re.sub(r"\s+[-–—]+\s+", ", ", t)  # a dash between words is a pause
     t = re.sub(r"\s*:\s*", ": ", t)  # a colon ends a request ("a ham sandwich: bread, ...")
     t = re.sub(r"(?m)^\s*(?:\d+[.)]|[-•])\s+", ". ", t)  # numbered or bulleted lists
     t = re.sub(r"\s+", " ", t)
     return t.strip(" ,")
+
+
+def _said(domain: Domain, text: str) -> str:
+    """The text normalized, with a thing's "'s" that says how it stands read as "is" ("the
+    bread's on the plate"; "it's" stays as said)."""
+    said_is, _ = _stands_res(domain.stand_things, domain.stand_places)
+    return said_is.sub(r"\1 is ", normalize(text))
 
 
 def words(text: str) -> list[str]:
@@ -1419,6 +1433,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         ] + [last]
     kept = [d for d in (_drop_request(domain, seg) for seg in segments) if d.strip(" ,")]
     request, request_clause = _request_res(domain.task_nouns)
+    _, stands = _stands_res(domain.stand_things, domain.stand_places)
     for si, sent in enumerate(kept):
         verb = ""
         before_previous = before_run = False
@@ -1495,7 +1510,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 ):
                     piece = after[1]  # "after sprinkle some cinnamon": "then", said as "after"
                 done_piece = _ALREADY_DONE.match(piece) or (
-                    part == "" and not led and (_DONE_BEFORE.match(piece) or _STANDS.match(piece))
+                    part == "" and not led and (_DONE_BEFORE.match(piece) or stands.match(piece))
                 )
                 # "it's already been cut and deburred": the participle after it is done too
                 if done_piece or (
@@ -1855,7 +1870,7 @@ def parse_steps(
                 domain,
                 hear_again(
                     domain,
-                    correct_typos(domain, _unsaid(domain, _FILLERS.sub(" ", normalize(text)))),
+                    correct_typos(domain, _unsaid(domain, _FILLERS.sub(" ", _said(domain, text)))),
                 ),
             ),
         ),

@@ -20,6 +20,9 @@ phrases:
 vocabulary:
   # What people call the task itself: "I'd like a ham sandwich" asks for it, it is no step.
   task_nouns: [sandwich, lunch, snack, blt]
+  # How a thing stands before the steps: "the bread's already down", "the part is in the vise"
+  # (one of these things in one of these places) is no step.
+  stands: {things: [bread, slice, sandwich, plate], places: [down, on the plate, in place]}
   # Tools a step is done with: "spread the butter with the spatula" is one step.
   instruments: [spatula, knife, spoon, fork, tongs, hand, hands, fingers, gripper, tool, board]
   verbs: [add, put, place, lay, pile, set, layer, stack, spread, smear, apply, cut, slice, halve,

@@ -19,6 +19,9 @@ phrases:
 vocabulary:
   # What people call the task itself: "I have a job for you" is no step.
   task_nouns: [job, part, bracket]
+  # How a thing stands before the steps: "the bread's already down", "the part is in the vise"
+  # (one of these things in one of these places) is no step.
+  stands: {things: [part, sheet, plate, bar, bracket], places: [down, in place, on the bench, in the vise]}
   # Tools a step is done with: "drill it with the drill press" is one step.
   instruments: [drill, drill press, press, saw, hacksaw, bandsaw, band saw, shears, snips,
                 file, countersink, bit, screwdriver, driver, wrench, spanner, brake, press brake,
