@@ -1452,13 +1452,14 @@ def _split(domain: Domain, text: str) -> list[_Item]:
             )
             cursor = 0  # where in the chunk the last piece ended: what separates the next
             # the plan goes on to it: "..., then it's anodized" (a chunk starts at its "then")
-            led = _SEQUENCE.match(chunk)
+            chunk_led = _SEQUENCE.match(chunk)
             done_before = False
             for n, piece in enumerate(_with_split(domain, _SPLIT.split(chunk))):
                 piece = (piece or "").strip(" ,")
                 if not piece:
                     continue
-                led = led if n <= 1 else _SEQUENCE.match(piece)
+                # the chunk's "then" led its first piece; a later piece leads itself
+                led = chunk_led if cursor == 0 else _SEQUENCE.match(piece)
                 at = chunk.find(piece, cursor)
                 joined = at > 0 and chunk[cursor:at].strip(" ") == "and"
                 cursor = at + len(piece) if at >= 0 else cursor
@@ -2167,8 +2168,8 @@ def _references_dropped(
             for i, e in enumerate(out)
             if not (
                 i < at
-                and clause_of.get(id(e[0]), (-1, -1, ""))[0] == sentence
-                and clause_of.get(id(e[0]), (-1, -1, ""))[1] != pair
+                and (c := clause_of.get(id(e[0]), (-1, -1, "")))[0] == sentence
+                and c[1] != pair
                 and _same_step(domain, e[0], step)
             )
         ]
