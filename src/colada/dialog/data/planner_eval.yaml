@@ -1346,3 +1346,91 @@ cases:
   - {batch: 17, kind: typo, domain: machine_shop, text: "dont drill it til its bent bend it first then drill then screw it on", expect: [BEND, DRILL, FASTEN]}
   - {batch: 17, kind: typo, domain: machine_shop, text: "deburr the edjes as soon as youve cut it then powdercoat it", expect: [CUT, DEBURR, "?powdercoat"]}
   - {batch: 17, kind: typo, domain: machine_shop, text: "cut the tueb then wait til it cools then braze the end on then drill", expect: [CUT, "?braze", DRILL]}
+  # --- batch 18, written 2026-12-25 before any run on it, by a helper that read only this file:
+  # every step is heard, and talk is not a step. Steps no skill covers in many grammatical places
+  # (a bare noun in a list, a verb phrase, after "with", a quantity, a second verb in a clause, a
+  # trailing "and also" or "oh and", two or three at once), look-alikes (mozzarella and cheddar are
+  # cheese, cherry tomatoes are tomato, honey roast ham is ham; turkey, spinach, rocket are not),
+  # and talk around the steps that is no step: greetings, thanks, reasons, weather, remarks on the
+  # robot, hedges, negations ("no tomato", "skip the deburring"), work already done, questions the
+  # person answers, corrections; plus order words, slicing, long rambling and very short requests.
+  - {batch: 18, kind: oov, domain: kitchen, text: "bread, basil pesto, ham, cheese, bread", expect: [B, "?pesto", H, C, T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Ham on a slice of bread, then drizzle a little maple syrup over the ham, then the top slice.", expect: [B, H, "?maple syrup", T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, ham with a bit of dijon on top, and the other slice.", expect: [B, H, "?dijon", T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, cheese, a pinch of smoked paprika, tomato, bread.", expect: [B, C, "?paprika", O, T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Put down a slice of bread, add the tomatoes and season them, then cheese, then the lid.", expect: [B, O, "?season", C, T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, lettuce, cheese, bread, and also pop it in the sandwich press afterwards.", expect: [B, L, C, T, "?press"]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, tomato, mozzarella, bread. Oh and tear a few basil leaves over the mozzarella.", expect: [B, O, C, "?basil", T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, hummus, roasted red peppers, spinach, bread.", expect: [B, "?hummus", "?peppers", "?spinach", T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Put a slice of bread down, add the turkey, not ham, then swiss cheese and the top slice.", expect: [B, "?turkey", C, T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, a handful of halved cherry tomatoes, some rocket, bread.", expect: [B, O, "?rocket", T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, ham, cheese, bread, then wrap it in a paper towel and microwave it for half a minute.", expect: [B, H, C, T, "?wrap", "?microwave"]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Put a slice of bread down, squeeze a line of sriracha across it, add ham, then the top slice.", expect: [B, "?sriracha", H, T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Please, bread on plate, then one fried egg, then the cheese, then bread on top.", expect: [B, "?egg", C, T]}
+  - {batch: 18, kind: oov, domain: kitchen, text: "Bread, spinach, not lettuce, then cheese and bread.", expect: [B, "?spinach", C, T]}
+  - {batch: 18, kind: typo, domain: kitchen, text: "bred, hamm, pickles, a bit of mustard, bred", expect: [B, H, "?pickles", "?mustard", T]}
+  - {batch: 18, kind: request, domain: kitchen, text: "I'd love something light today, it's so hot out. Bread, lettuce, tomato, bread, and no butter please.", expect: [B, L, O, T]}
+  - {batch: 18, kind: request, domain: kitchen, text: "Bread, cheese, bread, and please cut it, my son can't manage a whole one.", expect: [B, C, T, X]}
+  - {batch: 18, kind: request, domain: kitchen, text: "Wow, you're quicker than my husband at this. Bread, ham, lettuce, bread.", expect: [B, H, L, T]}
+  - {batch: 18, kind: request, domain: kitchen, text: "Could you maybe do bread, honey roast ham, bread for me? If it's not too much trouble.", expect: [B, H, T]}
+  - {batch: 18, kind: request, domain: kitchen, text: "No tomato this time, and don't bother with the butter. Just bread, cheese, lettuce, bread.", expect: [B, C, L, T]}
+  - {batch: 18, kind: request, domain: kitchen, text: "I've already put a slice of bread on the plate for you. Just add cheese and ham and then the top slice.", expect: [C, H, T]}
+  - {batch: 18, kind: request, domain: kitchen, text: "Ugh, it's pouring outside. Anyway, um, bread, butter, cheese, bread, and cut it, please.", expect: [B, U, C, T, X]}
+  - {batch: 18, kind: selfanswer, domain: kitchen, text: "What do I feel like? Hmm, ham, I think. Yeah. Bread, ham, bread.", expect: [B, H, T]}
+  - {batch: 18, kind: selfanswer, domain: kitchen, text: "Do we have tomatoes? We do, great. Bread, tomato, cheese, bread.", expect: [B, O, C, T]}
+  - {batch: 18, kind: selfanswer, domain: kitchen, text: "Should I get butter on it? Nah, it's fine without. Bread, lettuce, ham, bread, cut in half.", expect: [B, L, H, T, X]}
+  - {batch: 18, kind: selfanswer, domain: kitchen, text: "Mustard? Ugh, no, I hate mustard. Bread, cheese, bread, and, um, cut it.", expect: [B, C, T, X]}
+  - {batch: 18, kind: selfcorrect, domain: kitchen, text: "Bread, ham, no wait, cheese not ham, then lettuce and bread.", expect: [B, C, L, T]}
+  - {batch: 18, kind: selfcorrect, domain: kitchen, text: "Bread, butter, tomato, bread. Oh no, sorry, I mean lettuce, not tomato.", expect: [B, U, L, T]}
+  - {batch: 18, kind: selfcorrect, domain: kitchen, text: "Bread, turkey, I mean ham, sorry, the turkey's for tomorrow, then bread.", expect: [B, H, T]}
+  - {batch: 18, kind: selfcorrect, domain: kitchen, text: "Bread, ham, tomato, bread, and cut it in half, hmm, no, don't cut it, I'll eat it right away.", expect: [B, H, O, T]}
+  - {batch: 18, kind: order, domain: kitchen, text: "Once the ham's on, add the cheese, but first, bread on the plate and a bit of butter. Lid goes on last.", expect: [B, U, H, C, T]}
+  - {batch: 18, kind: order, domain: kitchen, text: "Put the lettuce on after the tomato, and the tomato after the cheese. Bread underneath and on top.", expect: [B, C, O, L, T]}
+  - {batch: 18, kind: order, domain: kitchen, text: "Cut it at the very end, and before you put the lid on, lay a few slices of cucumber over the cheese. Bread and cheese first.", expect: [B, C, "?cucumber", T, X]}
+  - {batch: 18, kind: slice, domain: kitchen, text: "Two slices of bread, one slice of ham between them, and then slice it into triangles.", expect: [B, H, T, X]}
+  - {batch: 18, kind: slice, domain: kitchen, text: "Slice the cucumber thin first, then bread, cheese, cucumber, bread.", expect: ["?slice cucumber", B, C, "?cucumber", T]}
+  - {batch: 18, kind: slice, domain: kitchen, text: "Put a slice of bread down, lay two slices of tomato and a slice of mozzarella on it, then the other slice, and cut the sandwich corner to corner.", expect: [B, O, C, T, X]}
+  - {batch: 18, kind: long, domain: kitchen, text: "Okay so, um, I just got back from the gym and I'm starving, like, seriously starving. Could you put a slice of bread down, then, you know, some ham, like two slices, then cheese, and, uh, a handful of spinach, and then the top slice? And honestly you don't need to cut it, I'll just eat it like that. Thanks, you're a lifesaver.", expect: [B, H, C, "?spinach", T]}
+  - {batch: 18, kind: long, domain: kitchen, text: "Right, so this one's for my dad, and he's very particular. Start with a slice of bread on the plate, buttered right to the edges, then a thin layer of mustard, then the ham, a slice of cheddar, and the other slice on top. He doesn't want lettuce or tomato, they make it soggy, he says. And cut it in half please, he eats it in two goes.", expect: [B, U, "?mustard", H, C, T, X]}
+  - {batch: 18, kind: short, domain: kitchen, text: "bread, nutella, bread", expect: [B, "?nutella", T]}
+  - {batch: 18, kind: short, domain: kitchen, text: "Lettuce and ham, bread either side, ta.", expect: [B, L, H, T]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Job list: cut, drill, chamfer, deburr.", expect: [CUT, DRILL, "?chamfer", DEBURR]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Cut the plate to 150, give the face a quick polish, and bolt it down.", expect: [CUT, "?polish", FASTEN]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Drill the holes with a 6 mm bit, then mark each one with a paint pen.", expect: [DRILL, "?mark"]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Cut the bar, then grind and deburr the end.", expect: [CUT, "?grind", DEBURR]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Drill the two holes and deburr them, and also stamp the batch number on it at the end.", expect: [DRILL, DEBURR, "?stamp"]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Cut the sheet and bend it to 45. Oh and give it a coat of paint after the bend.", expect: [CUT, BEND, "?paint"]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Drill the hole, put a drop of thread locker on the screw, then fasten it.", expect: [DRILL, "?thread locker", FASTEN]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Measure it, mark it, clamp it, then cut it.", expect: ["?measure", "?mark", "?clamp", CUT]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Drill the holes, then pop rivet the panel on, no screws.", expect: [DRILL, "?rivet"]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Bend the tab, weld the nut behind it, and screw the cover on.", expect: [BEND, "?weld", FASTEN]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Cut the bar, drill it, then inspect the hole with the gauge.", expect: [CUT, DRILL, "?inspect"]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Cut the blank, deburr it, and send it off to be anodized.", expect: [CUT, DEBURR, "?anodized"]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Drill the four holes, sand the top face, and paint it blue.", expect: [DRILL, "?sand", "?paint"]}
+  - {batch: 18, kind: oov, domain: machine_shop, text: "Cut it, wipe it with solvent, prime it, and hang it up to dry.", expect: [CUT, "?wipe", "?prime", "?hang"]}
+  - {batch: 18, kind: typo, domain: machine_shop, text: "bend the brakcet, then spary it with primer, then fastn the cover", expect: [BEND, "?primer", FASTEN]}
+  - {batch: 18, kind: request, domain: machine_shop, text: "Morning! Cold one today, the heater's broken again. Anyway, cut this plate and drill it, would you?", expect: [CUT, DRILL]}
+  - {batch: 18, kind: request, domain: machine_shop, text: "Could you bend this to 90 for me? It's for my bike rack at home, nothing fancy.", expect: [BEND]}
+  - {batch: 18, kind: request, domain: machine_shop, text: "Cut the tube and drill it, but skip the deburring, I'll do that by hand.", expect: [CUT, DRILL]}
+  - {batch: 18, kind: request, domain: machine_shop, text: "Don't bother with the screws today. Just bend the sheet and deburr it.", expect: [BEND, DEBURR]}
+  - {batch: 18, kind: request, domain: machine_shop, text: "I've already cut and deburred these, so all they need is the holes drilled and the covers screwed on.", expect: [DRILL, FASTEN]}
+  - {batch: 18, kind: request, domain: machine_shop, text: "If you get a chance, could you maybe drill a hole in this bracket? No rush at all.", expect: [DRILL]}
+  - {batch: 18, kind: request, domain: machine_shop, text: "Deburr the edges really well, because last time someone cut their hand on one, then bolt it to the frame.", expect: [DEBURR, FASTEN]}
+  - {batch: 18, kind: selfanswer, domain: machine_shop, text: "Do we need to bend it before drilling? No, drill it first, then bend it.", expect: [DRILL, BEND]}
+  - {batch: 18, kind: selfanswer, domain: machine_shop, text: "How many holes? Four, I reckon. Drill them and then bolt it down.", expect: [DRILL, FASTEN]}
+  - {batch: 18, kind: selfanswer, domain: machine_shop, text: "Should it be painted? Nah, leave it bare. Cut it and deburr it.", expect: [CUT, DEBURR]}
+  - {batch: 18, kind: selfanswer, domain: machine_shop, text: "Weld or bolts? Bolts, welding would warp it. So drill the holes and bolt it together.", expect: [DRILL, FASTEN]}
+  - {batch: 18, kind: selfcorrect, domain: machine_shop, text: "Cut it to 300, sorry, 320, then drill it.", expect: [CUT, DRILL]}
+  - {batch: 18, kind: selfcorrect, domain: machine_shop, text: "Bend it, then drill it. Hang on, drill it first, it's easier while it's flat.", expect: [DRILL, BEND]}
+  - {batch: 18, kind: selfcorrect, domain: machine_shop, text: "Weld the bracket on, no, scratch that, screw it on instead.", expect: [FASTEN]}
+  - {batch: 18, kind: selfcorrect, domain: machine_shop, text: "Drill, deburr, paint. Actually forget the paint, the customer wants it raw.", expect: [DRILL, DEBURR]}
+  - {batch: 18, kind: order, domain: machine_shop, text: "Before you bend it, file the edges, and once it's bent, screw the hinge on.", expect: [DEBURR, BEND, FASTEN]}
+  - {batch: 18, kind: order, domain: machine_shop, text: "Drill it last. Cut it first, then fold it.", expect: [CUT, BEND, DRILL]}
+  - {batch: 18, kind: order, domain: machine_shop, text: "Tap the holes once you've drilled them, but first cut the bar to length.", expect: [CUT, DRILL, "?tap"]}
+  - {batch: 18, kind: order, domain: machine_shop, text: "Bend it and screw it down, and in between the two, deburr everything.", expect: [BEND, DEBURR, FASTEN]}
+  - {batch: 18, kind: long, domain: machine_shop, text: "Okay, so, um, this is the bracket for the shed door, the old one rusted through, you know what the rain's been like. So cut a strip off the flat bar, like 150 long, drill two holes near one end, and, uh, bend it to 90 in the vice. No need to deburr it, it's going on the outside anyway. Cheers.", expect: [CUT, DRILL, BEND]}
+  - {batch: 18, kind: long, domain: machine_shop, text: "Right, two jobs and then you're done for the day. First the cover plate: shear it to 200 by 100 and break the edges. Then the angle: saw it to 300, drill it at both ends, and weld it to the frame. I'll inspect them myself in the morning.", expect: [CUT, DEBURR, CUT, DRILL, "?weld"]}
+  - {batch: 18, kind: long, domain: machine_shop, text: "Hello, I am new here, my English is not so good, sorry. This plate, you cut in two pieces, after you make the holes, after you remove the sharp edges, and at the end you put the screws. Thank you very much.", expect: [CUT, DRILL, DEBURR, FASTEN]}
+  - {batch: 18, kind: short, domain: machine_shop, text: "Just the bend, ta.", expect: [BEND]}
+  - {batch: 18, kind: short, domain: machine_shop, text: "Cut, knurl, done.", expect: [CUT, "?knurl"]}
+  - {batch: 18, kind: paraphrase, domain: machine_shop, text: "Yeah so basically, um, it needs shortening, like, by 20 mm, and then, you know, a hole through the middle.", expect: [CUT, DRILL]}
