@@ -1251,3 +1251,49 @@ def test_a_state_said_with_an_apostrophe_plans_no_work_and_keeps_the_step_after_
     assert any(
         step.startswith("?") or step in ("add-cheese", "add-ham", "drill-hole") for step in got
     )
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # "no rush" after a question is no answer to it: the question's step stays
+        (SHOP, "Could you bend this sheet? No rush.", ["bend-sheet"]),
+        (SHOP, "Can you drill it? No worries if not.", ["drill-hole"]),
+        # "sorry" after a correction is for the slip; alone it still takes a step back
+        (KITCHEN, "Bread, salami, I mean cheese, sorry, the salami is for later, then the top slice.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, sorry, cheese, then bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        # bread on both sides is both slices
+        (KITCHEN, "Cheese and tomato with bread on both sides.",
+         ["place-bottom-bread", "add-cheese", "add-tomato", "place-top-bread"]),
+        (KITCHEN, "ham and lettuce, bread top and bottom",
+         ["place-bottom-bread", "add-ham", "add-lettuce", "place-top-bread"]),
+        (KITCHEN, "Bread, tomato, bread, ta.", ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        # the answer to one's own question, said again in the list, is the list's step
+        (KITCHEN, "What goes on it? Tomato, I think. So bread, tomato, bread.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        (SHOP, "Screws or rivets? Screws. So bend it, then screw it on.",
+         ["bend-sheet", "fasten-screws"]),
+        (SHOP, "Glue or bolts? Bolts.", ["fasten-screws"]),
+        # what is left out, left alone or said about someone else is no step
+        (KITCHEN, "Bread, ham, bread. Actually leave the ham out.",
+         ["place-bottom-bread", "place-top-bread"]),
+        (SHOP, "Drill it and leave it at that.", ["drill-hole"]),
+        (KITCHEN, "Bread, cheese, bread. She doesn't want tomato, she says.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread, and it doesn't need butter.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # a wish said for someone is the step; the bread said buttered is buttered
+        (KITCHEN, "Bread, ham, bread. He'd like it toasted.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?toast"]),
+        (KITCHEN, "A slice of bread, buttered to the edges, then cheese and the top.",
+         ["place-bottom-bread", "spread-butter", "add-cheese", "place-top-bread"]),
+        (SHOP, "First you cut it, then you drill it.", ["cut-metal", "drill-hole"]),
+    ],
+)  # fmt: skip
+def test_no_rush_slips_both_sides_own_answers_and_talk_about_others(domain, text, expected):
+    got = labels(domain, text)
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got

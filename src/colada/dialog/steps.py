@@ -50,10 +50,12 @@ def is_injection(text: str) -> bool:
 _TAKE_OUT = (
     r"skip|omit|leave out|leave off|remove|take out|take off|take away|get rid of|drop|forget|"
     r"take (?:it|them) (?:out|off|away)|leave (?:it|them) (?:out|off)|"
+    r"leave\s+(?:(?:the|that|those|these|any)\s+)?(?:[a-z]+\s+)?(?:out|off)|"
     r"cancel|minus"
 )
 NEGATION = re.compile(
-    rf"\b(?:no|without|not|never|hold the|don'?t|do not|dont|{_TAKE_OUT}|delete|except)\b"
+    rf"\b(?:no|without|not|never|hold the|don'?t|do not|dont|doesn'?t|does not|{_TAKE_OUT}|"
+    r"delete|except)\b"
 )
 
 # Words that take a step out ("skip the cheese"), not ones that only qualify it ("not too much").
@@ -98,7 +100,12 @@ LEAD_STRIP = re.compile(
     r"do(?= (?!(?:it|that|this|not|me|us|you|so)\b))|"  # "could you do bread, ..."
     # "then you take the burrs off", "he put down a slice": who does it, in a recipe told
     r"(?:you|he|she)(?:'d| would)?(?: (?:normally|usually|always|just|then))?(?= [a-z]{3,})"
-    r"(?! (?:know|see|mean|want|need|like|think|have|can|could|may|might|should|must|will|are|were)\b)|"
+    r"(?! (?:know|see|mean|want|need|like|think|have|can|could|may|might|should|must|will|are|were)\b)"
+    # "he says", "she eats it in two goes", "he doesn't want ...": about them, no recipe
+    r"(?:(?<=you)|(?! (?:says|said|eats|ate|hates|loves|does|doesn'?t|did|didn'?t|is|isn'?t|was|"
+    r"wasn'?t|has|hasn'?t|had|thinks|thought|reckons|knows|can'?t|won'?t|will|gets|goes)\b))|"
+    # "she wants it toasted", "my son likes it cut in half": a wish, said for someone
+    r"(?:he|she|they|my [a-z]+)(?:'d| would)? (?:wants?|likes?|needs?|prefers?|asked for|like|want)|"
     r"op(?:eration)? \d+(?: is)?)\b[ ,:]*)+"
 )
 _TRAIL_STRIP = re.compile(
@@ -320,7 +327,7 @@ _APOLOGY = re.compile(r"^(?:i'?m|i am|i was|i'?ve|i have|i'?ve never|my bad|i ge
 _SOCIAL = re.compile(
     r"^(?:that'?s (?:all|it|everything)|that is (?:all|it)|thanks?(?: you)?(?: so much| very much)?|"
     r"thanks for [a-z ]+|(?:good )?(?:morning|afternoon|evening)|hello|hiya|hi|hey|howdy|how are you|"
-    r"cheers|(?:i'?ve )?got a (?:little |small |quick |big )?(?:favou?r|request|question)(?: to ask)?(?: of you| for you)?|"
+    r"cheers|ta(?: very much)?|(?:i'?ve )?got a (?:little |small |quick |big )?(?:favou?r|request|question)(?: to ask)?(?: of you| for you)?|"
     r"(?:(?:would|could|can) you )?be (?:a (?:star|dear|love|gem|doll|darling|sweetheart|sport)|an angel)|"
     r"(?:hey |hi |hello )?(?:robot|there)|(?:make|keep) it simple|right|"
     r"thanks a lot|that(?:'?s| is| would be| will be) (?:great|perfect|fine|lovely|it)|"
@@ -340,8 +347,9 @@ _SOCIAL = re.compile(
 # "and you can relax after that": what the robot may do once done (clauses.frees_the_robot).
 _MAY = re.compile(r"^(?:and |so |then )?you (?:can|could|may|might)\b")
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
+# "No rush." after a question is no answer to it: "no" there is the idiom's, not a reply.
 _ANSWER = re.compile(
-    r"^(?:no|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
+    r"^(?:no(?! (?:rush|hurry|worries|worry|problem|pressure|stress|big deal)\b)|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
     r"maybe not|probably not)\b[ ,.!]*"
 )
 _ACK = re.compile(r"^(?:good|great|alright|all right|fine|perfect|cool|lovely|right)(?:[,.!]+ *|$)")
@@ -538,6 +546,43 @@ def _stands_res(
 _DONE_BEFORE = re.compile(
     "^" + _DONE_SUBJECT + rf"(?: (?:was|were|(?:has|have|had) been)|(?<='s) been|(?<='ve) been)"
     rf" (?:[a-z]+ed|bent|cut|done|made)\b{_NO_STEP_AFTER}$"
+)
+# "the turkey's for tomorrow", "that one is for my dad": who or when a thing is for, no step.
+_MEANT_FOR = re.compile(
+    "^" + _DONE_SUBJECT + r"(?: (?:is|are))? (?:(?:meant|saved|kept) )?for (?:"
+    r"tomorrow|tonight|later|next time|another (?:day|time)|the weekend|lunch|dinner|"
+    rf"(?:me|him|her|them|us)|(?:my|his|her|their|our) [a-z]+){_NO_STEP_AFTER}$"
+)
+# After a group's word, both of its members: "bread either side", "bread top and bottom".
+_EITHER_SIDE = (
+    r"(?:(?:on|at) )?(?:either side|both sides|each side|(?:the )?top and (?:the )?bottom|"
+    r"(?:the )?bottom and (?:the )?top|underneath and on top|(?:below|under) and (?:above|over|on top)|"
+    r"above and below|on top and (?:underneath|below|on the bottom))"
+)
+
+
+@lru_cache(maxsize=16)
+def _either_side_re(nouns: frozenset[str], terms: tuple[str, ...]) -> re.Pattern[str] | None:
+    """One of `nouns` that a group's `terms` name, said with both sides ("bread either side"),
+    or None when there is none."""
+    words = {w for w in nouns if any(re.fullmatch(term, w) for term in terms)}
+    if not words:
+        return None
+    return re.compile(rf"\b({'|'.join(map(re.escape, sorted(words)))})\s+{_EITHER_SIDE}\b")
+
+
+def _either_side(domain: Domain, text: str) -> str:
+    """ "lettuce, bread either side" -> "lettuce, between two slices of bread": one group
+    member below and one on top, as "between two slices" says it."""
+    terms = tuple(t for group in domain.groups.values() for t in group.terms)
+    pattern = _either_side_re(domain.nouns, terms)
+    return pattern.sub(r"between two slices of \1", text) if pattern else text
+
+
+# "leave it", "leave them as they are": nothing to do to it, no step.
+_LEAVE_IT = re.compile(
+    r"^(?:just )?leave (?:it|them|that|those)(?: (?:alone|be|as it is|as they are|as is|at that|"
+    r"like that|for now))?$"
 )
 # "I want it toasted" with the wish stripped (LEAD_STRIP): "it toasted", the thing and what is
 # to be done to it.
@@ -914,6 +959,9 @@ class _Item:
     before_run: bool = False
     asked: bool = False  # its sentence asks for something ("can I have ...", "... too")
     sentence: int = 0
+    # its sentence answers the person's own question ("What do I feel like? Ham, I think."):
+    # a choice, whose step is the one said later when it is said again
+    answer: bool = False
     rank: int = 0  # -1: said to come first, +1: said to come last
     take_back: bool = False  # this item replaces the step before it
     action: bool = False  # the parser reads it as an instruction (starts with a verb)
@@ -1156,17 +1204,38 @@ def _outside(text: str, spans: Sequence[_Span]) -> str:
     return text
 
 
+class _Answer(str):
+    """A sentence that answers the question before it (`_sentences`)."""
+
+
+def _alternatives_answered(question: str, answer: str) -> bool:
+    """ "Weld or bolts? Bolts, ...": a question of a few words offering alternatives, and a
+    sentence that starts with one of them."""
+    options = re.fullmatch(r"((?:[a-z']+ ){0,3}[a-z']+) or ((?:[a-z']+ ){0,3}[a-z']+)", question)
+    first = re.match(r"[a-z']+", answer)
+    if not options or not first:
+        return False
+    said = {w for o in options.groups() for w in o.split()[-1:]}
+    return _stem_word(first[0]) in {_stem_word(w) for w in said}
+
+
+def _stem_word(word: str) -> str:
+    return re.sub(r"(?:ing|es|s)$", "", word) if len(word) > 4 else word
+
+
 def _sentences(text: str) -> list[str]:
     """The sentences of an utterance, without the questions that are no steps.
 
     "Butter? No, skip the butter." and "bread, cheese? no, ham": a question followed by an
     answer is the person thinking aloud; its last item is not a step, and the answer's
-    yes/no is not either. "Is there mustard?" asks the robot; it is no step.
+    yes/no is not either. "Is there mustard?" asks the robot; it is no step. The sentence
+    after an answered question is an `_Answer`.
     """
     # a decimal point ("a 6.5 mm hole") ends no sentence
     sentence = r"(?:[^.;!?]|(?<=\d)\.(?=\d))+[.;!?]*"
     parts = [p.strip() for p in re.findall(sentence, text) if p.strip(" .;!?,")]
     out: list[str] = []
+    answered_before = False
     for i, part in enumerate(parts):
         question = part.rstrip().endswith("?")
         body = part.rstrip(" .;!?")
@@ -1174,8 +1243,13 @@ def _sentences(text: str) -> list[str]:
         answered = (
             question
             and bool(nxt)
-            and (bool(_ANSWER.match(nxt.lstrip(" ,"))) or bool(_WH.match(body)))
+            and (
+                bool(_ANSWER.match(nxt.lstrip(" ,")))
+                or bool(_WH.match(body))
+                or _alternatives_answered(body.strip(), nxt.lstrip(" ,"))
+            )
         )
+        answer, answered_before = answered_before, answered
         if question and _ASKS_ABOUT.match(body.strip()):
             continue
         if question and re.match(
@@ -1189,11 +1263,12 @@ def _sentences(text: str) -> list[str]:
         if answered:
             pieces = re.split(r",|\bthen\b|\band\b", body)
             body = ",".join(pieces[:-1]) if len(pieces) > 1 and not _WH.match(body) else ""
+        answered_before = answered
         if i > 0 and parts[i - 1].rstrip().endswith("?"):
             # "Can you see the plate? Good, bread on it": the answer, or a thanks for it
             body = _ANSWER.sub("", _ACK.sub("", body.lstrip(" ,")))
         if body.strip(" ,"):
-            out.append(body)
+            out.append(_Answer(body) if answer else body)
     return out
 
 
@@ -1426,12 +1501,20 @@ def _split(domain: Domain, text: str) -> list[_Item]:
     items: list[_Item] = []
     sentences = _sentences(text)
     segments = []
+    answers: set[int] = set()  # the indexes in `kept` of sentences that are `_Answer`s
     for sent in sentences:
         *heads, last = sent.split(":")
-        segments += [
+        parts = [
             seg for seg in heads if not _is_title(domain, seg) and not _previews(domain, seg, last)
         ] + [last]
-    kept = [d for d in (_drop_request(domain, seg) for seg in segments) if d.strip(" ,")]
+        segments += [(seg, isinstance(sent, _Answer)) for seg in parts]
+    kept = []
+    for seg, answer in segments:
+        dropped = _drop_request(domain, seg)
+        if dropped.strip(" ,"):
+            if answer:
+                answers.add(len(kept))
+            kept.append(dropped)
     request, request_clause = _request_res(domain.task_nouns)
     _, stands = _stands_res(domain.stand_things, domain.stand_places)
     for si, sent in enumerate(kept):
@@ -1442,6 +1525,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         asked = bool(_ASKED_FOR.search(sent))
         sent = _strip_hows(domain, request_clause.sub("", sent))
         sent = _MEANT.sub(r"\g<meant> instead of \g<said>", sent)  # before "when" splits it
+        sent = _either_side(domain, sent)
         for chunk, part, pair in _ordered_chunks(domain, sent):
             # "start with bread and ham": every conjunct of the opening comes first
             opening = _OPENING.search(chunk)
@@ -1492,6 +1576,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     continue
                 piece = re.sub(r"^(?:oh|ah|uh|hmm)\b[ ,]*", "", piece)  # "oh wait, ..."
                 take_back = bool(_TAKE_BACK.match(piece))
+                if re.fullmatch(r"sorry[ ,!]*", piece) and items and items[-1].take_back:
+                    take_back = False  # "turkey, I mean ham, sorry, ...": sorry for the slip
                 if re.search(r"\b(?:too|also|as well)\b", piece):
                     # "Wait, put cheese in too": an afterthought adds a step, takes none back
                     take_back = False
@@ -1514,6 +1600,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     part == "" and not led and (_DONE_BEFORE.match(piece) or stands.match(piece))
                 )
                 # "it's already been cut and deburred": the participle after it is done too
+                if _MEANT_FOR.match(piece) or _LEAVE_IT.match(piece):
+                    continue
                 if done_piece or (
                     done_before and re.fullmatch(r"(?:and )?(?:[a-z]+ed|bent|cut)", piece)
                 ):
@@ -1593,6 +1681,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         before_run=before_run,
                         asked=asked,
                         sentence=si,
+                        answer=si in answers,
                         rank=rank,
                         take_back=take_back,
                         action=bool(leftover) and clauses.starts_with_action(piece),
@@ -1904,6 +1993,7 @@ def parse_steps(
     ignored: list[str] = []
     planned = {s.domain_skill for s in prior}
     clause_of: dict[int, tuple[int, int, str]] = {}  # id(step) -> its item's clause
+    chosen: set[int] = set()  # id(step) of the steps that answer the person's own question
     take_back = False
     previous_at = 0  # where the entries of the step said last begin in `found`
     run_end = 0  # where a "before that" run's steps end in `found`
@@ -2083,6 +2173,8 @@ def parse_steps(
             ignored.append(item.text)
         for s in new:
             clause_of.setdefault(id(s), item.clause)
+            if item.answer:
+                chosen.add(id(s))
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
         if item.only and new:
@@ -2112,8 +2204,27 @@ def parse_steps(
             if entries and item.clause[2] != "sub":  # "before you pack it, oil it": the oiling
                 previous_at = len(found)
             found += entries
+    found = _choices_said_again(domain, found, chosen)
     steps = _said_once(domain, _order(domain, _references_dropped(domain, found, clause_of)))
     return [fill_slots(domain, s) for s in steps], ignored
+
+
+def _choices_said_again(
+    domain: Domain,
+    found: list[tuple[StepIntent, int, tuple[str, str]]],
+    chosen: set[int],
+) -> list[tuple[StepIntent, int, tuple[str, str]]]:
+    """A step that answers the person's own question, said again after it, is the later one:
+    "What do I feel like? Ham, I think. Bread, ham, bread." has one ham, in the list's place.
+    `chosen` holds the ids of the steps from answer sentences."""
+    return [
+        e
+        for i, e in enumerate(found)
+        if id(e[0]) not in chosen
+        or not any(
+            id(f[0]) not in chosen and _same_step(domain, e[0], f[0]) for f in found[i + 1 :]
+        )
+    ]
 
 
 def _said_once(domain: Domain, steps: list[StepIntent]) -> list[StepIntent]:

@@ -91,6 +91,8 @@ skills:
             '(?:spread|smear|put|apply|add) (?:some |the )?butter(?: (?:on|onto|over|to) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?)?',
             'butter (?:the |both )?(?:bread|slices?|toast|it|bottom slice)',
             'butter (?:on|onto) (?:the |it)?(?:bread|toast|slice)?', 'butter',
+            # "a slice of bread on the plate, buttered right to the edges"
+            'buttered(?: (?:right |all the way )?(?:to|up to) the edges?)?',
             # "a thin layer of butter spread over it": the verb after its object
             'butter (?:spread|smeared) (?:on|onto|over|across) (?:the |it|both )?(?:bread|slice|toast|bottom slice|slices)?']
   cut-sandwich:
