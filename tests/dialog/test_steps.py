@@ -1297,3 +1297,33 @@ def test_no_rush_slips_both_sides_own_answers_and_talk_about_others(domain, text
     assert len(got) == len(expected), got
     for g, e in zip(got, expected):
         assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # where a step goes, said of a step planned already, moves it: one step, not two
+        (KITCHEN, "Bread, cheese, lettuce, bread, but the lettuce comes first.",
+         ["place-bottom-bread", "add-lettuce", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, tomato, bread. The ham goes on last.",
+         ["place-bottom-bread", "add-tomato", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, tomato, bread; ham first.",
+         ["place-bottom-bread", "add-ham", "add-tomato", "place-top-bread"]),
+        (SHOP, "Cut it, drill it, bend it; the bending comes first.",
+         ["bend-sheet", "cut-metal", "drill-hole"]),
+        (SHOP, "Drill it and deburr it, the deburring goes last.", ["drill-hole", "deburr-edges"]),
+        # more of it said with its place is another step
+        (SHOP, "Drill two holes and deburr them, then drill one more hole last.",
+         ["drill-hole", "deburr-edges", "drill-hole"]),
+        # a step not said before, with its place, is a step there
+        (KITCHEN, "Bread, ham, bread. The cheese goes first.",
+         ["place-bottom-bread", "add-cheese", "add-ham", "place-top-bread"]),
+        # "after the holes": after the step that makes them
+        (SHOP, "Bend the tab and drill the holes. The bend comes after the holes.",
+         ["drill-hole", "bend-sheet"]),
+        (SHOP, "Cut it, bend it, drill it. The drilling comes before the bend.",
+         ["cut-metal", "drill-hole", "bend-sheet"]),
+    ],
+)  # fmt: skip
+def test_where_a_step_goes_said_of_it_moves_it(domain, text, expected):
+    assert labels(domain, text) == expected

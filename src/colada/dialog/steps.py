@@ -206,6 +206,8 @@ def _said_when(said: str, when: str, work: str, gerund: str) -> str:
     filling" (a thing); "everything is first" as said."""
     if gerund in ("everything", "something", "nothing", "anything"):
         return said
+    if when in ("first", "last"):  # "the bending comes first": where that step goes
+        return f"the {work} {when}" if gerund in _ING_NOUNS else f"do the {work} {when}"
     return f"{when}, the {work}" if gerund in _ING_NOUNS else f"{when}, do the {work}"
 
 
@@ -382,6 +384,12 @@ _OPENING = re.compile(
 _LAST = re.compile(
     r"^(?:finally|lastly|last(?: of all)?|to finish|at the (?:very )?end)\b|"
     r"\b(?:last|at the (?:very )?end|in the end|to finish|at last)$"
+)
+# "but the lettuce comes first", "the cheese goes on last": where a step goes, said of it.
+_GOES_WHERE = re.compile(
+    r"^(?:but |and |oh |actually )*(?:the |some )?[a-z]+(?: [a-z]+)? (?:comes?|goes?|go|"
+    r"should (?:come|go)|has to (?:come|go)|needs to (?:come|go))(?: (?:on|in|down))?"
+    rf" (?:first|last|at the (?:very )?(?:start|end)|in the end|{_BEFORE_ALL})$"
 )
 # "X after the cheese" / "X before the lettuce": an order relative to another step.
 _RELATIVE = re.compile(r"^(.+?)\b(after|before)\b\s+(?:the |you |adding |putting )?(.+)$")
@@ -963,6 +971,8 @@ class _Item:
     # a choice, whose step is the one said later when it is said again
     answer: bool = False
     rank: int = 0  # -1: said to come first, +1: said to come last
+    # it says only where a step goes ("the lettuce comes first"): said before, it moves there
+    moved: bool = False
     take_back: bool = False  # this item replaces the step before it
     action: bool = False  # the parser reads it as an instruction (starts with a verb)
     relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
@@ -1571,6 +1581,14 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     pending_rank = -1  # "first, though, bend it": the order word stands alone
                     continue
                 rank = -1 if _FIRST.search(piece) else 1 if _LAST.search(piece) else pending_rank
+                moved = bool(rank) and (
+                    bool(_GOES_WHERE.match(piece))
+                    # "..., bend it; bend first": said short with its place, the step said
+                    or (
+                        bool(re.fullmatch(r"(?:[a-z]+ ){1,3}(?:first|last)", piece))
+                        and not _AGAIN.search(piece)
+                    )
+                )
                 pending_rank = 0
                 if _SOCIAL.match(piece) or (_MAY.match(piece) and clauses.frees_the_robot(piece)):
                     continue
@@ -1655,8 +1673,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 # "..., except the tomato should go on after the cheese": an order, no removal
                 rel = None if instead else _RELATIVE.match(_BUT.sub("", piece))
                 if rel and not clauses.starts_with_action(rel.group(3)):
-                    anchor_spans, _ = analyse(domain, rel.group(3))
-                    if anchor_spans:
+                    if _targets(domain, rel.group(3)):  # "after the holes": the drilling
                         piece, relation = rel.group(1).strip(" ,"), (rel.group(2), rel.group(3))
                 first = piece.split()[0]
                 if first in domain.verbs:
@@ -1683,6 +1700,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         sentence=si,
                         answer=si in answers,
                         rank=rank,
+                        moved=moved,
                         take_back=take_back,
                         action=bool(leftover) and clauses.starts_with_action(piece),
                         relation=relation,
@@ -2190,6 +2208,10 @@ def parse_steps(
                 planned |= {s.domain_skill for s in new}
                 continue
         planned |= {s.domain_skill for s in new}
+        if item.moved and new:
+            # "bread, cheese, lettuce, bread, but the lettuce comes first": one lettuce, first
+            found = [e for e in found if not any(_same_step(domain, e[0], s) for s in new)]
+            previous_at = min(previous_at, len(found))
         entries = [(s, item.rank, item.relation) for s in new]
         if item.before_previous and found:
             # "fasten it last; before that, bend it, and before that, deburr": each "before
@@ -2358,13 +2380,18 @@ def _order(
 
 
 def _targets(domain: Domain, phrase: str) -> set[str]:
-    """The domain skills a phrase refers to ("the ham", "the bread": either bread)."""
+    """The domain skills a phrase refers to ("the ham", "the bread": either bread; "the
+    holes": the skill that makes them)."""
     targets: set[str] = set()
-    for span in analyse(domain, phrase)[0]:
+    spans, leftover = analyse(domain, phrase)
+    for span in spans:
         if span.target.startswith("group:"):
             targets |= set(domain.groups[span.target[len("group:") :]].sequence)
         else:
             targets.add(span.target)
+    if not spans and not leftover:
+        words = set(re.findall(r"[a-z]+", phrase))
+        targets |= {name for name, skill in domain.skills.items() if words & set(skill.makes)}
     return targets
 
 
