@@ -1327,3 +1327,31 @@ def test_no_rush_slips_both_sides_own_answers_and_talk_about_others(domain, text
 )  # fmt: skip
 def test_where_a_step_goes_said_of_it_moves_it(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # the person's comings and goings only say when
+        (SHOP, "Bend the tabs and fasten the panel before you go home.", ["bend-sheet", "fasten-screws"]),
+        (SHOP, "Once I get back, drill it.", ["drill-hole"]),
+        (SHOP, "Drill it before you paint it.", ["drill-hole", "?paint"]),
+        (KITCHEN, "Before I leave, make me bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # work done already, said with "already" after the last participle
+        (SHOP, "It was cut and deburred already, so bend it.", ["bend-sheet"]),
+        (SHOP, "Cut it and file the ends.", ["cut-metal", "deburr-edges"]),
+        # held off until something is done: put off; until the person says so: held back
+        (SHOP, "Hold off on the bending until I've measured it, then bend it and deburr it.",
+         ["bend-sheet", "deburr-edges"]),
+        (SHOP, "Cut it, and hold off on the painting until it's deburred.",
+         ["cut-metal", "deburr-edges", "?painting"]),
+        (KITCHEN, "Bread, ham, bread. No cut until I say.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_comings_and_goings_done_already_and_held_off(domain, text, expected):
+    got = labels(domain, text)
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got

@@ -87,6 +87,7 @@ LEAD_STRIP = re.compile(
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
     r"we(?:'ll| will)? (?:need|want)|i'?ll need|we'?d like|we would like|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
+    r"make (?:me|us)(?= (?!(?:a|an|one)\b))|"  # "make me bread, ham, bread"
     r"(?:would|will|is) it be possible to|is it possible to|"
     r"(?:is there )?any chance (?:of|you(?:'d| could| can| would| might))|"
     r"(?:is|would) it (?:be )?(?:ok|okay|alright|all right|fine) (?:to|if you)|"
@@ -687,6 +688,10 @@ _PUT_OFF = re.compile(
     r"(?P<step>[^,.;:!?]+?)\s+(?:until|till|'til)(?: after)?\s+(?P<when>[^,.;:!?]+)"
 )
 _NOT_UNTIL = re.compile(r"\bnot\s+(?:until|till|'til)(?: after)?\s+(?P<when>[^,.;:!?]+)")
+# "hold off on the drilling until ...", "no lettuce until after the ham": "don't ... until"
+_HOLD_OFF = re.compile(
+    r"\b(?:hold off(?: on)?|(?<![a-z] )no)\s+(?=[^,.;:!?]+?\s+(?:until|till|'til)\b)"
+)
 # ... until the person says so: held back for now, not put off ("don't drill until I tell you").
 # "until right before the top slice" is a place, which the plan edits read.
 _SAY_SO = re.compile(
@@ -719,6 +724,12 @@ def _left_undone(domain: Domain, text: str) -> str:
         step = m.groupdict().get("step")
         return f"{step} after {when}" if step else f"after {when}"
 
+    text = _HOLD_OFF.sub(
+        lambda m: (
+            "don't do " if re.match(r"(?:the |any )?[a-z]{3,}ing\b", text[m.end() :]) else "don't "
+        ),
+        text,
+    )
     text = _NOT_UNTIL.sub(put_off, _PUT_OFF.sub(put_off, text))
     return _LEFT_UNDONE.sub(undone, text)
 
@@ -1349,6 +1360,12 @@ def _drop_request(domain: Domain, segment: str) -> str:
 
 # Handing the result over ("before you bring it over"): the person's time, no step of the task.
 _DELIVER = re.compile(r"^(?:bring|take|carry|hand|give|serve|pass)\s+(?:it|them|that)\b")
+# The person's comings and goings: "before you go home", "after I get back" say only when.
+_COMINGS_GOINGS = re.compile(
+    r"^(?:(?:you|i|we|they)(?:'ve| have)? )?(?:go(?:es)? home|leave|head (?:off|home|out)|"
+    r"clock off|knock off|finish (?:up|for the day)|go (?:to|for) (?:lunch|a break)|"
+    r"(?:have|take) (?:lunch|a break)|get back|come back|(?:eat|serve) (?:it|them))\b"
+)
 
 
 def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]:
@@ -1417,7 +1434,9 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
             out.append((parts.lead, "", -1))
         # "make sure it's cut before you bring it over": only a time; so is what a step goes
         # on until ("buff it until it shines", "don't stop until it's fully bent")
-        if (parts.mark == "until" or _DELIVER.match(sub)) and not _find_spans(domain, sub):
+        if (
+            parts.mark == "until" or _DELIVER.match(sub) or _COMINGS_GOINGS.match(sub)
+        ) and not _find_spans(domain, sub):
             out.append((then if parts.clause_first else first, "", -1))
             if parts.tail:
                 out.append((parts.tail, "", -1))
@@ -1621,7 +1640,10 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 if _MEANT_FOR.match(piece) or _LEAVE_IT.match(piece):
                     continue
                 if done_piece or (
-                    done_before and re.fullmatch(r"(?:and )?(?:[a-z]+ed|bent|cut)", piece)
+                    done_before
+                    and re.fullmatch(
+                        r"(?:and )?(?:[a-z]+ed|bent|cut)(?: already| too| as well| both)?", piece
+                    )
                 ):
                     done_before = True
                     continue  # "the sheet is bent already", "it was cut yesterday": done

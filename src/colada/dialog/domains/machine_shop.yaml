@@ -68,7 +68,8 @@ skills:
     description: deburr the edges of the part
     # A burr is what deburring removes, whatever the verb ("knock the burrs off"); breaking or
     # smoothing the sharp edges is the machinist's name for the same job.
-    terms: ['deburr', 'file (?:down )?(?:the )?(?:sharp )?edges', 'file (?:it|them)(?: down)?',
+    terms: ['deburr', 'file (?:down )?(?:the |both |its )?(?:sharp |cut |rough )?(?:edges|ends)',
+            'file (?:it|them)(?: down)?',
             '(?:remove|get rid of|knock|take|clean|grind|file) (?:off )?(?:the |any |all (?:the )?)?(?:sharp )?burrs?(?: off)?',
             'burrs?',
             '(?:break|smooth|clean up) (?:the |all the |both )?(?:sharp |rough |cut |raw )?(?:edges|ends)',
