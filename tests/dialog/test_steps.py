@@ -1355,3 +1355,35 @@ def test_comings_and_goings_done_already_and_held_off(domain, text, expected):
     assert len(got) == len(expected), got
     for g, e in zip(got, expected):
         assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # after it is all put together: after every step
+        (KITCHEN, "Grill it, but not until it's all put together: bread, cheese, bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread", "?grill"]),
+        (SHOP, "Paint it once it's all finished: cut, drill, bend.",
+         ["cut-metal", "drill-hole", "bend-sheet", "?paint"]),
+        # "one on the plate ... the other on top": the two slices
+        (KITCHEN, "Put one on the plate, add ham, and put the other on top.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # thinking again moves the steps said again; a new one is added
+        (KITCHEN, "Bread, ham, tomato, bread. On second thought, the tomato first and the ham after it.",
+         ["place-bottom-bread", "add-tomato", "add-ham", "place-top-bread"]),
+        (SHOP, "Cut it, drill it, bend it. Come to think of it, bend it and then drill it.",
+         ["cut-metal", "bend-sheet", "drill-hole"]),
+        (KITCHEN, "Bread, ham, bread. On second thought, add cheese too.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "place-top-bread"]),
+        # "after the cheese", said of a step planned already, moves it; "more" adds one
+        (KITCHEN, "Bread, ham, cheese, bread. Put the ham after the cheese.",
+         ["place-bottom-bread", "add-cheese", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, cheese, bread, and more ham after the cheese.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "add-ham", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_after_it_is_all_made_the_other_slice_and_thinking_again(domain, text, expected):
+    got = labels(domain, text)
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got

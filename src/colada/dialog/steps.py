@@ -386,6 +386,11 @@ _LAST = re.compile(
     r"^(?:finally|lastly|last(?: of all)?|to finish|at the (?:very )?end)\b|"
     r"\b(?:last|at the (?:very )?end|in the end|to finish|at last)$"
 )
+# A sentence that thinks again about the plan: what it says again, it moves.
+_RETHINK = re.compile(
+    r"^(?:(?:hmm|um|uh|oh|ok|okay|no)[ ,]+)*(?:on second thoughts?|on reflection|thinking about it|"
+    r"come to think of it|change of plan|let'?s change the order|change the order)\b"
+)
 # "but the lettuce comes first", "the cheese goes on last": where a step goes, said of it.
 _GOES_WHERE = re.compile(
     r"^(?:but |and |oh |actually )*(?:the |some )?[a-z]+(?: [a-z]+)? (?:comes?|goes?|go|"
@@ -688,6 +693,11 @@ _PUT_OFF = re.compile(
     r"(?P<step>[^,.;:!?]+?)\s+(?:until|till|'til)(?: after)?\s+(?P<when>[^,.;:!?]+)"
 )
 _NOT_UNTIL = re.compile(r"\bnot\s+(?:until|till|'til)(?: after)?\s+(?P<when>[^,.;:!?]+)")
+# The whole of it done: "it's all put together", "everything is finished" (after every step).
+_ALL_MADE = re.compile(
+    r"(?:it'?s|it is|it'?s been|it has been|everything'?s|everything is|they'?re|they are)"
+    r"(?: all)? (?:put together|assembled|made|finished|done|built)"
+)
 # "hold off on the drilling until ...", "no lettuce until after the ham": "don't ... until"
 _HOLD_OFF = re.compile(
     r"\b(?:hold off(?: on)?|(?<![a-z] )no)\s+(?=[^,.;:!?]+?\s+(?:until|till|'til)\b)"
@@ -722,6 +732,8 @@ def _left_undone(domain: Domain, text: str) -> str:
         if _SAY_SO.match(when):  # "until I tell you": held back, as "don't" says
             return m[0]
         step = m.groupdict().get("step")
+        if _ALL_MADE.fullmatch(when):  # "... until it's all put together": after everything
+            return f"{step} last" if step else "last"
         return f"{step} after {when}" if step else f"after {when}"
 
     text = _HOLD_OFF.sub(
@@ -730,7 +742,12 @@ def _left_undone(domain: Domain, text: str) -> str:
         ),
         text,
     )
+    # "toast it, but not until it's all put together": toast it last
+    text = re.sub(
+        rf",?\s*(?:but )?not (?:until|till|'til)(?: after)? {_ALL_MADE.pattern}\b", " last", text
+    )
     text = _NOT_UNTIL.sub(put_off, _PUT_OFF.sub(put_off, text))
+    text = re.sub(rf"\b(?:after|once|when|as soon as) {_ALL_MADE.pattern}\b", "last", text)
     return _LEFT_UNDONE.sub(undone, text)
 
 
@@ -1552,6 +1569,9 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         pending_rank = 0
         pending_relation = ("", "")
         asked = bool(_ASKED_FOR.search(sent))
+        # "on second thought, the cheese first and then the ham": the steps said again move
+        rethink = bool(_RETHINK.match(sent))
+        first_item = len(items)
         sent = _strip_hows(domain, request_clause.sub("", sent))
         sent = _MEANT.sub(r"\g<meant> instead of \g<said>", sent)  # before "when" splits it
         sent = _either_side(domain, sent)
@@ -1695,8 +1715,16 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 # "..., except the tomato should go on after the cheese": an order, no removal
                 rel = None if instead else _RELATIVE.match(_BUT.sub("", piece))
                 if rel and not clauses.starts_with_action(rel.group(3)):
-                    if _targets(domain, rel.group(3)):  # "after the holes": the drilling
-                        piece, relation = rel.group(1).strip(" ,"), (rel.group(2), rel.group(3))
+                    anchor = rel.group(3)
+                    if (
+                        re.fullmatch(r"(?:it|that|this|them)", anchor)
+                        and items
+                        and items[-1].sentence == si
+                        and items[-1].spans
+                    ):
+                        anchor = items[-1].text  # "the cheese first and the ham after it"
+                    if _targets(domain, anchor):  # "after the holes": the drilling
+                        piece, relation = rel.group(1).strip(" ,"), (rel.group(2), anchor)
                 first = piece.split()[0]
                 if first in domain.verbs:
                     # "start with the bread, then the mayo": an opening carries over no verb
@@ -1735,6 +1763,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 # the rest of the sentence goes before that too, after what it said first
                 before_run = before_run or before_previous
                 before_previous = False
+        if rethink:
+            items[first_item:] = [replace(it, moved=True) for it in items[first_item:]]
     return _without_fetching(items)
 
 
@@ -2230,8 +2260,12 @@ def parse_steps(
                 planned |= {s.domain_skill for s in new}
                 continue
         planned |= {s.domain_skill for s in new}
-        if item.moved and new:
-            # "bread, cheese, lettuce, bread, but the lettuce comes first": one lettuce, first
+        moves = item.moved or (
+            item.relation[0] in ("after", "before") and not _AGAIN.search(item.text)
+        )
+        if moves and new:
+            # "bread, cheese, lettuce, bread, but the lettuce comes first": one lettuce, first;
+            # "..., on second thought, the ham after the cheese": the ham moves there
             found = [e for e in found if not any(_same_step(domain, e[0], s) for s in new)]
             previous_at = min(previous_at, len(found))
         entries = [(s, item.rank, item.relation) for s in new]

@@ -60,6 +60,8 @@ groups:
     terms: ['(?:slice|piece)s? of bread', 'bread', 'buns?',
             '(?:another|second|other|last|top|bottom|first|one|a|the) (?:slice|piece)(?! of)',
             'one more (?:slice|piece)(?! of)', '(?:it|them) (?:on|onto) the plate',
+            # "put one on the plate, ..., and the other on top": the slices, said before
+            'one (?:on|onto) the plate', '(?:the )?other(?: one)? on top',
             'between (?:two|2|both|the two) (?:slices|pieces)(?: of bread)?',
             '(?:end|finish)(?: off| up)? with another$',  # "start with bread and end with another"
             'in the middle(?! of)']  # "bread with cheese in the middle": bread on both sides
