@@ -1387,3 +1387,64 @@ def test_after_it_is_all_made_the_other_slice_and_thinking_again(domain, text, e
     assert len(got) == len(expected), got
     for g, e in zip(got, expected):
         assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # a question kept as a request, said again in the list, is one step
+        (KITCHEN, "Could you add some cheese? No rush. Bread, cheese, bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (SHOP, "Bend it? No rush. Cut it, bend it, fasten it.",
+         ["cut-metal", "bend-sheet", "fasten-screws"]),
+        # "no worries" / "no problem" after a question answers it
+        (KITCHEN, "Lettuce? No worries, skip it.", []),
+        (SHOP, "Cut it to 50? No problem, then drill it.", ["drill-hole"]),
+        # the answer's step stays when the later one is more of it
+        (KITCHEN, "Ham? Yes, ham. Then cheese, then more ham.", ["add-ham", "add-cheese", "add-ham"]),
+        (SHOP, "What first? Drill it. Then bend it, then drill it again.",
+         ["drill-hole", "bend-sheet", "drill-hole"]),
+        # a wish before the list, said again in it, is one step
+        (KITCHEN, "My son likes tomato. Bread, tomato, bread.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        # left out somewhere or for a while is no step taken out; a machine left off neither
+        (KITCHEN, "Bread, ham, bread, then leave the ham out of the fridge.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?leave"]),
+        (SHOP, "Cut it with the saw, then leave the saw off.", ["cut-metal", "?leave"]),
+        (KITCHEN, "Bread, ham, tomato, bread, leave the tomato off.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # "the ham for my dad" is the ham; "the ham is for my dad" is no step
+        (KITCHEN, "Bread, then the ham for my son, then bread.",
+         ["place-bottom-bread", "?ham", "place-top-bread"]),
+        # more of it, said with its place, is another step
+        (KITCHEN, "Bread, ham, cheese, bread, and more cheese goes on last.",
+         ["place-bottom-bread", "add-ham", "add-cheese", "add-cheese", "place-top-bread"]),
+        # how a thing comes is no step; where a step comes is its place
+        (SHOP, "Steel comes in bars. Cut the bar.", ["cut-metal"]),
+        (SHOP, "The cut comes first, then drill, then deburr.",
+         ["cut-metal", "drill-hole", "deburr-edges"]),
+        (SHOP, "Cut, drill, the screws go in last.", ["cut-metal", "drill-hole", "fasten-screws"]),
+        (SHOP, "Cut, bend, drill. The bend has to go last.", ["cut-metal", "drill-hole", "bend-sheet"]),
+        (SHOP, "Bend the tab and drill two holes. The bend, that's 45 degrees, comes after the holes.",
+         ["drill-hole", "bend-sheet"]),
+        # bread either side of a thing is both slices; the bread as an object is not
+        (KITCHEN, "Put bread either side of the cheese.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (KITCHEN, "Toast the bread on both sides, then ham.",
+         ["?toast the bread on both sides", "add-ham"]),
+        # "sorry" after "no wait": for the slip; "sorry about that" takes nothing back
+        (KITCHEN, "Bread, cheese, no wait, tomato, sorry, bread.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        (KITCHEN, "Bread, ham, bread. Sorry about that.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # "she wants ...", "he likes ...": wishes
+        (SHOP, "She wants it drilled.", ["drill-hole"]),
+        (KITCHEN, "He wants bread, cheese and bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_the_review_of_answers_wishes_leaving_out_and_where_steps_come(domain, text, expected):
+    got = labels(domain, text)
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got

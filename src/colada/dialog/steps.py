@@ -50,7 +50,9 @@ def is_injection(text: str) -> bool:
 _TAKE_OUT = (
     r"skip|omit|leave out|leave off|remove|take out|take off|take away|get rid of|drop|forget|"
     r"take (?:it|them) (?:out|off|away)|leave (?:it|them) (?:out|off)|"
-    r"leave\s+(?:(?:the|that|those|these|any)\s+)?(?:[a-z]+\s+)?(?:out|off)|"
+    # not a thing left out somewhere or for a while (nor a machine left off: _LEFT_OFF)
+    r"leave\s+(?:(?:the|that|those|these|any)\s+)?(?:[a-z]+\s+)?(?:out|off)"
+    r"(?!\s+(?:of|for|to|in|on|at|overnight|until|till|after)\b)|"
     r"cancel|minus"
 )
 NEGATION = re.compile(
@@ -101,7 +103,8 @@ LEAD_STRIP = re.compile(
     r"do(?= (?!(?:it|that|this|not|me|us|you|so)\b))|"  # "could you do bread, ..."
     # "then you take the burrs off", "he put down a slice": who does it, in a recipe told
     r"(?:you|he|she)(?:'d| would)?(?: (?:normally|usually|always|just|then))?(?= [a-z]{3,})"
-    r"(?! (?:know|see|mean|want|need|like|think|have|can|could|may|might|should|must|will|are|were)\b)"
+    r"(?! (?:know|see|mean|wants?|needs?|likes?|prefers?|think|have|can|could|may|might|should|must|"
+    r"will|are|were)\b)"
     # "he says", "she eats it in two goes", "he doesn't want ...": about them, no recipe
     r"(?:(?<=you)|(?! (?:says|said|eats|ate|hates|loves|does|doesn'?t|did|didn'?t|is|isn'?t|was|"
     r"wasn'?t|has|hasn'?t|had|thinks|thought|reckons|knows|can'?t|won'?t|will|gets|goes)\b))|"
@@ -352,7 +355,7 @@ _MAY = re.compile(r"^(?:and |so |then )?you (?:can|could|may|might)\b")
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
 # "No rush." after a question is no answer to it: "no" there is the idiom's, not a reply.
 _ANSWER = re.compile(
-    r"^(?:no(?! (?:rush|hurry|worries|worry|problem|pressure|stress|big deal)\b)|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
+    r"^(?:no (?:problem|worries)(?! if\b)|no(?! (?:rush|hurry|pressure|stress)\b| worries if not\b)|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
     r"maybe not|probably not)\b[ ,.!]*"
 )
 _ACK = re.compile(r"^(?:good|great|alright|all right|fine|perfect|cool|lovely|right)(?:[,.!]+ *|$)")
@@ -386,6 +389,16 @@ _LAST = re.compile(
     r"^(?:finally|lastly|last(?: of all)?|to finish|at the (?:very )?end)\b|"
     r"\b(?:last|at the (?:very )?end|in the end|to finish|at last)$"
 )
+# A wish said before the steps, whose steps the steps may say again: "My daughter likes
+# cheese. Bread, cheese, bread." has one cheese.
+_WISH = re.compile(
+    r"^(?:(?:so|and|oh|well|ok|okay)[ ,]+)*(?:i|we|he|she|they|my [a-z]+)(?:'d| would)? "
+    r"(?:want|wants|like|likes|love|loves|need|needs|prefer|prefers|fancy|fancies)\b"
+)
+# Where a step goes, said as its coming: "the bend comes after the holes".
+_GOES = r"(?:comes?|goes?|go|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
+# The same, without the words the domains read as fillers ("the screws go in last").
+_COMING = r"(?:comes?|come|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
 # A sentence that thinks again about the plan: what it says again, it moves.
 _RETHINK = re.compile(
     r"^(?:(?:hmm|um|uh|oh|ok|okay|no)[ ,]+)*(?:on second thoughts?|on reflection|thinking about it|"
@@ -563,7 +576,7 @@ _DONE_BEFORE = re.compile(
 )
 # "the turkey's for tomorrow", "that one is for my dad": who or when a thing is for, no step.
 _MEANT_FOR = re.compile(
-    "^" + _DONE_SUBJECT + r"(?: (?:is|are))? (?:(?:meant|saved|kept) )?for (?:"
+    "^" + _DONE_SUBJECT + r"(?:(?<='s)|(?<='re)| is| are) (?:(?:meant|saved|kept) )?for (?:"
     r"tomorrow|tonight|later|next time|another (?:day|time)|the weekend|lunch|dinner|"
     rf"(?:me|him|her|them|us)|(?:my|his|her|their|our) [a-z]+){_NO_STEP_AFTER}$"
 )
@@ -582,7 +595,10 @@ def _either_side_re(nouns: frozenset[str], terms: tuple[str, ...]) -> re.Pattern
     words = {w for w in nouns if any(re.fullmatch(term, w) for term in terms)}
     if not words:
         return None
-    return re.compile(rf"\b({'|'.join(map(re.escape, sorted(words)))})\s+{_EITHER_SIDE}\b")
+    return re.compile(
+        # "slice the bread either side of the crust": the bread an object, not both slices
+        rf"(?<!\bthe )\b({'|'.join(map(re.escape, sorted(words)))})\s+{_EITHER_SIDE}\b"
+    )
 
 
 def _either_side(domain: Domain, text: str) -> str:
@@ -593,6 +609,16 @@ def _either_side(domain: Domain, text: str) -> str:
     return pattern.sub(r"between two slices of \1", text) if pattern else text
 
 
+# How a thing comes: "the sheet comes in flat", "steel comes in bars", no step.
+_COMES_AS = re.compile(
+    r"^(?:the |this |that |these |those |our |my )?[a-z]+(?: [a-z]+)? comes? "
+    r"(?:in|from|out of|with|as|pre|already|ready)\b"
+)
+# A machine or tool left off is no step taken out: "then leave the saw off".
+_LEFT_OFF = re.compile(
+    r"\bleave (?:the |that |it |them )?(?:[a-z]+ )?(?:saws?|drills?|brake|guard|machine|power|"
+    r"lights?|press|grinder|lathe|heat|oven|grill|toaster|tap|water|radio|fan|lid|vise|vice) off\b"
+)
 # "leave it", "leave them as they are": nothing to do to it, no step.
 _LEAVE_IT = re.compile(
     r"^(?:just )?leave (?:it|them|that|those)(?: (?:alone|be|as it is|as they are|as is|at that|"
@@ -1243,7 +1269,8 @@ def _outside(text: str, spans: Sequence[_Span]) -> str:
 
 
 class _Answer(str):
-    """A sentence that answers the question before it (`_sentences`)."""
+    """A sentence whose steps a later mention replaces (`_sentences`): the answer to the
+    question before it, or a question kept as a request ("Could you add ham? No rush.")."""
 
 
 def _alternatives_answered(question: str, answer: str) -> bool:
@@ -1306,7 +1333,7 @@ def _sentences(text: str) -> list[str]:
             # "Can you see the plate? Good, bread on it": the answer, or a thanks for it
             body = _ANSWER.sub("", _ACK.sub("", body.lstrip(" ,")))
         if body.strip(" ,"):
-            out.append(_Answer(body) if answer else body)
+            out.append(_Answer(body) if answer or question else body)
     return out
 
 
@@ -1558,7 +1585,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
     for seg, answer in segments:
         dropped = _drop_request(domain, seg)
         if dropped.strip(" ,"):
-            if answer:
+            if answer or _WISH.match(dropped):
                 answers.add(len(kept))
             kept.append(dropped)
     request, request_clause = _request_res(domain.task_nouns)
@@ -1571,6 +1598,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
         asked = bool(_ASKED_FOR.search(sent))
         # "on second thought, the cheese first and then the ham": the steps said again move
         rethink = bool(_RETHINK.match(sent))
+        sent = _RETHINK.sub("", sent).strip(" ,")
         first_item = len(items)
         sent = _strip_hows(domain, request_clause.sub("", sent))
         sent = _MEANT.sub(r"\g<meant> instead of \g<said>", sent)  # before "when" splits it
@@ -1620,21 +1648,29 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     pending_rank = -1  # "first, though, bend it": the order word stands alone
                     continue
                 rank = -1 if _FIRST.search(piece) else 1 if _LAST.search(piece) else pending_rank
-                moved = bool(rank) and (
-                    bool(_GOES_WHERE.match(piece))
-                    # "..., bend it; bend first": said short with its place, the step said
-                    or (
-                        bool(re.fullmatch(r"(?:[a-z]+ ){1,3}(?:first|last)", piece))
-                        and not _AGAIN.search(piece)
+                moved = (
+                    bool(rank)
+                    and not _AGAIN.search(piece)
+                    and (
+                        bool(_GOES_WHERE.match(piece))
+                        # "..., bend it; bend first": said short with its place, the step said
+                        or bool(re.fullmatch(r"(?:[a-z]+ ){1,3}(?:first|last)", piece))
                     )
                 )
+                if moved:  # "the cut comes first": the cut, first
+                    piece = re.sub(rf" {_COMING}(?= \S+$)", "", piece)
                 pending_rank = 0
                 if _SOCIAL.match(piece) or (_MAY.match(piece) and clauses.frees_the_robot(piece)):
                     continue
                 piece = re.sub(r"^(?:oh|ah|uh|hmm)\b[ ,]*", "", piece)  # "oh wait, ..."
                 take_back = bool(_TAKE_BACK.match(piece))
-                if re.fullmatch(r"sorry[ ,!]*", piece) and items and items[-1].take_back:
+                if re.fullmatch(r"sorry[ ,!]*", piece) and (
+                    (items and items[-1].take_back)
+                    or (len(items) > 1 and items[-2].take_back and not items[-2].text)
+                ):
                     take_back = False  # "turkey, I mean ham, sorry, ...": sorry for the slip
+                if re.fullmatch(r"sorry (?:about|for) (?:that|this|the [a-z]+)[ ,!]*", piece):
+                    continue  # "sorry about that": sorry, and no step taken back
                 if re.search(r"\b(?:too|also|as well)\b", piece):
                     # "Wait, put cheese in too": an afterthought adds a step, takes none back
                     take_back = False
@@ -1657,7 +1693,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     part == "" and not led and (_DONE_BEFORE.match(piece) or stands.match(piece))
                 )
                 # "it's already been cut and deburred": the participle after it is done too
-                if _MEANT_FOR.match(piece) or _LEAVE_IT.match(piece):
+                if _MEANT_FOR.match(piece) or _LEAVE_IT.match(piece) or _COMES_AS.match(piece):
                     continue
                 if done_piece or (
                     done_before
@@ -1724,7 +1760,21 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     ):
                         anchor = items[-1].text  # "the cheese first and the ham after it"
                     if _targets(domain, anchor):  # "after the holes": the drilling
-                        piece, relation = rel.group(1).strip(" ,"), (rel.group(2), anchor)
+                        piece = re.sub(
+                            rf"(?:(?:,?\s+|^)(?:which|that)\s+|\s+|^){_GOES}$",
+                            "",
+                            rel.group(1).strip(" ,"),
+                        ).strip()
+                        relation = (rel.group(2), anchor)
+                        said = [it for it in items if it.sentence == si and it.spans]
+                        if not piece and said and not said[-1].relation[0]:
+                            # "the bend, that's 90 degrees, comes after the holes": where the
+                            # step said last in the sentence goes
+                            at = len(items) - 1 - items[::-1].index(said[-1])
+                            items[at] = replace(said[-1], relation=relation)
+                            continue
+                if not piece:
+                    continue
                 first = piece.split()[0]
                 if first in domain.verbs:
                     # "start with the bread, then the mayo": an opening carries over no verb
@@ -1743,7 +1793,8 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         spans=tuple(spans),
                         leftover=tuple(leftover),
                         # "remove the burrs" names a skill; "no tomato" negates one
-                        negated=bool(NEGATION.search(_outside(piece, spans))),
+                        negated=bool(NEGATION.search(_outside(piece, spans)))
+                        and not _LEFT_OFF.search(piece),
                         before_previous=before_previous or before_run,
                         before_run=before_run,
                         asked=asked,
@@ -2300,7 +2351,8 @@ def _choices_said_again(
         for i, e in enumerate(found)
         if id(e[0]) not in chosen
         or not any(
-            id(f[0]) not in chosen and _same_step(domain, e[0], f[0]) for f in found[i + 1 :]
+            _same_step(domain, e[0], f[0]) and not _AGAIN.search(f[0].detail or f[0].text)
+            for f in found[i + 1 :]
         )
     ]
 

@@ -40,9 +40,7 @@ vocabulary:
             wide, across, diameter, big, size, sized, length, angle, first, next, one, this, that,
             from, out, up, down, is, are, do, make, get, these, those, pieces, parts, other,
             # where the part is taken for its step: "take it to the drill press next"
-            take, over, through, goes, go, next, put, run,
-            # where a step comes: "the bend comes after the holes"
-            comes, come]
+            take, over, through, goes, go, next, put, run]
 closing_skills: []
 groups: {}
 skills:
