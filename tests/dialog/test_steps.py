@@ -1448,3 +1448,22 @@ def test_the_review_of_answers_wishes_leaving_out_and_where_steps_come(domain, t
     assert len(got) == len(expected), got
     for g, e in zip(got, expected):
         assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # "don't X before Y" is X after Y; what it would cost otherwise is no step
+        (KITCHEN, "Bread, ham, bread, and don't cut it before it's closed.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "cut-sandwich"]),
+        (SHOP, "Don't bend it before it's drilled or it'll crack.", ["drill-hole", "bend-sheet"]),
+        # put off until no step but the other one: that one
+        (KITCHEN, "Bread on the plate, but don't add anything until you've buttered it, then ham.",
+         ["place-bottom-bread", "spread-butter", "add-ham"]),
+        # how well it is done is no word of a step
+        (KITCHEN, "Bread and cheese. Once the cheese is on properly, add the top slice.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_not_before_anything_until_and_how_well(domain, text, expected):
+    assert labels(domain, text) == expected

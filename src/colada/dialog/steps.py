@@ -728,6 +728,23 @@ _ALL_MADE = re.compile(
 _HOLD_OFF = re.compile(
     r"\b(?:hold off(?: on)?|(?<![a-z] )no)\s+(?=[^,.;:!?]+?\s+(?:until|till|'til)\b)"
 )
+# "don't cut it before the top slice is on": cut it after
+_NOT_BEFORE = re.compile(
+    r"\b(?:don't|do not|dont|never)\s+"
+    r"(?!(?:stop|wait|worry|rush|hurry|go|start|begin|move|touch|forget|leave)\b)"
+    r"(?P<step>(?:(?!\b(?:until|till|'til)\b)[^,.;:!?])+?)\s+before\s+"
+    r"(?P<when>[^,.;:!?]+?)(?=\s+or\b|[,.;:!?]|$)"
+)
+# A step put off until no step but something else: "put anything on it"
+_ANYTHING = re.compile(
+    r"(?:put|add|do|place) (?:anything|anything else|something|nothing)"
+    r"(?: (?:on|to|with|onto) (?:it|them|that|the [a-z]+))?"
+)
+# The cost of not doing it so: "..., or it'll all fall apart", no step.
+_OR_ELSE = re.compile(
+    r",?\s+or (?:else )?(?:it'll|it will|it would|it might|it could|they'll|they will|you'll|"
+    r"everything will|it all)\b[^,.;:!?]*"
+)
 # ... until the person says so: held back for now, not put off ("don't drill until I tell you").
 # "until right before the top slice" is a place, which the plan edits read.
 _SAY_SO = re.compile(
@@ -758,10 +775,14 @@ def _left_undone(domain: Domain, text: str) -> str:
         if _SAY_SO.match(when):  # "until I tell you": held back, as "don't" says
             return m[0]
         step = m.groupdict().get("step")
+        if step and _ANYTHING.fullmatch(step):
+            # "don't put anything on it until you've spread the butter": the butter first
+            return _SUBJECT.sub("", when)
         if _ALL_MADE.fullmatch(when):  # "... until it's all put together": after everything
             return f"{step} last" if step else "last"
         return f"{step} after {when}" if step else f"after {when}"
 
+    text = _OR_ELSE.sub("", text)
     text = _HOLD_OFF.sub(
         lambda m: (
             "don't do " if re.match(r"(?:the |any )?[a-z]{3,}ing\b", text[m.end() :]) else "don't "
@@ -772,7 +793,7 @@ def _left_undone(domain: Domain, text: str) -> str:
     text = re.sub(
         rf",?\s*(?:but )?not (?:until|till|'til)(?: after)? {_ALL_MADE.pattern}\b", " last", text
     )
-    text = _NOT_UNTIL.sub(put_off, _PUT_OFF.sub(put_off, text))
+    text = _NOT_UNTIL.sub(put_off, _PUT_OFF.sub(put_off, _NOT_BEFORE.sub(put_off, text)))
     text = re.sub(rf"\b(?:after|once|when|as soon as) {_ALL_MADE.pattern}\b", "last", text)
     return _LEFT_UNDONE.sub(undone, text)
 

@@ -45,7 +45,9 @@ vocabulary:
             handful, pinch, dash, dollop, spoonful, scoop, heap, sprinkling, splash,
             # amounts that change no step: "a double layer of ham", "loads of lettuce"
             double, triple, extra, loads, load, heaps, tiny, really, couple, plenty, light,
-            lightly, smear, bit, nice, decent, big, small, huge]
+            lightly, smear, bit, nice, decent, big, small, huge,
+            # how well: "once the lettuce is on properly"
+            properly, correctly, neatly, evenly]
 # A sandwich is built bottom up: whatever order the words come in, the bottom bread goes
 # first, fillings next, then the top bread, then the cut ("ham first" means first filling).
 stack_order:
