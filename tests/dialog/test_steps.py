@@ -1415,7 +1415,9 @@ def test_after_it_is_all_made_the_other_slice_and_thinking_again(domain, text, e
          ["place-bottom-bread", "add-ham", "place-top-bread"]),
         # "the ham for my dad" is the ham; "the ham is for my dad" is no step
         (KITCHEN, "Bread, then the ham for my son, then bread.",
-         ["place-bottom-bread", "?ham", "place-top-bread"]),
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Bread, cheese, bread; the cheese is for my son.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
         # more of it, said with its place, is another step
         (KITCHEN, "Bread, ham, cheese, bread, and more cheese goes on last.",
          ["place-bottom-bread", "add-ham", "add-cheese", "add-cheese", "place-top-bread"]),
@@ -1467,3 +1469,54 @@ def test_the_review_of_answers_wishes_leaving_out_and_where_steps_come(domain, t
 )  # fmt: skip
 def test_not_before_anything_until_and_how_well(domain, text, expected):
     assert labels(domain, text) == expected
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # going on from a question or a wish ("Then ..."), a step said again is another one
+        (SHOP, "Can you cut the tube? Then deburr it and cut it again.",
+         ["cut-metal", "deburr-edges", "cut-metal"]),
+        (KITCHEN, "Could you add tomato? Then ham, then tomato.", ["add-tomato", "add-ham", "add-tomato"]),
+        (SHOP, "I need you to drill it. Then bend it, then drill it.",
+         ["drill-hole", "bend-sheet", "drill-hole"]),
+        # an answer is replaced even by a step said in a "then" sentence
+        (SHOP, "Holes or slots? Holes. Bend it. Then drill the holes.", ["bend-sheet", "drill-hole"]),
+        # a question or a wish said again in a fresh list is one step
+        (KITCHEN, "Would you add cheese? Bread, cheese, bread.",
+         ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+        (SHOP, "My boss wants it deburred. Cut it, deburr it.", ["cut-metal", "deburr-edges"]),
+        # "no problem if not" keeps the question's step
+        (KITCHEN, "Can you add lettuce? No problem if not.", ["add-lettuce"]),
+        # "leave X out of it / for now" takes X out
+        (KITCHEN, "Bread, ham, cheese, bread, but leave the cheese out of it.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Cut, drill, deburr, and leave the drilling out for now.", ["cut-metal", "deburr-edges"]),
+        # thinking again with more of it adds it
+        (KITCHEN, "Bread, cheese, bread. On second thought, extra cheese.",
+         ["place-bottom-bread", "add-cheese", "add-cheese", "place-top-bread"]),
+        # "once they're done" is after the step just said, not after everything
+        (SHOP, "Drill the holes, and once they're done, deburr, then bend.",
+         ["drill-hole", "deburr-edges", "bend-sheet"]),
+        # "comes" as a step's coming; a thing that comes some way is no step
+        (SHOP, "Next comes the bend.", ["bend-sheet"]),
+        (SHOP, "Come and cut it.", ["cut-metal"]),
+        (KITCHEN, "Bread, ham, and the tomato comes in after the ham, then bread.",
+         ["place-bottom-bread", "add-ham", "add-tomato", "place-top-bread"]),
+        (KITCHEN, "The ham comes in slices. Bread, ham, bread.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # the bread either side of a thing, with "the"
+        (KITCHEN, "Put the bread either side of the tomato.",
+         ["place-bottom-bread", "add-tomato", "place-top-bread"]),
+        # a thing left to cool, "no need to wait", "make me happy": as they were
+        (SHOP, "Before you leave it to cool, bend it.", ["bend-sheet", "?leave it to cool"]),
+        (SHOP, "Bend it, no need to wait until it cools.", ["bend-sheet"]),
+        (KITCHEN, "Make me happy and add ham.", ["add-ham"]),
+        (KITCHEN, "Bread, cheese for my dad, bread.", ["place-bottom-bread", "add-cheese", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_the_second_review_of_requests_said_again_leaving_out_and_coming(domain, text, expected):
+    got = labels(domain, text)
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got

@@ -52,7 +52,9 @@ _TAKE_OUT = (
     r"take (?:it|them) (?:out|off|away)|leave (?:it|them) (?:out|off)|"
     # not a thing left out somewhere or for a while (nor a machine left off: _LEFT_OFF)
     r"leave\s+(?:(?:the|that|those|these|any)\s+)?(?:[a-z]+\s+)?(?:out|off)"
-    r"(?!\s+(?:of|for|to|in|on|at|overnight|until|till|after)\b)|"
+    r"(?!\s+(?:of the (?:fridge|freezer|bag|packet|box|oven|cupboard|drawer|tin|jar)|"
+    r"to (?:dry|cool|soften|rest|thaw|warm)|for later|on the (?:counter|bench|side|table|board)|"
+    r"overnight|in the (?:sun|open))\b)|"
     r"cancel|minus"
 )
 NEGATION = re.compile(
@@ -89,7 +91,8 @@ LEAD_STRIP = re.compile(
     r"i would like you to|i want you to|i need you to|i'?d like|i would like|i want|i need|"
     r"we(?:'ll| will)? (?:need|want)|i'?ll need|we'?d like|we would like|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
-    r"make (?:me|us)(?= (?!(?:a|an|one)\b))|"  # "make me bread, ham, bread"
+    # "make me bread, ham, bread" (not "make me happy", "make us two sandwiches")
+    r"make (?:me|us)(?= (?!(?:a|an|one|two|three|some|happy|sad|laugh|smile|proud|wait)\b)[a-z]+$)|"
     r"(?:would|will|is) it be possible to|is it possible to|"
     r"(?:is there )?any chance (?:of|you(?:'d| could| can| would| might))|"
     r"(?:is|would) it (?:be )?(?:ok|okay|alright|all right|fine) (?:to|if you)|"
@@ -116,6 +119,10 @@ _TRAIL_STRIP = re.compile(
     r"(?:[ ,]+(?:please|for me|thanks|thank you|too|as well|also|now|robot|buddy|mate|my friend|"
     r"instead|maybe|perhaps|i think|i guess|probably|yeah|okay|ok))+$"
 )  # "thank you robot": who is spoken to is no part of the step
+# Who a step is for, said after it: "the ham for my dad" (not "the ham is for my dad").
+_FOR_SOMEONE = re.compile(
+    r"(?<!\bis)(?<!\bare)(?<!'s)\s+for (?:him|her|them|us|(?:my|his|her|our|their) [a-z]+)$"
+)
 # Discourse fillers: words around the steps that are not steps ("let me think", "obviously").
 _FILLERS = re.compile(
     r"\b(?:let me think|let me see|i'?m thinking|i guess|you know|obviously|of course|"
@@ -355,7 +362,7 @@ _MAY = re.compile(r"^(?:and |so |then )?you (?:can|could|may|might)\b")
 _RESTATE = re.compile(r"^(?:yeah|yes|yep)\b[ ,]*")
 # "No rush." after a question is no answer to it: "no" there is the idiom's, not a reply.
 _ANSWER = re.compile(
-    r"^(?:no (?:problem|worries)(?! if\b)|no(?! (?:rush|hurry|pressure|stress)\b| worries if not\b)|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
+    r"^(?:no (?:problem|worries)(?! if\b)|no(?! (?:rush|hurry|pressure|stress)\b| (?:worries|problem) if\b)|nope|nah|yes|yeah|yep|sure|of course|okay|ok|never ?mind|forget it|not really|"
     r"maybe not|probably not)\b[ ,.!]*"
 )
 _ACK = re.compile(r"^(?:good|great|alright|all right|fine|perfect|cool|lovely|right)(?:[,.!]+ *|$)")
@@ -394,11 +401,14 @@ _LAST = re.compile(
 _WISH = re.compile(
     r"^(?:(?:so|and|oh|well|ok|okay)[ ,]+)*(?:i|we|he|she|they|my [a-z]+)(?:'d| would)? "
     r"(?:want|wants|like|likes|love|loves|need|needs|prefer|prefers|fancy|fancies)\b"
+    r"(?! (?:you|to)\b)"  # "I need you to cut it" asks for it
 )
 # Where a step goes, said as its coming: "the bend comes after the holes".
 _GOES = r"(?:comes?|goes?|go|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
 # The same, without the words the domains read as fillers ("the screws go in last").
 _COMING = r"(?:comes?|come|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
+# A sentence that goes on from the one before: "Then drill it.", "After that, bend it."
+_CONTINUES = re.compile(r"^(?:and )?(?:then|next|after that|afterwards|also|and)\b")
 # A sentence that thinks again about the plan: what it says again, it moves.
 _RETHINK = re.compile(
     r"^(?:(?:hmm|um|uh|oh|ok|okay|no)[ ,]+)*(?:on second thoughts?|on reflection|thinking about it|"
@@ -597,7 +607,9 @@ def _either_side_re(nouns: frozenset[str], terms: tuple[str, ...]) -> re.Pattern
         return None
     return re.compile(
         # "slice the bread either side of the crust": the bread an object, not both slices
-        rf"(?<!\bthe )\b({'|'.join(map(re.escape, sorted(words)))})\s+{_EITHER_SIDE}\b"
+        r"(?<!slice the )(?<!cut the )(?<!toast the )(?<!butter the )(?<!grill the )"
+        r"(?<!trim the )(?<!spread the )(?<!heat the )"
+        rf"\b({'|'.join(map(re.escape, sorted(words)))})\s+{_EITHER_SIDE}\b"
     )
 
 
@@ -618,6 +630,12 @@ _COMES_AS = re.compile(
 _LEFT_OFF = re.compile(
     r"\bleave (?:the |that |it |them )?(?:[a-z]+ )?(?:saws?|drills?|brake|guard|machine|power|"
     r"lights?|press|grinder|lathe|heat|oven|grill|toaster|tap|water|radio|fan|lid|vise|vice) off\b"
+)
+# The same of a thing a step names: "the ham comes in slices", "the lettuce comes from the
+# garden", "it comes with cheese" (not "the tomato comes in after the ham").
+_COMES_AS_THING = re.compile(
+    r"^(?:the |this |that |these |those |our |my )?[a-z]+(?: [a-z]+)? comes? (?:from|with|pre|"
+    r"already|ready|in (?:slices|packs?|bags?|a|an|two|three|bars|sheets|tins?|jars?|blocks?))\b"
 )
 # "leave it", "leave them as they are": nothing to do to it, no step.
 _LEAVE_IT = re.compile(
@@ -721,12 +739,15 @@ _PUT_OFF = re.compile(
 _NOT_UNTIL = re.compile(r"\bnot\s+(?:until|till|'til)(?: after)?\s+(?P<when>[^,.;:!?]+)")
 # The whole of it done: "it's all put together", "everything is finished" (after every step).
 _ALL_MADE = re.compile(
-    r"(?:it'?s|it is|it'?s been|it has been|everything'?s|everything is|they'?re|they are)"
-    r"(?: all)? (?:put together|assembled|made|finished|done|built)"
+    r"(?:(?:it'?s|it is|it'?s been|it has been|they'?re|they are) all (?:put together|assembled|made|"
+    r"finished|done|built)|(?:it'?s|it is|it'?s been|it has been) (?:put together|assembled)|"
+    r"everything(?:'s| is| has been) (?:put together|assembled|made|finished|done|built|in place)|"
+    r"the whole thing(?:'s| is| has been) (?:put together|assembled|made|finished|done|built))"
 )
 # "hold off on the drilling until ...", "no lettuce until after the ham": "don't ... until"
 _HOLD_OFF = re.compile(
-    r"\b(?:hold off(?: on)?|(?<![a-z] )no)\s+(?=[^,.;:!?]+?\s+(?:until|till|'til)\b)"
+    r"\b(?:hold off(?: on)?|(?<![a-z] )no(?! (?:need|point|reason|rush|hurry|more|way|problem|worries)\b))"
+    r"\s+(?=[^,.;:!?]+?\s+(?:until|till|'til)\b)"
 )
 # "don't cut it before the top slice is on": cut it after
 _NOT_BEFORE = re.compile(
@@ -1042,12 +1063,16 @@ class _Item:
     before_run: bool = False
     asked: bool = False  # its sentence asks for something ("can I have ...", "... too")
     sentence: int = 0
-    # its sentence answers the person's own question ("What do I feel like? Ham, I think."):
-    # a choice, whose step is the one said later when it is said again
-    answer: bool = False
+    # "answer": its sentence answers the person's own question ("What do I feel like? Ham, I
+    # think."), a choice whose step is the one said later when it is said again; "asked": a
+    # question or a wish before the steps ("Could you add ham?", "I want it bent"), the same
+    # unless the later sentence goes on from it ("Then cut it in half.")
+    answer: str = ""
     rank: int = 0  # -1: said to come first, +1: said to come last
     # it says only where a step goes ("the lettuce comes first"): said before, it moves there
     moved: bool = False
+    # its sentence goes on from the one before ("Then drill it."): no step said again
+    continues: bool = False
     take_back: bool = False  # this item replaces the step before it
     action: bool = False  # the parser reads it as an instruction (starts with a verb)
     relation: tuple[str, str] = ("", "")  # ("after"|"before", anchor words)
@@ -1290,8 +1315,11 @@ def _outside(text: str, spans: Sequence[_Span]) -> str:
 
 
 class _Answer(str):
-    """A sentence whose steps a later mention replaces (`_sentences`): the answer to the
-    question before it, or a question kept as a request ("Could you add ham? No rush.")."""
+    """A sentence that answers the question before it (`_sentences`)."""
+
+
+class _Asked(str):
+    """A question kept as a request (`_sentences`): "Could you add ham? Bread, ham, bread." """
 
 
 def _alternatives_answered(question: str, answer: str) -> bool:
@@ -1354,7 +1382,7 @@ def _sentences(text: str) -> list[str]:
             # "Can you see the plate? Good, bread on it": the answer, or a thanks for it
             body = _ANSWER.sub("", _ACK.sub("", body.lstrip(" ,")))
         if body.strip(" ,"):
-            out.append(_Answer(body) if answer or question else body)
+            out.append(_Answer(body) if answer else _Asked(body) if question else body)
     return out
 
 
@@ -1427,8 +1455,8 @@ def _drop_request(domain: Domain, segment: str) -> str:
 _DELIVER = re.compile(r"^(?:bring|take|carry|hand|give|serve|pass)\s+(?:it|them|that)\b")
 # The person's comings and goings: "before you go home", "after I get back" say only when.
 _COMINGS_GOINGS = re.compile(
-    r"^(?:(?:you|i|we|they)(?:'ve| have)? )?(?:go(?:es)? home|leave|head (?:off|home|out)|"
-    r"clock off|knock off|finish (?:up|for the day)|go (?:to|for) (?:lunch|a break)|"
+    r"^(?:(?:you|i|we|they)(?:'ve| have)? )?(?:go(?:es)? home|leave(?! (?:it|them|the|that)\b)|"
+    r"head (?:off|home|out)|clock off|knock off|finish for the day|go (?:to|for) (?:lunch|a break)|"
     r"(?:have|take) (?:lunch|a break)|get back|come back|(?:eat|serve) (?:it|them))\b"
 )
 
@@ -1595,19 +1623,22 @@ def _split(domain: Domain, text: str) -> list[_Item]:
     items: list[_Item] = []
     sentences = _sentences(text)
     segments = []
-    answers: set[int] = set()  # the indexes in `kept` of sentences that are `_Answer`s
+    answers: dict[int, str] = {}  # index in `kept` -> "answer" or "asked" (_Item.answer)
     for sent in sentences:
         *heads, last = sent.split(":")
         parts = [
             seg for seg in heads if not _is_title(domain, seg) and not _previews(domain, seg, last)
         ] + [last]
-        segments += [(seg, isinstance(sent, _Answer)) for seg in parts]
+        kind = (
+            "answer" if isinstance(sent, _Answer) else "asked" if isinstance(sent, _Asked) else ""
+        )
+        segments += [(seg, kind) for seg in parts]
     kept = []
     for seg, answer in segments:
         dropped = _drop_request(domain, seg)
         if dropped.strip(" ,"):
             if answer or _WISH.match(dropped):
-                answers.add(len(kept))
+                answers[len(kept)] = answer or "asked"
             kept.append(dropped)
     request, request_clause = _request_res(domain.task_nouns)
     _, stands = _stands_res(domain.stand_things, domain.stand_places)
@@ -1705,6 +1736,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     piece = _BEFORE_THAT.sub("", piece)
                 only = piece.startswith("just ")
                 piece = _TRAIL_STRIP.sub("", LEAD_STRIP.sub("", piece)).strip(" ,")
+                piece = _FOR_SOMEONE.sub("", piece)
                 after = re.match(r"^after(?:wards)?\s+(.+)$", piece)
                 if after and (
                     after[1].split()[0] in domain.verbs or clauses.starts_with_action(after[1])
@@ -1714,7 +1746,15 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                     part == "" and not led and (_DONE_BEFORE.match(piece) or stands.match(piece))
                 )
                 # "it's already been cut and deburred": the participle after it is done too
-                if _MEANT_FOR.match(piece) or _LEAVE_IT.match(piece) or _COMES_AS.match(piece):
+                if (
+                    _MEANT_FOR.match(piece)
+                    or _LEAVE_IT.match(piece)
+                    or (
+                        _COMES_AS.match(piece)
+                        # "the tomato comes in after the ham" is the tomato's step
+                        and (not _find_spans(domain, piece) or _COMES_AS_THING.match(piece))
+                    )
+                ):
                     continue
                 if done_piece or (
                     done_before
@@ -1778,6 +1818,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         and items
                         and items[-1].sentence == si
                         and items[-1].spans
+                        and not any(sp.target.startswith("group:") for sp in items[-1].spans)
                     ):
                         anchor = items[-1].text  # "the cheese first and the ham after it"
                     if _targets(domain, anchor):  # "after the holes": the drilling
@@ -1820,7 +1861,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         before_run=before_run,
                         asked=asked,
                         sentence=si,
-                        answer=si in answers,
+                        answer=answers.get(si, ""),
                         rank=rank,
                         moved=moved,
                         take_back=take_back,
@@ -1835,8 +1876,12 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                 # the rest of the sentence goes before that too, after what it said first
                 before_run = before_run or before_previous
                 before_previous = False
+        if _CONTINUES.match(sent):
+            items[first_item:] = [replace(it, continues=True) for it in items[first_item:]]
         if rethink:
-            items[first_item:] = [replace(it, moved=True) for it in items[first_item:]]
+            items[first_item:] = [
+                replace(it, moved=not _AGAIN.search(it.text)) for it in items[first_item:]
+            ]
     return _without_fetching(items)
 
 
@@ -2136,6 +2181,8 @@ def parse_steps(
     planned = {s.domain_skill for s in prior}
     clause_of: dict[int, tuple[int, int, str]] = {}  # id(step) -> its item's clause
     chosen: set[int] = set()  # id(step) of the steps that answer the person's own question
+    continuing: set[int] = set()  # id(step) of the steps of sentences that go on ("Then ...")
+    firm: set[int] = set()  # the chosen that answer a question (replaced even by a "Then ...")
     take_back = False
     previous_at = 0  # where the entries of the step said last begin in `found`
     run_end = 0  # where a "before that" run's steps end in `found`
@@ -2317,6 +2364,10 @@ def parse_steps(
             clause_of.setdefault(id(s), item.clause)
             if item.answer:
                 chosen.add(id(s))
+            if item.answer == "answer":
+                firm.add(id(s))
+            if item.continues:
+                continuing.add(id(s))
         if item.restated and found and [s.domain_skill for s in new] == [found[-1][0].domain_skill]:
             continue
         if item.only and new:
@@ -2354,7 +2405,7 @@ def parse_steps(
             if entries and item.clause[2] != "sub":  # "before you pack it, oil it": the oiling
                 previous_at = len(found)
             found += entries
-    found = _choices_said_again(domain, found, chosen)
+    found = _choices_said_again(domain, found, chosen, continuing, firm)
     steps = _said_once(domain, _order(domain, _references_dropped(domain, found, clause_of)))
     return [fill_slots(domain, s) for s in steps], ignored
 
@@ -2363,16 +2414,22 @@ def _choices_said_again(
     domain: Domain,
     found: list[tuple[StepIntent, int, tuple[str, str]]],
     chosen: set[int],
+    continuing: set[int],
+    firm: set[int],
 ) -> list[tuple[StepIntent, int, tuple[str, str]]]:
     """A step that answers the person's own question, said again after it, is the later one:
     "What do I feel like? Ham, I think. Bread, ham, bread." has one ham, in the list's place.
-    `chosen` holds the ids of the steps from answer sentences."""
+    `chosen` holds the ids of the steps from answer sentences and from questions and wishes
+    kept as requests; after one of those (not `firm`, an answer), a step in a sentence that goes
+    on from the one before (`continuing`: "Then cut it in half.") is another step."""
     return [
         e
         for i, e in enumerate(found)
         if id(e[0]) not in chosen
         or not any(
-            _same_step(domain, e[0], f[0]) and not _AGAIN.search(f[0].detail or f[0].text)
+            _same_step(domain, e[0], f[0])
+            and (id(e[0]) in firm or id(f[0]) not in continuing)
+            and not _AGAIN.search(f[0].detail or f[0].text)
             for f in found[i + 1 :]
         )
     ]

@@ -40,7 +40,7 @@ vocabulary:
             wide, across, diameter, big, size, sized, length, angle, first, next, one, this, that,
             from, out, up, down, is, are, do, make, get, these, those, pieces, parts, other,
             # where the part is taken for its step: "take it to the drill press next"
-            take, over, through, goes, go, next, put, run,
+            take, over, through, goes, go, next, put, run, comes, come,
             # how well: "once it's clamped properly"
             properly, correctly, neatly]
 closing_skills: []
