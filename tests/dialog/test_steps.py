@@ -1520,3 +1520,51 @@ def test_the_second_review_of_requests_said_again_leaving_out_and_coming(domain,
     assert len(got) == len(expected), got
     for g, e in zip(got, expected):
         assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # "or it'll ..." ends at the next step
+        (SHOP, "Clamp it or it'll slip and then drill two holes.", ["?clamp", "drill-hole"]),
+        (KITCHEN, "Put the top on or it'll dry out and cut it in half.",
+         ["place-top-bread", "cut-sandwich"]),
+        # "don't X before Y": only work is put off; the person's say-so holds it back
+        (KITCHEN, "Don't let it cool before you butter it.", ["spread-butter"]),
+        (SHOP, "Don't cut yourself before lunch. Drill it.", ["drill-hole"]),
+        (SHOP, "Don't bend it before I tell you.", []),
+        (SHOP, "Don't deburr it before we've drilled it.", ["drill-hole", "deburr-edges"]),
+        (KITCHEN, "Don't put anything on the bread before the butter.", ["spread-butter"]),
+        # put off until a state: the step it needs
+        (KITCHEN, "Don't add anything until it's buttered.", ["spread-butter"]),
+        # "leave X out" with a time or a place is no removal
+        (KITCHEN, "Bread, ham, bread, and leave the ham out at room temperature.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "?leave"]),
+        # "the other end", "drill it second": places, not more of it
+        (SHOP, "Cut both ends, drill it. On second thought, cut the other end first.",
+         ["cut-metal", "drill-hole"]),
+        # "once it's done" with no comma, and of no step
+        (SHOP, "Drill the holes, once they're done deburr them, then bend it.",
+         ["drill-hole", "deburr-edges", "bend-sheet"]),
+        (KITCHEN, "Butter the bread, once it's done add the ham.",
+         ["place-bottom-bread", "spread-butter", "add-ham"]),
+        (SHOP, "Don't paint it until it's done: cut it and drill it.", ["cut-metal", "drill-hole", "?paint"]),
+        # a thing that comes out of somewhere is no step
+        (KITCHEN, "The butter comes out of the fridge. Bread, butter, ham, bread.",
+         ["place-bottom-bread", "spread-butter", "add-ham", "place-top-bread"]),
+        # the bread either side, said as placed; brushed on both sides is no slice
+        (KITCHEN, "I want the bread either side of the ham.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (KITCHEN, "Brush the bread on both sides with butter, then ham.",
+         ["?brush the bread on both sides", "add-ham"]),
+        # leaving the shop is a time; finishing up the holes is work
+        (SHOP, "Drill it before you leave the shop.", ["drill-hole"]),
+        (KITCHEN, "Make me some ham.", ["add-ham"]),
+        (KITCHEN, "Make us bread ham bread.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+    ],
+)  # fmt: skip
+def test_the_third_review_of_or_else_not_before_leaving_and_done(domain, text, expected):
+    got = labels(domain, text)
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got

@@ -52,9 +52,9 @@ _TAKE_OUT = (
     r"take (?:it|them) (?:out|off|away)|leave (?:it|them) (?:out|off)|"
     # not a thing left out somewhere or for a while (nor a machine left off: _LEFT_OFF)
     r"leave\s+(?:(?:the|that|those|these|any)\s+)?(?:[a-z]+\s+)?(?:out|off)"
-    r"(?!\s+(?:of the (?:fridge|freezer|bag|packet|box|oven|cupboard|drawer|tin|jar)|"
-    r"to (?:dry|cool|soften|rest|thaw|warm)|for later|on the (?:counter|bench|side|table|board)|"
-    r"overnight|in the (?:sun|open))\b)|"
+    r"(?=\s*(?:$|[,.;:!?]|(?:of (?:it|mine|this|that|them|the sandwich|this one|the [a-z]+ one)|"
+    r"for (?:now|this one|today|this time)|for$|this time|today|please|too|as well|altogether|"
+    r"completely|entirely|and|then|but|so)\b))|"
     r"cancel|minus"
 )
 NEGATION = re.compile(
@@ -92,7 +92,8 @@ LEAD_STRIP = re.compile(
     r"we(?:'ll| will)? (?:need|want)|i'?ll need|we'?d like|we would like|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
     # "make me bread, ham, bread" (not "make me happy", "make us two sandwiches")
-    r"make (?:me|us)(?= (?!(?:a|an|one|two|three|some|happy|sad|laugh|smile|proud|wait)\b)[a-z]+$)|"
+    r"make (?:me|us)(?= (?!(?:a|an|one|two|three|four|happy|sad|laugh|smile|proud|wait|feel|"
+    r"look|sick|cry|late|it|that|this)\b))|"
     r"(?:would|will|is) it be possible to|is it possible to|"
     r"(?:is there )?any chance (?:of|you(?:'d| could| can| would| might))|"
     r"(?:is|would) it (?:be )?(?:ok|okay|alright|all right|fine) (?:to|if you)|"
@@ -401,12 +402,13 @@ _LAST = re.compile(
 _WISH = re.compile(
     r"^(?:(?:so|and|oh|well|ok|okay)[ ,]+)*(?:i|we|he|she|they|my [a-z]+)(?:'d| would)? "
     r"(?:want|wants|like|likes|love|loves|need|needs|prefer|prefers|fancy|fancies)\b"
-    r"(?! (?:you|to)\b)"  # "I need you to cut it" asks for it
 )
 # Where a step goes, said as its coming: "the bend comes after the holes".
 _GOES = r"(?:comes?|goes?|go|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
 # The same, without the words the domains read as fillers ("the screws go in last").
 _COMING = r"(?:comes?|come|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
+# More of a step: "more ham", "another hole", "drill it again" (not "the other end").
+_MORE = re.compile(r"\b(?:again|more|another|twice|extra|a second|one more)\b")
 # A sentence that goes on from the one before: "Then drill it.", "After that, bend it."
 _CONTINUES = re.compile(r"^(?:and )?(?:then|next|after that|afterwards|also|and)\b")
 # A sentence that thinks again about the plan: what it says again, it moves.
@@ -482,7 +484,7 @@ _DONT_REST = frozenset(
     ["it", "them", "that", "this", "the", "yet", "anymore", "now", "either", "after", "all",
      "please", "today", "at", "for", "then"]
 )  # fmt: skip
-_SUBJECT = re.compile(r"^(?:you(?:'ve| have| 've)?|we|i)\s+")
+_SUBJECT = re.compile(r"^(?:(?:you|we|i|they)(?:'ve| have| 've)?)\s+")
 _PRONOUN = re.compile(r"\b(?:it|them)\b")
 # Words a typo is corrected towards besides the domain's own.
 _STRUCTURE_WORDS = (
@@ -607,8 +609,8 @@ def _either_side_re(nouns: frozenset[str], terms: tuple[str, ...]) -> re.Pattern
         return None
     return re.compile(
         # "slice the bread either side of the crust": the bread an object, not both slices
-        r"(?<!slice the )(?<!cut the )(?<!toast the )(?<!butter the )(?<!grill the )"
-        r"(?<!trim the )(?<!spread the )(?<!heat the )"
+        r"(?:(?<!the )|(?<=put the )|(?<=lay the )|(?<=set the )|(?<=with the )|(?<=want the )|"
+        r"(?<=place the )|(?<=and the )|(?<=, the ))"
         rf"\b({'|'.join(map(re.escape, sorted(words)))})\s+{_EITHER_SIDE}\b"
     )
 
@@ -635,7 +637,8 @@ _LEFT_OFF = re.compile(
 # garden", "it comes with cheese" (not "the tomato comes in after the ham").
 _COMES_AS_THING = re.compile(
     r"^(?:the |this |that |these |those |our |my )?[a-z]+(?: [a-z]+)? comes? (?:from|with|pre|"
-    r"already|ready|in (?:slices|packs?|bags?|a|an|two|three|bars|sheets|tins?|jars?|blocks?))\b"
+    r"already|ready|out of|as|in (?:[a-z]+ )?(?:slices|halves|packs?|bags?|a|an|two|three|bars|"
+    r"sheets|tins?|jars?|blocks?|pieces))\b"
 )
 # "leave it", "leave them as they are": nothing to do to it, no step.
 _LEAVE_IT = re.compile(
@@ -744,6 +747,11 @@ _ALL_MADE = re.compile(
     r"everything(?:'s| is| has been) (?:put together|assembled|made|finished|done|built|in place)|"
     r"the whole thing(?:'s| is| has been) (?:put together|assembled|made|finished|done|built))"
 )
+# Put off until it is done: the rest first ("don't paint it until it's done").
+_DONE_UNTIL = re.compile(
+    r"(?:it'?s|it is|everything'?s|everything is|they'?re|they are)(?: all)? "
+    r"(?:done|finished|made|built|ready)"
+)
 # "hold off on the drilling until ...", "no lettuce until after the ham": "don't ... until"
 _HOLD_OFF = re.compile(
     r"\b(?:hold off(?: on)?|(?<![a-z] )no(?! (?:need|point|reason|rush|hurry|more|way|problem|worries)\b))"
@@ -751,7 +759,7 @@ _HOLD_OFF = re.compile(
 )
 # "don't cut it before the top slice is on": cut it after
 _NOT_BEFORE = re.compile(
-    r"\b(?:don't|do not|dont|never)\s+"
+    r"\b(?:don't|do not|dont)\s+"
     r"(?!(?:stop|wait|worry|rush|hurry|go|start|begin|move|touch|forget|leave)\b)"
     r"(?P<step>(?:(?!\b(?:until|till|'til)\b)[^,.;:!?])+?)\s+before\s+"
     r"(?P<when>[^,.;:!?]+?)(?=\s+or\b|[,.;:!?]|$)"
@@ -764,7 +772,7 @@ _ANYTHING = re.compile(
 # The cost of not doing it so: "..., or it'll all fall apart", no step.
 _OR_ELSE = re.compile(
     r",?\s+or (?:else )?(?:it'll|it will|it would|it might|it could|they'll|they will|you'll|"
-    r"everything will|it all)\b[^,.;:!?]*"
+    r"everything will|it all|someone|somebody)\b(?:(?!\b(?:and|then|so|but)\b)[^,.;:!?])*"
 )
 # ... until the person says so: held back for now, not put off ("don't drill until I tell you").
 # "until right before the top slice" is a place, which the plan edits read.
@@ -797,13 +805,43 @@ def _left_undone(domain: Domain, text: str) -> str:
             return m[0]
         step = m.groupdict().get("step")
         if step and _ANYTHING.fullmatch(step):
+            done = re.fullmatch(r"(it|the [a-z]+)(?:'s| is) ([a-z]+ed)", when)
+            if done:  # "don't put anything on the bread until it's toasted": get it toasted
+                return f"get {done[1]} {done[2]}"
+            if not _SUBJECT.match(when):
+                return m[0]  # "don't add anything until the saw stops": as said
             # "don't put anything on it until you've spread the butter": the butter first
             return _SUBJECT.sub("", when)
-        if _ALL_MADE.fullmatch(when):  # "... until it's all put together": after everything
+        if _ALL_MADE.fullmatch(when) or _DONE_UNTIL.fullmatch(when):
+            # "... until it's all put together", "don't paint it until it's done": last
             return f"{step} last" if step else "last"
         return f"{step} after {when}" if step else f"after {when}"
 
-    text = _OR_ELSE.sub("", text)
+    def not_before(m: re.Match[str]) -> str:
+        step, when = m["step"], m["when"]
+        if re.match(r"(?:i|we) (?:tell|say|give|signal|ask|let)\b|you hear|further notice", when):
+            return m[0]  # "don't cut it before I tell you": held back
+        if _ANYTHING.fullmatch(step):  # "don't put anything on it before the butter"
+            return _SUBJECT.sub("", when)
+        work = step.split()[0] in domain.verbs or _find_spans(domain, step)
+        if (
+            not work
+            or re.search(r"\b(?:yourself|myself|your|my)\b", step)
+            or re.match(
+                r"(?:bother|mind|think|know|care|want|need|have|let|make|take|get|go|be|worry)\b",
+                step,
+            )
+        ):
+            return m[0]  # "don't let it cool before ...", "don't cut yourself before lunch"
+        return f"{step} after {when}"
+
+    text = _OR_ELSE.sub(" ", text)
+    # "once they're done deburr them": the clause ends at its state
+    text = re.sub(
+        r"\b(once|when|after|as soon as) (it'?s|they'?re|it is|they are) (done|finished|ready)\b(?!,)",
+        r"\1 \2 \3,",
+        text,
+    )
     text = _HOLD_OFF.sub(
         lambda m: (
             "don't do " if re.match(r"(?:the |any )?[a-z]{3,}ing\b", text[m.end() :]) else "don't "
@@ -814,7 +852,7 @@ def _left_undone(domain: Domain, text: str) -> str:
     text = re.sub(
         rf",?\s*(?:but )?not (?:until|till|'til)(?: after)? {_ALL_MADE.pattern}\b", " last", text
     )
-    text = _NOT_UNTIL.sub(put_off, _PUT_OFF.sub(put_off, _NOT_BEFORE.sub(put_off, text)))
+    text = _NOT_UNTIL.sub(put_off, _PUT_OFF.sub(put_off, _NOT_BEFORE.sub(not_before, text)))
     text = re.sub(rf"\b(?:after|once|when|as soon as) {_ALL_MADE.pattern}\b", "last", text)
     return _LEFT_UNDONE.sub(undone, text)
 
@@ -1453,10 +1491,16 @@ def _drop_request(domain: Domain, segment: str) -> str:
 
 # Handing the result over ("before you bring it over"): the person's time, no step of the task.
 _DELIVER = re.compile(r"^(?:bring|take|carry|hand|give|serve|pass)\s+(?:it|them|that)\b")
+# What is done, said of no step: "once it's done" only says when.
+_JUST_DONE = re.compile(
+    r"^(?:it|they|that|this|the [a-z]+|[a-z]+)(?:'s|'re| is| are) (?:all )?(?:done|finished|ready)$"
+)
 # The person's comings and goings: "before you go home", "after I get back" say only when.
 _COMINGS_GOINGS = re.compile(
-    r"^(?:(?:you|i|we|they)(?:'ve| have)? )?(?:go(?:es)? home|leave(?! (?:it|them|the|that)\b)|"
-    r"head (?:off|home|out)|clock off|knock off|finish for the day|go (?:to|for) (?:lunch|a break)|"
+    r"^(?:(?:you|i|we|they)(?:'ve| have)? )?(?:go(?:es)? home|"
+    r"leave(?! (?:it|them|that|the [a-z]+) (?:to|in|on|for|out|off)\b)|"
+    r"head (?:off|home|out)|clock off|knock off|finish (?:for the day|up(?! the\b| it\b))|"
+    r"go (?:to|for) (?:lunch|a break)|"
     r"(?:have|take) (?:lunch|a break)|get back|come back|(?:eat|serve) (?:it|them))\b"
 )
 
@@ -1528,7 +1572,10 @@ def _ordered_chunks(domain: Domain, sentence: str) -> list[tuple[str, str, int]]
         # "make sure it's cut before you bring it over": only a time; so is what a step goes
         # on until ("buff it until it shines", "don't stop until it's fully bent")
         if (
-            parts.mark == "until" or _DELIVER.match(sub) or _COMINGS_GOINGS.match(sub)
+            parts.mark == "until"
+            or _DELIVER.match(sub)
+            or _COMINGS_GOINGS.match(sub)
+            or _JUST_DONE.match(sub)
         ) and not _find_spans(domain, sub):
             out.append((then if parts.clause_first else first, "", -1))
             if parts.tail:
@@ -1880,7 +1927,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
             items[first_item:] = [replace(it, continues=True) for it in items[first_item:]]
         if rethink:
             items[first_item:] = [
-                replace(it, moved=not _AGAIN.search(it.text)) for it in items[first_item:]
+                replace(it, moved=not _MORE.search(it.text)) for it in items[first_item:]
             ]
     return _without_fetching(items)
 
