@@ -22,6 +22,7 @@ and its own joints and gripper, no object poses, and a CNN trained with the base
         [--library src/colada/agents/libraries/kitchen-act-lora-cpu-d100-v10]    # skip pretraining
         [--steps N --learn-steps N]                                          # N small: a smoke run
         [--learned-only]                                  # only the learned skills' own rows
+        [--vision --image-size 96]                        # the cameras at another resolution
 
 Prints a table of successes per skill with the training times, and per sandwich the success of
 each step and of the whole sandwich.
@@ -214,6 +215,12 @@ def main() -> None:
         help="cameras and proprioception only, a CNN trained with the base (colada demo --vision)",
     )
     ap.add_argument(
+        "--image-size",
+        type=int,
+        help="camera image side in pixels with --vision (default: the demo's, VISION_IMAGE_SIZE); "
+        "with --library, the size that library was pretrained on",
+    )
+    ap.add_argument(
         "--unknown",
         nargs="+",
         default=list(DEMO_UNKNOWN),
@@ -241,6 +248,10 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="colada-bench-kitchen-"))
     tasks = [t for t in get_suite(SUITE).task_names if t not in args.unknown]
     seen = observation(args.vision)
+    if args.image_size:
+        if not args.vision:
+            ap.error("--image-size needs --vision")
+        seen = replace(seen, image_size=args.image_size)
     if (
         args.library
     ):  # measure a library already pretrained (on a copy: the unknown skills are learned into it)
