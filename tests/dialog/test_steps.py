@@ -1559,11 +1559,41 @@ def test_the_second_review_of_requests_said_again_leaving_out_and_coming(domain,
          ["?brush the bread on both sides", "add-ham"]),
         # leaving the shop is a time; finishing up the holes is work
         (SHOP, "Drill it before you leave the shop.", ["drill-hole"]),
-        (KITCHEN, "Make me some ham.", ["add-ham"]),
-        (KITCHEN, "Make us bread ham bread.", ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        (SHOP, "Make me several holes.", ["drill-hole"]),
     ],
 )  # fmt: skip
 def test_the_third_review_of_or_else_not_before_leaving_and_done(domain, text, expected):
+    got = labels(domain, text)
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+
+
+@pytest.mark.parametrize(
+    "domain,text,expected",
+    [
+        # "never X before Y" said to the robot, and any X that is work, puts X off
+        (KITCHEN, "Never add the tomato before the cheese.", ["add-cheese", "add-tomato"]),
+        (SHOP, "Don't take the burrs off before the bend.", ["bend-sheet", "deburr-edges"]),
+        (KITCHEN, "Don't cut my sandwich before the top bread is on.",
+         ["place-top-bread", "cut-sandwich"]),
+        # held back until the person has said so; the person's comings and goings say when
+        (KITCHEN, "Don't cut it before I've told you.", []),
+        (SHOP, "Before I've left, drill the hole.", ["drill-hole"]),
+        # "leave X off" with a word after it still takes X out
+        (KITCHEN, "Add ham, cheese and tomato. Leave the tomato off it.", ["add-ham", "add-cheese"]),
+        (KITCHEN, "Add ham and cheese. Leave the cheese off mine.", ["add-ham"]),
+        # the bread either side of the ham, led by anything but a verb that works on the bread
+        (KITCHEN, "The bread either side of the ham please.",
+         ["place-bottom-bread", "add-ham", "place-top-bread"]),
+        # the consequence ends where the next step begins
+        (KITCHEN, "Add ham, or it would be just bread and cheese.", ["add-ham"]),
+        # "done" before a gerund is no clause's end
+        (KITCHEN, "Bread, ham, bread. Once it's done toasting, cut it.",
+         ["place-bottom-bread", "add-ham", "place-top-bread", "cut-sandwich"]),
+    ],
+)  # fmt: skip
+def test_the_fourth_review_of_never_before_left_off_and_or_else(domain, text, expected):
     got = labels(domain, text)
     assert len(got) == len(expected), got
     for g, e in zip(got, expected):

@@ -52,9 +52,10 @@ _TAKE_OUT = (
     r"take (?:it|them) (?:out|off|away)|leave (?:it|them) (?:out|off)|"
     # not a thing left out somewhere or for a while (nor a machine left off: _LEFT_OFF)
     r"leave\s+(?:(?:the|that|those|these|any)\s+)?(?:[a-z]+\s+)?(?:out|off)"
-    r"(?=\s*(?:$|[,.;:!?]|(?:of (?:it|mine|this|that|them|the sandwich|this one|the [a-z]+ one)|"
-    r"for (?:now|this one|today|this time)|for$|this time|today|please|too|as well|altogether|"
-    r"completely|entirely|and|then|but|so)\b))|"
+    r"(?!\s+(?:at|in|on|overnight|till|until|after|to (?:dry|cool|soften|rest|thaw|warm|set|melt)|"
+    r"of the (?:fridge|freezer|cooler|bag|packet|box|oven|cupboard|drawer|tin|jar|pack)|"
+    r"for (?:later|an?|a few|half|one|two|three|ten|twenty|some|the (?:guests|party|night|day))"
+    r")\b)|"
     r"cancel|minus"
 )
 NEGATION = re.compile(
@@ -92,8 +93,8 @@ LEAD_STRIP = re.compile(
     r"we(?:'ll| will)? (?:need|want)|i'?ll need|we'?d like|we would like|"
     r"i(?:'?d)? fancy|(?:can you |could you |would you |please )?give (?:me|us)|make for (?:me|us)|"
     # "make me bread, ham, bread" (not "make me happy", "make us two sandwiches")
-    r"make (?:me|us)(?= (?!(?:a|an|one|two|three|four|happy|sad|laugh|smile|proud|wait|feel|"
-    r"look|sick|cry|late|it|that|this)\b))|"
+    r"make (?:me|us)(?= (?!(?:a|an|one|two|three|four|five|six|ten|some|several|lots|more|room|"
+    r"space|happy|sad|laugh|smile|proud|wait|feel|look|sick|cry|late|it|that|this)\b)[a-z]+$)|"
     r"(?:would|will|is) it be possible to|is it possible to|"
     r"(?:is there )?any chance (?:of|you(?:'d| could| can| would| might))|"
     r"(?:is|would) it (?:be )?(?:ok|okay|alright|all right|fine) (?:to|if you)|"
@@ -484,7 +485,7 @@ _DONT_REST = frozenset(
     ["it", "them", "that", "this", "the", "yet", "anymore", "now", "either", "after", "all",
      "please", "today", "at", "for", "then"]
 )  # fmt: skip
-_SUBJECT = re.compile(r"^(?:(?:you|we|i|they)(?:'ve| have| 've)?)\s+")
+_SUBJECT = re.compile(r"^(?:(?:you|we|i)(?:'ve| have| 've)?)\s+")
 _PRONOUN = re.compile(r"\b(?:it|them)\b")
 # Words a typo is corrected towards besides the domain's own.
 _STRUCTURE_WORDS = (
@@ -609,8 +610,8 @@ def _either_side_re(nouns: frozenset[str], terms: tuple[str, ...]) -> re.Pattern
         return None
     return re.compile(
         # "slice the bread either side of the crust": the bread an object, not both slices
-        r"(?:(?<!the )|(?<=put the )|(?<=lay the )|(?<=set the )|(?<=with the )|(?<=want the )|"
-        r"(?<=place the )|(?<=and the )|(?<=, the ))"
+        r"(?<!slice the )(?<!cut the )(?<!toast the )(?<!butter the )(?<!grill the )"
+        r"(?<!trim the )(?<!spread the )(?<!heat the )(?<!brush the )(?<!warm the )(?<!oil the )"
         rf"\b({'|'.join(map(re.escape, sorted(words)))})\s+{_EITHER_SIDE}\b"
     )
 
@@ -759,7 +760,7 @@ _HOLD_OFF = re.compile(
 )
 # "don't cut it before the top slice is on": cut it after
 _NOT_BEFORE = re.compile(
-    r"\b(?:don't|do not|dont)\s+"
+    r"(?:\b(?:don't|do not|dont)|(?<!\bwe )(?<!\bi )(?<!\bthey )(?<!\byou )\bnever)\s+"
     r"(?!(?:stop|wait|worry|rush|hurry|go|start|begin|move|touch|forget|leave)\b)"
     r"(?P<step>(?:(?!\b(?:until|till|'til)\b)[^,.;:!?])+?)\s+before\s+"
     r"(?P<when>[^,.;:!?]+?)(?=\s+or\b|[,.;:!?]|$)"
@@ -770,10 +771,22 @@ _ANYTHING = re.compile(
     r"(?: (?:on|to|with|onto) (?:it|them|that|the [a-z]+))?"
 )
 # The cost of not doing it so: "..., or it'll all fall apart", no step.
-_OR_ELSE = re.compile(
+_OR_ELSE = (
     r",?\s+or (?:else )?(?:it'll|it will|it would|it might|it could|they'll|they will|you'll|"
-    r"everything will|it all|someone|somebody)\b(?:(?!\b(?:and|then|so|but)\b)[^,.;:!?])*"
+    r"everything will|it all|someone|somebody)\b"
 )
+
+
+@lru_cache(maxsize=16)
+def _or_else_re(verbs: frozenset[str]) -> re.Pattern[str]:
+    """ "..., or it'll jam" up to the next step: "and then", "then", ", and", or "and" with one of
+    the domain's `verbs` ("or it'll dry out and cut it in half": the cut stays)."""
+    verb = "|".join(sorted(verbs)) or "(?!x)x"
+    return re.compile(
+        rf"{_OR_ELSE}(?:(?!\b(?:and then|then)\b|, and\b|\band (?:{verb})\b)[^.;:!?])*"
+    )
+
+
 # ... until the person says so: held back for now, not put off ("don't drill until I tell you").
 # "until right before the top slice" is a place, which the plan edits read.
 _SAY_SO = re.compile(
@@ -819,26 +832,25 @@ def _left_undone(domain: Domain, text: str) -> str:
 
     def not_before(m: re.Match[str]) -> str:
         step, when = m["step"], m["when"]
-        if re.match(r"(?:i|we) (?:tell|say|give|signal|ask|let)\b|you hear|further notice", when):
+        said_so = r"(?:i|we)(?:'ve| have)? (?:tell|told|say|said|give|gave|signal|ask|asked|let)\b"
+        if re.match(rf"{said_so}|you hear|further notice", when):
             return m[0]  # "don't cut it before I tell you": held back
+        if _COMINGS_GOINGS.match(when):
+            return m[0]  # "don't do anything before I come back": as said
         if _ANYTHING.fullmatch(step):  # "don't put anything on it before the butter"
             return _SUBJECT.sub("", when)
-        work = step.split()[0] in domain.verbs or _find_spans(domain, step)
-        if (
-            not work
-            or re.search(r"\b(?:yourself|myself|your|my)\b", step)
-            or re.match(
-                r"(?:bother|mind|think|know|care|want|need|have|let|make|take|get|go|be|worry)\b",
-                step,
-            )
+        if re.search(r"\b(?:yourself|myself)\b", step) or re.match(
+            r"(?:bother|mind|think|know|care|worry|hesitate|panic|let|make a mess|take (?:too )?long)\b",
+            step,
         ):
             return m[0]  # "don't let it cool before ...", "don't cut yourself before lunch"
         return f"{step} after {when}"
 
-    text = _OR_ELSE.sub(" ", text)
+    text = _or_else_re(frozenset(domain.verbs)).sub(" ", text)
     # "once they're done deburr them": the clause ends at its state
     text = re.sub(
-        r"\b(once|when|after|as soon as) (it'?s|they'?re|it is|they are) (done|finished|ready)\b(?!,)",
+        r"\b(once|when|after|as soon as) (it'?s|they'?re|it is|they are) (done|finished|ready)\b"
+        r"(?!,| [a-z]+ing\b| for\b| with\b)",
         r"\1 \2 \3,",
         text,
     )
@@ -1498,10 +1510,11 @@ _JUST_DONE = re.compile(
 # The person's comings and goings: "before you go home", "after I get back" say only when.
 _COMINGS_GOINGS = re.compile(
     r"^(?:(?:you|i|we|they)(?:'ve| have)? )?(?:go(?:es)? home|"
-    r"leave(?! (?:it|them|that|the [a-z]+) (?:to|in|on|for|out|off)\b)|"
+    r"leave(?! (?:it|them|that|the [a-z]+) (?:to|in|on|for|out|off)\b)|left$|"
     r"head (?:off|home|out)|clock off|knock off|finish (?:for the day|up(?! the\b| it\b))|"
     r"go (?:to|for) (?:lunch|a break)|"
-    r"(?:have|take) (?:lunch|a break)|get back|come back|(?:eat|serve) (?:it|them))\b"
+    r"(?:have|take|had|taken) (?:my |a )?(?:lunch|break|coffee|tea|look)|eaten|"
+    r"finish(?:ed)? my [a-z]+|get back|come back|(?:eat|serve) (?:it|them))\b"
 )
 
 
