@@ -1583,6 +1583,9 @@ def test_the_third_review_of_or_else_not_before_leaving_and_done(domain, text, e
         # "leave X off" with a word after it still takes X out
         (KITCHEN, "Add ham, cheese and tomato. Leave the tomato off it.", ["add-ham", "add-cheese"]),
         (KITCHEN, "Add ham and cheese. Leave the cheese off mine.", ["add-ham"]),
+        # a tool of the domain left off (its `instruments`), or used, is no step of its own
+        (SHOP, "Cut it, then leave the bandsaw off.", ["cut-metal", "?leave the bandsaw off"]),
+        (KITCHEN, "Use the oven to warm the bread, then add ham.", ["?warm the bread", "add-ham"]),
         # the bread either side of the ham, led by anything but a verb that works on the bread
         (KITCHEN, "The bread either side of the ham please.",
          ["place-bottom-bread", "add-ham", "place-top-bread"]),

@@ -50,7 +50,7 @@ def is_injection(text: str) -> bool:
 _TAKE_OUT = (
     r"skip|omit|leave out|leave off|remove|take out|take off|take away|get rid of|drop|forget|"
     r"take (?:it|them) (?:out|off|away)|leave (?:it|them) (?:out|off)|"
-    # not a thing left out somewhere or for a while (nor a machine left off: _LEFT_OFF)
+    # not a thing left out somewhere or for a while (nor a machine left off: _left_off_re)
     r"leave\s+(?:(?:the|that|those|these|any)\s+)?(?:[a-z]+\s+)?(?:out|off)"
     r"(?!\s+(?:at|in|on|overnight|till|until|after|to (?:dry|cool|soften|rest|thaw|warm|set|melt)|"
     r"of the (?:fridge|freezer|cooler|bag|packet|box|oven|cupboard|drawer|tin|jar|pack)|"
@@ -629,11 +629,19 @@ _COMES_AS = re.compile(
     r"^(?:the |this |that |these |those |our |my )?[a-z]+(?: [a-z]+)? comes? "
     r"(?:in|from|out of|with|as|pre|already|ready)\b"
 )
-# A machine or tool left off is no step taken out: "then leave the saw off".
-_LEFT_OFF = re.compile(
-    r"\bleave (?:the |that |it |them )?(?:[a-z]+ )?(?:saws?|drills?|brake|guard|machine|power|"
-    r"lights?|press|grinder|lathe|heat|oven|grill|toaster|tap|water|radio|fan|lid|vise|vice) off\b"
-)
+
+
+@lru_cache(maxsize=16)
+def _left_off_re(instruments: tuple[str, ...]) -> re.Pattern[str]:
+    """A tool of the domain (`Domain.instruments`) or a machine's switch left off, no step
+    taken out: "then leave the saw off", "leave the power off"."""
+    tools = "|".join(sorted(map(re.escape, instruments), key=len, reverse=True)) or "(?!x)x"
+    return re.compile(
+        r"\bleave (?:the |that |it |them )?(?:[a-z]+ )?"
+        rf"(?:(?:{tools})s?|machine|power|lights?|heat|water|radio|fan|lid|guard) off\b"
+    )
+
+
 # The same of a thing a step names: "the ham comes in slices", "the lettuce comes from the
 # garden", "it comes with cheese" (not "the tomato comes in after the ham").
 _COMES_AS_THING = re.compile(
@@ -1916,7 +1924,7 @@ def _split(domain: Domain, text: str) -> list[_Item]:
                         leftover=tuple(leftover),
                         # "remove the burrs" names a skill; "no tomato" negates one
                         negated=bool(NEGATION.search(_outside(piece, spans)))
-                        and not _LEFT_OFF.search(piece),
+                        and not _left_off_re(domain.instruments).search(piece),
                         before_previous=before_previous or before_run,
                         before_run=before_run,
                         asked=asked,

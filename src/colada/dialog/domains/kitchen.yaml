@@ -24,7 +24,8 @@ vocabulary:
   # (one of these things in one of these places) is no step.
   stands: {things: [bread, slice, sandwich, plate], places: [down, on the plate, in place]}
   # Tools a step is done with: "spread the butter with the spatula" is one step.
-  instruments: [spatula, knife, spoon, fork, tongs, hand, hands, fingers, gripper, tool, board]
+  instruments: [spatula, knife, spoon, fork, tongs, hand, hands, fingers, gripper, tool, board,
+                oven, grill, toaster]
   verbs: [add, put, place, lay, pile, set, layer, stack, spread, smear, apply, cut, slice, halve,
           top, cover, finish, start, begin, use, get, take, grab, include, throw, pop, drop]
   nouns: [bread, sandwich, plate, slice, piece, bun, toast, loaf]
