@@ -31,6 +31,14 @@ def labels(domain, text):
     return [s.domain_skill or "?" + s.text for s in steps]
 
 
+def assert_plan(got, expected):
+    """`got` is `expected` step for step; an expected "?words" is met by an unknown step
+    holding those words."""
+    assert len(got) == len(expected), got
+    for g, e in zip(got, expected):
+        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+
+
 @pytest.mark.parametrize(
     ("text", "expected"),
     [
@@ -1293,10 +1301,7 @@ def test_a_state_said_with_an_apostrophe_plans_no_work_and_keeps_the_step_after_
     ],
 )  # fmt: skip
 def test_no_rush_slips_both_sides_own_answers_and_talk_about_others(domain, text, expected):
-    got = labels(domain, text)
-    assert len(got) == len(expected), got
-    for g, e in zip(got, expected):
-        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+    assert_plan(labels(domain, text), expected)
 
 
 @pytest.mark.parametrize(
@@ -1351,10 +1356,7 @@ def test_where_a_step_goes_said_of_it_moves_it(domain, text, expected):
     ],
 )  # fmt: skip
 def test_comings_and_goings_done_already_and_held_off(domain, text, expected):
-    got = labels(domain, text)
-    assert len(got) == len(expected), got
-    for g, e in zip(got, expected):
-        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+    assert_plan(labels(domain, text), expected)
 
 
 @pytest.mark.parametrize(
@@ -1383,10 +1385,7 @@ def test_comings_and_goings_done_already_and_held_off(domain, text, expected):
     ],
 )  # fmt: skip
 def test_after_it_is_all_made_the_other_slice_and_thinking_again(domain, text, expected):
-    got = labels(domain, text)
-    assert len(got) == len(expected), got
-    for g, e in zip(got, expected):
-        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+    assert_plan(labels(domain, text), expected)
 
 
 @pytest.mark.parametrize(
@@ -1446,10 +1445,7 @@ def test_after_it_is_all_made_the_other_slice_and_thinking_again(domain, text, e
     ],
 )  # fmt: skip
 def test_the_review_of_answers_wishes_leaving_out_and_where_steps_come(domain, text, expected):
-    got = labels(domain, text)
-    assert len(got) == len(expected), got
-    for g, e in zip(got, expected):
-        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+    assert_plan(labels(domain, text), expected)
 
 
 @pytest.mark.parametrize(
@@ -1516,10 +1512,7 @@ def test_not_before_anything_until_and_how_well(domain, text, expected):
     ],
 )  # fmt: skip
 def test_the_second_review_of_requests_said_again_leaving_out_and_coming(domain, text, expected):
-    got = labels(domain, text)
-    assert len(got) == len(expected), got
-    for g, e in zip(got, expected):
-        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+    assert_plan(labels(domain, text), expected)
 
 
 @pytest.mark.parametrize(
@@ -1563,10 +1556,7 @@ def test_the_second_review_of_requests_said_again_leaving_out_and_coming(domain,
     ],
 )  # fmt: skip
 def test_the_third_review_of_or_else_not_before_leaving_and_done(domain, text, expected):
-    got = labels(domain, text)
-    assert len(got) == len(expected), got
-    for g, e in zip(got, expected):
-        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+    assert_plan(labels(domain, text), expected)
 
 
 @pytest.mark.parametrize(
@@ -1597,7 +1587,4 @@ def test_the_third_review_of_or_else_not_before_leaving_and_done(domain, text, e
     ],
 )  # fmt: skip
 def test_the_fourth_review_of_never_before_left_off_and_or_else(domain, text, expected):
-    got = labels(domain, text)
-    assert len(got) == len(expected), got
-    for g, e in zip(got, expected):
-        assert g == e or (e.startswith("?") and g.startswith("?") and e[1:] in g), got
+    assert_plan(labels(domain, text), expected)

@@ -30,6 +30,7 @@ import yaml
 from colada.dialog.domain import Domain, load_domain
 from colada.dialog.grounding import PlanGrounder, PlanStep
 from colada.dialog.plan import PLAN, Planner, StepIntent
+from colada.dialog.steps import word_stem
 from colada.errors import ConfigError
 
 
@@ -59,20 +60,9 @@ def _same(expected: Sequence[str], got: Sequence[str]) -> bool:
     return len(expected) == len(got) and all(label_matches(e, g) for e, g in zip(expected, got))
 
 
-def _stem(word: str) -> str:
-    """A word without its inflection ("toasted", "toasts" and "toast"; "tapping" and "tap")."""
-    for suffix in ("ing", "ed", "es", "s"):
-        if word.endswith(suffix) and len(word) - len(suffix) >= 3:
-            word = word[: -len(suffix)]
-            break
-    if len(word) > 3 and word[-1] == word[-2]:
-        word = word[:-1]
-    return word.rstrip("e")
-
-
 def _label_words(label: str, inflections: bool = False) -> set[str]:
     words = re.findall(r"[a-z0-9]+", label.lower())
-    return {_stem(w) for w in words} if inflections else set(words)
+    return {word_stem(w) for w in words} if inflections else set(words)
 
 
 def label_matches(expected: str, got: str, inflections: bool = False) -> bool:

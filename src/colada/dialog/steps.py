@@ -404,10 +404,10 @@ _WISH = re.compile(
     r"^(?:(?:so|and|oh|well|ok|okay)[ ,]+)*(?:i|we|he|she|they|my [a-z]+)(?:'d| would)? "
     r"(?:want|wants|like|likes|love|loves|need|needs|prefer|prefers|fancy|fancies)\b"
 )
-# Where a step goes, said as its coming: "the bend comes after the holes".
-_GOES = r"(?:comes?|goes?|go|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
-# The same, without the words the domains read as fillers ("the screws go in last").
+# Where a step goes, said as its coming, without the words the domains read as fillers ("the
+# screws go in last"); `_GOES` with them: "the bend comes after the holes".
 _COMING = r"(?:comes?|come|should (?:come|go)|has to (?:come|go)|needs to (?:come|go))"
+_GOES = rf"(?:goes?|go|{_COMING})"
 # More of a step: "more ham", "another hole", "drill it again" (not "the other end").
 _MORE = re.compile(r"\b(?:again|more|another|twice|extra|a second|one more)\b")
 # A sentence that goes on from the one before: "Then drill it.", "After that, bend it."
@@ -419,8 +419,7 @@ _RETHINK = re.compile(
 )
 # "but the lettuce comes first", "the cheese goes on last": where a step goes, said of it.
 _GOES_WHERE = re.compile(
-    r"^(?:but |and |oh |actually )*(?:the |some )?[a-z]+(?: [a-z]+)? (?:comes?|goes?|go|"
-    r"should (?:come|go)|has to (?:come|go)|needs to (?:come|go))(?: (?:on|in|down))?"
+    rf"^(?:but |and |oh |actually )*(?:the |some )?[a-z]+(?: [a-z]+)? {_GOES}(?: (?:on|in|down))?"
     rf" (?:first|last|at the (?:very )?(?:start|end)|in the end|{_BEFORE_ALL})$"
 )
 # "X after the cheese" / "X before the lettuce": an order relative to another step.
@@ -854,7 +853,7 @@ def _left_undone(domain: Domain, text: str) -> str:
             return m[0]  # "don't let it cool before ...", "don't cut yourself before lunch"
         return f"{step} after {when}"
 
-    text = _or_else_re(frozenset(domain.verbs)).sub(" ", text)
+    text = _or_else_re(domain.verbs).sub(" ", text)
     # "once they're done deburr them": the clause ends at its state
     text = re.sub(
         r"\b(once|when|after|as soon as) (it'?s|they'?re|it is|they are) (done|finished|ready)\b"
@@ -1388,11 +1387,18 @@ def _alternatives_answered(question: str, answer: str) -> bool:
     if not options or not first:
         return False
     said = {w for o in options.groups() for w in o.split()[-1:]}
-    return _stem_word(first[0]) in {_stem_word(w) for w in said}
+    return word_stem(first[0]) in {word_stem(w) for w in said}
 
 
-def _stem_word(word: str) -> str:
-    return re.sub(r"(?:ing|es|s)$", "", word) if len(word) > 4 else word
+def word_stem(word: str) -> str:
+    """A word without its inflection ("toasted", "toasts" and "toast"; "tapping" and "tap")."""
+    for suffix in ("ing", "ed", "es", "s"):
+        if word.endswith(suffix) and len(word) - len(suffix) >= 3:
+            word = word[: -len(suffix)]
+            break
+    if len(word) > 3 and word[-1] == word[-2]:
+        word = word[:-1]
+    return word.rstrip("e")
 
 
 def _sentences(text: str) -> list[str]:
