@@ -217,8 +217,8 @@ def main() -> None:
     ap.add_argument(
         "--image-size",
         type=int,
-        help="camera image side in pixels with --vision (default: the demo's, VISION_IMAGE_SIZE); "
-        "with --library, the size that library was pretrained on",
+        help="camera image side in pixels with --vision (default: the demo's, VISION_IMAGE_SIZE; "
+        "with --library, the size that library's policy reads)",
     )
     ap.add_argument(
         "--unknown",
@@ -257,6 +257,12 @@ def main() -> None:
     ):  # measure a library already pretrained (on a copy: the unknown skills are learned into it)
         shutil.copytree(args.library, work / "lib")
         lib = SkillLibrary.open(work / "lib", device="cpu")
+        if args.vision:  # the library's own image size: an evaluation at another would be wrong
+            if args.image_size and args.image_size != lib.model.image_size:
+                ap.error(
+                    f"--image-size {args.image_size}: {args.library} reads {lib.model.image_size} px"
+                )
+            seen = replace(seen, image_size=lib.model.image_size)
         tasks = [t for t in tasks if t in lib.names]
         print(f"using {args.library}: {', '.join(tasks)}", flush=True)
     else:
